@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(gaitspace VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(GAITSPACE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GAITSPACE_BUILD_VIEWER "Build the GLFW viewer" OFF)
+option(GAITSPACE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GAITSPACE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(GAITSPACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+set(GAITSPACE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder holding the shared real motion-capture clips (read by tests and benchmarks)")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(GAITSPACE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# Warnings are errors on our own targets only (not on system headers).
+function(gaitspace_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
+endfunction()
+
+add_subdirectory(src/gaitspace/motion)
+add_subdirectory(src/gaitspace/gait)
+add_subdirectory(tools/gaitspace)
+
+if(GAITSPACE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GAITSPACE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(GAITSPACE_BUILD_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

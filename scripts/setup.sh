@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs gaitspace's Debian 12 dependencies and builds the release preset into build/.
+# Usage: ./scripts/setup.sh            (as root, or with sudo available)
+#        GAITSPACE_SKIP_APT=1 ./scripts/setup.sh   (dependencies already installed)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake pkg-config
+  libmujoco-dev libqhull-dev libeigen3-dev libceres-dev libglfw3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libtbb-dev
+)
+
+if [[ "${GAITSPACE_SKIP_APT:-0}" != 1 ]]; then
+  sudo=""
+  if [[ $(id -u) != 0 ]]; then sudo="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
+fi
+
+cmake --preset release >/dev/null
+cmake --build --preset release

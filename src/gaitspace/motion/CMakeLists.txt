@@ -1,0 +1,13 @@
+add_library(gaitspace_motion
+  body_measures.cc
+  bvh_reader.cc
+  bvh_writer.cc
+  conventions.cc
+  euler.cc
+  forward_kinematics.cc
+  motion.cc
+  skeleton.cc
+)
+target_include_directories(gaitspace_motion PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(gaitspace_motion PUBLIC Eigen3::Eigen)
+gaitspace_target_defaults(gaitspace_motion)

@@ -1,0 +1,21 @@
+// BVH writer. Numbers are written with 12 significant digits, so read -> write -> read
+// returns the same values to ~1e-12 relative;
+// the frame time is written in its shortest exact form.
+#pragma once
+
+#include <string>
+
+#include "gaitspace/expected.h"
+#include "gaitspace/motion/bvh_document.h"
+
+namespace gaitspace::motion {
+
+std::string FormatBvh(const BvhDocument& doc);
+
+// Writes atomically (temporary file, then rename) so a crash never leaves half a file.
+Status WriteBvhFile(const std::string& path, const BvhDocument& doc);
+
+// Writes `text` to `path` atomically.
+Status WriteTextFile(const std::string& path, const std::string& text);
+
+}  // namespace gaitspace::motion

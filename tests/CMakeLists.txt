@@ -1,0 +1,39 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(GAITSPACE_SHARED_CLIPS "${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
+
+add_library(gaitspace_test_support STATIC support/random_skeleton.cc support/test_paths.cc)
+target_link_libraries(gaitspace_test_support PUBLIC gaitspace_motion GTest::gtest)
+target_include_directories(gaitspace_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(gaitspace_test_support PRIVATE
+  GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_CLIPS}"
+  GAITSPACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gaitspace_target_defaults(gaitspace_test_support)
+
+function(gaitspace_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE gaitspace_test_support GTest::gtest_main)
+  gaitspace_target_defaults(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+gaitspace_add_test(motion_test
+  motion/body_measures_test.cc
+  motion/bvh_reader_test.cc
+  motion/bvh_writer_test.cc
+  motion/conventions_test.cc
+  motion/euler_test.cc
+  motion/forward_kinematics_test.cc
+  #WALKER motion/procedural_walker_test.cc
+  motion/shared_clips_test.cc
+  motion/skeleton_test.cc
+)
+gaitspace_add_test(gait_test
+  gait/stride_period_test.cc
+)
+target_link_libraries(gait_test PRIVATE gaitspace_gait)
+
+# The CLI contract (exit codes, one-line errors) checked on the real binary.
+add_test(NAME cli.contract
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gaitspace> ${GAITSPACE_SHARED_CLIPS})

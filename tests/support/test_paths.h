@@ -1,0 +1,19 @@
+// Where tests find their inputs. The shared real clips are required: a missing folder fails
+// the tests that need it (never skips them).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gaitspace::testing {
+
+// Folder of the shared Bandai Namco walk clips (../shared/data/bandai-namco-walk).
+std::string SharedClipsDir();
+// Every *.bvh in SharedClipsDir(), sorted; empty if the folder is missing.
+std::vector<std::string> SharedClipPaths();
+// The repository root.
+std::string SourceDir();
+// A fresh temporary directory for this test process.
+std::string TempDir();
+
+}  // namespace gaitspace::testing

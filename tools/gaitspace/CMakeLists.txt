@@ -1,0 +1,11 @@
+add_executable(gaitspace
+  main.cc
+  cli_util.cc
+  convert.cc
+  demo.cc
+  info.cc
+  synth.cc
+)
+set_target_properties(gaitspace PROPERTIES OUTPUT_NAME gaitspace)
+target_link_libraries(gaitspace PRIVATE gaitspace_gait CLI11::CLI11 nlohmann_json::nlohmann_json)
+gaitspace_target_defaults(gaitspace)

@@ -1,0 +1,33 @@
+// Small helpers shared by the subcommands: option validators and error reporting.
+#pragma once
+
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "gaitspace/motion/conventions.h"
+
+namespace gaitspace::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+
+// Prints a one-line error and returns the bad-input exit code.
+inline int Fail(const std::string& message) {
+  std::cerr << "gaitspace: " << message << "\n";
+  return kExitBadInput;
+}
+
+// --units / --up options that override detection when given.
+struct ConventionFlags {
+  std::string units;  // empty: detect
+  std::string up;     // empty: detect
+
+  void Add(CLI::App* app, const std::string& what = "input");
+  // Converts the flags; an unknown name gives an error message.
+  bool ToOptions(motion::ConventionOptions* options, std::string* error) const;
+};
+
+}  // namespace gaitspace::cli

@@ -1,0 +1,19 @@
+// The gaitspace CLI's subcommands. Each Register* adds one subcommand to the app; the
+// callback stored in *run executes it after parsing and returns the process exit code
+// (DESIGN §5: 0 ok, 1 implausible / some failed, 2 bad input or usage).
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace gaitspace::cli {
+
+using Runner = std::function<int()>;
+
+void RegisterInfo(CLI::App& app, Runner* run);
+void RegisterConvert(CLI::App& app, Runner* run);
+void RegisterSynth(CLI::App& app, Runner* run);
+void RegisterDemo(CLI::App& app, Runner* run);
+
+}  // namespace gaitspace::cli
