@@ -1,1 +1,7 @@
+find_package(benchmark REQUIRED)
 
+add_executable(bvh_parse_bench bvh_parse_bench.cc)
+target_link_libraries(bvh_parse_bench PRIVATE gaitspace_motion benchmark::benchmark)
+target_compile_definitions(bvh_parse_bench PRIVATE
+  GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
+gaitspace_target_defaults(bvh_parse_bench)

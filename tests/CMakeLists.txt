@@ -25,7 +25,7 @@ gaitspace_add_test(motion_test
   motion/conventions_test.cc
   motion/euler_test.cc
   motion/forward_kinematics_test.cc
-  #WALKER motion/procedural_walker_test.cc
+  motion/procedural_walker_test.cc
   motion/shared_clips_test.cc
   motion/skeleton_test.cc
 )

@@ -7,6 +7,8 @@ add_library(gaitspace_motion
   forward_kinematics.cc
   motion.cc
   skeleton.cc
+  walker_skeleton.cc
+  procedural_walker.cc
 )
 target_include_directories(gaitspace_motion PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(gaitspace_motion PUBLIC Eigen3::Eigen)

@@ -1,0 +1,429 @@
+#include "gaitspace/motion/procedural_walker.h"
+
+#include <algorithm>
+#include <array>
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <initializer_list>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <utility>
+
+#include <Eigen/Geometry>
+
+#include "gaitspace/motion/euler.h"
+
+namespace gaitspace::motion {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kDegToRad = kPi / 180.0;
+constexpr EulerOrder kZXY = {2, 0, 1};  // every walker joint's CHANNELS order
+// No leg ever reaches beyond this fraction of thigh + shank, so the IK never clamps.
+constexpr double kMaxLegExtension = 0.97;
+constexpr int kReachSamplesPerStride = 2000;
+// Upper arms hang this far down from the T-pose (not quite 90: arms clear the hips).
+constexpr double kArmHangDeg = 80.0;
+// A forward-swinging arm bends the elbow by up to this fraction more, a backward one less.
+constexpr double kElbowSwingGain = 0.4;
+// Maximum of sin^3(x) cos(x) (at x = 60 deg), which normalises the swing pitch profile.
+constexpr double kPitchShapeMax = 0.32475952641916445;
+constexpr int kMaxFrames = 1000000;
+
+struct Range {
+  const char* name;
+  double value, lo, hi;
+  const char* unit;
+};
+
+// True when every value is in its closed range (NaN is not); else names the first culprit.
+bool CheckRanges(std::initializer_list<Range> ranges, const char* prefix, std::string* error) {
+  for (const Range& r : ranges) {
+    if (r.value >= r.lo && r.value <= r.hi) continue;
+    if (error) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s%s = %g is outside [%g, %g]%s%s", prefix, r.name, r.value, r.lo, r.hi,
+                    *r.unit ? " " : "", r.unit);
+      *error = buf;
+    }
+    return false;
+  }
+  return true;
+}
+
+Eigen::Matrix3d Rx(double a) { return AxisRotation(0, a); }
+Eigen::Matrix3d Ry(double a) { return AxisRotation(1, a); }
+Eigen::Matrix3d Rz(double a) { return AxisRotation(2, a); }
+
+// Minimum-jerk position profile: 0 -> 1 with zero velocity and acceleration at both ends.
+double MinimumJerk(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }
+
+int NumFrames(const WalkOptions& o) {
+  return static_cast<int>(std::lround(o.cycles * StridePeriod(o.style) * o.fps)) + 1;
+}
+
+// Which stance of `side` time t belongs to: index k and time since that stance's heel strike.
+void StanceClock(const WalkStyle& s, Side side, double t, double* k, double* since_strike, double* strike) {
+  const double T = StridePeriod(s);
+  const double first = side == Side::kLeft ? 0.5 * T : 0.0;  // heel strike of stance 0
+  *k = std::floor((t - first) / T);
+  *strike = first + *k * T;
+  *since_strike = t - *strike;
+}
+
+struct FootPlan {
+  Eigen::Vector3d ankle;  // source frame, m
+  double yaw = 0;         // toe-out, rad (positive turns the toes toward +X)
+  double pitch = 0;       // rad, positive = toe down
+};
+
+FootPlan PlanFoot(const WalkOptions& o, Side side, double t) {
+  const WalkStyle& s = o.style;
+  const WalkerFoot foot = MakeWalkerFoot(o.body);
+  const double T = StridePeriod(s), v = s.speed_mps, beta = s.duty_factor;
+  double k, tau, strike;
+  StanceClock(s, side, t, &k, &tau, &strike);
+  const double sign = side == Side::kLeft ? 1.0 : -1.0;
+  FootPlan p;
+  p.ankle = {sign * 0.5 * s.step_width_m, foot.ankle_height_m, v * (strike + 0.5 * beta * T)};
+  p.yaw = sign * s.toe_out_deg * kDegToRad;
+  if (tau < beta * T) return p;  // planted, foot flat
+  const double u = std::clamp((tau - beta * T) / ((1.0 - beta) * T), 0.0, 1.0);
+  const double sn = std::sin(kPi * u), cs = std::cos(kPi * u);
+  p.ankle.z() += MinimumJerk(u) * v * T;  // to the next plant, one stride ahead
+  p.ankle.y() += s.knee_lift_m * sn * sn;
+  // The pitch profile sin^3 cos vanishes faster than the lift sin^2 at both ends. With the
+  // amplitude below, the toe tip (the sole point farthest from the ankle) drops at most
+  // 0.5 lift / 0.3248 * sin^3 |cos| <= 0.77 lift sin^2 < the ankle's rise, so no sole point
+  // ever goes below the floor in swing.
+  const double amplitude = std::min(s.foot_pitch_deg * kDegToRad, 0.5 * s.knee_lift_m / foot.toe_tip_forward_m);
+  p.pitch = amplitude * sn * sn * sn * cs / kPitchShapeMax;
+  return p;
+}
+
+struct PelvisPlan {
+  Eigen::Vector3d position;  // source frame, m
+  Eigen::Matrix3d rotation;
+  double yaw = 0, tilt = 0;  // rad
+};
+
+// The pelvis at time t with base height h0.
+PelvisPlan PlanPelvis(const WalkStyle& s, double h0, double t) {
+  const double T = StridePeriod(s), w = 2.0 * kPi / T;
+  const double since_mid = t - 0.5 * s.duty_factor * T;  // right mid-stance at phase beta / 2
+  const double c1 = std::cos(w * since_mid), c2 = std::cos(2.0 * w * since_mid);
+  PelvisPlan p;
+  p.position = {-s.hip_sway_m * c1, h0 + s.bounce_m * c2, s.speed_mps * t};
+  // Right hip forward at right heel strike (positive yaw turns +Z toward +X, the left).
+  p.yaw = s.pelvis_yaw_deg * kDegToRad * std::cos(w * t);
+  p.tilt = s.pelvis_tilt_deg * kDegToRad;
+  // The swing side drops: negative roll lowers +X (the left hip) during right stance.
+  const double roll = -s.pelvis_roll_deg * kDegToRad * c1;
+  p.rotation = Ry(p.yaw) * Rx(p.tilt) * Rz(roll);
+  return p;
+}
+
+// Joint indices of the walker skeleton; [0] left, [1] right.
+struct Rig {
+  int hips, spine, chest, neck, head;
+  std::array<int, 2> arm, forearm, upleg, leg, foot;
+};
+
+Rig MakeRig(const Skeleton& sk) {
+  auto find = [&sk](const std::string& name) {
+    const int i = sk.FindJoint(name);
+    assert(i >= 0);
+    return i;
+  };
+  Rig r{find("Hips"), find("Spine"), find("Spine1"), find("Neck"), find("Head"), {}, {}, {}, {}, {}};
+  for (size_t i = 0; i < 2; ++i) {
+    const std::string s = i == 0 ? "Left" : "Right";
+    r.arm[i] = find(s + "Arm");
+    r.forearm[i] = find(s + "ForeArm");
+    r.upleg[i] = find(s + "UpLeg");
+    r.leg[i] = find(s + "Leg");
+    r.foot[i] = find(s + "Foot");
+  }
+  return r;
+}
+
+// Writes the ZXY Euler angles of R_local into joint j's rotation channels and returns the
+// rotation forward kinematics rebuilds from them (children are solved against that one, so
+// rounding never accumulates down a chain).
+Eigen::Matrix3d WriteRotation(const Joint& j, const Eigen::Matrix3d& R_local, std::span<double> row) {
+  const Eigen::Vector3d a = MatrixToEuler(R_local, kZXY);
+  const size_t c = static_cast<size_t>(j.first_channel) + (j.channels.size() - 3);  // after positions
+  for (size_t k = 0; k < 3; ++k) row[c + k] = a[static_cast<Eigen::Index>(k)];
+  return EulerToMatrix(kZXY, a);
+}
+
+// One frame of channel values at time t. row: (num_channels), zero-filled by the caller.
+void PoseAt(const WalkOptions& o, const Skeleton& sk, const Rig& rig, double h0, double t, std::span<double> row) {
+  const WalkStyle& s = o.style;
+  const double wt = 2.0 * kPi * t / StridePeriod(s);
+
+  const PelvisPlan pelvis = PlanPelvis(s, h0, t);
+  const Joint& hips = sk.joint(rig.hips);
+  for (size_t k = 0; k < 3; ++k)
+    row[static_cast<size_t>(hips.first_channel) + k] = pelvis.position[static_cast<Eigen::Index>(k)];
+  const Eigen::Matrix3d R_P = WriteRotation(hips, pelvis.rotation, row);
+
+  // Trunk: the chest leans and counter-rotates against the pelvis, the spine goes halfway, and
+  // both undo the pelvic roll; the neck goes halfway to a level head facing the heading.
+  const double lean = s.trunk_lean_deg * kDegToRad;
+  const double chest_yaw = -s.chest_yaw_deg * kDegToRad * std::cos(wt);
+  const Eigen::Matrix3d R_S =
+      R_P * WriteRotation(sk.joint(rig.spine),
+                          R_P.transpose() * Ry(0.5 * (pelvis.yaw + chest_yaw)) * Rx(0.5 * (pelvis.tilt + lean)), row);
+  const Eigen::Matrix3d R_C = R_S * WriteRotation(sk.joint(rig.chest), R_S.transpose() * Ry(chest_yaw) * Rx(lean), row);
+  const Eigen::Matrix3d R_N =
+      R_C * WriteRotation(sk.joint(rig.neck), R_C.transpose() * Ry(0.5 * chest_yaw) * Rx(0.5 * lean), row);
+  WriteRotation(sk.joint(rig.head), R_N.transpose(), row);
+
+  for (size_t i = 0; i < 2; ++i) {
+    const bool left = i == 0;
+    const double sign = left ? 1.0 : -1.0;  // +X is the left
+    const Side side = left ? Side::kLeft : Side::kRight;
+
+    // Arm: hangs from the T-pose, swings about the lateral axis against the same-side leg
+    // (right arm back at right heel strike; positive X rotation swings a hanging arm back).
+    // The swing is relative to gravity, not to the leaning chest; the shoulders stay at rest.
+    const double forward = left ? std::cos(wt) : -std::cos(wt);  // +1 = fully forward
+    const double swing = -forward * s.arm_swing_deg * kDegToRad;
+    const Eigen::Matrix3d R_arm = Ry(chest_yaw) * Rx(swing) * Rz(-sign * kArmHangDeg * kDegToRad);
+    WriteRotation(sk.joint(rig.arm[i]), R_C.transpose() * R_arm, row);
+    // Elbow: a hinge about the hanging upper arm's Y; this sign brings the forearm forward.
+    const double elbow = s.elbow_flex_deg * kDegToRad * (1.0 + kElbowSwingGain * forward);
+    WriteRotation(sk.joint(rig.forearm[i]), Ry(-sign * elbow), row);
+
+    // Leg: analytic two-link IK from the hip joint to the planned ankle, knee toward the
+    // pelvis' forward direction.
+    const Joint& upleg = sk.joint(rig.upleg[i]);
+    const Joint& leg = sk.joint(rig.leg[i]);
+    const double a = leg.offset.norm(), b = sk.joint(rig.foot[i]).offset.norm();
+    const FootPlan foot = PlanFoot(o, side, t);
+    const Eigen::Vector3d H = pelvis.position + R_P * upleg.offset;
+    const Eigen::Vector3d d = foot.ankle - H;
+    const double dist = d.norm();
+    const Eigen::Vector3d u = d / dist;
+    const Eigen::Vector3d fwd = R_P.col(2);
+    const Eigen::Vector3d bend = (fwd - fwd.dot(u) * u).normalized();
+    const double x = (a * a - b * b + dist * dist) / (2.0 * dist);
+    assert(dist < a + b);  // PelvisBaseHeight keeps every leg within kMaxLegExtension
+    const Eigen::Vector3d K = H + x * u + std::sqrt(std::max(0.0, a * a - x * x)) * bend;
+    // Thigh frame: Y up the bone, Z forward in the leg's plane, X = Y x Z the knee's hinge.
+    const Eigen::Vector3d ty = (H - K).normalized();
+    const Eigen::Vector3d tz = (bend - bend.dot(ty) * ty).normalized();
+    Eigen::Matrix3d R_T_desired;
+    R_T_desired << ty.cross(tz), ty, tz;
+    const Eigen::Matrix3d R_T = R_P * WriteRotation(upleg, R_P.transpose() * R_T_desired, row);
+    // Knee: a pure hinge about the thigh's X, written directly (ZXY Euler would flip its
+    // branch beyond 90 deg). The shank direction is R_T Rx(q) (0,-1,0) = -cos q Y - sin q Z.
+    const Eigen::Vector3d shank = (foot.ankle - (H + R_T * leg.offset)).normalized();
+    const double knee = std::atan2(-shank.dot(R_T.col(2)), -shank.dot(R_T.col(1)));
+    row[static_cast<size_t>(leg.first_channel) + 1] = knee;  // channels Z X Y
+    const Eigen::Matrix3d R_shank = R_T * Rx(knee);
+    // Ankle: the foot takes its planned world orientation; toes stay at rest (rigid foot).
+    WriteRotation(sk.joint(rig.foot[i]), R_shank.transpose() * Ry(foot.yaw) * Rx(foot.pitch), row);
+  }
+}
+
+}  // namespace
+
+bool WalkStyle::IsValid(std::string* error) const {
+  return CheckRanges({{"speed_mps", speed_mps, 0.1, 3.0, "m/s"},
+                      {"cadence_steps_per_min", cadence_steps_per_min, 40, 200, "steps/min"},
+                      {"step_width_m", step_width_m, 0.0, 0.5, "m"},
+                      {"duty_factor", duty_factor, 0.51, 0.85, ""},
+                      {"trunk_lean_deg", trunk_lean_deg, -20, 45, "deg"},
+                      {"knee_lift_m", knee_lift_m, 0.005, 0.3, "m"},
+                      {"foot_pitch_deg", foot_pitch_deg, 0, 45, "deg"},
+                      {"arm_swing_deg", arm_swing_deg, 0, 60, "deg"},
+                      {"elbow_flex_deg", elbow_flex_deg, 0, 120, "deg"},
+                      {"bounce_m", bounce_m, 0.0, 0.1, "m"},
+                      {"hip_sway_m", hip_sway_m, 0.0, 0.15, "m"},
+                      {"pelvis_yaw_deg", pelvis_yaw_deg, 0, 30, "deg"},
+                      {"pelvis_roll_deg", pelvis_roll_deg, 0, 20, "deg"},
+                      {"pelvis_tilt_deg", pelvis_tilt_deg, -20, 30, "deg"},
+                      {"chest_yaw_deg", chest_yaw_deg, 0, 30, "deg"},
+                      {"toe_out_deg", toe_out_deg, -20, 30, "deg"}},
+                     "", error);
+}
+
+std::vector<std::string> WalkStyleNames() { return {"normal", "brisk", "slow", "tired", "proud"}; }
+
+Expected<WalkStyle> WalkStyleByName(std::string_view name) {
+  WalkStyle s;  // "normal": an adult's comfortable walk
+  if (name == "normal") return s;
+  if (name == "brisk") {  // fast and long-striding, big arm swing
+    s.speed_mps = 1.7;
+    s.cadence_steps_per_min = 125;
+    s.duty_factor = 0.60;
+    s.trunk_lean_deg = 6;
+    s.knee_lift_m = 0.07;
+    s.arm_swing_deg = 30;
+    s.elbow_flex_deg = 35;
+    s.bounce_m = 0.025;
+    s.hip_sway_m = 0.02;
+    s.pelvis_yaw_deg = 7;
+    s.pelvis_roll_deg = 4;
+    s.chest_yaw_deg = 6;
+    return s;
+  }
+  if (name == "slow") {  // a stroll: short steps, small swing
+    s.speed_mps = 0.8;
+    s.cadence_steps_per_min = 90;
+    s.duty_factor = 0.66;
+    s.knee_lift_m = 0.045;
+    s.arm_swing_deg = 12;
+    s.elbow_flex_deg = 12;
+    s.bounce_m = 0.012;
+    s.hip_sway_m = 0.03;
+    s.pelvis_yaw_deg = 3;
+    s.pelvis_roll_deg = 2;
+    s.chest_yaw_deg = 2;
+    return s;
+  }
+  if (name == "tired") {  // bent forward, wide-based, shuffling, arms hanging
+    s.speed_mps = 0.9;
+    s.cadence_steps_per_min = 96;
+    s.step_width_m = 0.15;
+    s.duty_factor = 0.66;
+    s.trunk_lean_deg = 14;
+    s.knee_lift_m = 0.035;
+    s.foot_pitch_deg = 5;
+    s.arm_swing_deg = 8;
+    s.elbow_flex_deg = 10;
+    s.bounce_m = 0.012;
+    s.hip_sway_m = 0.04;
+    s.pelvis_yaw_deg = 3;
+    s.pelvis_roll_deg = 5;
+    s.pelvis_tilt_deg = 6;
+    s.chest_yaw_deg = 2;
+    s.toe_out_deg = 8;
+    return s;
+  }
+  if (name == "proud") {  // upright (leaning back a little), high steps, big arm swing
+    s.speed_mps = 1.35;
+    s.cadence_steps_per_min = 104;
+    s.step_width_m = 0.10;
+    s.trunk_lean_deg = -3;
+    s.knee_lift_m = 0.08;
+    s.arm_swing_deg = 28;
+    s.elbow_flex_deg = 20;
+    s.bounce_m = 0.025;
+    s.hip_sway_m = 0.02;
+    s.pelvis_yaw_deg = 6;
+    s.pelvis_roll_deg = 2;
+    s.pelvis_tilt_deg = 0;
+    s.chest_yaw_deg = 6;
+    s.toe_out_deg = 10;
+    return s;
+  }
+  std::string known;
+  for (const std::string& n : WalkStyleNames()) known += (known.empty() ? "" : ", ") + n;
+  return Error{"unknown walk style '" + std::string(name) + "' (known: " + known + ")"};
+}
+
+bool WalkOptions::IsValid(std::string* error) const {
+  std::string why;
+  if (!style.IsValid(&why)) {
+    if (error) *error = "style." + why;
+    return false;
+  }
+  if (!body.IsValid(&why)) {
+    if (error) *error = "body." + why;
+    return false;
+  }
+  if (!CheckRanges({{"fps", fps, 1, 1000, "frames/s"}, {"cycles", static_cast<double>(cycles), 1, 1000, ""}}, "",
+                   error)) {
+    return false;
+  }
+  const double frames = cycles * StridePeriod(style) * fps;
+  if (frames > kMaxFrames) {
+    if (error) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "cycles * stride period * fps = %.0f frames; at most %d (lower cycles or fps)",
+                    frames, kMaxFrames);
+      *error = buf;
+    }
+    return false;
+  }
+  return true;
+}
+
+double StridePeriod(const WalkStyle& style) { return 120.0 / style.cadence_steps_per_min; }
+
+double StrideLength(const WalkStyle& style) { return style.speed_mps * StridePeriod(style); }
+
+bool FootInStance(const WalkStyle& style, Side side, double t) {
+  double k, since_strike, strike;
+  StanceClock(style, side, t, &k, &since_strike, &strike);
+  return since_strike < style.duty_factor * StridePeriod(style);
+}
+
+Eigen::Vector3d PlannedAnkle(const WalkOptions& options, Side side, double t) {
+  return PlanFoot(options, side, t).ankle;
+}
+
+Expected<double> PelvisBaseHeight(const WalkOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) return Error{why};
+  const Skeleton sk = MakeWalkerSkeleton(o.body);
+  const Rig rig = MakeRig(sk);
+  const double reach = kMaxLegExtension * (sk.joint(rig.leg[0]).offset.norm() + sk.joint(rig.foot[0]).offset.norm());
+  const double T = StridePeriod(o.style);
+  // Each sample bounds h0 by the height at which that leg is at full allowed reach; the
+  // motion is periodic, so one stride covers the whole walk.
+  double h0 = std::numeric_limits<double>::infinity();
+  for (int n = 0; n < kReachSamplesPerStride; ++n) {
+    const double t = T * n / kReachSamplesPerStride;
+    const PelvisPlan pelvis = PlanPelvis(o.style, 0.0, t);
+    for (size_t i = 0; i < 2; ++i) {
+      const Eigen::Vector3d H = pelvis.position + pelvis.rotation * sk.joint(rig.upleg[i]).offset;
+      const Eigen::Vector3d d = PlanFoot(o, i == 0 ? Side::kLeft : Side::kRight, t).ankle - H;
+      const double horizontal2 = d.x() * d.x() + d.z() * d.z();
+      if (horizontal2 >= reach * reach) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "walk style: a foot is out of the leg's reach (%.3f m from the hip horizontally, the leg "
+                      "reaches %.3f m): lower style.speed_mps or style.duty_factor, raise "
+                      "style.cadence_steps_per_min or body.stature_m",
+                      std::sqrt(horizontal2), reach);
+        return Error{buf};
+      }
+      h0 = std::min(h0, d.y() + std::sqrt(reach * reach - horizontal2));
+    }
+  }
+  return h0;
+}
+
+Expected<Motion> SynthesizeWalk(const WalkOptions& options) {
+  Expected<double> h0 = PelvisBaseHeight(options);  // validates the options too
+  if (!h0) return std::move(h0).take_error();
+  Motion m;
+  m.skeleton = MakeWalkerSkeleton(options.body);
+  m.source.unit = LengthUnit::kCentimetre;
+  m.source.up = UpAxis::kY;
+  const Rig rig = MakeRig(m.skeleton);
+  Clip& clip = m.clip;
+  clip.frame_time = 1.0 / options.fps;
+  clip.num_frames = NumFrames(options);
+  clip.num_channels = m.skeleton.num_channels();
+  clip.values.assign(static_cast<size_t>(clip.num_frames) * static_cast<size_t>(clip.num_channels), 0.0);
+  for (int f = 0; f < clip.num_frames; ++f) {
+    PoseAt(options, m.skeleton, rig, *h0, f * clip.frame_time, clip.frame(f));
+  }
+  for (const Joint& j : m.skeleton.joints()) {
+    for (size_t k = 0; k < j.channels.size(); ++k) {
+      if (!IsRotation(j.channels[k])) continue;
+      UnwrapAngles(clip.values.data() + j.first_channel + static_cast<int>(k), clip.num_frames, clip.num_channels);
+    }
+  }
+  return m;
+}
+
+}  // namespace gaitspace::motion

@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# The CLI contract (DESIGN §5) on the real binary: exit codes, one-line errors naming the file
+# and line, --help everywhere, info on every shared clip, convert round trips.
+# Usage: cli_test.sh PATH/TO/gaitspace SHARED_CLIPS_DIR
+set -uo pipefail
+bin=$1
+clips=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME EXPECTED_EXIT COMMAND...
+  local name=$1 want=$2
+  shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [[ $got == "$want" ]]; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL $name: exit $got, expected $want"
+    head -5 "$tmp/err"
+  fi
+}
+
+one_line_error() {  # one_line_error NAME PATTERN: stderr is one line matching PATTERN
+  local name=$1 pattern=$2
+  if [[ $(wc -l <"$tmp/err") == 1 ]] && grep -qE "$pattern" "$tmp/err"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL $name: stderr is not one line matching '$pattern':"
+    cat "$tmp/err"
+  fi
+}
+
+[[ -d $clips ]] || { echo "shared clips missing: $clips"; exit 1; }
+
+check "top help" 0 "$bin" --help
+for sub in info convert synth demo; do check "$sub --help" 0 "$bin" "$sub" --help; done
+check "no subcommand" 2 "$bin"
+check "unknown subcommand" 2 "$bin" frobnicate
+check "info without clip" 2 "$bin" info
+check "info bad --units" 2 "$bin" info "$clips/dataset-2_walk_normal_001.bvh" --units furlong
+
+# info on every shared clip, text and JSON.
+for clip in "$clips"/*.bvh; do
+  check "info $(basename "$clip")" 0 "$bin" info "$clip"
+  check "info --json $(basename "$clip")" 0 "$bin" info --json "$clip"
+  if ! python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["units"]=="cm" and d["up"]=="y" and 1.4<d["standing_height_m"]<2.0 and 0.9<d["stride_period_s"]<1.6, d' "$tmp/out"; then
+    failed=$((failed + 1)); echo "FAIL info --json fields for $clip"
+  else
+    passed=$((passed + 1))
+  fi
+done
+
+# Bad input: one line FILE:LINE: what, exit 2.
+good="$clips/dataset-2_walk_normal_001.bvh"
+head -c 3000 "$good" >"$tmp/truncated.bvh"
+check "truncated" 2 "$bin" info "$tmp/truncated.bvh"
+one_line_error "truncated message" "^gaitspace: $tmp/truncated.bvh:[0-9]+: "
+sed '200s/ [^ ]*$/ abc/' "$good" >"$tmp/nonnumeric.bvh"
+check "non-numeric" 2 "$bin" info "$tmp/nonnumeric.bvh"
+one_line_error "non-numeric message" "nonnumeric.bvh:200: value 'abc' is not a number"
+sed 's/^Frame Time:.*/Frame Time: 0/' "$good" >"$tmp/zerotime.bvh"
+check "zero frame time" 2 "$bin" info "$tmp/zerotime.bvh"
+one_line_error "zero frame time message" "zerotime.bvh:[0-9]+: Frame Time must be positive"
+head -c 4096 /dev/urandom >"$tmp/garbage.bvh"
+check "binary garbage" 2 "$bin" info "$tmp/garbage.bvh"
+one_line_error "garbage message" "garbage.bvh:[0-9]+: "
+check "missing file" 2 "$bin" info "$tmp/nope.bvh"
+one_line_error "missing file message" "nope.bvh: cannot open"
+
+# convert: to metres and Z up and back gives the same info.
+check "convert to m/z" 0 "$bin" convert "$good" "$tmp/mz.bvh" --to-units m --to-up z
+check "info converted" 0 "$bin" info --json "$tmp/mz.bvh"
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["units"]=="m" and d["up"]=="z", d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL converted clip not detected as m/z"; fi
+check "convert back" 0 "$bin" convert "$tmp/mz.bvh" "$tmp/back.bvh" --to-units cm --to-up y
+check "convert unwritable" 2 "$bin" convert "$good" /nonexistent-dir/out.bvh
+
+# synth.
+check "synth list" 0 "$bin" synth --list-styles
+check "synth" 0 "$bin" synth --style normal --cycles 3 -o "$tmp/walk.bvh"
+check "info synth" 0 "$bin" info --json "$tmp/walk.bvh"
+check "synth unknown style" 2 "$bin" synth --style moonwalk -o "$tmp/x.bvh"
+check "synth bad speed" 2 "$bin" synth --speed -3 -o "$tmp/x.bvh"
+check "synth without -o" 2 "$bin" synth
+
+echo "$passed passed, $failed failed"
+[[ $failed == 0 ]]

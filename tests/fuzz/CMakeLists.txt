@@ -1,0 +1,10 @@
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "GAITSPACE_BUILD_FUZZ needs clang (use the 'fuzz' preset)")
+endif()
+add_executable(bvh_parser_fuzz bvh_parser_fuzz.cc)
+target_compile_options(bvh_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(bvh_parser_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(bvh_parser_fuzz PRIVATE gaitspace_motion)
+# The library is instrumented for coverage too, so the fuzzer sees inside the parser.
+target_compile_options(gaitspace_motion PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+gaitspace_target_defaults(bvh_parser_fuzz)
