@@ -3,7 +3,7 @@ include(GoogleTest)
 
 set(GAITSPACE_SHARED_CLIPS "${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
 
-add_library(gaitspace_test_support STATIC support/random_skeleton.cc support/test_paths.cc)
+add_library(gaitspace_test_support STATIC support/random_skeleton.cc support/rerig.cc support/test_paths.cc)
 target_link_libraries(gaitspace_test_support PUBLIC gaitspace_motion GTest::gtest)
 target_include_directories(gaitspace_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(gaitspace_test_support PRIVATE
@@ -30,10 +30,16 @@ gaitspace_add_test(motion_test
   motion/skeleton_test.cc
 )
 gaitspace_add_test(gait_test
+  gait/other_rigs_test.cc
   gait/stride_period_test.cc
 )
+
+add_executable(make_test_rigs support/make_test_rigs.cc)
+target_link_libraries(make_test_rigs PRIVATE gaitspace_test_support)
+gaitspace_target_defaults(make_test_rigs)
 target_link_libraries(gait_test PRIVATE gaitspace_gait)
 
 # The CLI contract (exit codes, one-line errors) checked on the real binary.
 add_test(NAME cli.contract
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gaitspace> ${GAITSPACE_SHARED_CLIPS})
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gaitspace> ${GAITSPACE_SHARED_CLIPS}
+          $<TARGET_FILE:make_test_rigs>)

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The CLI contract (DESIGN §5) on the real binary: exit codes, one-line errors naming the file
 # and line, --help everywhere, info on every shared clip, convert round trips.
-# Usage: cli_test.sh PATH/TO/gaitspace SHARED_CLIPS_DIR
+# Usage: cli_test.sh PATH/TO/gaitspace SHARED_CLIPS_DIR PATH/TO/make_test_rigs
 set -uo pipefail
 bin=$1
 clips=$2
+make_rigs=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 passed=0
@@ -54,6 +55,15 @@ for clip in "$clips"/*.bvh; do
     passed=$((passed + 1))
   fi
 done
+
+# Other rigs: CMU-style 31 joints ZYX 120 fps in CMU units; 19 joints ZXY 100 fps, metres, Z up.
+check "make test rigs" 0 "$make_rigs" "$tmp"
+check "info cmu-like" 0 "$bin" info --json "$tmp/cmu_like_120fps.bvh"
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["joints"]==31 and d["units"]=="cmu" and d["up"]=="y" and abs(d["fps"]-120)<1e-6 and d["rotation_orders"]=={"ZYX":31} and abs(d["stride_period_s"]-1.0909)<0.011, d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL info fields for the CMU-like rig"; fi
+check "info rig19" 0 "$bin" info --json "$tmp/rig19_100fps.bvh"
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["joints"]==19 and d["units"]=="m" and d["up"]=="z" and abs(d["fps"]-100)<1e-6 and d["rotation_orders"]=={"ZXY":19} and abs(d["stride_period_s"]-1.0909)<0.011, d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL info fields for the 19-joint rig"; fi
 
 # Bad input: one line FILE:LINE: what, exit 2.
 good="$clips/dataset-2_walk_normal_001.bvh"

@@ -1,0 +1,34 @@
+// Test data generator: the same motion on other joint layouts, channel orders, units and up
+// axes, with identical world motion. Stands in for walks of other rigs (CMU-style 31 joints
+// with ZYX channels at 120 fps; 19-joint rigs with ZXY channels at 100 fps) in tests.
+#pragma once
+
+#include <string>
+
+#include "gaitspace/expected.h"
+#include "gaitspace/motion/euler.h"
+#include "gaitspace/motion/motion.h"
+
+namespace gaitspace::testing {
+
+// Inserts joint `name` halfway along the bone into `child` (zero rotation, 3 rotation
+// channels in `order`). World positions of every existing node are unchanged.
+motion::Motion SplitBone(const motion::Motion& in, const std::string& child, const std::string& name,
+                         const motion::EulerOrder& order);
+// Adds a leaf joint with zero rotation and an End Site under `parent`; an End Site that
+// `parent` had is removed.
+motion::Motion AddLeaf(const motion::Motion& in, const std::string& parent, const std::string& name,
+                       const Eigen::Vector3d& offset, const motion::EulerOrder& order);
+// Replaces joint `name` and its subtree by an End Site at the joint's position.
+motion::Motion PruneToEndSite(const motion::Motion& in, const std::string& name);
+// Re-expresses every joint's rotation channels in `order` (joints with three rotations).
+motion::Motion SetRotationOrder(const motion::Motion& in, const motion::EulerOrder& order);
+
+// The procedural walker's motion re-rigged CMU-style: 31 joints (LHipJoint, LowerBack,
+// Neck1, finger and thumb joints added), ZYX channels, CMU units, Y up. `walk` must be the
+// walker's output (21-joint rig).
+motion::Motion CmuLikeRig(const motion::Motion& walk);
+// The walker re-rigged to 19 joints (no toe joints), ZXY channels, metres, Z up.
+motion::Motion NineteenJointRig(const motion::Motion& walk);
+
+}  // namespace gaitspace::testing
