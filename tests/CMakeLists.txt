@@ -27,6 +27,7 @@ gaitspace_add_test(motion_test
   motion/forward_kinematics_test.cc
   motion/procedural_walker_test.cc
   motion/shared_clips_test.cc
+  motion/shipped_data_test.cc
   motion/skeleton_test.cc
 )
 gaitspace_add_test(gait_test

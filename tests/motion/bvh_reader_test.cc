@@ -1,6 +1,6 @@
 #include "gaitspace/motion/bvh_reader.h"
 
-#include <regex>
+#include <cctype>
 
 #include <gtest/gtest.h>
 
@@ -42,10 +42,14 @@ int ExpectError(const std::string& text, const std::string& needle) {
   if (doc.ok()) return -1;
   const std::string& e = doc.error();
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
-  std::smatch m;
-  EXPECT_TRUE(std::regex_search(e, m, std::regex("^clip\\.bvh:([0-9]+): "))) << e;
+  // "clip.bvh:" then the line number then ": ".
+  const std::string prefix = "clip.bvh:";
+  size_t digits = 0;
+  while (prefix.size() + digits < e.size() && std::isdigit(static_cast<unsigned char>(e[prefix.size() + digits]))) ++digits;
+  const bool located = e.rfind(prefix, 0) == 0 && digits > 0 && e.compare(prefix.size() + digits, 2, ": ") == 0;
+  EXPECT_TRUE(located) << e;
   EXPECT_NE(e.find(needle), std::string::npos) << "message '" << e << "' lacks '" << needle << "'";
-  return m.empty() ? -1 : std::stoi(m[1]);
+  return located ? std::stoi(e.substr(prefix.size(), digits)) : -1;
 }
 
 TEST(BvhReaderTest, ParsesHierarchyAndMotion) {
@@ -66,7 +70,8 @@ TEST(BvhReaderTest, ParsesHierarchyAndMotion) {
 }
 
 TEST(BvhReaderTest, AcceptsCrLfAndBlankLinesBetweenRows) {
-  std::string text = std::regex_replace(std::string(kValid), std::regex("\n"), "\r\n");
+  std::string text;
+  for (const char c : std::string(kValid)) text += c == '\n' ? std::string("\r\n") : std::string(1, c);
   text = Replace(text, "1.5 91", "\r\n1.5 91");
   Expected<BvhDocument> doc = ParseBvh(text, "clip.bvh");
   ASSERT_TRUE(doc.ok()) << doc.error();

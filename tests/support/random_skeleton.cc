@@ -15,6 +15,21 @@ motion::BvhDocument RandomDocument(const RandomDocumentOptions& o) {
   std::vector<motion::Joint> joints;
   std::vector<int> chain;
   std::vector<bool> has_child;
+  // Pops the chain's last joint; a joint left without children gets an End Site, every third
+  // one of zero length.
+  auto close_leaf = [&] {
+    const int leaf = chain.back();
+    chain.pop_back();
+    if (has_child[static_cast<size_t>(leaf)]) return;
+    motion::Joint site;
+    site.end_site = true;
+    site.parent = leaf;
+    site.name = joints[static_cast<size_t>(leaf)].name + "_End";
+    if (leaf % 3 != 0) site.offset = o.length_scale * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    joints.push_back(site);
+    has_child.push_back(false);
+    has_child[static_cast<size_t>(leaf)] = true;
+  };
   for (int i = 0; i < o.joints; ++i) {
     motion::Joint j;
     j.name = "joint" + std::to_string(i);
@@ -23,20 +38,7 @@ motion::BvhDocument RandomDocument(const RandomDocumentOptions& o) {
     } else {
       const size_t keep = 1 + std::uniform_int_distribution<size_t>(0, chain.size() - 1)(rng);
       // Close the chain above the chosen parent (adding end sites to finished leaves).
-      while (chain.size() > keep) {
-        const int leaf = chain.back();
-        chain.pop_back();
-        if (!has_child[static_cast<size_t>(leaf)]) {
-          motion::Joint site;
-          site.end_site = true;
-          site.parent = leaf;
-          site.name = joints[static_cast<size_t>(leaf)].name + "_End";
-          if (leaf % 3 != 0) site.offset = o.length_scale * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-          joints.push_back(site);
-          has_child.push_back(false);
-          has_child[static_cast<size_t>(leaf)] = true;
-        }
-      }
+      while (chain.size() > keep) close_leaf();
       j.parent = chain.back();
     }
     j.offset = o.length_scale * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
@@ -49,20 +51,7 @@ motion::BvhDocument RandomDocument(const RandomDocumentOptions& o) {
     joints.push_back(j);
     has_child.push_back(false);
   }
-  while (!chain.empty()) {
-    const int leaf = chain.back();
-    chain.pop_back();
-    if (!has_child[static_cast<size_t>(leaf)]) {
-      motion::Joint site;
-      site.end_site = true;
-      site.parent = leaf;
-      site.name = joints[static_cast<size_t>(leaf)].name + "_End";
-      site.offset = o.length_scale * Eigen::Vector3d(unit(rng), 0.5, unit(rng));
-      joints.push_back(site);
-      has_child.push_back(false);
-      has_child[static_cast<size_t>(leaf)] = true;
-    }
-  }
+  while (!chain.empty()) close_leaf();
   Expected<motion::Skeleton> sk = motion::Skeleton::Create(std::move(joints));
   assert(sk.ok());
   motion::BvhDocument doc;
