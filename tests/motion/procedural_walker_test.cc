@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/forward_kinematics.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/walker_skeleton.h"
@@ -75,6 +77,42 @@ bool InStance(const WalkStyle& s, Side side, double t, int* stance_index, bool* 
 constexpr Side kSides[] = {Side::kLeft, Side::kRight};
 const char* SideName(Side s) { return s == Side::kLeft ? "Left" : "Right"; }
 
+size_t U(int i) { return static_cast<size_t>(i); }
+
+// Joint indices of one leg of the walker skeleton.
+struct Leg {
+  int hip, knee, ankle, toe;
+};
+
+Leg FindLeg(const Skeleton& sk, Side side) {
+  const std::string s = SideName(side);
+  return {sk.FindJoint(s + "UpLeg"), sk.FindJoint(s + "Leg"), sk.FindJoint(s + "Foot"), sk.FindJoint(s + "ToeBase")};
+}
+
+// World positions of the sole points (heel, balls, toe tip) and of the toe joint, in that order.
+std::array<Eigen::Vector3d, 5> SolePoints(const std::vector<Eigen::Isometry3d>& X, const Leg& leg,
+                                          const WalkerDimensions& body) {
+  std::array<Eigen::Vector3d, 5> p;
+  const std::array<WalkerSolePoint, 4> sole = WalkerSolePoints(body);
+  for (size_t i = 0; i < sole.size(); ++i) {
+    p[i] = X[U(sole[i].segment == FootSegment::kFoot ? leg.ankle : leg.toe)] * sole[i].position;
+  }
+  p[4] = X[U(leg.toe)].translation();
+  return p;
+}
+
+// Knee flexion, deg: the angle between thigh and shank.
+double KneeFlexionDeg(const std::vector<Eigen::Isometry3d>& X, const Leg& leg) {
+  const Eigen::Vector3d thigh = X[U(leg.knee)].translation() - X[U(leg.hip)].translation();
+  const Eigen::Vector3d shank = X[U(leg.ankle)].translation() - X[U(leg.knee)].translation();
+  return std::acos(std::clamp(thigh.normalized().dot(shank.normalized()), -1.0, 1.0)) * kRadToDeg;
+}
+
+// Foot pitch, deg, positive = toe down: the Foot frame's forward axis (its Z) against the floor.
+double FootPitchDeg(const std::vector<Eigen::Isometry3d>& X, const Leg& leg) {
+  return -std::asin(X[U(leg.ankle)].linear().col(2).z()) * kRadToDeg;
+}
+
 // 1. Invalid options.
 TEST(ProceduralWalkerTest, RejectsEveryOutOfRangeFieldByName) {
   std::string error;
@@ -91,7 +129,9 @@ TEST(ProceduralWalkerTest, RejectsEveryOutOfRangeFieldByName) {
       {"duty_factor", &WalkStyle::duty_factor, 0.5, 0.9},
       {"trunk_lean_deg", &WalkStyle::trunk_lean_deg, -30, 60},
       {"knee_lift_m", &WalkStyle::knee_lift_m, 0.0, 0.4},
-      {"foot_pitch_deg", &WalkStyle::foot_pitch_deg, -1, 50},
+      {"heel_strike_deg", &WalkStyle::heel_strike_deg, -1, 35},
+      {"heel_off_fraction", &WalkStyle::heel_off_fraction, 0.2, 0.95},
+      {"toe_off_deg", &WalkStyle::toe_off_deg, -1, 55},
       {"arm_swing_deg", &WalkStyle::arm_swing_deg, -1, 70},
       {"elbow_flex_deg", &WalkStyle::elbow_flex_deg, -1, 130},
       {"bounce_m", &WalkStyle::bounce_m, -0.01, 0.2},
@@ -211,48 +251,158 @@ TEST(ProceduralWalkerTest, RestPoseStandsOnTheFloor) {
   rest[1] = sk.joint(0).offset.y();  // Hips Yposition: the rest height
   std::vector<Eigen::Isometry3d> X;
   ComputeWorldTransforms(sk, rest, Eigen::Isometry3d::Identity(), &X);  // source frame, Y up
-  EXPECT_NEAR(X[static_cast<size_t>(sk.FindJoint("LeftUpLeg"))].translation().y(), 0.530 * body.stature_m, 1e-12);
-  for (const char* foot : {"LeftFoot", "RightFoot"}) {
-    const Eigen::Isometry3d& X_F = X[static_cast<size_t>(sk.FindJoint(foot))];
-    for (const Eigen::Vector3d& p : WalkerSolePoints(body)) EXPECT_NEAR((X_F * p).y(), 0.0, 1e-12) << foot;
+  EXPECT_NEAR(X[U(sk.FindJoint("LeftUpLeg"))].translation().y(), 0.530 * body.stature_m, 1e-12);
+  for (const Side side : kSides) {
+    const Leg leg = FindLeg(sk, side);
+    for (const WalkerSolePoint& p : WalkerSolePoints(body)) {
+      const Eigen::Isometry3d& X_J = X[U(p.segment == FootSegment::kFoot ? leg.ankle : leg.toe)];
+      EXPECT_NEAR((X_J * p.position).y(), 0.0, 1e-12) << SideName(side) << " " << p.name;
+    }
+    // The toe joint (the forefoot rocker's axis) lies on the sole line, the toe tip is the
+    // ToeBase end site.
+    ASSERT_TRUE(sk.joint(leg.toe + 1).end_site);
+    EXPECT_NEAR(X[U(leg.toe)].translation().y(), 0.0, 1e-12);
+    EXPECT_NEAR((X[U(leg.toe)] * WalkerSolePoints(body)[3].position - X[U(leg.toe + 1)].translation()).norm(), 0.0,
+                1e-12);
   }
-  const Eigen::Vector3d top = X[static_cast<size_t>(sk.FindJoint("Head")) + 1].translation();  // Head's End Site
+  const Eigen::Vector3d top = X[U(sk.FindJoint("Head")) + 1].translation();  // Head's End Site
   EXPECT_NEAR(top.y(), body.stature_m, 1e-12);
 }
 
-// 3. Zero foot skate by construction.
-TEST(ProceduralWalkerTest, PlantedFeetDoNotMove) {
+// 3. Foot phases, contacts and zero foot skate.
+TEST(ProceduralWalkerTest, FootPhasesFollowTheStyle) {
   for (const Walk& w : Walks()) {
     SCOPED_TRACE(w.name);
-    const Skeleton& sk = w.motion.skeleton;
+    const WalkStyle& s = w.options.style;
     for (const Side side : kSides) {
-      const std::string s = SideName(side);
-      const int ankle = sk.FindJoint(s + "Foot"), toe = sk.FindJoint(s + "ToeBase"), tip = toe + 1;
-      ASSERT_TRUE(sk.joint(tip).end_site);
-      int stance_frames = 0, current = 0, first = -1;
-      double max_move = 0.0;
+      int stance_frames = 0;
       for (int f = 0; f < w.motion.clip.num_frames; ++f) {
         const double t = f * w.motion.clip.frame_time;
         int k = 0;
         bool at_event = false;
-        const bool stance = InStance(w.options.style, side, t, &k, &at_event);
-        if (!at_event) {
-          EXPECT_EQ(stance, FootInStance(w.options.style, side, t)) << s << " t " << t;
+        const bool stance = InStance(s, side, t, &k, &at_event);
+        stance_frames += stance;
+        if (at_event) continue;
+        EXPECT_EQ(stance, FootInStance(s, side, t)) << SideName(side) << " t " << t;
+        // Fraction of the stance since heel strike: heel rocker for 16%, flat until heel-off.
+        const double T = StridePeriod(s), x = t / T - (side == Side::kLeft ? 0.5 : 0.0);
+        const double in_stance = (x - std::floor(x)) / s.duty_factor;
+        if (std::abs(in_stance - 0.16) < 1e-9 || std::abs(in_stance - s.heel_off_fraction) < 1e-9) continue;
+        const FootPhase expected = !stance                           ? FootPhase::kSwing
+                                   : in_stance < 0.16                ? FootPhase::kHeelRocker
+                                   : in_stance < s.heel_off_fraction ? FootPhase::kFootFlat
+                                                                     : FootPhase::kForefootRocker;
+        EXPECT_EQ(FootPhaseAt(s, side, t), expected) << SideName(side) << " t " << t;
+      }
+      EXPECT_GT(stance_frames, w.motion.clip.num_frames / 2) << SideName(side);
+    }
+  }
+}
+
+// Every sole point (heel, balls, toe tip) and the toe joint that is on the floor (< 1 mm) in
+// two consecutive frames of a stance moves less than kRollIn horizontally between them, and in
+// every stance frame the lowest sole point is on the floor (within 1 mm). The rockers' pivots
+// do not move at all (next test): a point rolling onto or off the floor about a pivot at
+// distance r moves horizontally by h^2 / 2r while h above it, so by at most (1 mm)^2 / 2 r_min
+// while under 1 mm (2.6 um, r_min = heel to ball): that is the geometry of rolling, not a slide.
+TEST(ProceduralWalkerTest, SolePointsOnTheFloorDoNotSkate) {
+  for (const Walk& w : Walks()) {
+    SCOPED_TRACE(w.name);
+    const WalkerFoot foot = MakeWalkerFoot(w.options.body);
+    const double roll_in = 1e-6 / (2.0 * (foot.heel_back_m + foot.toe_joint_forward_m)) + 1e-9;
+    ASSERT_LT(roll_in, 3e-6);
+    for (const Side side : kSides) {
+      const Leg leg = FindLeg(w.motion.skeleton, side);
+      double max_skate = 0.0, lowest = 1.0, highest_lowest = -1.0;
+      for (int f = 0; f < w.motion.clip.num_frames; ++f) {
+        int k = 0, k_next = 0;
+        if (!InStance(w.options.style, side, f * w.motion.clip.frame_time, &k)) continue;
+        const std::array<Eigen::Vector3d, 5> p = SolePoints(w.X_WJ[U(f)], leg, w.options.body);
+        double low = 1.0;
+        for (size_t i = 0; i < 4; ++i) low = std::min(low, p[i].z());
+        lowest = std::min(lowest, low);
+        highest_lowest = std::max(highest_lowest, low);
+        if (f + 1 >= w.motion.clip.num_frames ||
+            !InStance(w.options.style, side, (f + 1) * w.motion.clip.frame_time, &k_next) || k_next != k) {
+          continue;
         }
-        if (!stance) continue;
-        if (first < 0 || k != current) {  // a new stance: its first frame is the reference
-          first = f;
-          current = k;
-        }
-        ++stance_frames;
-        for (const int j : {ankle, toe, tip}) {
-          const Eigen::Vector3d move = w.X_WJ[static_cast<size_t>(f)][static_cast<size_t>(j)].translation() -
-                                       w.X_WJ[static_cast<size_t>(first)][static_cast<size_t>(j)].translation();
-          max_move = std::max(max_move, move.norm());
+        const std::array<Eigen::Vector3d, 5> q = SolePoints(w.X_WJ[U(f + 1)], leg, w.options.body);
+        for (size_t i = 0; i < p.size(); ++i) {
+          if (p[i].z() < 1e-3 && q[i].z() < 1e-3) max_skate = std::max(max_skate, (q[i] - p[i]).head<2>().norm());
         }
       }
-      EXPECT_GT(stance_frames, w.motion.clip.num_frames / 2) << s;
-      EXPECT_LT(max_move, 1e-6) << s;
+      EXPECT_LT(max_skate, roll_in) << SideName(side);
+      EXPECT_GT(lowest, -1e-3) << SideName(side) << ": a sole point below the floor";
+      EXPECT_LT(highest_lowest, 1e-3) << SideName(side) << ": no sole point on the floor";
+    }
+  }
+}
+
+TEST(ProceduralWalkerTest, RockerPivotsStayExactlyOnThePlannedContacts) {
+  for (const Walk& w : Walks()) {
+    SCOPED_TRACE(w.name);
+    const Eigen::Isometry3d X_WS = w.motion.X_WS();
+    const Clip& clip = w.motion.clip;
+    for (const Side side : kSides) {
+      const Leg leg = FindLeg(w.motion.skeleton, side);
+      const int toe_x = w.motion.skeleton.joint(leg.toe).first_channel + 1;  // channels Z X Y
+      double max_error = 0.0, max_move = 0.0, max_toe_error = 0.0;
+      int current = -1000, heel_strikes = 0;
+      std::array<Eigen::Vector3d, 5> first{};  // each contact where it was first planned
+      std::array<bool, 5> seen{};
+      for (int f = 0; f < clip.num_frames; ++f) {
+        const double t = f * clip.frame_time;
+        const std::array<Eigen::Vector3d, 5> p = SolePoints(w.X_WJ[U(f)], leg, w.options.body);
+        const double x = t / StridePeriod(w.options.style) - (side == Side::kLeft ? 0.5 : 0.0);
+        if (std::abs(x - std::round(x)) < 1e-9) {
+          // A frame right at heel strike: the heel is down on its planned point, toe up.
+          ++heel_strikes;
+          const double strike = (std::round(x) + (side == Side::kLeft ? 0.5 : 0.0)) * StridePeriod(w.options.style);
+          const std::vector<SoleContact> heel = PlannedContacts(w.options, side, strike);
+          ASSERT_EQ(heel.size(), 1u);
+          EXPECT_EQ(heel[0].sole, 0);
+          EXPECT_LT((X_WS * heel[0].position - p[0]).norm(), 1e-9);
+          EXPECT_NEAR(-FootPitchDeg(w.X_WJ[U(f)], leg), w.options.style.heel_strike_deg, 1e-6);
+        }
+        int k = 0;
+        bool at_event = false;
+        if (!InStance(w.options.style, side, t, &k, &at_event) || at_event) continue;
+        if (k != current) {
+          current = k;
+          seen.fill(false);
+        }
+        const std::vector<SoleContact> contacts = PlannedContacts(w.options, side, t);
+        EXPECT_FALSE(contacts.empty()) << SideName(side) << " t " << t;
+        const FootPhase phase = FootPhaseAt(w.options.style, side, t);
+        for (const SoleContact& c : contacts) {
+          const size_t i = U(c.sole);
+          EXPECT_EQ(c.position.y(), 0.0);
+          max_error = std::max(max_error, (X_WS * c.position - p[i]).norm());
+          if (!seen[i]) {
+            seen[i] = true;
+            first[i] = p[i];
+          }
+          max_move = std::max(max_move, (p[i] - first[i]).norm());
+        }
+        if (phase == FootPhase::kForefootRocker) {
+          // The toe joint and the toes stay put and flat; the toe joint bends by minus the
+          // foot's pitch.
+          if (!seen[4]) {
+            seen[4] = true;
+            first[4] = p[4];
+          }
+          max_move = std::max(max_move, (p[4] - first[4]).norm());
+          max_toe_error = std::max(max_toe_error, std::abs(w.X_WJ[U(f)][U(leg.toe)].linear().col(2).z()));
+          max_toe_error =
+              std::max(max_toe_error, std::abs(clip.at(f, toe_x) + FootPitchDeg(w.X_WJ[U(f)], leg) / kRadToDeg));
+        }
+      }
+      EXPECT_LT(max_error, 1e-9) << SideName(side);
+      EXPECT_LT(max_move, 1e-9) << SideName(side);
+      EXPECT_LT(max_toe_error, 1e-9) << SideName(side);
+      if (side == Side::kRight) {
+        EXPECT_EQ(heel_strikes, 4) << "frames at the right heel strikes";
+      }
     }
   }
 }
@@ -284,35 +434,38 @@ TEST(ProceduralWalkerTest, RootAdvancesAtTheStyleSpeedAndThePoseRepeatsEveryStri
   }
 }
 
-// 5. Feet and floor.
-TEST(ProceduralWalkerTest, SolesAreOnTheFloorInStanceAndNeverBelowIt) {
+// 5. Swing: clears the floor, lands on the planned heel point.
+TEST(ProceduralWalkerTest, SwingFootClearsTheFloorAndLandsOnThePlannedHeel) {
   for (const Walk& w : Walks()) {
     SCOPED_TRACE(w.name);
-    const Skeleton& sk = w.motion.skeleton;
-    const std::array<Eigen::Vector3d, 4> sole = WalkerSolePoints(w.options.body);
+    const WalkStyle& s = w.options.style;
+    const double T = StridePeriod(s);
     for (const Side side : kSides) {
-      const std::string s = SideName(side);
-      const int ankle = sk.FindJoint(s + "Foot"), tip = sk.FindJoint(s + "ToeBase") + 1;
-      double lowest_swing = 1.0;
+      const Leg leg = FindLeg(w.motion.skeleton, side);
+      double lowest_swing = 1.0, highest_mid_swing = 0.0;
       for (int f = 0; f < w.motion.clip.num_frames; ++f) {
-        const std::vector<Eigen::Isometry3d>& X = w.X_WJ[static_cast<size_t>(f)];
-        const Eigen::Isometry3d& X_WF = X[static_cast<size_t>(ankle)];
-        // The toe tip sole point is the ToeBase end site (the toes stay rigid).
-        ASSERT_LT((X_WF * sole[3] - X[static_cast<size_t>(tip)].translation()).norm(), 1e-9);
-        double lo = 1e9, hi = -1e9;
-        for (const Eigen::Vector3d& p : sole) {
-          lo = std::min(lo, (X_WF * p).z());
-          hi = std::max(hi, (X_WF * p).z());
-        }
+        const double t = f * w.motion.clip.frame_time;
         int k = 0;
-        if (InStance(w.options.style, side, f * w.motion.clip.frame_time, &k)) {
-          EXPECT_NEAR(lo, 0.0, 1e-3) << s << " frame " << f;
-          EXPECT_NEAR(hi, 0.0, 1e-3) << s << " frame " << f << ": foot not flat";
-        } else {
-          lowest_swing = std::min(lowest_swing, lo);
+        if (InStance(s, side, t, &k)) continue;
+        const std::array<Eigen::Vector3d, 5> p = SolePoints(w.X_WJ[U(f)], leg, w.options.body);
+        double low = 1.0;
+        for (const Eigen::Vector3d& q : p) low = std::min(low, q.z());
+        lowest_swing = std::min(lowest_swing, low);
+        // The next heel strike's planned heel contact is where the heel comes down.
+        const double next_strike = (k + 1 + (side == Side::kLeft ? 0.5 : 0.0)) * T;
+        const std::vector<SoleContact> landing = PlannedContacts(w.options, side, next_strike);
+        ASSERT_EQ(landing.size(), 1u);
+        EXPECT_EQ(landing[0].sole, 0);  // the heel
+        const double x = t / T - (side == Side::kLeft ? 0.5 : 0.0),
+                     u = (x - std::floor(x) - s.duty_factor) / (1.0 - s.duty_factor);
+        if (u > 0.3 && u < 0.7) highest_mid_swing = std::max(highest_mid_swing, low);
+        // The heel closes in on its landing point as the swing ends.
+        if (u > 0.98) {
+          EXPECT_LT((p[0] - w.motion.X_WS() * landing[0].position).norm(), 0.02) << "frame " << f;
         }
       }
-      EXPECT_GT(lowest_swing, -1e-3) << s;
+      EXPECT_GT(lowest_swing, -1e-3) << SideName(side) << ": a sole point below the floor in swing";
+      EXPECT_GT(highest_mid_swing, 5e-3) << SideName(side) << ": the foot barely leaves the floor";
     }
   }
 }
@@ -326,22 +479,72 @@ TEST(ProceduralWalkerTest, AnklesReachThePlannedTrajectoryExactly) {
     Expected<double> h0 = PelvisBaseHeight(w.options);
     ASSERT_TRUE(h0.ok()) << h0.error();
     for (const Side side : kSides) {
-      const std::string s = SideName(side);
-      const int hip = sk.FindJoint(s + "UpLeg"), ankle = sk.FindJoint(s + "Foot");
-      const double leg = sk.joint(sk.FindJoint(s + "Leg")).offset.norm() + sk.joint(ankle).offset.norm();
+      const Leg leg = FindLeg(sk, side);
+      const double length = sk.joint(leg.knee).offset.norm() + sk.joint(leg.ankle).offset.norm();
       double max_error = 0.0, max_extension = 0.0;
       for (int f = 0; f < w.motion.clip.num_frames; ++f) {
-        const std::vector<Eigen::Isometry3d>& X = w.X_WJ[static_cast<size_t>(f)];
-        const Eigen::Vector3d p_WA = X[static_cast<size_t>(ankle)].translation();
+        const std::vector<Eigen::Isometry3d>& X = w.X_WJ[U(f)];
+        const Eigen::Vector3d p_WA = X[U(leg.ankle)].translation();
         const Eigen::Vector3d planned = X_WS * PlannedAnkle(w.options, side, f * w.motion.clip.frame_time);
         max_error = std::max(max_error, (p_WA - planned).norm());
-        max_extension = std::max(max_extension, (p_WA - X[static_cast<size_t>(hip)].translation()).norm() / leg);
+        max_extension = std::max(max_extension, (p_WA - X[U(leg.hip)].translation()).norm() / length);
       }
-      EXPECT_LT(max_error, 1e-9) << s;
-      EXPECT_LE(max_extension, 0.97 + 1e-4) << s;
-      EXPECT_GT(max_extension, 0.96) << s << ": the pelvis should be as high as the reach allows";
+      EXPECT_LT(max_error, 1e-9) << SideName(side);
+      EXPECT_LE(max_extension, 0.99 + 1e-4) << SideName(side);
+      EXPECT_GT(max_extension, 0.985) << SideName(side) << ": the pelvis should be as high as the reach allows";
     }
   }
+}
+
+// Valid but extreme styles: the swing still clears the floor (the lift is raised where
+// needed) and the IK never clamps, or the walk is refused as out of reach.
+TEST(ProceduralWalkerTest, ExtremeStylesStillClearTheFloorAndNeverOverreach) {
+  struct Case {
+    double speed, cadence, duty, knee_lift, heel_strike, heel_off, toe_off, stature;
+  };
+  const Case cases[] = {
+      {0.32, 55, 0.63, 0.005, 4.3, 0.86, 28.8, 0.83},  {1.01, 44, 0.73, 0.005, 7.1, 0.75, 41.9, 2.36},
+      {1.62, 101, 0.80, 0.005, 29.3, 0.33, 8.2, 2.34}, {1.72, 185, 0.51, 0.144, 29.5, 0.83, 49.9, 1.76},
+      {1.65, 192, 0.69, 0.231, 1.4, 0.38, 39.6, 1.58}, {0.5, 60, 0.85, 0.005, 30, 0.9, 50, 1.75},
+      {1.3, 110, 0.51, 0.005, 0, 0.3, 0, 1.75},
+  };
+  int synthesised = 0;
+  for (const Case& c : cases) {
+    WalkOptions o;
+    o.style.speed_mps = c.speed;
+    o.style.cadence_steps_per_min = c.cadence;
+    o.style.duty_factor = c.duty;
+    o.style.knee_lift_m = c.knee_lift;
+    o.style.heel_strike_deg = c.heel_strike;
+    o.style.heel_off_fraction = c.heel_off;
+    o.style.toe_off_deg = c.toe_off;
+    o.body.stature_m = c.stature;
+    o.fps = 240;
+    o.cycles = 1;
+    SCOPED_TRACE(testing::Message() << "speed " << c.speed << " cadence " << c.cadence << " duty " << c.duty);
+    ASSERT_TRUE(o.IsValid(nullptr));
+    Expected<Motion> m = SynthesizeWalk(o);
+    if (!m) {
+      EXPECT_NE(m.error().find("reach"), std::string::npos) << m.error();
+      continue;
+    }
+    ++synthesised;
+    std::vector<Eigen::Isometry3d> X;
+    for (const Side side : kSides) {
+      const Leg leg = FindLeg(m->skeleton, side);
+      const double length = m->skeleton.joint(leg.knee).offset.norm() + m->skeleton.joint(leg.ankle).offset.norm();
+      double lowest = 1.0, max_extension = 0.0;
+      for (int f = 0; f < m->clip.num_frames; ++f) {
+        ComputeWorldTransforms(m->skeleton, m->clip.frame(f), m->X_WS(), &X);
+        for (const Eigen::Vector3d& p : SolePoints(X, leg, o.body)) lowest = std::min(lowest, p.z());
+        max_extension =
+            std::max(max_extension, (X[U(leg.ankle)].translation() - X[U(leg.hip)].translation()).norm() / length);
+      }
+      EXPECT_GT(lowest, -1e-3) << SideName(side);
+      EXPECT_LE(max_extension, 0.99 + 1e-4) << SideName(side);
+    }
+  }
+  EXPECT_GE(synthesised, 4);
 }
 
 // 7. BVH round trip.
@@ -369,6 +572,59 @@ TEST(ProceduralWalkerTest, WritesACentimetreYUpBvhThatReadsBackToTheSamePoses) {
     }
   }
   EXPECT_LT(max_error, 1e-5);
+}
+
+// 8. A human-like walk (normal preset): near-straight stance knee in mid-stance, a realistic
+// swing knee, pelvis near standing height, heel strike toe up and toe-off toe down. Reference
+// values: Perry & Burnfield, "Gait Analysis", 2nd ed. 2010 (mid-stance knee ~5-15 deg after a
+// ~15-20 deg loading peak, swing peak ~60 deg, foot ~20 deg toe up at initial contact).
+TEST(ProceduralWalkerTest, TheNormalPresetWalksLikeAPerson) {
+  const Walk& w = Walks().front();
+  ASSERT_EQ(w.name, "normal");
+  const WalkStyle& s = w.options.style;
+  const double T = StridePeriod(s), standing_hip = w.motion.skeleton.joint(0).offset.y();
+  double pelvis = 0.0, mid_stance_knee = 0.0, swing_knee = 0.0, strike_dorsiflexion = -90.0, off_pitch = -90.0;
+  for (int f = 0; f < w.motion.clip.num_frames; ++f) {
+    const std::vector<Eigen::Isometry3d>& X = w.X_WJ[U(f)];
+    pelvis += X[0].translation().z();
+    for (const Side side : kSides) {
+      const Leg leg = FindLeg(w.motion.skeleton, side);
+      const double x = f * w.motion.clip.frame_time / T - (side == Side::kLeft ? 0.5 : 0.0);
+      const double phase = x - std::floor(x);  // of the stride, from heel strike
+      const double knee = KneeFlexionDeg(X, leg);
+      // Perry's mid-stance: from the other foot's toe-off to heel rise.
+      if (phase >= s.duty_factor - 0.5 && phase <= s.heel_off_fraction * s.duty_factor) {
+        mid_stance_knee = std::max(mid_stance_knee, knee);
+      }
+      if (phase >= s.duty_factor) swing_knee = std::max(swing_knee, knee);
+      if (phase < 1e-9 || phase > 1.0 - 1e-9) {
+        strike_dorsiflexion = std::max(strike_dorsiflexion, -FootPitchDeg(X, leg));
+      }
+      // The last stance frame, within one frame of toe-off.
+      const double frame = w.motion.clip.frame_time / T;
+      if (phase < s.duty_factor && phase > s.duty_factor - frame) {
+        off_pitch = std::max(off_pitch, FootPitchDeg(X, leg));
+      }
+    }
+  }
+  pelvis /= w.motion.clip.num_frames;
+  EXPECT_LE(mid_stance_knee, 25.0);
+  EXPECT_GE(swing_knee, 45.0);
+  EXPECT_LE(swing_knee, 75.0);
+  EXPECT_GE(pelvis / standing_hip, 0.92);
+  EXPECT_LE(pelvis / standing_hip, 1.0);
+  EXPECT_GT(strike_dorsiflexion, 0.0);
+  EXPECT_GT(off_pitch, 15.0);
+}
+
+// MeasureBody estimates stature from the pelvis height (0.530 of stature when standing): every
+// preset walks tall enough for the estimate to land within 10%.
+TEST(ProceduralWalkerTest, MeasureBodyRecoversTheStatureOfEveryPreset) {
+  for (const Walk& w : Walks()) {
+    const BodyMeasures m = MeasureBody({w.motion.skeleton, w.motion.clip}, w.motion.X_WS());
+    EXPECT_EQ(m.pelvis, 0) << w.name;
+    EXPECT_NEAR(m.standing_height, w.options.body.stature_m, 0.1 * w.options.body.stature_m) << w.name;
+  }
 }
 
 }  // namespace

@@ -1,5 +1,16 @@
+find_package(Ceres 2.1 REQUIRED)
+
 add_library(gaitspace_gait
+  fourier_fit.cc
+  gait_fit.cc
+  gait_model.cc
+  gait_sampling.cc
+  pca.cc
+  phase_alignment.cc
+  posture_series.cc
+  posture_space.cc
   stride_period.cc
+  walk_segment.cc
 )
-target_link_libraries(gaitspace_gait PUBLIC gaitspace_motion)
+target_link_libraries(gaitspace_gait PUBLIC gaitspace_motion PRIVATE Ceres::ceres)
 gaitspace_target_defaults(gaitspace_gait)

@@ -22,15 +22,36 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kDegToRad = kPi / 180.0;
 constexpr EulerOrder kZXY = {2, 0, 1};  // every walker joint's CHANNELS order
-// No leg ever reaches beyond this fraction of thigh + shank, so the IK never clamps.
-constexpr double kMaxLegExtension = 0.97;
+// No leg ever reaches beyond this fraction of thigh + shank (knee flexion >= 16 deg), so the
+// IK never clamps.
+constexpr double kMaxLegExtension = 0.99;
 constexpr int kReachSamplesPerStride = 2000;
+// The heel rocker takes this fraction of the stance: foot flat at ~10% of the stride, as in
+// Perry's loading response (Perry & Burnfield, "Gait Analysis", 2nd ed. 2010: 0-10%).
+constexpr double kHeelRocker = 0.16;
+// The hips pass over the flat foot's ankle this far into the stance, and the pelvis is
+// highest this far into the stance. Both were tuned for the normal preset: they keep the
+// stance knee straightest over Perry's mid-stance under the reach limit.
+constexpr double kMidStance = 0.44;
+constexpr double kPelvisPeak = 0.43;
+// The heel rocker starts at foot pitch rate kStrikeRate heel_strike / its duration and the
+// forefoot rocker ends at kOffRate toe_off / its duration, neither above kMaxFootRate (rad/s):
+// the foot lands and leaves the floor rotating, which keeps the swing leg's reach short just
+// before heel strike and just after toe-off.
+constexpr double kStrikeRate = 1.0;
+constexpr double kOffRate = 2.0;
+constexpr double kMaxFootRate = 8.0;
+// In mid-swing the foot pitches toe down by up to this much more than the interpolation from
+// toe-off to heel strike, so that it follows the swinging shank with the ankle near neutral
+// (as in real swing) instead of hooking up early.
+constexpr double kSwingToeDownDeg = 25.0;
+constexpr double kBumpPeak = 0.03456;  // max of u^3 (1 - u)^2, at u = 0.6
+// Swing samples for the floor-clearance check (MakeFootTiming).
+constexpr int kSwingSamples = 400;
 // Upper arms hang this far down from the T-pose (not quite 90: arms clear the hips).
 constexpr double kArmHangDeg = 80.0;
 // A forward-swinging arm bends the elbow by up to this fraction more, a backward one less.
 constexpr double kElbowSwingGain = 0.4;
-// Maximum of sin^3(x) cos(x) (at x = 60 deg), which normalises the swing pitch profile.
-constexpr double kPitchShapeMax = 0.32475952641916445;
 constexpr int kMaxFrames = 1000000;
 
 struct Range {
@@ -58,9 +79,6 @@ Eigen::Matrix3d Rx(double a) { return AxisRotation(0, a); }
 Eigen::Matrix3d Ry(double a) { return AxisRotation(1, a); }
 Eigen::Matrix3d Rz(double a) { return AxisRotation(2, a); }
 
-// Minimum-jerk position profile: 0 -> 1 with zero velocity and acceleration at both ends.
-double MinimumJerk(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }
-
 int NumFrames(const WalkOptions& o) {
   return static_cast<int>(std::lround(o.cycles * StridePeriod(o.style) * o.fps)) + 1;
 }
@@ -74,34 +92,170 @@ void StanceClock(const WalkStyle& s, Side side, double t, double* k, double* sin
   *since_strike = t - *strike;
 }
 
+// Cubic Hermite interpolation on u in [0, 1] from x0 with derivative (per unit u) v0 to x1, v1.
+template <typename T>
+T Hermite(const T& x0, const T& v0, const T& x1, const T& v1, double u) {
+  const double u2 = u * u, u3 = u2 * u;
+  return (2 * u3 - 3 * u2 + 1) * x0 + (u3 - 2 * u2 + u) * v0 + (-2 * u3 + 3 * u2) * x1 + (u3 - u2) * v1;
+}
+
+// The foot's timing and rocker speeds, the same for every stride and both feet.
+struct FootTiming {
+  // Foot flat, heel-off, toe-off and the next heel strike, s after heel strike.
+  double flat = 0, heel_off = 0, toe_off = 0, stride = 0;
+  // Foot pitch at heel strike (< 0, toe up) and at toe-off, rad, and its rates there, rad/s.
+  double strike_pitch = 0, off_pitch = 0, strike_rate = 0, off_rate = 0;
+  double lift = 0;  // swing lift amplitude, m (knee_lift or more)
+};
+
+FootPhase PhaseAt(const FootTiming& ft, double since_strike) {
+  if (since_strike >= ft.toe_off) return FootPhase::kSwing;
+  if (since_strike >= ft.heel_off) return FootPhase::kForefootRocker;
+  if (since_strike >= ft.flat) return FootPhase::kFootFlat;
+  return FootPhase::kHeelRocker;
+}
+
+// The foot's pivots in the Foot frame: the heel (heel rocker) and the toe joint, which lies on
+// the sole line (forefoot rocker).
+struct FootPivots {
+  Eigen::Vector3d heel, toe_joint;
+};
+
+FootPivots MakeFootPivots(const WalkerFoot& f) {
+  return {{0, -f.ankle_height_m, -f.heel_back_m}, {0, f.toe_joint_height_m - f.ankle_height_m, f.toe_joint_forward_m}};
+}
+
 struct FootPlan {
   Eigen::Vector3d ankle;  // source frame, m
   double yaw = 0;         // toe-out, rad (positive turns the toes toward +X)
-  double pitch = 0;       // rad, positive = toe down
+  double pitch = 0;       // foot (heel to toe joint) pitch, rad, positive = toe down
+  double toe_bend = 0;    // ToeBase rotation about its X relative to the foot, rad
+  FootPhase phase = FootPhase::kFootFlat;
+  Eigen::Vector3d flat_ankle;                                // the stance's ankle with the foot flat
+  Eigen::Vector3d ankle_velocity = Eigen::Vector3d::Zero();  // m/s
+  double pitch_rate = 0;                                     // rad/s
 };
 
-FootPlan PlanFoot(const WalkOptions& o, Side side, double t) {
+// Stance k of `side` at tau s after its heel strike, tau in [0, toe-off].
+FootPlan PlanStance(const WalkOptions& o, const WalkerFoot& foot, const FootTiming& ft, Side side, double k,
+                    double tau) {
   const WalkStyle& s = o.style;
-  const WalkerFoot foot = MakeWalkerFoot(o.body);
-  const double T = StridePeriod(s), v = s.speed_mps, beta = s.duty_factor;
-  double k, tau, strike;
-  StanceClock(s, side, t, &k, &tau, &strike);
+  const double strike = (side == Side::kLeft ? 0.5 : 0.0) * ft.stride + k * ft.stride;
   const double sign = side == Side::kLeft ? 1.0 : -1.0;
   FootPlan p;
-  p.ankle = {sign * 0.5 * s.step_width_m, foot.ankle_height_m, v * (strike + 0.5 * beta * T)};
+  p.flat_ankle = {sign * 0.5 * s.step_width_m, foot.ankle_height_m, s.speed_mps * (strike + kMidStance * ft.toe_off)};
+  p.ankle = p.flat_ankle;
   p.yaw = sign * s.toe_out_deg * kDegToRad;
-  if (tau < beta * T) return p;  // planted, foot flat
-  const double u = std::clamp((tau - beta * T) / ((1.0 - beta) * T), 0.0, 1.0);
-  const double sn = std::sin(kPi * u), cs = std::cos(kPi * u);
-  p.ankle.z() += MinimumJerk(u) * v * T;  // to the next plant, one stride ahead
-  p.ankle.y() += s.knee_lift_m * sn * sn;
-  // The pitch profile sin^3 cos vanishes faster than the lift sin^2 at both ends. With the
-  // amplitude below, the toe tip (the sole point farthest from the ankle) drops at most
-  // 0.5 lift / 0.3248 * sin^3 |cos| <= 0.77 lift sin^2 < the ankle's rise, so no sole point
-  // ever goes below the floor in swing.
-  const double amplitude = std::min(s.foot_pitch_deg * kDegToRad, 0.5 * s.knee_lift_m / foot.toe_tip_forward_m);
-  p.pitch = amplitude * sn * sn * sn * cs / kPitchShapeMax;
+  p.phase = tau < ft.toe_off ? PhaseAt(ft, tau) : FootPhase::kForefootRocker;  // toe-off: its end
+  const Eigen::Matrix3d R_yaw = Ry(p.yaw);
+  const FootPivots pivot = MakeFootPivots(foot);
+  // The foot rotating about a pivot that stays on the floor, and what that makes of the ankle
+  // (d/dp Rx(p) r = Rx(p + pi/2) r for r in the YZ plane).
+  auto roll_about = [&](const Eigen::Vector3d& pivot_F, double pitch, double rate) {
+    p.pitch = pitch;
+    p.pitch_rate = rate;
+    p.ankle = p.flat_ankle + R_yaw * (pivot_F - Rx(pitch) * pivot_F);
+    p.ankle_velocity = -R_yaw * Rx(pitch + 0.5 * kPi) * pivot_F * rate;
+  };
+  if (p.phase == FootPhase::kHeelRocker) {
+    // Heel rocker: lands toe up on the heel and rolls down about it to flat. pitch =
+    // strike_pitch (1 - w)^3 (1 + a w), w from 0 (heel strike) to 1 (foot flat): the rate
+    // starts at strike_rate and ends at zero with zero acceleration.
+    const double D = ft.flat, w = tau / D, m = 1.0 - w, top = ft.strike_pitch;
+    const double a = top < 0 ? 3.0 + ft.strike_rate * D / top : 3.0;  // in [2, 3]
+    roll_about(pivot.heel, top * m * m * m * (1.0 + a * w), -top * m * m * (3.0 * (1.0 + a * w) - a * m) / D);
+  } else if (p.phase == FootPhase::kForefootRocker) {
+    // Forefoot rocker: the heel rises about the toe joint; the toes stay flat on the floor.
+    // pitch = off_pitch w^3 ((4 - c) + (c - 3) w), w from 0 (heel-off) to 1 (toe-off): it
+    // starts with zero rate and acceleration, and the foot leaves the floor still rolling, at
+    // off_rate (c = off_rate duration / off_pitch, in [0, 2]).
+    const double D = ft.toe_off - ft.heel_off, w = std::min(1.0, (tau - ft.heel_off) / D), top = ft.off_pitch;
+    const double c = top > 0 ? ft.off_rate * D / top : 0.0;
+    roll_about(pivot.toe_joint, top * w * w * w * ((4 - c) + (c - 3) * w),
+               top * w * w * (3 * (4 - c) + 4 * (c - 3) * w) / D);
+    p.toe_bend = -p.pitch;
+  }
   return p;
+}
+
+// The swing from stance k's toe-off (`off`) to stance k + 1's heel strike (`on`), u in [0, 1].
+// The ankle and the foot pitch follow cubic Hermite curves that continue the toe-off motion
+// (position and velocity) and meet the heel strike's; on top, the ankle is lifted by
+// lift sin^2(pi u) and the foot pitched toe down by the mid-swing bump. The toes straighten
+// from their toe-off bend to rest, at rest by heel strike.
+FootPlan PlanSwing(const FootTiming& ft, const FootPlan& off, const FootPlan& on, double u) {
+  const double D = ft.stride - ft.toe_off, sn = std::sin(kPi * u);
+  FootPlan p = on;
+  p.phase = FootPhase::kSwing;
+  p.ankle = Hermite<Eigen::Vector3d>(off.ankle, D * off.ankle_velocity, on.ankle, D * on.ankle_velocity, u);
+  p.ankle.y() += ft.lift * sn * sn;
+  p.pitch = Hermite<double>(off.pitch, D * off.pitch_rate, on.pitch, D * on.pitch_rate, u);
+  const double m = 1.0 - u;  // the bump u^3 (1 - u)^2 keeps the end values and rates
+  p.pitch += kSwingToeDownDeg * kDegToRad * u * u * u * m * m / kBumpPeak;
+  p.toe_bend = Hermite<double>(off.toe_bend, -D * off.pitch_rate, 0.0, 0.0, u);
+  return p;
+}
+
+// Height of the lowest sole point above the ankle's height (m), for a foot with this pitch
+// and toe bend (the toe-out yaw does not change heights).
+double LowestSole(const WalkerDimensions& body, const FootPivots& pivot, double pitch, double toe_bend) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const WalkerSolePoint& sole : WalkerSolePoints(body)) {
+    const double y = sole.segment == FootSegment::kFoot
+                         ? (Rx(pitch) * sole.position).y()
+                         : (Rx(pitch) * pivot.toe_joint + Rx(pitch + toe_bend) * sole.position).y();
+    lowest = std::min(lowest, y);
+  }
+  return lowest;
+}
+
+// The timing and rates of `s`, with lift = knee_lift (the sole may dip below the floor).
+FootTiming MakeFootTiming(const WalkStyle& s) {
+  FootTiming ft;
+  ft.stride = StridePeriod(s);
+  ft.toe_off = s.duty_factor * ft.stride;
+  ft.flat = kHeelRocker * ft.toe_off;
+  ft.heel_off = s.heel_off_fraction * ft.toe_off;
+  ft.strike_pitch = -s.heel_strike_deg * kDegToRad;
+  ft.off_pitch = s.toe_off_deg * kDegToRad;
+  // The hand-off rates, capped so that the swing's cubic pitch curve overshoots the toe-off
+  // and heel-strike pitches by at most ~12% of its pitch change.
+  const double swing = ft.stride - ft.toe_off;
+  const double cap = std::min(kMaxFootRate, 2.0 * (ft.off_pitch - ft.strike_pitch) / swing);
+  ft.strike_rate = std::min(kStrikeRate * -ft.strike_pitch / ft.flat, cap);
+  ft.off_rate = std::min(kOffRate * ft.off_pitch / (ft.toe_off - ft.heel_off), cap);
+  ft.lift = s.knee_lift_m;
+  return ft;
+}
+
+FootTiming MakeFootTiming(const WalkOptions& o) {
+  const WalkStyle& s = o.style;
+  FootTiming ft = MakeFootTiming(s);
+  // The lift: knee_lift, raised just enough that no sole point dips below the floor (sampled
+  // over the swing; heights depend on neither the side nor the stride).
+  ft.lift = 0.0;
+  const WalkerFoot foot = MakeWalkerFoot(o.body);
+  const FootPivots pivot = MakeFootPivots(foot);
+  const FootPlan off = PlanStance(o, foot, ft, Side::kRight, 0, ft.toe_off);
+  const FootPlan on = PlanStance(o, foot, ft, Side::kRight, 1, 0.0);
+  double extra = 0.0;
+  for (int n = 1; n < kSwingSamples; ++n) {
+    const double u = static_cast<double>(n) / kSwingSamples, sn = std::sin(kPi * u);
+    const FootPlan p = PlanSwing(ft, off, on, u);
+    const double low = p.ankle.y() + LowestSole(o.body, pivot, p.pitch, p.toe_bend) + s.knee_lift_m * sn * sn;
+    if (low < 0) extra = std::max(extra, -low / (sn * sn));
+  }
+  ft.lift = s.knee_lift_m + extra;
+  return ft;
+}
+
+FootPlan PlanFoot(const WalkOptions& o, const FootTiming& ft, Side side, double t) {
+  const WalkerFoot foot = MakeWalkerFoot(o.body);
+  double k, tau, strike;
+  StanceClock(o.style, side, t, &k, &tau, &strike);
+  if (tau < ft.toe_off) return PlanStance(o, foot, ft, side, k, tau);
+  const double u = std::clamp((tau - ft.toe_off) / (ft.stride - ft.toe_off), 0.0, 1.0);
+  return PlanSwing(ft, PlanStance(o, foot, ft, side, k, ft.toe_off), PlanStance(o, foot, ft, side, k + 1, 0.0), u);
 }
 
 struct PelvisPlan {
@@ -113,7 +267,7 @@ struct PelvisPlan {
 // The pelvis at time t with base height h0.
 PelvisPlan PlanPelvis(const WalkStyle& s, double h0, double t) {
   const double T = StridePeriod(s), w = 2.0 * kPi / T;
-  const double since_mid = t - 0.5 * s.duty_factor * T;  // right mid-stance at phase beta / 2
+  const double since_mid = t - kPelvisPeak * s.duty_factor * T;  // right mid-stance
   const double c1 = std::cos(w * since_mid), c2 = std::cos(2.0 * w * since_mid);
   PelvisPlan p;
   p.position = {-s.hip_sway_m * c1, h0 + s.bounce_m * c2, s.speed_mps * t};
@@ -129,7 +283,7 @@ PelvisPlan PlanPelvis(const WalkStyle& s, double h0, double t) {
 // Joint indices of the walker skeleton; [0] left, [1] right.
 struct Rig {
   int hips, spine, chest, neck, head;
-  std::array<int, 2> arm, forearm, upleg, leg, foot;
+  std::array<int, 2> arm, forearm, upleg, leg, foot, toe;
 };
 
 Rig MakeRig(const Skeleton& sk) {
@@ -138,7 +292,7 @@ Rig MakeRig(const Skeleton& sk) {
     assert(i >= 0);
     return i;
   };
-  Rig r{find("Hips"), find("Spine"), find("Spine1"), find("Neck"), find("Head"), {}, {}, {}, {}, {}};
+  Rig r{find("Hips"), find("Spine"), find("Spine1"), find("Neck"), find("Head"), {}, {}, {}, {}, {}, {}};
   for (size_t i = 0; i < 2; ++i) {
     const std::string s = i == 0 ? "Left" : "Right";
     r.arm[i] = find(s + "Arm");
@@ -146,6 +300,7 @@ Rig MakeRig(const Skeleton& sk) {
     r.upleg[i] = find(s + "UpLeg");
     r.leg[i] = find(s + "Leg");
     r.foot[i] = find(s + "Foot");
+    r.toe[i] = find(s + "ToeBase");
   }
   return r;
 }
@@ -161,7 +316,8 @@ Eigen::Matrix3d WriteRotation(const Joint& j, const Eigen::Matrix3d& R_local, st
 }
 
 // One frame of channel values at time t. row: (num_channels), zero-filled by the caller.
-void PoseAt(const WalkOptions& o, const Skeleton& sk, const Rig& rig, double h0, double t, std::span<double> row) {
+void PoseAt(const WalkOptions& o, const FootTiming& ft, const Skeleton& sk, const Rig& rig, double h0, double t,
+            std::span<double> row) {
   const WalkStyle& s = o.style;
   const double wt = 2.0 * kPi * t / StridePeriod(s);
 
@@ -204,7 +360,7 @@ void PoseAt(const WalkOptions& o, const Skeleton& sk, const Rig& rig, double h0,
     const Joint& upleg = sk.joint(rig.upleg[i]);
     const Joint& leg = sk.joint(rig.leg[i]);
     const double a = leg.offset.norm(), b = sk.joint(rig.foot[i]).offset.norm();
-    const FootPlan foot = PlanFoot(o, side, t);
+    const FootPlan foot = PlanFoot(o, ft, side, t);
     const Eigen::Vector3d H = pelvis.position + R_P * upleg.offset;
     const Eigen::Vector3d d = foot.ankle - H;
     const double dist = d.norm();
@@ -226,8 +382,9 @@ void PoseAt(const WalkOptions& o, const Skeleton& sk, const Rig& rig, double h0,
     const double knee = std::atan2(-shank.dot(R_T.col(2)), -shank.dot(R_T.col(1)));
     row[static_cast<size_t>(leg.first_channel) + 1] = knee;  // channels Z X Y
     const Eigen::Matrix3d R_shank = R_T * Rx(knee);
-    // Ankle: the foot takes its planned world orientation; toes stay at rest (rigid foot).
+    // Ankle: the foot takes its planned world orientation; the toes bend about their joint.
     WriteRotation(sk.joint(rig.foot[i]), R_shank.transpose() * Ry(foot.yaw) * Rx(foot.pitch), row);
+    WriteRotation(sk.joint(rig.toe[i]), Rx(foot.toe_bend), row);
   }
 }
 
@@ -240,7 +397,9 @@ bool WalkStyle::IsValid(std::string* error) const {
                       {"duty_factor", duty_factor, 0.51, 0.85, ""},
                       {"trunk_lean_deg", trunk_lean_deg, -20, 45, "deg"},
                       {"knee_lift_m", knee_lift_m, 0.005, 0.3, "m"},
-                      {"foot_pitch_deg", foot_pitch_deg, 0, 45, "deg"},
+                      {"heel_strike_deg", heel_strike_deg, 0, 30, "deg"},
+                      {"heel_off_fraction", heel_off_fraction, 0.3, 0.9, ""},
+                      {"toe_off_deg", toe_off_deg, 0, 50, "deg"},
                       {"arm_swing_deg", arm_swing_deg, 0, 60, "deg"},
                       {"elbow_flex_deg", elbow_flex_deg, 0, 120, "deg"},
                       {"bounce_m", bounce_m, 0.0, 0.1, "m"},
@@ -263,7 +422,9 @@ Expected<WalkStyle> WalkStyleByName(std::string_view name) {
     s.cadence_steps_per_min = 125;
     s.duty_factor = 0.60;
     s.trunk_lean_deg = 6;
-    s.knee_lift_m = 0.07;
+    s.knee_lift_m = 0.06;
+    s.heel_strike_deg = 28;
+    s.toe_off_deg = 45;
     s.arm_swing_deg = 30;
     s.elbow_flex_deg = 35;
     s.bounce_m = 0.025;
@@ -278,26 +439,31 @@ Expected<WalkStyle> WalkStyleByName(std::string_view name) {
     s.cadence_steps_per_min = 90;
     s.duty_factor = 0.66;
     s.knee_lift_m = 0.045;
+    s.heel_strike_deg = 20;
+    s.heel_off_fraction = 0.55;
+    s.toe_off_deg = 30;
     s.arm_swing_deg = 12;
     s.elbow_flex_deg = 12;
-    s.bounce_m = 0.012;
+    s.bounce_m = 0.013;
     s.hip_sway_m = 0.03;
     s.pelvis_yaw_deg = 3;
     s.pelvis_roll_deg = 2;
     s.chest_yaw_deg = 2;
     return s;
   }
-  if (name == "tired") {  // bent forward, wide-based, shuffling, arms hanging
+  if (name == "tired") {  // bent forward, wide-based, shuffling (flatter feet), arms hanging
     s.speed_mps = 0.9;
     s.cadence_steps_per_min = 96;
     s.step_width_m = 0.15;
     s.duty_factor = 0.66;
     s.trunk_lean_deg = 14;
     s.knee_lift_m = 0.035;
-    s.foot_pitch_deg = 5;
+    s.heel_strike_deg = 15;
+    s.heel_off_fraction = 0.6;
+    s.toe_off_deg = 25;
     s.arm_swing_deg = 8;
     s.elbow_flex_deg = 10;
-    s.bounce_m = 0.012;
+    s.bounce_m = 0.01;
     s.hip_sway_m = 0.04;
     s.pelvis_yaw_deg = 3;
     s.pelvis_roll_deg = 5;
@@ -308,13 +474,14 @@ Expected<WalkStyle> WalkStyleByName(std::string_view name) {
   }
   if (name == "proud") {  // upright (leaning back a little), high steps, big arm swing
     s.speed_mps = 1.35;
-    s.cadence_steps_per_min = 104;
+    s.cadence_steps_per_min = 116;
     s.step_width_m = 0.10;
     s.trunk_lean_deg = -3;
     s.knee_lift_m = 0.08;
+    s.heel_strike_deg = 28;
     s.arm_swing_deg = 28;
     s.elbow_flex_deg = 20;
-    s.bounce_m = 0.025;
+    s.bounce_m = 0.022;
     s.hip_sway_m = 0.02;
     s.pelvis_yaw_deg = 6;
     s.pelvis_roll_deg = 2;
@@ -365,8 +532,33 @@ bool FootInStance(const WalkStyle& style, Side side, double t) {
   return since_strike < style.duty_factor * StridePeriod(style);
 }
 
+FootPhase FootPhaseAt(const WalkStyle& style, Side side, double t) {
+  double k, since_strike, strike;
+  StanceClock(style, side, t, &k, &since_strike, &strike);
+  return PhaseAt(MakeFootTiming(style), since_strike);
+}
+
 Eigen::Vector3d PlannedAnkle(const WalkOptions& options, Side side, double t) {
-  return PlanFoot(options, side, t).ankle;
+  return PlanFoot(options, MakeFootTiming(options), side, t).ankle;
+}
+
+std::vector<SoleContact> PlannedContacts(const WalkOptions& options, Side side, double t) {
+  const FootPlan p = PlanFoot(options, MakeFootTiming(options.style), side, t);  // the lift is irrelevant
+  const Eigen::Matrix3d R_yaw = Ry(p.yaw);
+  const Eigen::Vector3d toe_joint = MakeFootPivots(MakeWalkerFoot(options.body)).toe_joint;
+  const std::array<WalkerSolePoint, 4> soles = WalkerSolePoints(options.body);
+  std::vector<SoleContact> contacts;
+  for (size_t i = 0; i < soles.size(); ++i) {
+    const bool on_toes = soles[i].segment == FootSegment::kToeBase;
+    if (p.phase == FootPhase::kSwing || (p.phase == FootPhase::kHeelRocker && on_toes) ||
+        (p.phase == FootPhase::kForefootRocker && !on_toes)) {
+      continue;
+    }
+    // Where the point is with the foot flat, which the rockers keep.
+    contacts.push_back(
+        {static_cast<int>(i), p.flat_ankle + R_yaw * (on_toes ? toe_joint + soles[i].position : soles[i].position)});
+  }
+  return contacts;
 }
 
 Expected<double> PelvisBaseHeight(const WalkOptions& o) {
@@ -376,6 +568,7 @@ Expected<double> PelvisBaseHeight(const WalkOptions& o) {
   const Rig rig = MakeRig(sk);
   const double reach = kMaxLegExtension * (sk.joint(rig.leg[0]).offset.norm() + sk.joint(rig.foot[0]).offset.norm());
   const double T = StridePeriod(o.style);
+  const FootTiming ft = MakeFootTiming(o);
   // Each sample bounds h0 by the height at which that leg is at full allowed reach; the
   // motion is periodic, so one stride covers the whole walk.
   double h0 = std::numeric_limits<double>::infinity();
@@ -384,7 +577,7 @@ Expected<double> PelvisBaseHeight(const WalkOptions& o) {
     const PelvisPlan pelvis = PlanPelvis(o.style, 0.0, t);
     for (size_t i = 0; i < 2; ++i) {
       const Eigen::Vector3d H = pelvis.position + pelvis.rotation * sk.joint(rig.upleg[i]).offset;
-      const Eigen::Vector3d d = PlanFoot(o, i == 0 ? Side::kLeft : Side::kRight, t).ankle - H;
+      const Eigen::Vector3d d = PlanFoot(o, ft, i == 0 ? Side::kLeft : Side::kRight, t).ankle - H;
       const double horizontal2 = d.x() * d.x() + d.z() * d.z();
       if (horizontal2 >= reach * reach) {
         char buf[320];
@@ -409,13 +602,14 @@ Expected<Motion> SynthesizeWalk(const WalkOptions& options) {
   m.source.unit = LengthUnit::kCentimetre;
   m.source.up = UpAxis::kY;
   const Rig rig = MakeRig(m.skeleton);
+  const FootTiming ft = MakeFootTiming(options);
   Clip& clip = m.clip;
   clip.frame_time = 1.0 / options.fps;
   clip.num_frames = NumFrames(options);
   clip.num_channels = m.skeleton.num_channels();
   clip.values.assign(static_cast<size_t>(clip.num_frames) * static_cast<size_t>(clip.num_channels), 0.0);
   for (int f = 0; f < clip.num_frames; ++f) {
-    PoseAt(options, m.skeleton, rig, *h0, f * clip.frame_time, clip.frame(f));
+    PoseAt(options, ft, m.skeleton, rig, *h0, f * clip.frame_time, clip.frame(f));
   }
   for (const Joint& j : m.skeleton.joints()) {
     for (size_t k = 0; k < j.channels.size(); ++k) {

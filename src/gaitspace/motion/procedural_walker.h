@@ -1,21 +1,37 @@
 // The procedural walker: a kinematic walk generator with known ground truth (stride period,
-// speed, foot contacts, zero foot skate). It is the project's embedded default data and the
-// reference for tests.
+// speed, foot contacts and phases, zero foot skate). It is the project's embedded default
+// data and the reference for tests.
 //
 // The walk is built in the BVH source frame of the walker skeleton (walker_skeleton.h: Y up,
 // facing +Z, +X = the character's left), lengths in metres, time t in seconds from frame 0:
 //  - Timing: stride period T = 120 / cadence. Right foot stance for phase t/T mod 1 in
 //    [0, duty_factor) (right heel strike at t = kT), swing for the rest; the left foot is the
 //    same half a stride later.
-//  - Feet: the k-th right stance plants the ankle, foot flat with the sole on the floor y = 0,
-//    at z = v (kT + duty T / 2), x = -step_width / 2 (left: half a stride later,
-//    x = +step_width / 2), toes turned out by toe_out. In swing the ankle travels between
-//    consecutive plants with a minimum-jerk profile, lifted by knee_lift sin^2(pi u), and the
-//    foot pitches toe down after lift-off and toe up before landing (flat at both ends).
-//  - Pelvis (Hips): z = v t exactly; sway toward the stance foot, bounce (highest at
-//    mid-stance), yaw, roll and a constant forward tilt. Its base height is chosen so that
-//    no leg ever reaches beyond 97% of thigh + shank (PelvisBaseHeight), so the analytic
-//    two-link leg IK never clamps and planted feet stay exactly planted.
+//  - Stance: Perry's three rockers (Perry & Burnfield, "Gait Analysis", 2nd ed. 2010). The
+//    k-th right stance has a flat-foot pose: sole on the floor y = 0, ankle at
+//    z = v (kT + 0.44 duty T) (the hips pass over it 44% into the stance),
+//    x = -step_width / 2 (left: half a stride later, x = +step_width / 2), toes turned out by
+//    toe_out. Heel rocker (the first 16% of the stance, ~10% of the stride): the foot lands
+//    toe up by heel_strike on its heel point and rolls down to flat about it. Foot flat until
+//    heel-off (heel_off_fraction of the stance). Forefoot rocker from heel-off to toe-off: the
+//    heel rises as the foot rolls about the toe joint (on the sole line under the ball) up to
+//    toe_off, while the toes (ToeBase) stay flat and fixed on the floor, so the ToeBase joint
+//    bends by minus the foot's pitch. Every pivot stays exactly where it is; a sole point
+//    rolling onto or off the floor about a pivot at distance r moves h^2 / 2r horizontally
+//    while h above it (at most 2.6 um below 1 mm at 1.75 m stature), no more (PlannedContacts).
+//    The foot lands and leaves the floor rolling (pitch rates capped at 8 rad/s).
+//  - Swing: the ankle and the foot pitch follow cubic Hermite curves from the toe-off pose and
+//    velocity to the heel-strike ones, so the foot lands exactly on the planned heel point.
+//    The ankle is lifted by knee_lift sin^2(pi u) on top (u: 0 at toe-off, 1 at heel strike),
+//    raised automatically if a sole point would otherwise dip below the floor; the foot pitches
+//    up to 25 deg more toe down in mid-swing, following the shank; the toes straighten.
+//  - Pelvis (Hips): z = v t exactly; sway toward the stance foot, bounce (highest 43% into each
+//    stance, lowest in double support), yaw, roll and a constant forward tilt. Its base height
+//    h0 is the highest at which no leg ever reaches beyond 99% of thigh + shank
+//    (PelvisBaseHeight, sampled), so the analytic two-link leg IK never clamps, the planned
+//    foot poses are reached exactly, and the stance knee stays near-straight in mid-stance
+//    (normal preset: pelvis ~96% of standing hip height, 4.8 cm peak-to-peak, knee <= 23 deg in
+//    mid-stance, ~65 deg at the swing peak).
 //  - Trunk leans forward and counter-rotates against the pelvis, the head keeps its world
 //    orientation along the heading, arms hang and swing opposite to the same-side leg.
 // Every channel but the Hips Zposition is periodic with period T; rotation channels are
@@ -36,6 +52,14 @@ namespace gaitspace::motion {
 
 enum class Side { kLeft, kRight };
 
+// Where a foot is in its gait cycle (Perry's rockers).
+enum class FootPhase {
+  kHeelRocker,      // from heel strike: the foot rolls down about the heel to flat
+  kFootFlat,        // the foot is flat on the floor
+  kForefootRocker,  // from heel-off: the heel rises about the toe joint, the toes stay flat
+  kSwing,           // from toe-off to the next heel strike
+};
+
 // How the walker walks. SI units except the angles, which are degrees (they are typed by
 // people on the command line). Ranges are checked by IsValid.
 struct WalkStyle {
@@ -45,15 +69,19 @@ struct WalkStyle {
   double duty_factor = 0.62;           // stance fraction of a stride, in [0.51, 0.85] (walking
                                        // has double support, so > 0.5)
   double trunk_lean_deg = 4;           // forward lean of the chest from vertical, deg, in [-20, 45]
-  double knee_lift_m = 0.06;           // swing foot clearance: peak ankle lift, m, in [0.005, 0.3]
-  double foot_pitch_deg = 10;          // swing foot pitch (toe down after lift-off, toe up before
-                                       // landing), deg, in [0, 45]; reduced where the clearance
-                                       // would not keep the toe or heel above the floor
+  double knee_lift_m = 0.05;           // swing foot clearance: peak ankle lift over the swing's
+                                       // toe-off-to-heel-strike curve, m, in [0.005, 0.3]
+  double heel_strike_deg = 27;         // foot pitch toe up at heel strike (heel rocker), deg, in
+                                       // [0, 30]
+  double heel_off_fraction = 0.5;      // heel rise (heel-off) as a fraction of the stance, in
+                                       // [0.3, 0.9] (Perry: ~31% of the stride, half the stance)
+  double toe_off_deg = 40;             // foot pitch toe down at toe-off (forefoot rocker), deg, in
+                                       // [0, 50]
   double arm_swing_deg = 20;           // arm swing amplitude about the lateral axis, deg, in [0, 60]
   double elbow_flex_deg = 15;          // mean elbow flexion, deg, in [0, 120]; a forward-swinging
                                        // arm bends up to 40% more, a backward one 40% less
-  double bounce_m = 0.02;              // vertical pelvis bounce amplitude (twice per stride,
-                                       // highest at mid-stance), m, in [0, 0.1]
+  double bounce_m = 0.024;             // vertical pelvis bounce amplitude (twice per stride,
+                                       // highest in mid-stance), m, in [0, 0.1]
   double hip_sway_m = 0.025;           // lateral pelvis sway amplitude toward the stance foot, m,
                                        // in [0, 0.15]
   double pelvis_yaw_deg = 5;           // pelvis rotation amplitude (the stepping leg's hip forward),
@@ -89,15 +117,29 @@ struct WalkOptions {
 double StridePeriod(const WalkStyle& style);
 // Stride length = speed T, m.
 double StrideLength(const WalkStyle& style);
-// Whether the foot on `side` is planted at time t (s): the stance of `side` starts at
+// Whether the foot on `side` is on the floor at time t (s): the stance of `side` starts at
 // t = kT (right) or (k + 1/2) T (left) and lasts duty_factor T.
 bool FootInStance(const WalkStyle& style, Side side, double t);
-// The planned ankle joint position at time t in the source frame (metres, Y up, +Z forward);
-// the synthesised walk reaches it exactly (world position = X_WS() * this).
+// The phase of the foot on `side` at time t (FootInStance is "not kSwing"): heel rocker for the
+// first 16% of the stance, foot flat until heel_off_fraction of it, then forefoot rocker.
+FootPhase FootPhaseAt(const WalkStyle& style, Side side, double t);
+// The planned ankle (Foot joint) position at time t in the source frame (metres, Y up, +Z
+// forward), rockers included; the synthesised walk reaches it exactly (world position =
+// X_WS() * this).
 Eigen::Vector3d PlannedAnkle(const WalkOptions& options, Side side, double t);
+// A sole point held on the floor.
+struct SoleContact {
+  int sole = 0;              // index into WalkerSolePoints()
+  Eigen::Vector3d position;  // source frame, m, on the floor (y = 0)
+};
+// The sole points the foot on `side` holds fixed on the floor at time t: the heel in the heel
+// rocker, all four with the foot flat, the balls and the toe tip in the forefoot rocker, none
+// in swing. Within a stance each stays exactly where it is; the synthesised sole points
+// coincide with them.
+std::vector<SoleContact> PlannedContacts(const WalkOptions& options, Side side, double t);
 // Hips height about which the pelvis bounces (m above the floor): the highest that keeps both
-// legs within 97% of thigh + shank over the whole cycle (sampled numerically). An error when
-// options are invalid or a planted foot is out of the leg's reach (the step is too long).
+// legs within 99% of thigh + shank over the whole cycle (sampled numerically). An error when
+// options are invalid or a foot is out of the leg's reach (the step is too long).
 Expected<double> PelvisBaseHeight(const WalkOptions& options);
 
 // The walk as a Motion on MakeWalkerSkeleton(options.body): offsets and position channels in

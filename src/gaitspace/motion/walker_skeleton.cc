@@ -26,11 +26,13 @@ constexpr double kFootWidth = 0.055;
 // bitrochanteric width (0.191 H) apart (~17 cm for a 1.75 m adult).
 constexpr double kHipHalfSpacing = 0.5 * 0.191 / 2;
 // Not in the table: the ankle lies 22% of the foot length in front of the heel and the toe
-// joint 72%; the toe joint centre is 0.012 H (2 cm) above the sole.
+// joint 72%. The toe joint sits on the sole line, under the ball: the forefoot rocker rolls
+// the foot about it, and an axis above the floor would drag the rising heel backward along the
+// floor (by the axis height times the pitch) instead of lifting it cleanly.
 constexpr double kHeelBack = 0.22 * kFootLength;
 constexpr double kToeJointForward = (0.72 - 0.22) * kFootLength;
 constexpr double kToeTipForward = (1.0 - 0.22) * kFootLength;
-constexpr double kToeJointHeight = 0.012;
+constexpr double kToeJointHeight = 0.0;  // fraction of stature
 // Our choice for the trunk chain (no joint of it is in the table): lumbar joint 0.05 H above
 // the hips, chest 0.10 H above that, neck at shoulder height, head at chin height, top of the
 // head at H; the clavicle starts 0.02 H below and 0.02 H beside the neck base.
@@ -88,11 +90,13 @@ WalkerFoot MakeWalkerFoot(const WalkerDimensions& body) {
   return f;
 }
 
-std::array<Eigen::Vector3d, 4> WalkerSolePoints(const WalkerDimensions& body) {
+std::array<WalkerSolePoint, 4> WalkerSolePoints(const WalkerDimensions& body) {
   const WalkerFoot f = MakeWalkerFoot(body);
-  const double y = -f.ankle_height_m;
-  return {Eigen::Vector3d(0, y, -f.heel_back_m), Eigen::Vector3d(f.half_width_m, y, f.toe_joint_forward_m),
-          Eigen::Vector3d(-f.half_width_m, y, f.toe_joint_forward_m), Eigen::Vector3d(0, y, f.toe_tip_forward_m)};
+  const double toe_length = f.toe_tip_forward_m - f.toe_joint_forward_m;
+  return {WalkerSolePoint{"heel", FootSegment::kFoot, {0, -f.ankle_height_m, -f.heel_back_m}},
+          WalkerSolePoint{"ball+X", FootSegment::kToeBase, {f.half_width_m, -f.toe_joint_height_m, 0}},
+          WalkerSolePoint{"ball-X", FootSegment::kToeBase, {-f.half_width_m, -f.toe_joint_height_m, 0}},
+          WalkerSolePoint{"toe tip", FootSegment::kToeBase, {0, -f.toe_joint_height_m, toe_length}}};
 }
 
 Skeleton MakeWalkerSkeleton(const WalkerDimensions& body) {

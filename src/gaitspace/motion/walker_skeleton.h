@@ -10,6 +10,7 @@
 //   Hips - Spine - Spine1 - Neck - Head - [End Site]
 //               Spine1 - {Left,Right}Shoulder - Arm - ForeArm - Hand - [End Site]
 //   Hips - {Left,Right}UpLeg - Leg - Foot - ToeBase - [End Site at the toe tip, on the sole]
+//   (ToeBase, the toe joint, lies on the sole line under the ball of the foot)
 //
 // Hips sits at hip-joint height, midway between the hip joints. Segment lengths are fractions
 // of stature H from Drillis & Contini's segment-length table (Drillis, Contini & Bluestein 1964,
@@ -36,23 +37,35 @@ struct WalkerDimensions {
   bool IsValid(std::string* error) const;
 };
 
-// Foot geometry in the Foot (ankle) joint's frame; the foot is rigid (toes are never bent by
-// the walker), so the sole is the plane y = -ankle_height_m of that frame.
+// Foot geometry in the Foot (ankle) joint's frame. The foot has two segments: Foot (ankle to
+// the toe joint) and ToeBase (the toes, hinged at the metatarsophalangeal joint). With the toes
+// straight (ToeBase at rest) the sole is the plane y = -ankle_height_m of the Foot frame.
 struct WalkerFoot {
   double ankle_height_m = 0.0;       // ankle joint above the sole
   double heel_back_m = 0.0;          // heel behind the ankle, along the foot
   double toe_joint_forward_m = 0.0;  // toe (metatarsophalangeal) joint ahead of the ankle
-  double toe_joint_height_m = 0.0;   // toe joint above the sole
+  double toe_joint_height_m = 0.0;   // toe joint above the sole (0: on the sole line)
   double toe_tip_forward_m = 0.0;    // toe tip (the ToeBase end site) ahead of the ankle
   double half_width_m = 0.0;         // half the foot's width at the ball
 };
 
 WalkerFoot MakeWalkerFoot(const WalkerDimensions& body = {});
 
-// Sole contact points in the Foot joint's frame, all on the sole plane: heel, ball (under the
-// toe joint) on either side, toe tip (the ToeBase end site). With the foot flat they touch the
-// floor together.
-std::array<Eigen::Vector3d, 4> WalkerSolePoints(const WalkerDimensions& body = {});
+// Which segment a sole point is fixed to.
+enum class FootSegment { kFoot, kToeBase };
+
+// A sole contact point, in the frame of the joint of its segment (Foot or ToeBase).
+struct WalkerSolePoint {
+  const char* name;  // "heel", "ball+X", "ball-X", "toe tip"
+  FootSegment segment;
+  Eigen::Vector3d position;  // m
+};
+
+// The sole contact points: the heel (on Foot), the ball under the toe joint on either side and
+// the toe tip (the ToeBase end site), both on ToeBase, so a foot that rolls over its toe joint
+// keeps them on the floor. With the foot flat and the toes straight they all lie on the floor
+// plane together.
+std::array<WalkerSolePoint, 4> WalkerSolePoints(const WalkerDimensions& body = {});
 
 // The skeleton for `body` (which must be valid); offsets in metres.
 Skeleton MakeWalkerSkeleton(const WalkerDimensions& body = {});

@@ -1,0 +1,48 @@
+// Fitting a gait model to a clip (DESIGN §3): stride period -> steady straight segment of whole
+// strides -> canonical frame and speed -> posture matrix -> PCA (K components) -> Fourier fit
+// with a shared frequency (Ceres, multi-start) -> phase alignment to the left heel strike.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "gaitspace/expected.h"
+#include "gaitspace/gait/fourier_fit.h"
+#include "gaitspace/gait/gait_model.h"
+#include "gaitspace/gait/walk_segment.h"
+#include "gaitspace/motion/motion.h"
+
+namespace gaitspace::gait {
+
+struct GaitFitOptions {
+  std::string name;            // the model's name
+  int num_components = 4;      // K, paper: 4
+  // 0: the paper's form, harmonics {1}, {1}, {2}, {2} (K <= 4); H >= 1: harmonics 1..H for
+  // every component (the generalisation beyond the paper).
+  int harmonics = 0;
+  WalkSegmentOptions segment;
+  // A posture space to fit in (the first gait's, when fitting a set), else one is built from
+  // this clip. Its skeleton must equal the clip's.
+  std::shared_ptr<const PostureSpace> space;
+  bool IsValid(std::string* error) const;
+};
+
+// What a fit achieved (names as in `gaitspace fit --json`).
+struct GaitFitSummary {
+  int first_frame = 0, num_frames = 0, num_cycles = 0;  // the segment fitted
+  double period_s = 0, frequency_hz = 0, speed_mps = 0;
+  double variance_explained = 0;   // by the K principal components
+  double fit_r2 = 0;               // of the Fourier fit on the PC coefficients
+  double rms_angle_error_deg = 0;  // model vs data, every joint rotation (root included)
+  double rms_position_error_m = 0;  // model vs data, every body joint, canonical frame
+  double compression_ratio = 0;     // clip channel values / model numbers
+  double left_heel_strike_phase = 0;  // of the unaligned fit (the shift applied)
+  FourierFitSummary fourier;
+  std::string BriefReport() const;
+};
+
+Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& options,
+                            GaitFitSummary* summary = nullptr);
+
+}  // namespace gaitspace::gait

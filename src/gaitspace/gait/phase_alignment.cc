@@ -1,0 +1,86 @@
+#include "gaitspace/gait/phase_alignment.h"
+
+#include <cmath>
+
+#include "gaitspace/gait/gait_sampling.h"
+#include "gaitspace/motion/body_measures.h"
+#include "gaitspace/motion/forward_kinematics.h"
+
+namespace gaitspace::gait {
+
+namespace {
+
+constexpr int kSamples = 200;
+
+// Phase of the heel strike of one ankle from its forward positions x[i] at phases i / kSamples
+// (x[kSamples] = x[0] + stride length).
+Expected<double> HeelStrike(const std::vector<double>& x, double stride_length) {
+  std::vector<double> u(kSamples);  // forward displacement per sample, in strides per stride
+  for (int i = 0; i < kSamples; ++i) {
+    const double next = i + 1 < kSamples ? x[static_cast<size_t>(i + 1)] : x[0] + stride_length;
+    u[static_cast<size_t>(i)] = (next - x[static_cast<size_t>(i)]) * kSamples / stride_length;
+  }
+  // u is 1 on average; stance is u ~ 0, swing u ~ 2-3. Threshold at half the mean.
+  int best = -1, best_run = 0;
+  for (int i = 0; i < kSamples; ++i) {
+    const double a = u[static_cast<size_t>(i)], b = u[static_cast<size_t>((i + 1) % kSamples)];
+    if (!(a >= 0.5 && b < 0.5)) continue;
+    int run = 0;
+    while (run < kSamples && u[static_cast<size_t>((i + 1 + run) % kSamples)] < 0.5) ++run;
+    if (run > best_run) {
+      best_run = run;
+      best = i;
+    }
+  }
+  if (best < 0) return Error{"an ankle never slows below half the walking speed: no heel strike found"};
+  const double a = u[static_cast<size_t>(best)], b = u[static_cast<size_t>((best + 1) % kSamples)];
+  // u[i] is the speed over [i, i+1], centred at i + 1/2; interpolate the crossing.
+  const double frac = (a - 0.5) / (a - b);
+  const double phase = (best + 0.5 + frac) / kSamples;
+  return phase - std::floor(phase);
+}
+
+}  // namespace
+
+Expected<HeelStrikes> FindHeelStrikes(const PostureSeries& series, const PostureSpace& space) {
+  if (!(series.stride_length_m() > 0.0)) return Error{"phase alignment needs a forward walking speed"};
+  GaitSamplingOptions so;
+  so.cycles = 1;
+  so.fps = kSamples * series.frequency_hz;
+  Expected<motion::Motion> m = SampleGait(series, space, so);
+  if (!m) return std::move(m).take_error();
+  if (m->clip.num_frames != kSamples) return Error{"phase alignment: sampling failed"};
+  const motion::BodyMeasures body = motion::MeasureBody({m->skeleton, m->clip}, m->X_WS(), kSamples);
+  if (body.feet.size() != 2) return Error{"phase alignment: no two feet found in the skeleton"};
+
+  std::vector<Eigen::Matrix3Xd> p(kSamples);
+  for (int i = 0; i < kSamples; ++i) motion::ComputeWorldPositions(m->skeleton, m->clip.frame(i), m->X_WS(), &p[static_cast<size_t>(i)]);
+  auto mean = [&](int joint, int axis) {
+    double s = 0;
+    for (const Eigen::Matrix3Xd& q : p) s += q(axis, joint);
+    return s / kSamples;
+  };
+  int ankles[2];
+  for (int k = 0; k < 2; ++k) {
+    int j = body.feet[static_cast<size_t>(k)];
+    while (m->skeleton.joint(j).parent >= 0 && mean(j, 2) - body.floor_height < 0.025 * body.standing_height) {
+      j = m->skeleton.joint(j).parent;
+    }
+    ankles[k] = j;
+  }
+  const bool first_is_left = mean(body.feet[0], 1) > mean(body.feet[1], 1);
+  HeelStrikes out;
+  out.left_ankle = first_is_left ? ankles[0] : ankles[1];
+  out.right_ankle = first_is_left ? ankles[1] : ankles[0];
+  for (int side = 0; side < 2; ++side) {
+    const int ankle = side == 0 ? out.left_ankle : out.right_ankle;
+    std::vector<double> x(kSamples);
+    for (int i = 0; i < kSamples; ++i) x[static_cast<size_t>(i)] = p[static_cast<size_t>(i)](0, ankle);
+    Expected<double> phase = HeelStrike(x, series.stride_length_m());
+    if (!phase) return std::move(phase).take_error();
+    (side == 0 ? out.left_phase : out.right_phase) = *phase;
+  }
+  return out;
+}
+
+}  // namespace gaitspace::gait
