@@ -5,3 +5,7 @@ target_link_libraries(bvh_parse_bench PRIVATE gaitspace_motion benchmark::benchm
 target_compile_definitions(bvh_parse_bench PRIVATE
   GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
 gaitspace_target_defaults(bvh_parse_bench)
+
+add_executable(fourier_fit_bench fourier_fit_bench.cc)
+target_link_libraries(fourier_fit_bench PRIVATE gaitspace_gait benchmark::benchmark)
+gaitspace_target_defaults(fourier_fit_bench)

@@ -1,8 +1,10 @@
 add_executable(gaitspace
   main.cc
+  blend.cc
   cli_util.cc
   convert.cc
   demo.cc
+  fit.cc
   info.cc
   synth.cc
 )

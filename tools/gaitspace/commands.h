@@ -15,5 +15,7 @@ void RegisterInfo(CLI::App& app, Runner* run);
 void RegisterConvert(CLI::App& app, Runner* run);
 void RegisterSynth(CLI::App& app, Runner* run);
 void RegisterDemo(CLI::App& app, Runner* run);
+void RegisterFit(CLI::App& app, Runner* run);
+void RegisterBlend(CLI::App& app, Runner* run);
 
 }  // namespace gaitspace::cli

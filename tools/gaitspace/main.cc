@@ -12,6 +12,8 @@ int main(int argc, char** argv) {
   gaitspace::cli::RegisterInfo(app, &run);
   gaitspace::cli::RegisterConvert(app, &run);
   gaitspace::cli::RegisterSynth(app, &run);
+  gaitspace::cli::RegisterFit(app, &run);
+  gaitspace::cli::RegisterBlend(app, &run);
   gaitspace::cli::RegisterDemo(app, &run);
   try {
     app.parse(argc, argv);

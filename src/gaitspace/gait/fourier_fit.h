@@ -23,10 +23,10 @@
 //     around it, and the best local minimum near it is always a candidate start.
 //  2. Multi-start. The num_starts lowest local minima of J (plus the one near initial_period_s)
 //     are refined by a parabola through three grid points and a direct linear solve, then by
-//     Ceres (Levenberg-Marquardt, DENSE_NORMAL_CHOLESKY, analytic Jacobian; about 3x faster
-//     than DENSE_QR here, and well conditioned: Jacobi scaling, centred time, data scaled to
-//     unit peak) on all parameters: w (bounded to
-//     the scanned range) and, per (k, h), the Cartesian pair (alpha, beta) = (a cos f, a sin f).
+//     Ceres (Levenberg-Marquardt, analytic Jacobian, DENSE_NORMAL_CHOLESKY: cheaper than
+//     DENSE_QR for these tall, narrow Jacobians and well conditioned here thanks to Jacobi
+//     scaling, centred time and data scaled to unit peak) on all parameters: w (bounded to the
+//     scanned range) and, per (k, h), the Cartesian pair (alpha, beta) = (a cos f, a sin f).
 //     The Cartesian pair is the same model as (amplitude, phase) but without the singularity at
 //     a = 0 (a harmonic absent from the data); the time origin is the series midpoint, which
 //     decorrelates w from the phases. Starts are refined in order of their projected cost; a

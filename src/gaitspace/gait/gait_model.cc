@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace gaitspace::gait {
 
@@ -26,6 +27,26 @@ PostureSeries GaitModel::Series() const {
     }
   }
   return s;
+}
+
+GaitModel GaitModel::FromSeries(std::string name, std::shared_ptr<const PostureSpace> space,
+                                const PostureSeries& series) {
+  GaitModel m;
+  m.name = std::move(name);
+  m.space = std::move(space);
+  m.frequency_hz = series.frequency_hz;
+  m.speed_mps = series.speed_mps;
+  m.mean = series.constant;
+  for (int h = 0; h < series.harmonics(); ++h) {
+    for (int part = 0; part < 2; ++part) {
+      const Eigen::VectorXd& column = part == 0 ? series.sine.col(h) : series.cosine.col(h);
+      const double norm = column.norm();
+      if (norm == 0.0) continue;
+      // sin(x + 0) for the sine column, sin(x + pi/2) = cos x for the cosine column.
+      m.components.push_back({column / norm, {h + 1}, {norm}, {part == 0 ? 0.0 : std::numbers::pi / 2}});
+    }
+  }
+  return m;
 }
 
 }  // namespace gaitspace::gait

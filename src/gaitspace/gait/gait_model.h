@@ -37,6 +37,11 @@ struct GaitModel {
 
   // The model as one Fourier series over the phase (exact, no approximation).
   PostureSeries Series() const;
+
+  // A model that evaluates exactly like `series` (a blend, say): one component per non-zero
+  // sine or cosine column, with phase 0 or pi/2. Its directions are unit but not orthogonal.
+  static GaitModel FromSeries(std::string name, std::shared_ptr<const PostureSpace> space,
+                              const PostureSeries& series);
 };
 
 }  // namespace gaitspace::gait

@@ -73,6 +73,20 @@ Eigen::Matrix3d MeanRotation(const std::vector<Eigen::Matrix3d>& rotations) {
   return svd.matrixU() * D * svd.matrixV().transpose();
 }
 
+namespace {
+
+// Joints strictly below the body root: their rotations are the posture.
+std::vector<bool> BelowBodyRoot(const motion::Skeleton& sk, int body_root) {
+  std::vector<bool> below(static_cast<size_t>(sk.num_joints()), false);
+  for (int i = body_root + 1; i < sk.num_joints(); ++i) {
+    const int p = sk.joint(i).parent;
+    below[static_cast<size_t>(i)] = p == body_root || (p >= 0 && below[static_cast<size_t>(p)]);
+  }
+  return below;
+}
+
+}  // namespace
+
 Expected<PostureSpace> PostureSpace::Create(const motion::Motion& motion, int body_root, const CanonicalFrame& frame,
                                             int first_frame, int num_frames) {
   const motion::Skeleton& sk = motion.skeleton;
@@ -83,39 +97,67 @@ Expected<PostureSpace> PostureSpace::Create(const motion::Motion& motion, int bo
     return Error{"posture space: frames " + std::to_string(first_frame) + "+" + std::to_string(num_frames) +
                  " are outside the clip"};
   }
-  const JointChannels root = Classify(sk.joint(body_root));
-  if (root.num_rotations != 3 || root.num_positions != 3) {
-    return Error{"body root '" + sk.joint(body_root).name + "' needs 3 position and 3 rotation channels"};
-  }
-
-  PostureSpace s;
-  s.skeleton_ = sk;
-  s.source_ = motion.source;
-  s.body_root_ = body_root;
   const int n = sk.num_joints();
   const int nch = sk.num_channels();
-  s.reference_.assign(static_cast<size_t>(n), Eigen::Matrix3d::Identity());
-  s.in_posture_.assign(static_cast<size_t>(nch), false);
-  s.static_values_.assign(static_cast<size_t>(nch), 0.0);
 
-  // Which joints are below the body root (their rotations are the posture).
-  std::vector<bool> below(static_cast<size_t>(n), false);
-  for (int i = body_root + 1; i < n; ++i) {
-    const int p = sk.joint(i).parent;
-    below[static_cast<size_t>(i)] = p == body_root || (p >= 0 && below[static_cast<size_t>(p)]);
-  }
-
-  // Static values: channel means (angles unwrapped first).
+  // Static values: channel means over the frames (angles unwrapped first).
+  std::vector<double> static_values(static_cast<size_t>(nch), 0.0);
+  std::vector<double> v(static_cast<size_t>(num_frames));
   for (int c = 0; c < nch; ++c) {
-    std::vector<double> v(static_cast<size_t>(num_frames));
     for (int f = 0; f < num_frames; ++f) v[static_cast<size_t>(f)] = motion.clip.at(first_frame + f, c);
     motion::UnwrapAngles(v.data(), num_frames, 1);
     double sum = 0.0;
     for (double x : v) sum += x;
-    s.static_values_[static_cast<size_t>(c)] = sum / num_frames;
+    static_values[static_cast<size_t>(c)] = sum / num_frames;
   }
 
-  // Blocks and reference rotations.
+  // Reference rotations: the body root's orientation in the canonical frame and every other
+  // three-rotation joint's local rotation, averaged over the frames.
+  const std::vector<bool> below = BelowBodyRoot(sk, body_root);
+  std::vector<std::vector<Eigen::Matrix3d>> samples(static_cast<size_t>(n));
+  std::vector<Eigen::Isometry3d> X_WJ;
+  const Eigen::Isometry3d X_CW = frame.X_CW();
+  for (int f = first_frame; f < first_frame + num_frames; ++f) {
+    motion::ComputeWorldTransforms(sk, motion.clip.frame(f), motion.X_WS(), &X_WJ);
+    samples[static_cast<size_t>(body_root)].push_back((X_CW * X_WJ[static_cast<size_t>(body_root)]).linear());
+    for (int i = 0; i < n; ++i) {
+      if (below[static_cast<size_t>(i)] && !sk.joint(i).end_site && Classify(sk.joint(i)).num_rotations == 3) {
+        samples[static_cast<size_t>(i)].push_back(motion::LocalTransform(sk.joint(i), motion.clip.frame(f)).linear());
+      }
+    }
+  }
+  std::vector<Eigen::Matrix3d> references(static_cast<size_t>(n), Eigen::Matrix3d::Identity());
+  for (int i = 0; i < n; ++i) {
+    if (!samples[static_cast<size_t>(i)].empty()) references[static_cast<size_t>(i)] = MeanRotation(samples[static_cast<size_t>(i)]);
+  }
+  return FromParts(sk, motion.source, body_root, std::move(references), std::move(static_values));
+}
+
+Expected<PostureSpace> PostureSpace::FromParts(const motion::Skeleton& sk, const motion::Conventions& source,
+                                               int body_root, std::vector<Eigen::Matrix3d> references,
+                                               std::vector<double> static_values) {
+  const int n = sk.num_joints();
+  const int nch = sk.num_channels();
+  if (body_root < 0 || body_root >= n || sk.joint(body_root).end_site) return Error{"posture space: no body root joint"};
+  if (static_cast<int>(references.size()) != n) return Error{"posture space: references need one rotation per joint"};
+  if (static_cast<int>(static_values.size()) != nch) return Error{"posture space: static values need one per channel"};
+  for (const Eigen::Matrix3d& R : references) {
+    if (!R.allFinite() || !(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0) {
+      return Error{"posture space: a reference is not a rotation"};
+    }
+  }
+  const JointChannels root = Classify(sk.joint(body_root));
+  if (root.num_rotations != 3 || root.num_positions != 3) {
+    return Error{"body root '" + sk.joint(body_root).name + "' needs 3 position and 3 rotation channels"};
+  }
+  PostureSpace s;
+  s.skeleton_ = sk;
+  s.source_ = source;
+  s.body_root_ = body_root;
+  s.reference_ = std::move(references);
+  s.static_values_ = std::move(static_values);
+  s.in_posture_.assign(static_cast<size_t>(nch), false);
+
   int column = 0;
   s.blocks_.push_back({PostureBlock::Kind::kRootPosition, body_root, column, -1});
   column += 3;
@@ -125,24 +167,11 @@ Expected<PostureSpace> PostureSpace::Create(const motion::Motion& motion, int bo
     s.in_posture_[static_cast<size_t>(root.rotation_columns[c])] = true;
     s.in_posture_[static_cast<size_t>(root.position_columns[c])] = true;
   }
-  std::vector<Eigen::Isometry3d> X_WJ;
-  const Eigen::Isometry3d X_CW = frame.X_CW();
-  std::vector<std::vector<Eigen::Matrix3d>> samples(static_cast<size_t>(n));
-  for (int f = first_frame; f < first_frame + num_frames; ++f) {
-    motion::ComputeWorldTransforms(sk, motion.clip.frame(f), motion.X_WS(), &X_WJ);
-    samples[static_cast<size_t>(body_root)].push_back((X_CW * X_WJ[static_cast<size_t>(body_root)]).linear());
-    for (int i = 0; i < n; ++i) {
-      if (below[static_cast<size_t>(i)] && Classify(sk.joint(i)).num_rotations == 3) {
-        samples[static_cast<size_t>(i)].push_back(motion::LocalTransform(sk.joint(i), motion.clip.frame(f)).linear());
-      }
-    }
-  }
-  s.reference_[static_cast<size_t>(body_root)] = MeanRotation(samples[static_cast<size_t>(body_root)]);
+  const std::vector<bool> below = BelowBodyRoot(sk, body_root);
   for (int i = 0; i < n; ++i) {
     if (!below[static_cast<size_t>(i)] || sk.joint(i).end_site) continue;
     const JointChannels jc = Classify(sk.joint(i));
     if (jc.num_rotations == 3) {
-      s.reference_[static_cast<size_t>(i)] = MeanRotation(samples[static_cast<size_t>(i)]);
       s.blocks_.push_back({PostureBlock::Kind::kJointRotation, i, column, -1});
       column += 3;
       for (int c = 0; c < 3; ++c) s.in_posture_[static_cast<size_t>(jc.rotation_columns[c])] = true;

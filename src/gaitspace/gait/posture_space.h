@@ -50,7 +50,14 @@ class PostureSpace {
   static Expected<PostureSpace> Create(const motion::Motion& motion, int body_root, const CanonicalFrame& frame,
                                        int first_frame, int num_frames);
 
+  // Rebuilds a space from its stored parts (gait-set files): the layout follows from the
+  // skeleton and body root. references: (num_joints) rotations; static_values: (num_channels).
+  static Expected<PostureSpace> FromParts(const motion::Skeleton& skeleton, const motion::Conventions& source,
+                                          int body_root, std::vector<Eigen::Matrix3d> references,
+                                          std::vector<double> static_values);
+
   int dimension() const { return dimension_; }
+  const std::vector<double>& static_values() const { return static_values_; }
   int body_root() const { return body_root_; }
   const std::vector<PostureBlock>& blocks() const { return blocks_; }
   const motion::Skeleton& skeleton() const { return skeleton_; }

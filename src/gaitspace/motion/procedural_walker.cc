@@ -196,15 +196,17 @@ FootPlan PlanSwing(const FootTiming& ft, const FootPlan& off, const FootPlan& on
   return p;
 }
 
-// Height of the lowest sole point above the ankle's height (m), for a foot with this pitch
-// and toe bend (the toe-out yaw does not change heights).
-double LowestSole(const WalkerDimensions& body, const FootPivots& pivot, double pitch, double toe_bend) {
+// Height of the lowest sole point relative to the ankle (m) for a foot with this pitch and toe
+// bend (the toe-out yaw does not change heights). y' = y cos a - z sin a is the height of
+// (y, z) in a frame pitched by a.
+double LowestSole(const std::array<WalkerSolePoint, 4>& soles, const Eigen::Vector3d& toe_joint, double pitch,
+                  double toe_bend) {
+  auto height = [](const Eigen::Vector3d& p, double a) { return p.y() * std::cos(a) - p.z() * std::sin(a); };
   double lowest = std::numeric_limits<double>::infinity();
-  for (const WalkerSolePoint& sole : WalkerSolePoints(body)) {
-    const double y = sole.segment == FootSegment::kFoot
-                         ? (Rx(pitch) * sole.position).y()
-                         : (Rx(pitch) * pivot.toe_joint + Rx(pitch + toe_bend) * sole.position).y();
-    lowest = std::min(lowest, y);
+  for (const WalkerSolePoint& sole : soles) {
+    lowest = std::min(lowest, sole.segment == FootSegment::kFoot
+                                  ? height(sole.position, pitch)
+                                  : height(toe_joint, pitch) + height(sole.position, pitch + toe_bend));
   }
   return lowest;
 }
@@ -235,14 +237,15 @@ FootTiming MakeFootTiming(const WalkOptions& o) {
   // over the swing; heights depend on neither the side nor the stride).
   ft.lift = 0.0;
   const WalkerFoot foot = MakeWalkerFoot(o.body);
-  const FootPivots pivot = MakeFootPivots(foot);
+  const Eigen::Vector3d toe_joint = MakeFootPivots(foot).toe_joint;
+  const std::array<WalkerSolePoint, 4> soles = WalkerSolePoints(o.body);
   const FootPlan off = PlanStance(o, foot, ft, Side::kRight, 0, ft.toe_off);
   const FootPlan on = PlanStance(o, foot, ft, Side::kRight, 1, 0.0);
   double extra = 0.0;
   for (int n = 1; n < kSwingSamples; ++n) {
     const double u = static_cast<double>(n) / kSwingSamples, sn = std::sin(kPi * u);
     const FootPlan p = PlanSwing(ft, off, on, u);
-    const double low = p.ankle.y() + LowestSole(o.body, pivot, p.pitch, p.toe_bend) + s.knee_lift_m * sn * sn;
+    const double low = p.ankle.y() + LowestSole(soles, toe_joint, p.pitch, p.toe_bend) + s.knee_lift_m * sn * sn;
     if (low < 0) extra = std::max(extra, -low / (sn * sn));
   }
   ft.lift = s.knee_lift_m + extra;
@@ -539,7 +542,9 @@ FootPhase FootPhaseAt(const WalkStyle& style, Side side, double t) {
 }
 
 Eigen::Vector3d PlannedAnkle(const WalkOptions& options, Side side, double t) {
-  return PlanFoot(options, MakeFootTiming(options), side, t).ankle;
+  // The lift (the costlier part of the timing) only matters in swing.
+  const bool stance = FootInStance(options.style, side, t);
+  return PlanFoot(options, stance ? MakeFootTiming(options.style) : MakeFootTiming(options), side, t).ankle;
 }
 
 std::vector<SoleContact> PlannedContacts(const WalkOptions& options, Side side, double t) {

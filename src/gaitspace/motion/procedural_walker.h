@@ -12,19 +12,21 @@
 //    z = v (kT + 0.44 duty T) (the hips pass over it 44% into the stance),
 //    x = -step_width / 2 (left: half a stride later, x = +step_width / 2), toes turned out by
 //    toe_out. Heel rocker (the first 16% of the stance, ~10% of the stride): the foot lands
-//    toe up by heel_strike on its heel point and rolls down to flat about it. Foot flat until
-//    heel-off (heel_off_fraction of the stance). Forefoot rocker from heel-off to toe-off: the
-//    heel rises as the foot rolls about the toe joint (on the sole line under the ball) up to
+//    toe up by heel_strike on its heel point and rolls down about it to flat. Ankle rocker:
+//    the foot stays flat while the leg rolls over the ankle, until heel-off
+//    (heel_off_fraction of the stance). Forefoot rocker, from heel-off to toe-off: the heel
+//    rises as the foot rolls about the toe joint (on the sole line under the ball) up to
 //    toe_off, while the toes (ToeBase) stay flat and fixed on the floor, so the ToeBase joint
-//    bends by minus the foot's pitch. Every pivot stays exactly where it is; a sole point
-//    rolling onto or off the floor about a pivot at distance r moves h^2 / 2r horizontally
-//    while h above it (at most 2.6 um below 1 mm at 1.75 m stature), no more (PlannedContacts).
-//    The foot lands and leaves the floor rolling (pitch rates capped at 8 rad/s).
+//    bends by minus the foot's pitch. The pivots (PlannedContacts) stay exactly where they
+//    are; a sole point rolling onto or off the floor about a pivot r away moves horizontally
+//    only by h^2 / 2r while h above the floor (< 2.6 um while under 1 mm, at 1.75 m stature).
+//    The foot lands and leaves the floor still rotating (pitch rates capped at 8 rad/s).
 //  - Swing: the ankle and the foot pitch follow cubic Hermite curves from the toe-off pose and
-//    velocity to the heel-strike ones, so the foot lands exactly on the planned heel point.
-//    The ankle is lifted by knee_lift sin^2(pi u) on top (u: 0 at toe-off, 1 at heel strike),
-//    raised automatically if a sole point would otherwise dip below the floor; the foot pitches
-//    up to 25 deg more toe down in mid-swing, following the shank; the toes straighten.
+//    velocity to the heel-strike ones (positions and velocities are continuous throughout),
+//    so the heel lands exactly on its planned point. The ankle is lifted by
+//    knee_lift sin^2(pi u) on top (u: 0 at toe-off, 1 at heel strike), raised automatically
+//    if a sole point would otherwise dip below the floor; the foot pitches up to 25 deg more
+//    toe down in mid-swing, following the shank; the toes straighten by heel strike.
 //  - Pelvis (Hips): z = v t exactly; sway toward the stance foot, bounce (highest 43% into each
 //    stance, lowest in double support), yaw, roll and a constant forward tilt. Its base height
 //    h0 is the highest at which no leg ever reaches beyond 99% of thigh + shank
@@ -55,7 +57,7 @@ enum class Side { kLeft, kRight };
 // Where a foot is in its gait cycle (Perry's rockers).
 enum class FootPhase {
   kHeelRocker,      // from heel strike: the foot rolls down about the heel to flat
-  kFootFlat,        // the foot is flat on the floor
+  kFootFlat,        // the foot is flat on the floor (ankle rocker)
   kForefootRocker,  // from heel-off: the heel rises about the toe joint, the toes stay flat
   kSwing,           // from toe-off to the next heel strike
 };

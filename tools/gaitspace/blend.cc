@@ -1,0 +1,66 @@
+// gaitspace blend SET.json --weights NAME=W,...: blend or extrapolate gaits; write the blend as
+// a gait set and/or as BVH.
+#include <cstdio>
+#include <memory>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_sampling.h"
+#include "gaitspace/gait/gait_set.h"
+
+namespace gaitspace::cli {
+
+namespace {
+
+struct BlendArgs {
+  std::string set;
+  std::string weights;
+  std::string out_json;
+  std::string out_bvh;
+  std::string name = "blend";
+  int cycles = 4;
+  double fps = 30.0;
+};
+
+int RunBlend(const BlendArgs& args) {
+  Expected<gait::GaitSet> set = gait::ReadGaitSet(args.set);
+  if (!set) return Fail(set.error());
+  Expected<std::vector<gait::GaitWeight>> weights = gait::ParseWeights(args.weights);
+  if (!weights) return Fail(weights.error());
+  Expected<gait::PostureSeries> blend = gait::BlendGaits(*set, *weights);
+  if (!blend) return Fail(args.set + ": " + blend.error());
+  std::printf("blend: period %.3f s, speed %.3f m/s, stride length %.3f m\n", blend->period_s(), blend->speed_mps,
+              blend->stride_length_m());
+  if (!args.out_json.empty()) {
+    gait::GaitSet out;
+    if (Status st = out.Add(gait::GaitModel::FromSeries(args.name, set->space, *blend)); !st) return Fail(st.error());
+    if (Status st = gait::WriteGaitSet(args.out_json, out); !st) return Fail(st.error());
+  }
+  if (!args.out_bvh.empty()) {
+    gait::GaitSamplingOptions so;
+    so.cycles = args.cycles;
+    so.fps = args.fps;
+    Expected<motion::Motion> m = gait::SampleGait(*blend, *set->space, so);
+    if (!m) return Fail(m.error());
+    if (Status st = motion::WriteMotion(args.out_bvh, *m); !st) return Fail(st.error());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterBlend(CLI::App& app, Runner* run) {
+  auto a = std::make_shared<BlendArgs>();
+  CLI::App* sub = app.add_subcommand("blend", "Blend or extrapolate the gaits of a set: P = (1 - sum w) p_avg + sum w_i p_i");
+  sub->add_option("set", a->set, "Gait set JSON")->required();
+  sub->add_option("--weights", a->weights, "NAME=W,... (missing gaits weigh 0; sum > 1 or w < 0 extrapolates)")->required();
+  sub->add_option("-o,--output", a->out_json, "Write the blend as a one-gait set");
+  sub->add_option("--name", a->name, "Name of the blended gait in --output")->capture_default_str();
+  sub->add_option("--bvh", a->out_bvh, "Write the blend as BVH (source skeleton and conventions)");
+  sub->add_option("--cycles", a->cycles, "Strides in the BVH")->capture_default_str()->check(CLI::Range(1, 10000));
+  sub->add_option("--fps", a->fps, "Frames per second of the BVH")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  sub->callback([a, run] { *run = [a] { return RunBlend(*a); }; });
+}
+
+}  // namespace gaitspace::cli

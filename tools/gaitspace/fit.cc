@@ -1,0 +1,114 @@
+// gaitspace fit CLIP.bvh... -o SET.json: fit one gait model per clip into a gait set.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "gaitspace/gait/gait_fit.h"
+#include "gaitspace/gait/gait_set.h"
+
+namespace gaitspace::cli {
+
+namespace {
+
+struct FitArgs {
+  std::vector<std::string> clips;
+  std::vector<std::string> names;
+  std::string out;
+  std::string frames;
+  int pcs = 4;
+  int harmonics = 0;
+  bool json = false;
+  ConventionFlags conventions;
+};
+
+// "dataset-2_walk_normal_001.bvh" -> "normal": the file stem without a trailing _NNN take
+// number, then its last '_'-separated word.
+std::string DefaultName(const std::string& path) {
+  std::string stem = std::filesystem::path(path).stem().string();
+  const size_t last = stem.find_last_of('_');
+  if (last != std::string::npos && last + 1 < stem.size() &&
+      stem.find_first_not_of("0123456789", last + 1) == std::string::npos && last > 0) {
+    stem = stem.substr(0, last);
+  }
+  const size_t word = stem.find_last_of('_');
+  return word == std::string::npos ? stem : stem.substr(word + 1);
+}
+
+int RunFit(const FitArgs& args) {
+  if (!args.names.empty() && args.names.size() != args.clips.size()) {
+    return Fail("fit: give one --name per clip (" + std::to_string(args.clips.size()) + " clips, " +
+                std::to_string(args.names.size()) + " names)");
+  }
+  motion::ConventionOptions conv;
+  std::string error;
+  if (!args.conventions.ToOptions(&conv, &error)) return Fail(error);
+  gait::GaitFitOptions options;
+  options.num_components = args.pcs;
+  options.harmonics = args.harmonics;
+  if (!args.frames.empty()) {
+    int a = 0, b = 0;
+    char colon = 0;
+    if (std::sscanf(args.frames.c_str(), "%d%c%d", &a, &colon, &b) != 3 || colon != ':') {
+      return Fail("--frames: '" + args.frames + "' is not A:B");
+    }
+    options.segment.frames = std::make_pair(a, b);
+  }
+  if (!options.IsValid(&error)) return Fail(error);
+
+  gait::GaitSet set;
+  nlohmann::json report = nlohmann::json::array();
+  for (size_t i = 0; i < args.clips.size(); ++i) {
+    const std::string& path = args.clips[i];
+    Expected<motion::Motion> m = motion::ReadMotion(path, conv);
+    if (!m) return Fail(m.error());
+    options.name = args.names.empty() ? DefaultName(path) : args.names[i];
+    if (set.Find(options.name) >= 0) {
+      return Fail(path + ": gait name '" + options.name + "' is already taken by another clip (give --name)");
+    }
+    options.space = set.space;
+    gait::GaitFitSummary summary;
+    Expected<gait::GaitModel> model = gait::FitGait(*m, options, &summary);
+    if (!model) return Fail(path + ": " + model.error());
+    if (Status st = set.Add(std::move(model).value(), summary); !st) return Fail(path + ": " + st.error());
+    report.push_back({{"name", options.name},
+                      {"file", path},
+                      {"frames", {summary.first_frame, summary.first_frame + summary.num_frames}},
+                      {"cycles", summary.num_cycles},
+                      {"period_s", summary.period_s},
+                      {"frequency_hz", summary.frequency_hz},
+                      {"speed_mps", summary.speed_mps},
+                      {"variance_explained", summary.variance_explained},
+                      {"fit_r2", summary.fit_r2},
+                      {"rms_angle_error_deg", summary.rms_angle_error_deg},
+                      {"rms_position_error_m", summary.rms_position_error_m},
+                      {"compression_ratio", summary.compression_ratio}});
+    if (!args.json) std::printf("%-12s %s\n", options.name.c_str(), summary.BriefReport().c_str());
+  }
+  if (Status st = gait::WriteGaitSet(args.out, set); !st) return Fail(st.error());
+  if (args.json) std::cout << nlohmann::json{{"set", args.out}, {"gaits", report}}.dump(2) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void RegisterFit(CLI::App& app, Runner* run) {
+  auto a = std::make_shared<FitArgs>();
+  CLI::App* sub = app.add_subcommand("fit", "Fit a gait model (PCA + sines, Troje 2002) to each clip into a gait set");
+  sub->add_option("clips", a->clips, "BVH walk clips (one skeleton)")->required();
+  sub->add_option("-o,--output", a->out, "Gait set JSON to write")->required();
+  sub->add_option("--pcs", a->pcs, "Principal components K")->capture_default_str();
+  sub->add_option("--harmonics", a->harmonics, "0: the paper's sines (1,1,2,2); H: harmonics 1..H per component")
+      ->capture_default_str();
+  sub->add_option("--frames", a->frames, "Fit frames A:B instead of the detected steady segment");
+  sub->add_option("--name", a->names, "Gait names, one per clip (default: from the file name)");
+  sub->add_flag("--json", a->json, "Print the fit summaries as JSON");
+  a->conventions.Add(sub);
+  sub->callback([a, run] { *run = [a] { return RunFit(*a); }; });
+}
+
+}  // namespace gaitspace::cli
