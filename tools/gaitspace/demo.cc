@@ -1,6 +1,8 @@
-// gaitspace demo: the main job on the shipped default (the procedural walker). At this stage
-// it synthesises every preset style, writes it as BVH, reads it back and checks what the
-// library recovers (units, up axis, height, stride period) against the known ground truth.
+// gaitspace demo: the main job on the shipped default (the procedural walker's styles):
+//  1. synthesise every preset walk, write it as BVH and read it back; check that the stride
+//     period the library estimates matches the walker's ground truth;
+//  2. fit a gait model to each walk into one gait set;
+//  3. blend and extrapolate a few weight sets and write each blend as BVH.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +10,10 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_fit.h"
+#include "gaitspace/gait/gait_sampling.h"
+#include "gaitspace/gait/gait_set.h"
 #include "gaitspace/gait/stride_period.h"
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/motion.h"
@@ -25,9 +31,11 @@ int RunDemo(const DemoArgs& args) {
   std::error_code ec;
   std::filesystem::create_directories(args.out_dir, ec);
   if (ec) return Fail(args.out_dir + ": cannot create directory: " + ec.message());
-  std::printf("gaitspace demo: procedural walks -> BVH -> read back (files in %s)\n\n", args.out_dir.c_str());
-  std::printf("%-10s %8s %8s %8s %10s %10s %7s\n", "style", "speed", "period", "est.", "period err", "height", "units");
+  std::printf("gaitspace demo (files in %s)\n\n1. procedural walks -> BVH -> read back\n", args.out_dir.c_str());
+  std::printf("%-8s %8s %8s %8s %10s %8s %7s\n", "style", "speed", "period", "est.", "period err", "height", "units");
   int failures = 0;
+  gait::GaitSet set;
+  std::vector<std::pair<std::string, gait::GaitFitSummary>> fits;
   for (const std::string& name : motion::WalkStyleNames()) {
     motion::WalkOptions options;
     options.style = *motion::WalkStyleByName(name);
@@ -42,12 +50,53 @@ int RunDemo(const DemoArgs& args) {
     const motion::BodyMeasures body = motion::MeasureBody({back->skeleton, back->clip}, back->X_WS());
     const double err = est ? std::abs(est->period_s - truth) / truth : NAN;
     if (!est || err > 0.01) ++failures;
-    std::printf("%-10s %6.2f/s %7.3fs %7.3fs %9.2f%% %9.2fm %4s/%s\n", name.c_str(), options.style.speed_mps, truth,
+    std::printf("%-8s %6.2f/s %7.3fs %7.3fs %9.2f%% %7.2fm %4s/%s\n", name.c_str(), options.style.speed_mps, truth,
                 est ? est->period_s : NAN, 100.0 * err, body.standing_height,
                 std::string(motion::LengthUnitName(back->source.unit)).c_str(),
                 std::string(motion::UpAxisName(back->source.up)).c_str());
+
+    gait::GaitFitOptions fo;
+    fo.name = name;
+    fo.space = set.space;
+    gait::GaitFitSummary summary;
+    Expected<gait::GaitModel> model = gait::FitGait(*back, fo, &summary);
+    if (!model) return Fail(path + ": " + model.error());
+    if (Status st = set.Add(std::move(model).value(), summary); !st) return Fail(st.error());
+    fits.emplace_back(name, summary);
   }
-  std::printf("\n%s\n", failures == 0 ? "all stride periods recovered within 1%" : "some stride periods were missed");
+
+  const std::string set_path = args.out_dir + "/walks.json";
+  if (Status st = gait::WriteGaitSet(set_path, set); !st) return Fail(st.error());
+  std::printf("\n2. gait models (paper form: 4 PCs, sines 1,1,2,2) -> %s\n", set_path.c_str());
+  for (const auto& [name, s] : fits) std::printf("%-8s %s\n", name.c_str(), s.BriefReport().c_str());
+
+  std::printf("\n3. blends and extrapolations -> BVH\n");
+  const std::vector<std::pair<std::string, std::string>> blends = {
+      {"average", ""},
+      {"normal_tired", "normal=0.5,tired=0.5"},
+      {"brisk_proud", "brisk=0.5,proud=0.5"},
+      {"proud_x1.5", "proud=1.5"},
+      {"tired_x2", "tired=2"},
+      {"anti_tired", "normal=1.5,tired=-0.5"},
+  };
+  std::printf("%-13s %-24s %8s %8s %8s\n", "blend", "weights", "period", "speed", "stride");
+  for (const auto& [label, text] : blends) {
+    Expected<gait::PostureSeries> blend = text.empty() ? gait::BlendGaits(set, std::vector<double>(set.gaits.size(), 0.0))
+                                                       : [&]() -> Expected<gait::PostureSeries> {
+      Expected<std::vector<gait::GaitWeight>> w = gait::ParseWeights(text);
+      if (!w) return std::move(w).take_error();
+      return gait::BlendGaits(set, *w);
+    }();
+    if (!blend) return Fail(label + ": " + blend.error());
+    Expected<motion::Motion> m = gait::SampleGait(*blend, *set.space, {});
+    if (!m) return Fail(label + ": " + m.error());
+    const std::string path = args.out_dir + "/blend_" + label + ".bvh";
+    if (Status st = motion::WriteMotion(path, *m); !st) return Fail(st.error());
+    std::printf("%-13s %-24s %7.3fs %6.2f/s %7.2fm\n", label.c_str(), text.empty() ? "(all 0)" : text.c_str(),
+                blend->period_s(), blend->speed_mps, blend->stride_length_m());
+  }
+  std::printf("\n%s\n", failures == 0 ? "demo ok: every stride period recovered within 1%"
+                                      : "demo FAILED: some stride periods were missed");
   return failures == 0 ? kExitOk : 1;
 }
 
@@ -55,7 +104,7 @@ int RunDemo(const DemoArgs& args) {
 
 void RegisterDemo(CLI::App& app, Runner* run) {
   auto args = std::make_shared<DemoArgs>();
-  CLI::App* sub = app.add_subcommand("demo", "Run the main job on the shipped default walks");
+  CLI::App* sub = app.add_subcommand("demo", "Run the main job on the shipped default walks: synthesise, fit, blend");
   sub->add_option("-o,--out-dir", args->out_dir, "Folder for the demo's output")->capture_default_str();
   sub->callback([args, run] { *run = [args] { return RunDemo(*args); }; });
 }

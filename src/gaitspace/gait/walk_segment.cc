@@ -98,7 +98,9 @@ Expected<WalkSegment> FindWalkSegment(const motion::Motion& motion, int body_roo
   }
 
   const int available = hi - lo;
-  const int cycles = static_cast<int>(std::floor((available - 1) / frames_per_cycle + 1e-9));
+  // Whole strides that fit, allowing half a frame of rounding (a clip of N strides sampled at
+  // round(N T fps) + 1 frames holds N strides).
+  const int cycles = static_cast<int>(std::floor((available - 0.5) / frames_per_cycle + 1e-9));
   if (cycles < options.min_cycles) {
     return Error{"only " + std::to_string(std::max(0, cycles)) + " whole stride(s) of " + std::to_string(period_s) +
                  " s in frames " + std::to_string(lo) + "-" + std::to_string(hi - 1) + " (need " +
