@@ -98,5 +98,30 @@ check "synth unknown style" 2 "$bin" synth --style moonwalk -o "$tmp/x.bvh"
 check "synth bad speed" 2 "$bin" synth --speed -3 -o "$tmp/x.bvh"
 check "synth without -o" 2 "$bin" synth
 
+# fit and blend.
+for sub in fit blend; do check "$sub --help" 0 "$bin" "$sub" --help; done
+check "fit two styles" 0 "$bin" fit "$clips/dataset-2_walk_normal_001.bvh" "$clips/dataset-2_walk_elderly_001.bvh" -o "$tmp/set.json" --json
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); g=d["gaits"]; assert [x["name"] for x in g]==["normal","elderly"]; assert all(0.9<x["period_s"]<1.3 and x["variance_explained"]>0.8 and x["fit_r2"]>0.3 and x["compression_ratio"]>10 and x["rms_angle_error_deg"]<12 and x["rms_position_error_m"]<0.2 and x["speed_mps"]>0.5 and x["frequency_hz"]>0.7 for x in g), g' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL fit --json fields"; cat "$tmp/out"; fi
+check "blend to bvh" 0 "$bin" blend "$tmp/set.json" --weights normal=0.5,elderly=0.5 --bvh "$tmp/blend.bvh" --cycles 3 --fps 30 -o "$tmp/blend.json"
+check "info blend bvh" 0 "$bin" info --json "$tmp/blend.bvh"
+check "blend of the blend set" 0 "$bin" blend "$tmp/blend.json" --weights blend=1
+check "extrapolate" 0 "$bin" blend "$tmp/set.json" --weights elderly=2.5 --bvh "$tmp/x.bvh"
+check "blend unknown gait" 2 "$bin" blend "$tmp/set.json" --weights tired=1
+one_line_error "unknown gait message" "unknown gait 'tired' \\(the set has: normal, elderly\\)"
+check "blend bad weight" 2 "$bin" blend "$tmp/set.json" --weights normal=abc
+check "blend not a set" 2 "$bin" blend "$good" --weights normal=1
+one_line_error "not a set message" "not valid JSON"
+head -c 6000 "$good" >"$tmp/short.bvh"
+sed -i '/^Frames:/,$d' "$tmp/short.bvh"
+printf 'Frames: 0\nFrame Time: 0.0333333\n' >>"$tmp/short.bvh"
+check "fit a clip without frames" 2 "$bin" fit "$tmp/short.bvh" -o "$tmp/none.json"
+one_line_error "no frames message" "short.bvh: stride period: no rotation channel moves"
+awk '/^Frames:/ {print "Frames:\t40"; next} {print} /^Frame Time:/ {n = NR} n && NR >= n + 40 {exit}' "$good" >"$tmp/40frames.bvh"
+check "fit a 1.3 s clip" 2 "$bin" fit "$tmp/40frames.bvh" -o "$tmp/none.json"
+one_line_error "short clip message" "40frames.bvh: stride period: clip of 40 frames is too short"
+check "fit same name twice" 2 "$bin" fit "$good" "$good" -o "$tmp/twice.json"
+check "fit synth walk" 0 "$bin" fit "$tmp/walk.bvh" -o "$tmp/walkset.json"
+
 echo "$passed passed, $failed failed"
 [[ $failed == 0 ]]
