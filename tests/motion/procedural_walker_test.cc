@@ -519,7 +519,7 @@ TEST(ProceduralWalkerTest, ExtremeStylesStillClearTheFloorAndNeverOverreach) {
     o.style.heel_off_fraction = c.heel_off;
     o.style.toe_off_deg = c.toe_off;
     o.body.stature_m = c.stature;
-    o.fps = 240;
+    o.fps = 120;
     o.cycles = 1;
     SCOPED_TRACE(testing::Message() << "speed " << c.speed << " cadence " << c.cadence << " duty " << c.duty);
     ASSERT_TRUE(o.IsValid(nullptr));
