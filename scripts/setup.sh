@@ -21,4 +21,4 @@ if [[ "${GAITSPACE_SKIP_APT:-0}" != 1 ]]; then
 fi
 
 cmake --preset release >/dev/null
-cmake --build --preset release
+cmake --build --preset release -j "$(nproc)"
