@@ -9,3 +9,9 @@ gaitspace_target_defaults(bvh_parse_bench)
 add_executable(fourier_fit_bench fourier_fit_bench.cc)
 target_link_libraries(fourier_fit_bench PRIVATE gaitspace_gait benchmark::benchmark)
 gaitspace_target_defaults(fourier_fit_bench)
+
+add_executable(crowd_bench crowd_bench.cc)
+target_link_libraries(crowd_bench PRIVATE gaitspace_gait benchmark::benchmark)
+target_compile_definitions(crowd_bench PRIVATE
+  GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
+gaitspace_target_defaults(crowd_bench)

@@ -31,8 +31,18 @@ gaitspace_add_test(motion_test
   motion/skeleton_test.cc
 )
 gaitspace_add_test(gait_test
+  gait/crowd_pose_test.cc
+  gait/fourier_fit_test.cc
+  gait/gait_blend_test.cc
+  gait/gait_fit_test.cc
+  gait/gait_sampling_test.cc
+  gait/gait_set_test.cc
   gait/other_rigs_test.cc
+  gait/pca_test.cc
+  gait/phase_alignment_test.cc
+  gait/posture_space_test.cc
   gait/stride_period_test.cc
+  gait/walk_segment_test.cc
 )
 
 add_executable(make_test_rigs support/make_test_rigs.cc)

@@ -1,0 +1,502 @@
+#include "gaitspace/gait/crowd_pose.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstddef>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
+
+// One copy of the hot loop per feature level, chosen at load time (see crowd_pose.h).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define GAITSPACE_CROWD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define GAITSPACE_CROWD_CLONES
+#endif
+
+#if defined(__GNUC__) || defined(__clang__)
+#define GAITSPACE_INLINE inline __attribute__((always_inline))
+#else
+#define GAITSPACE_INLINE inline
+#endif
+
+namespace gaitspace::gait {
+
+namespace {
+
+constexpr int kL = CrowdPoseEvaluator::kBlockSize;
+
+// sin and cos on [-pi/4, pi/4], float (Cephes sinf/cosf; relative error ~1e-7).
+constexpr float kSin1 = -1.6666654611e-1f, kSin2 = 8.3321608736e-3f, kSin3 = -1.9515295891e-4f;
+constexpr float kCos1 = 4.166664568298827e-2f, kCos2 = -1.388731625493765e-3f, kCos3 = 2.443315711809948e-5f;
+
+// exp map, t = |v|^2: cos(|v|/2) = sum_k (-t/4)^k / (2k)!, sin(|v|/2)/|v| = 1/2 sum_k (-t/4)^k /
+// (2k+1)!, Taylor to k = 6 and k = 5: the first omitted terms are 6.4e-9 and 3.6e-9 at |v| = pi.
+constexpr double Factorial(int n) { return n <= 1 ? 1.0 : n * Factorial(n - 1); }
+constexpr double Power(double x, int n) { return n == 0 ? 1.0 : x * Power(x, n - 1); }
+constexpr float CosCoefficient(int k) { return static_cast<float>(Power(-0.25, k) / Factorial(2 * k)); }
+constexpr float SincCoefficient(int k) { return static_cast<float>(0.5 * Power(-0.25, k) / Factorial(2 * k + 1)); }
+constexpr float kExpC0 = CosCoefficient(0), kExpC1 = CosCoefficient(1), kExpC2 = CosCoefficient(2),
+                kExpC3 = CosCoefficient(3), kExpC4 = CosCoefficient(4), kExpC5 = CosCoefficient(5),
+                kExpC6 = CosCoefficient(6);
+constexpr float kExpS0 = SincCoefficient(0), kExpS1 = SincCoefficient(1), kExpS2 = SincCoefficient(2),
+                kExpS3 = SincCoefficient(3), kExpS4 = SincCoefficient(4), kExpS5 = SincCoefficient(5);
+constexpr float kPolynomialMaxT =
+    static_cast<float>(CrowdPoseEvaluator::kPolynomialMaxAngle * CrowdPoseEvaluator::kPolynomialMaxAngle);
+
+// Adding then subtracting 1.5 2^52 rounds a double with |x| < 2^51 to the nearest integer
+// (round-half-even), in SIMD and without an int conversion.
+constexpr double kRoundMagic = 6755399441055744.0;
+constexpr double kRoundLimit = 2251799813685248.0;  // 2^51
+
+struct KernelArgs {
+  const float* blocks = nullptr;  // (num_blocks x rows_per_block x kL)
+  int rows_per_block = 0;         // dimension * terms
+  int harmonics = 0;
+  const double* stride_m = nullptr;  // (num_blocks * kL)
+  const double* phases = nullptr;    // (num_characters)
+  int num_characters = 0;
+  int num_blocks = 0;
+  int root_column = 0;
+  const int* rotation_columns = nullptr;  // (num_rotations)
+  const float* references = nullptr;      // (num_rotations x 4)
+  int num_rotations = 0;
+  const int* angle_columns = nullptr;  // (num_angles)
+  int num_angles = 0;
+  float* basis = nullptr;  // scratch: ((2 harmonics + 1) x kL)
+  float* rotations = nullptr;
+  float* root_positions = nullptr;
+  float* angles = nullptr;
+};
+
+// One posture coordinate for the kL lanes of a block: row points at its (terms x kL) floats.
+template <int kTerms>
+GAITSPACE_INLINE void EvaluateCoordinate(const float* __restrict row, const float* __restrict basis, int terms,
+                                         float* __restrict out) {
+  const int n = kTerms > 0 ? kTerms : terms;
+  for (int l = 0; l < kL; ++l) out[l] = row[l];
+  for (int t = 1; t < n; ++t) {
+    for (int l = 0; l < kL; ++l) out[l] += row[t * kL + l] * basis[t * kL + l];
+  }
+}
+
+// Poses of block b. kTerms = 2H + 1 when known at compile time, else 0.
+template <int kTerms>
+GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
+  const int terms = kTerms > 0 ? kTerms : 2 * a.harmonics + 1;
+  const int first = b * kL;
+  const int valid = std::min(kL, a.num_characters - first);
+  const float* __restrict block = a.blocks + static_cast<size_t>(b) * a.rows_per_block * kL;
+  float* __restrict basis = a.basis;
+
+  alignas(64) double phase[kL];
+  for (int l = 0; l < kL; ++l) phase[l] = 0.0;
+  for (int l = 0; l < valid; ++l) phase[l] = a.phases[first + l];
+
+  // Harmonic 1: the phase reduced exactly (in double) to x in [-pi/4, pi/4] and a quadrant q in
+  // {-2, ..., 2}, sin 2 pi phase = sin(x + q pi / 2). Two loops, each of one width of lanes.
+  alignas(64) float x_lanes[kL], q_lanes[kL];
+  for (int l = 0; l < kL; ++l) {
+    const double q4 = 4.0 * phase[l];
+    const double n = (q4 + kRoundMagic) - kRoundMagic;
+    const bool in_range = std::abs(q4) < kRoundLimit;
+    const double r = in_range ? q4 - n : q4 * 0.0;  // [-1/2, 1/2] quarter strides; NaN stays NaN
+    const double q = in_range ? n - 4.0 * ((0.25 * n + kRoundMagic) - kRoundMagic) : 0.0;
+    x_lanes[l] = static_cast<float>(r * (std::numbers::pi / 2));
+    q_lanes[l] = static_cast<float>(q);
+  }
+  for (int l = 0; l < kL; ++l) {
+    const float x = x_lanes[l], q = q_lanes[l];
+    const float x2 = x * x;
+    const float s = x + x * x2 * (kSin1 + x2 * (kSin2 + x2 * kSin3));
+    const float c = 1.0f - 0.5f * x2 + x2 * x2 * (kCos1 + x2 * (kCos2 + x2 * kCos3));
+    // q = 1: (c, -s); q = +-2: (-s, -c); q = -1: (-c, s). Bitwise | keeps the loop branch-free.
+    const bool swap = std::abs(q) == 1.0f;
+    const bool sin_negative = (q < 0.0f) | (q > 1.5f);
+    const bool cos_negative = (q > 0.5f) | (q < -1.5f);
+    const float s_swapped = swap ? c : s;
+    const float c_swapped = swap ? s : c;
+    basis[1 * kL + l] = sin_negative ? -s_swapped : s_swapped;
+    basis[2 * kL + l] = cos_negative ? -c_swapped : c_swapped;
+  }
+  // sin((h+1)x) = sin(hx) cos x + cos(hx) sin x, cos((h+1)x) = cos(hx) cos x - sin(hx) sin x.
+  for (int t = 3; t < terms; t += 2) {
+    for (int l = 0; l < kL; ++l) {
+      const float s1 = basis[1 * kL + l], c1 = basis[2 * kL + l];
+      const float sh = basis[(t - 2) * kL + l], ch = basis[(t - 1) * kL + l];
+      basis[t * kL + l] = sh * c1 + ch * s1;
+      basis[(t + 1) * kL + l] = ch * c1 - sh * s1;
+    }
+  }
+
+  const size_t coordinate_stride = static_cast<size_t>(terms) * kL;
+  alignas(64) float vx[kL], vy[kL], vz[kL];
+
+  // Root position: posture (height, forward residual, lateral) -> (x, y, z) in C.
+  {
+    const float* row = block + static_cast<size_t>(a.root_column) * coordinate_stride;
+    EvaluateCoordinate<kTerms>(row, basis, terms, vz);
+    EvaluateCoordinate<kTerms>(row + coordinate_stride, basis, terms, vx);
+    EvaluateCoordinate<kTerms>(row + 2 * coordinate_stride, basis, terms, vy);
+    const double* stride = a.stride_m + first;
+    float* out = a.root_positions + static_cast<size_t>(first) * 3;
+    for (int l = 0; l < valid; ++l) {
+      out[3 * l + 0] = static_cast<float>(static_cast<double>(vx[l]) + stride[l] * phase[l]);
+      out[3 * l + 1] = vy[l];
+      out[3 * l + 2] = vz[l];
+    }
+  }
+
+  const size_t rotation_stride = static_cast<size_t>(a.num_rotations) * 4;
+  for (int r = 0; r < a.num_rotations; ++r) {
+    const float* row = block + static_cast<size_t>(a.rotation_columns[r]) * coordinate_stride;
+    if constexpr (kTerms == 0) {
+      EvaluateCoordinate<kTerms>(row, basis, terms, vx);
+      EvaluateCoordinate<kTerms>(row + coordinate_stride, basis, terms, vy);
+      EvaluateCoordinate<kTerms>(row + 2 * coordinate_stride, basis, terms, vz);
+    }
+    const float rw = a.references[4 * r + 0], rx = a.references[4 * r + 1];
+    const float ry = a.references[4 * r + 2], rz = a.references[4 * r + 3];
+    alignas(64) float qw[kL], qx[kL], qy[kL], qz[kL];
+    int beyond = 0;  // an integer OR vectorises, a float max reduction would not
+    for (int l = 0; l < kL; ++l) {
+      float x, y, z;
+      if constexpr (kTerms > 0) {
+        // The series fused into the same loop (kTerms known: the term loop unrolls).
+        x = row[l];
+        y = row[coordinate_stride + l];
+        z = row[2 * coordinate_stride + l];
+        for (int t = 1; t < kTerms; ++t) {
+          const float b = basis[t * kL + l];
+          x += row[t * kL + l] * b;
+          y += row[coordinate_stride + t * kL + l] * b;
+          z += row[2 * coordinate_stride + t * kL + l] * b;
+        }
+        vx[l] = x;
+        vy[l] = y;
+        vz[l] = z;
+      } else {
+        x = vx[l];
+        y = vy[l];
+        z = vz[l];
+      }
+      const float t = x * x + y * y + z * z;
+      // exp(v) = (c, s v); q = ref * exp(v).
+      const float c =
+          kExpC0 + t * (kExpC1 + t * (kExpC2 + t * (kExpC3 + t * (kExpC4 + t * (kExpC5 + t * kExpC6)))));
+      const float s = kExpS0 + t * (kExpS1 + t * (kExpS2 + t * (kExpS3 + t * (kExpS4 + t * kExpS5))));
+      qw[l] = c * rw - s * (rx * x + ry * y + rz * z);
+      qx[l] = c * rx + s * (rw * x + ry * z - rz * y);
+      qy[l] = c * ry + s * (rw * y - rx * z + rz * x);
+      qz[l] = c * rz + s * (rw * z + rx * y - ry * x);
+      beyond |= t > kPolynomialMaxT ? 1 : 0;
+    }
+    if (beyond) {
+      // Rare: rotations beyond the polynomials' range, exact in double.
+      for (int l = 0; l < kL; ++l) {
+        const double x = vx[l], y = vy[l], z = vz[l];
+        const double t = x * x + y * y + z * z;
+        if (!(t > kPolynomialMaxT)) continue;
+        const double angle = std::sqrt(t);
+        const double c = std::cos(0.5 * angle), s = std::sin(0.5 * angle) / angle;
+        qw[l] = static_cast<float>(c * rw - s * (rx * x + ry * y + rz * z));
+        qx[l] = static_cast<float>(c * rx + s * (rw * x + ry * z - rz * y));
+        qy[l] = static_cast<float>(c * ry + s * (rw * y - rx * z + rz * x));
+        qz[l] = static_cast<float>(c * rz + s * (rw * z + rx * y - ry * x));
+      }
+    }
+    float* out = a.rotations + static_cast<size_t>(first) * rotation_stride + 4 * static_cast<size_t>(r);
+#if defined(__SSE__)
+    if (valid == kL) {
+      // 4 x 4 transposes: lanes (SoA) to one quaternion per character (AoS).
+      for (int g = 0; g < kL; g += 4) {
+        __m128 w = _mm_load_ps(qw + g), x = _mm_load_ps(qx + g);
+        __m128 y = _mm_load_ps(qy + g), z = _mm_load_ps(qz + g);
+        _MM_TRANSPOSE4_PS(w, x, y, z);
+        _mm_storeu_ps(out + (g + 0) * rotation_stride, w);
+        _mm_storeu_ps(out + (g + 1) * rotation_stride, x);
+        _mm_storeu_ps(out + (g + 2) * rotation_stride, y);
+        _mm_storeu_ps(out + (g + 3) * rotation_stride, z);
+      }
+      continue;
+    }
+#endif
+    for (int l = 0; l < valid; ++l) {
+      float* q = out + l * rotation_stride;
+      q[0] = qw[l];
+      q[1] = qx[l];
+      q[2] = qy[l];
+      q[3] = qz[l];
+    }
+  }
+
+  for (int k = 0; k < a.num_angles; ++k) {
+    EvaluateCoordinate<kTerms>(block + static_cast<size_t>(a.angle_columns[k]) * coordinate_stride, basis, terms, vx);
+    float* out = a.angles + static_cast<size_t>(first) * a.num_angles + k;
+    for (int l = 0; l < valid; ++l) out[static_cast<size_t>(l) * a.num_angles] = vx[l];
+  }
+}
+
+template <int kTerms>
+GAITSPACE_INLINE void EvaluateBlocks(const KernelArgs& a) {
+  for (int b = 0; b < a.num_blocks; ++b) EvaluateBlock<kTerms>(a, b);
+}
+
+GAITSPACE_CROWD_CLONES void RunKernel(const KernelArgs& a) {
+  switch (a.harmonics) {
+    case 1:
+      EvaluateBlocks<3>(a);
+      break;
+    case 2:
+      EvaluateBlocks<5>(a);
+      break;
+    case 3:
+      EvaluateBlocks<7>(a);
+      break;
+    case 4:
+      EvaluateBlocks<9>(a);
+      break;
+    default:
+      EvaluateBlocks<0>(a);
+      break;
+  }
+}
+
+bool AllFinite(const Eigen::MatrixXd& m) { return m.allFinite(); }
+
+}  // namespace
+
+Expected<CrowdPoseEvaluator> CrowdPoseEvaluator::Create(const GaitSet& set, int num_characters) {
+  if (num_characters < 1 || num_characters > kMaxCharacters) {
+    return Error{"crowd pose: num_characters = " + std::to_string(num_characters) + " is outside [1, " +
+                 std::to_string(kMaxCharacters) + "]"};
+  }
+  if (set.gaits.empty()) return Error{"crowd pose: the gait set is empty"};
+  if (!set.space) return Error{"crowd pose: the gait set has no posture space"};
+  const PostureSpace& space = *set.space;
+  const int m = space.dimension();
+  int harmonics = 1;
+  for (const GaitModel& g : set.gaits) {
+    if (g.mean.size() != m) {
+      return Error{"crowd pose: gait '" + g.name + "' has " + std::to_string(g.mean.size()) +
+                   " posture coordinates, the set's space " + std::to_string(m)};
+    }
+    for (const GaitComponent& c : g.components) {
+      if (c.direction.size() != m || c.amplitude.size() != c.harmonics.size() || c.phase.size() != c.harmonics.size()) {
+        return Error{"crowd pose: gait '" + g.name + "' has a component of the wrong size"};
+      }
+      for (int h : c.harmonics) {
+        if (h < 1) return Error{"crowd pose: gait '" + g.name + "' has harmonic " + std::to_string(h) + " < 1"};
+        harmonics = std::max(harmonics, h);
+      }
+    }
+  }
+
+  CrowdPoseEvaluator e;
+  e.num_characters_ = num_characters;
+  e.num_gaits_ = static_cast<int>(set.gaits.size());
+  e.dimension_ = m;
+  e.harmonics_ = harmonics;
+  e.terms_ = 2 * harmonics + 1;
+  for (const PostureBlock& b : space.blocks()) {
+    switch (b.kind) {
+      case PostureBlock::Kind::kRootPosition:
+        e.root_position_column_ = b.column;
+        break;
+      case PostureBlock::Kind::kRootOrientation:
+      case PostureBlock::Kind::kJointRotation: {
+        Eigen::Quaterniond q(space.reference(b.joint));
+        q.normalize();
+        if (q.w() < 0) q.coeffs() = -q.coeffs();
+        e.rotation_joints_.push_back(b.joint);
+        e.rotation_columns_.push_back(b.column);
+        for (double x : {q.w(), q.x(), q.y(), q.z()}) e.references_.push_back(static_cast<float>(x));
+        break;
+      }
+      case PostureBlock::Kind::kChannelAngle:
+        e.angle_channels_.push_back(b.channel);
+        e.angle_columns_.push_back(b.column);
+        break;
+    }
+  }
+
+  const size_t rows = static_cast<size_t>(m) * e.terms_;
+  e.gait_rows_.assign(e.num_gaits_ * rows, 0.0);
+  for (int g = 0; g < e.num_gaits_; ++g) {
+    const GaitModel& gait = set.gaits[static_cast<size_t>(g)];
+    const PostureSeries s = gait.Series().WithHarmonics(harmonics);
+    if (!s.constant.allFinite() || !AllFinite(s.sine) || !AllFinite(s.cosine) || !std::isfinite(s.frequency_hz) ||
+        !std::isfinite(s.speed_mps)) {
+      return Error{"crowd pose: gait '" + gait.name + "' has a non-finite number"};
+    }
+    double* out = e.gait_rows_.data() + g * rows;
+    for (int i = 0; i < m; ++i) {
+      out[static_cast<size_t>(i) * e.terms_] = s.constant[i];
+      for (int h = 0; h < harmonics; ++h) {
+        out[static_cast<size_t>(i) * e.terms_ + 2 * h + 1] = s.sine(i, h);
+        out[static_cast<size_t>(i) * e.terms_ + 2 * h + 2] = s.cosine(i, h);
+      }
+    }
+    e.gait_frequency_hz_.push_back(s.frequency_hz);
+    e.gait_speed_mps_.push_back(s.speed_mps);
+    e.gait_names_.push_back(gait.name);
+  }
+  e.scratch_rows_.assign(rows, 0.0);
+
+  const size_t num_blocks = (static_cast<size_t>(num_characters) + kL - 1) / kL;
+  e.blocks_.assign(num_blocks * rows, Lanes{});
+  e.frequency_hz_.assign(static_cast<size_t>(num_characters), 0.0);
+  e.speed_mps_.assign(static_cast<size_t>(num_characters), 0.0);
+  e.stride_m_.assign(num_blocks * kL, 0.0);
+  // Everyone starts as the average gait (all weights 0).
+  const std::vector<double> zeros(static_cast<size_t>(e.num_gaits_), 0.0);
+  if (Status st = e.SetWeights(0, zeros); !st) return Error{st.error()};
+  const std::vector<double> average = e.scratch_rows_;
+  for (int c = 1; c < num_characters; ++c) e.Store(c, average.data(), e.frequency_hz_[0], e.speed_mps_[0]);
+  return e;
+}
+
+void CrowdPoseEvaluator::Store(int character, const double* rows, double frequency_hz, double speed_mps) {
+  const size_t rows_per_block = static_cast<size_t>(dimension_) * terms_;
+  const size_t b = static_cast<size_t>(character) / kL;
+  const int lane = character % kL;
+  Lanes* block = blocks_.data() + b * rows_per_block;
+  for (size_t r = 0; r < rows_per_block; ++r) block[r].v[lane] = static_cast<float>(rows[r]);
+  frequency_hz_[static_cast<size_t>(character)] = frequency_hz;
+  speed_mps_[static_cast<size_t>(character)] = speed_mps;
+  stride_m_[static_cast<size_t>(character)] = speed_mps / frequency_hz;
+}
+
+Status CrowdPoseEvaluator::SetWeights(int character, std::span<const double> weights) {
+  if (character < 0 || character >= num_characters_) {
+    return Error{"crowd pose: character " + std::to_string(character) + " is outside [0, " +
+                 std::to_string(num_characters_) + ")"};
+  }
+  if (weights.size() != static_cast<size_t>(num_gaits_)) {
+    return Error{"crowd pose: expected " + std::to_string(num_gaits_) + " weights (one per gait of the set), got " +
+                 std::to_string(weights.size())};
+  }
+  double sum = 0.0;
+  for (size_t i = 0; i < weights.size(); ++i) {
+    if (!std::isfinite(weights[i])) {
+      return Error{"crowd pose: the weight of gait '" + gait_names_[i] + "' is not finite"};
+    }
+    sum += weights[i];
+  }
+  // BlendGaits' formula: gait i's coefficient is w_i + (1 - sum w) / n.
+  const double avg_share = (1.0 - sum) / static_cast<double>(num_gaits_);
+  const size_t rows = scratch_rows_.size();
+  double* __restrict out = scratch_rows_.data();
+  double frequency = 0.0, speed = 0.0;
+  for (int g = 0; g < num_gaits_; ++g) {
+    const double c = weights[static_cast<size_t>(g)] + avg_share;
+    const double* __restrict in = gait_rows_.data() + g * rows;
+    if (g == 0) {
+      for (size_t r = 0; r < rows; ++r) out[r] = c * in[r];
+      frequency = c * gait_frequency_hz_[0];
+      speed = c * gait_speed_mps_[0];
+    } else {
+      for (size_t r = 0; r < rows; ++r) out[r] += c * in[r];
+      frequency += c * gait_frequency_hz_[static_cast<size_t>(g)];
+      speed += c * gait_speed_mps_[static_cast<size_t>(g)];
+    }
+  }
+  if (!(frequency > 0.0) || !std::isfinite(speed)) {
+    return Error{"crowd pose: the blend's stride frequency is " + std::to_string(frequency) + " Hz: not a walk"};
+  }
+  Store(character, out, frequency, speed);
+  return Status::Ok();
+}
+
+Status CrowdPoseEvaluator::SetSeries(int character, const PostureSeries& series) {
+  if (character < 0 || character >= num_characters_) {
+    return Error{"crowd pose: character " + std::to_string(character) + " is outside [0, " +
+                 std::to_string(num_characters_) + ")"};
+  }
+  if (series.dimension() != dimension_ || series.sine.rows() != dimension_ || series.cosine.rows() != dimension_ ||
+      series.cosine.cols() != series.sine.cols()) {
+    return Error{"crowd pose: the series has " + std::to_string(series.dimension()) + " coordinates, the space " +
+                 std::to_string(dimension_)};
+  }
+  if (series.harmonics() > harmonics_) {
+    return Error{"crowd pose: the series has " + std::to_string(series.harmonics()) + " harmonics, at most " +
+                 std::to_string(harmonics_) + " fit"};
+  }
+  if (!series.constant.allFinite() || !AllFinite(series.sine) || !AllFinite(series.cosine) ||
+      !std::isfinite(series.speed_mps)) {
+    return Error{"crowd pose: the series has a non-finite number"};
+  }
+  if (!(series.frequency_hz > 0.0) || !std::isfinite(series.frequency_hz)) {
+    return Error{"crowd pose: the series' stride frequency is " + std::to_string(series.frequency_hz) +
+                 " Hz: not a walk"};
+  }
+  std::fill(scratch_rows_.begin(), scratch_rows_.end(), 0.0);
+  for (int i = 0; i < dimension_; ++i) {
+    double* row = scratch_rows_.data() + static_cast<size_t>(i) * terms_;
+    row[0] = series.constant[i];
+    for (int h = 0; h < series.harmonics(); ++h) {
+      row[2 * h + 1] = series.sine(i, h);
+      row[2 * h + 2] = series.cosine(i, h);
+    }
+  }
+  Store(character, scratch_rows_.data(), series.frequency_hz, series.speed_mps);
+  return Status::Ok();
+}
+
+Status CrowdPoseEvaluator::Validate(std::span<const double> phases, const CrowdPoseOutput& output) const {
+  const size_t n = static_cast<size_t>(num_characters_);
+  auto check = [](const char* what, size_t got, size_t want, const char* layout) -> Status {
+    if (got == want) return Status::Ok();
+    return Error{std::string("crowd pose: ") + what + " has " + std::to_string(got) + " entries, expected " +
+                 std::to_string(want) + " " + layout};
+  };
+  if (Status st = check("phases", phases.size(), n, "(num_characters)"); !st) return st;
+  if (Status st = check("output.rotations", output.rotations.size(), n * num_rotations() * 4,
+                        "(num_characters x num_rotations x 4)");
+      !st) {
+    return st;
+  }
+  if (Status st = check("output.root_positions", output.root_positions.size(), n * 3, "(num_characters x 3)"); !st) {
+    return st;
+  }
+  return check("output.angles", output.angles.size(), n * num_angles(), "(num_characters x num_angles)");
+}
+
+Status CrowdPoseEvaluator::Evaluate(std::span<const double> phases, const CrowdPoseOutput& output) const {
+  if (Status st = Validate(phases, output); !st) return st;
+  std::vector<Lanes> basis(static_cast<size_t>(terms_));
+  KernelArgs a;
+  a.blocks = blocks_.data()->v;
+  a.rows_per_block = dimension_ * terms_;
+  a.harmonics = harmonics_;
+  a.stride_m = stride_m_.data();
+  a.phases = phases.data();
+  a.num_characters = num_characters_;
+  a.num_blocks = (num_characters_ + kL - 1) / kL;
+  a.root_column = root_position_column_;
+  a.rotation_columns = rotation_columns_.data();
+  a.references = references_.data();
+  a.num_rotations = num_rotations();
+  a.angle_columns = angle_columns_.data();
+  a.num_angles = num_angles();
+  a.basis = basis.data()->v;
+  a.rotations = output.rotations.data();
+  a.root_positions = output.root_positions.data();
+  a.angles = output.angles.data();
+  RunKernel(a);
+  return Status::Ok();
+}
+
+void CrowdPoseEvaluator::AdvancePhases(double dt, std::span<double> phases) const {
+  assert(phases.size() == static_cast<size_t>(num_characters_));
+  const double* f = frequency_hz_.data();
+  for (size_t c = 0; c < phases.size(); ++c) phases[c] += dt * f[c];
+}
+
+}  // namespace gaitspace::gait

@@ -1,0 +1,125 @@
+// CrowdPoseEvaluator: blended poses of a crowd, every character with its own gait weights and
+// phase, at a cost that does not depend on how many gaits the set has (DESIGN §3: a blend of
+// any number of gaits is one PostureSeries).
+//
+// SetWeights collapses a character's blend (BlendGaits' formula, weights in the set's order)
+// into one Fourier series, stored in float in blocks of kBlockSize characters, structure of
+// arrays: for every posture coordinate i and term k (k = 0 the constant, 2h-1 / 2h the sine /
+// cosine of harmonic h) one run of kBlockSize floats, so that evaluating a block is a chain of
+// fused multiply-adds over whole SIMD registers. Evaluate then, per character:
+//  - one sincos of 2 pi phase (float polynomials after an exact reduction of the phase in
+//    double), higher harmonics by the angle-addition recurrence;
+//  - every posture coordinate, constant + sum_h S_h sin + C_h cos (2H + 1 terms);
+//  - per rotation block, exp(v) as a quaternion (cos(|v|/2), sin(|v|/2) / |v| v) from Taylor
+//    polynomials in |v|^2 (no sqrt or sin per joint; error < 2e-8 up to |v| = pi, exact double
+//    sin/cos for any lane beyond), times the joint's reference quaternion.
+// The float result matches the double reference (BlendGaits + PostureSeries::Evaluate +
+// RotationExp + reference) to ~1e-6 rad and ~1e-6 m (tests/gait/crowd_pose_test.cc).
+//
+// Outputs, per character (layouts below): unit quaternions (w, x, y, z) for the body root's
+// orientation in the canonical frame C (reference(body_root) exp(v), DESIGN §2) and then each
+// three-rotation joint's LOCAL rotation (reference(joint) exp(v)), in the posture's block order;
+// the body root's position in C with the forward travel added back, x = forward residual +
+// speed phase / frequency (phase counted in strides from the left heel strike); every other
+// rotation channel's raw angle. Joints above the body root and position channels below it are
+// static (PostureSpace::static_values()) and not output.
+//
+// The hot loop is compiled for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and baseline x86-64
+// and picks one at load time (GCC/clang target_clones): the results are deterministic on one
+// machine (same inputs, bit-identical outputs) but can differ in the last bits between CPUs of
+// different feature levels (FMA rounds once).
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "gaitspace/expected.h"
+#include "gaitspace/gait/gait_set.h"
+#include "gaitspace/gait/posture_series.h"
+
+namespace gaitspace::gait {
+
+// Output arrays of CrowdPoseEvaluator::Evaluate, character-major (character c's data is
+// contiguous), sizes exactly as stated.
+struct CrowdPoseOutput {
+  std::span<float> rotations;       // (num_characters x num_rotations() x 4): w, x, y, z
+  std::span<float> root_positions;  // (num_characters x 3): x, y, z of the body root in C, m
+  std::span<float> angles;          // (num_characters x num_angles()), rad; empty if no angles
+};
+
+class CrowdPoseEvaluator {
+ public:
+  static constexpr int kBlockSize = 16;         // characters per SIMD block
+  static constexpr int kMaxCharacters = 1 << 24;
+  // |v| up to which exp(v) uses the polynomials (beyond: exact double sin/cos per lane).
+  static constexpr double kPolynomialMaxAngle = 3.14159265358979323846;
+
+  // Errors: num_characters outside [1, kMaxCharacters], an empty set, a set without a posture
+  // space or whose gaits' sizes do not match it. Every character starts with all weights 0
+  // (the set's average gait).
+  static Expected<CrowdPoseEvaluator> Create(const GaitSet& set, int num_characters);
+
+  // Collapses BlendGaits(set, weights) into character's series. weights: (num_gaits()), in the
+  // set's order, finite. Errors (the character keeps its previous series): character out of
+  // [0, num_characters()), wrong number of weights, a non-finite weight, a blend whose stride
+  // frequency is not positive. Cost: O(num_gaits() x posture dimension x (2H + 1)).
+  Status SetWeights(int character, std::span<const double> weights);
+  // Any series of this space (dimension() rows, at most harmonics() harmonics, finite numbers,
+  // positive frequency), e.g. a blend built elsewhere.
+  Status SetSeries(int character, const PostureSeries& series);
+
+  // Checks the sizes of Evaluate's arguments; the error names the array and the size expected.
+  // phases: (num_characters()).
+  Status Validate(std::span<const double> phases, const CrowdPoseOutput& output) const;
+  // Poses of every character at its phase (strides, any real number; a non-finite phase gives
+  // a non-finite pose). Fails only when Validate does, before writing anything. Thread-safe:
+  // no state is written but `output`.
+  Status Evaluate(std::span<const double> phases, const CrowdPoseOutput& output) const;
+
+  // phases[c] += dt frequency_hz(c), the usual way to move a crowd on. phases: (num_characters()).
+  void AdvancePhases(double dt, std::span<double> phases) const;
+
+  int num_characters() const { return num_characters_; }
+  int num_gaits() const { return num_gaits_; }
+  int dimension() const { return dimension_; }
+  int harmonics() const { return harmonics_; }
+  // Quaternions per character: 1 (the body root) + the three-rotation joints below it.
+  int num_rotations() const { return static_cast<int>(rotation_joints_.size()); }
+  int num_angles() const { return static_cast<int>(angle_channels_.size()); }
+  // Skeleton joint of each output quaternion ((num_rotations()); [0] is the body root).
+  const std::vector<int>& rotation_joints() const { return rotation_joints_; }
+  // Clip channel of each output angle ((num_angles())).
+  const std::vector<int>& angle_channels() const { return angle_channels_; }
+  double frequency_hz(int character) const { return frequency_hz_[static_cast<size_t>(character)]; }
+  double speed_mps(int character) const { return speed_mps_[static_cast<size_t>(character)]; }
+
+ private:
+  struct alignas(64) Lanes {
+    float v[kBlockSize];
+  };
+  void Store(int character, const double* rows, double frequency_hz, double speed_mps);
+
+  int num_characters_ = 0;
+  int num_gaits_ = 0;
+  int dimension_ = 0;  // m
+  int harmonics_ = 0;  // H
+  int terms_ = 0;      // 2H + 1
+  int root_position_column_ = 0;
+  std::vector<int> rotation_joints_;   // (num_rotations())
+  std::vector<int> rotation_columns_;  // (num_rotations()): first of the 3 posture coordinates
+  std::vector<float> references_;      // (num_rotations() x 4): reference quaternions w, x, y, z
+  std::vector<int> angle_channels_;    // (num_angles())
+  std::vector<int> angle_columns_;     // (num_angles())
+  // Each gait's series in row order (row i * terms_ + k as in the blocks), double:
+  std::vector<double> gait_rows_;      // (num_gaits() x dimension() * terms_)
+  std::vector<double> gait_frequency_hz_, gait_speed_mps_;  // (num_gaits())
+  std::vector<std::string> gait_names_;                     // (num_gaits())
+  std::vector<double> scratch_rows_;   // (dimension() * terms_), SetWeights' accumulator
+  // The characters' series: block b, row r at blocks_[b * dimension() * terms_ + r].
+  std::vector<Lanes> blocks_;          // (num_blocks x dimension() * terms_)
+  std::vector<double> frequency_hz_, speed_mps_;  // (num_characters)
+  std::vector<double> stride_m_;       // (num_blocks * kBlockSize): speed / frequency, 0 padding
+};
+
+}  // namespace gaitspace::gait
