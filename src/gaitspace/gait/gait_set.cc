@@ -84,6 +84,7 @@ int GaitSet::Find(std::string_view name) const {
 
 Status GaitSet::Add(GaitModel gait, std::optional<GaitFitSummary> fit) {
   if (gait.name.empty()) return Error{"a gait needs a name"};
+  if (!gait.space) return Error{"gait '" + gait.name + "' has no posture space"};
   if (Find(gait.name) >= 0) return Error{"gait name '" + gait.name + "' is used twice"};
   if (!space) {
     space = gait.space;

@@ -1,5 +1,6 @@
 #include "gaitspace/gait/phase_alignment.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "gaitspace/gait/gait_sampling.h"
@@ -60,25 +61,60 @@ Expected<HeelStrikes> FindHeelStrikes(const PostureSeries& series, const Posture
     for (const Eigen::Matrix3Xd& q : p) s += q(axis, joint);
     return s / kSamples;
   };
+  // The ankle: the foot leaf's first ancestor whose lowest point over the stride is at least
+  // 2.5 % of the standing height above the floor (toe joints and toe tips touch the floor).
+  auto lowest = [&](int joint) {
+    double z = INFINITY;
+    for (const Eigen::Matrix3Xd& q : p) z = std::min(z, q(2, joint));
+    return z - body.floor_height;
+  };
   int ankles[2];
   for (int k = 0; k < 2; ++k) {
-    int j = body.feet[static_cast<size_t>(k)];
-    while (m->skeleton.joint(j).parent >= 0 && mean(j, 2) - body.floor_height < 0.025 * body.standing_height) {
+    int j = m->skeleton.joint(body.feet[static_cast<size_t>(k)]).parent;
+    while (j >= 0 && m->skeleton.joint(j).parent >= 0 && lowest(j) < 0.025 * body.standing_height) {
       j = m->skeleton.joint(j).parent;
     }
+    if (j < 0) return Error{"phase alignment: a foot has no ankle joint"};
     ankles[k] = j;
   }
   const bool first_is_left = mean(body.feet[0], 1) > mean(body.feet[1], 1);
   HeelStrikes out;
   out.left_ankle = first_is_left ? ankles[0] : ankles[1];
   out.right_ankle = first_is_left ? ankles[1] : ankles[0];
+
+  // Forward position of an ankle at any phase, straight from the series (no sampling grid).
+  std::vector<double> channels(static_cast<size_t>(m->skeleton.num_channels()));
+  Eigen::VectorXd posture(series.dimension());
+  Eigen::Matrix3Xd positions;
+  auto ankle_x = [&](int ankle, double phase) {
+    series.Evaluate(phase, posture);
+    space.ToChannels(posture, series.speed_mps * phase / series.frequency_hz, {}, channels);
+    motion::ComputeWorldPositions(m->skeleton, channels, m->X_WS(), &positions);
+    return positions(0, ankle);
+  };
   for (int side = 0; side < 2; ++side) {
     const int ankle = side == 0 ? out.left_ankle : out.right_ankle;
     std::vector<double> x(kSamples);
     for (int i = 0; i < kSamples; ++i) x[static_cast<size_t>(i)] = p[static_cast<size_t>(i)](0, ankle);
-    Expected<double> phase = HeelStrike(x, series.stride_length_m());
-    if (!phase) return std::move(phase).take_error();
-    (side == 0 ? out.left_phase : out.right_phase) = *phase;
+    Expected<double> coarse = HeelStrike(x, series.stride_length_m());
+    if (!coarse) return std::move(coarse).take_error();
+    // Refine the crossing of half the walking speed by bisection on the continuous series;
+    // speed by a central difference over 1e-5 of a stride.
+    const double h = 1e-5;
+    auto excess = [&](double phase) {
+      return (ankle_x(ankle, phase + h) - ankle_x(ankle, phase - h)) / (2 * h * series.stride_length_m()) - 0.5;
+    };
+    double lo = *coarse - 1.0 / kSamples, hi = *coarse + 1.0 / kSamples;
+    if (excess(lo) > 0.0 && excess(hi) < 0.0) {
+      for (int it = 0; it < 50; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (excess(mid) > 0.0 ? lo : hi) = mid;
+      }
+      const double phase = 0.5 * (lo + hi);
+      (side == 0 ? out.left_phase : out.right_phase) = phase - std::floor(phase);
+    } else {
+      (side == 0 ? out.left_phase : out.right_phase) = *coarse;
+    }
   }
   return out;
 }

@@ -3,11 +3,14 @@
 // its left heel strike.
 //
 // Rule: the gait is sampled at 200 phases over one stride; the feet are the two lowest leaves on
-// different legs (body_measures.h) and each foot's ankle is its first ancestor at least 2.5 % of
-// the standing height above the floor (the heel-side joint, above any toe joint); left is the
+// different legs (body_measures.h) and each foot's ankle is the first ancestor of the foot leaf
+// whose lowest point over the stride is at least 2.5 % of the standing height above the floor
+// (the heel-side joint, above any toe joint); left is the
 // foot on the +Y side of the canonical frame (walking along +X, Z up). A heel strike is where
 // the ankle's forward speed, in the world, falls through half the walking speed at the end of a
-// swing; of several such crossings, the one followed by the longest slow (stance) run is taken.
+// swing; of several such crossings, the one followed by the longest slow (stance) run is taken,
+// then refined by bisection on the continuous series (speed by central differences), so the
+// result does not depend on the sampling grid.
 #pragma once
 
 #include "gaitspace/expected.h"

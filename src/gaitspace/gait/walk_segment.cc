@@ -112,25 +112,27 @@ Expected<WalkSegment> FindWalkSegment(const motion::Motion& motion, int body_roo
   s.num_frames = static_cast<int>(std::lround(cycles * frames_per_cycle));
   s.first_frame = lo + (available - s.num_frames) / 2;
 
-  // Canonical frame: mean heading from the first to the last frame, origin on the floor below
-  // the body root at the first frame.
+  // Canonical frame and speed from whole strides only, so that nothing depends on the phase the
+  // segment starts at: the mean velocity is the displacement over exactly num_cycles strides
+  // (position interpolated between frames; the last frame if the clip ends first), and the
+  // origin puts the mean of x - v t and of y at zero over the segment's samples.
+  const double end_frame = std::min(s.first_frame + cycles * frames_per_cycle, static_cast<double>(n - 1));
+  const int e0 = static_cast<int>(std::floor(end_frame));
+  const int e1 = std::min(e0 + 1, n - 1);
+  const double a = end_frame - e0;
   const Eigen::Vector2d start = p[static_cast<size_t>(s.first_frame)];
-  const Eigen::Vector2d end = p[static_cast<size_t>(s.first_frame + s.num_frames - 1)];
-  s.frame.yaw = std::atan2(end.y() - start.y(), end.x() - start.x());
-  s.frame.origin = Eigen::Vector3d(start.x(), start.y(), 0.0);
-  // Mean forward speed: least-squares slope of canonical x over time.
+  const Eigen::Vector2d end = (1.0 - a) * p[static_cast<size_t>(e0)] + a * p[static_cast<size_t>(e1)];
+  const Eigen::Vector2d d = end - start;
+  const double duration = (end_frame - s.first_frame) * dt;
+  s.frame.yaw = std::atan2(d.y(), d.x());
+  s.speed_mps = d.norm() / duration;
   const Eigen::Vector2d heading(std::cos(s.frame.yaw), std::sin(s.frame.yaw));
-  double st = 0, sx = 0, stt = 0, stx = 0;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (int i = 0; i < s.num_frames; ++i) {
-    const double t = i * dt;
-    const double x = heading.dot(p[static_cast<size_t>(s.first_frame + i)] - start);
-    st += t;
-    sx += x;
-    stt += t * t;
-    stx += t * x;
+    centre += p[static_cast<size_t>(s.first_frame + i)] - s.speed_mps * i * dt * heading;
   }
-  const double k = s.num_frames;
-  s.speed_mps = (k * stx - st * sx) / (k * stt - st * st);
+  centre /= s.num_frames;
+  s.frame.origin = Eigen::Vector3d(centre.x(), centre.y(), 0.0);
   return s;
 }
 

@@ -7,6 +7,8 @@
 // frames whose heading (direction of that velocity) spans at most heading_tolerance_deg. The
 // run is widened by half a stride on each side (the averaging window), then trimmed to whole
 // strides about its centre. Real clips start, stop and some turn; those parts fall outside.
+// Heading, speed and origin come from whole strides only, so they do not depend on the phase
+// at which the segment starts.
 #pragma once
 
 #include <optional>
@@ -32,8 +34,10 @@ struct WalkSegment {
   int num_frames = 0;   // covers num_cycles strides: num_frames ~ num_cycles * period / dt
   int num_cycles = 0;
   double period_s = 0.0;
-  double speed_mps = 0.0;  // mean forward speed along the canonical +X
-  CanonicalFrame frame;    // heading +X, origin under the body root at first_frame
+  double speed_mps = 0.0;  // displacement over exactly num_cycles strides / their duration
+  // Heading +X along that displacement; origin such that the body root's x - v t (t from
+  // first_frame) and y have zero mean over the segment.
+  CanonicalFrame frame;
 };
 
 // `body_root`: the joint carrying the root motion (BodyMeasures::body_root); `period_s`: the
