@@ -9,7 +9,9 @@
 // (extrapolation included), phases uniform in [0, 1), fixed seeds; each iteration advances every
 // phase by dt f_c (dt = 1/60 s) and evaluates all N.
 //
-//  BM_CrowdCollapsed/G/N  the evaluator: one float Fourier series per character (SIMD blocks).
+//  BM_CrowdCollapsed/G/N/kernel  the evaluator: one float Fourier series per character (SIMD
+//                         blocks); kernel 0 = the best this CPU has, 1 baseline x86-64 (SSE2),
+//                         2 AVX2 + FMA, 3 AVX-512 (label: the kernel that ran).
 //  BM_CrowdNaive/G/N      the baseline: per character, every gait's GaitModel evaluated in
 //                         double (mean + sum_k e_k a sin(2 pi h phase + f)), blended with
 //                         P = (1 - sum w) p_avg + sum w_i p_i, exp map with Eigen::AngleAxisd.
@@ -118,9 +120,11 @@ std::vector<double> RandomPhases(int num_characters) {
   return out;
 }
 
+// Arguments: G, N and the kernel (CrowdPoseKernel as int; 0 = auto).
 void BM_CrowdCollapsed(benchmark::State& state) {
   const int num_gaits = static_cast<int>(state.range(0));
   const int n = static_cast<int>(state.range(1));
+  const auto kernel = static_cast<gaitspace::gait::CrowdPoseKernel>(state.range(2));
   GaitSet set;
   std::string error;
   if (!Subset(num_gaits, &set, &error)) {
@@ -132,6 +136,11 @@ void BM_CrowdCollapsed(benchmark::State& state) {
     state.SkipWithError(evaluator.error().c_str());
     return;
   }
+  if (auto st = evaluator->SetKernel(kernel); !st) {
+    state.SkipWithError(st.error().c_str());
+    return;
+  }
+  state.SetLabel(CrowdPoseEvaluator::KernelName(evaluator->kernel()));
   const std::vector<double> weights = RandomWeights(n, num_gaits);
   for (int c = 0; c < n; ++c) {
     auto st = evaluator->SetWeights(c, std::span(weights).subspan(static_cast<size_t>(c) * num_gaits, num_gaits));
@@ -320,11 +329,24 @@ void BM_CrowdSetWeights(benchmark::State& state) {
 void CrowdArgs(benchmark::internal::Benchmark* b) {
   b->ArgNames({"G", "N"});
   for (int g : {2, 7, 20}) {
-    for (int n : {250, 500, 1000, 2000, 10000}) b->Args({g, n});
+    for (int n : {1000, 10000}) b->Args({g, n});
   }
 }
 
-BENCHMARK(BM_CrowdCollapsed)->Apply(CrowdArgs)->Unit(benchmark::kMicrosecond);
+// The table: G = 2, 7, 20 x N = 1k, 10k, best kernel; then G = 7 with every kernel and crowd
+// sizes from L2-resident (250: 0.33 MB of series) to memory (100k: 132 MB).
+void CollapsedArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"G", "N", "kernel"});
+  for (int g : {2, 7, 20, 28}) {
+    for (int n : {1000, 10000}) b->Args({g, n, 0});
+  }
+  for (int kernel : {1, 2, 3}) {
+    for (int n : {1000, 10000}) b->Args({7, n, kernel});
+  }
+  for (int n : {250, 500, 2000, 4000, 100000}) b->Args({7, n, 0});
+}
+
+BENCHMARK(BM_CrowdCollapsed)->Apply(CollapsedArgs)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CrowdNaive)->Apply(CrowdArgs)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CrowdSetWeights)->ArgName("G")->Arg(2)->Arg(7)->Arg(20)->Arg(28);
 

@@ -1,1 +1,631 @@
+// Crowd pose evaluation (crowd_pose.h): every invalid input first, then the float evaluator
+// against the double reference (BlendGaits + PostureSeries::Evaluate + RotationExp + reference):
+// within 1e-5 rad per rotation (sign-insensitive: the angle of q_ref^-1 q) and 1e-5 m for the
+// root, on the procedural walker's five styles, a rig with channel angles and rotations beyond
+// the polynomials' range, and the real shared clips; then determinism. That the cost does not
+// depend on the number of gaits is the benchmark's business (bench/crowd_bench.cc).
+#include "gaitspace/gait/crowd_pose.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
 #include <gtest/gtest.h>
+
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_fit.h"
+#include "gaitspace/motion/motion.h"
+#include "gaitspace/motion/procedural_walker.h"
+#include "test_paths.h"
+
+namespace gaitspace::gait {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The walker's five styles fitted (paper form) in one posture space.
+const GaitSet& WalkerSet() {
+  static const GaitSet* set = [] {
+    auto* s = new GaitSet;
+    for (const std::string& name : motion::WalkStyleNames()) {
+      motion::WalkOptions o;
+      o.style = *motion::WalkStyleByName(name);
+      o.cycles = 4;
+      o.fps = 30;
+      Expected<motion::Motion> walk = motion::SynthesizeWalk(o);
+      EXPECT_TRUE(walk.ok()) << walk.error();
+      GaitFitOptions fo;
+      fo.name = name;
+      fo.space = s->space;
+      Expected<GaitModel> g = FitGait(*walk, fo);
+      EXPECT_TRUE(g.ok()) << g.error();
+      EXPECT_TRUE(s->Add(std::move(g).value()).ok());
+    }
+    return s;
+  }();
+  return *set;
+}
+
+// A rig with every block kind: a 3-rotation joint with position channels too (static), a
+// 1-rotation and a 2-rotation joint (channel angles), random references; hand-made gaits with
+// harmonics 1..num_harmonics and amplitudes large enough to carry rotations beyond pi.
+GaitSet SyntheticSet(int num_harmonics, unsigned seed) {
+  using motion::Channel;
+  std::vector<motion::Joint> joints(6);
+  const std::vector<Channel> six = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
+                                    Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
+  joints[0] = {"Root", -1, Eigen::Vector3d::Zero(), six, 0, false};
+  joints[1] = {"Spine", 0, Eigen::Vector3d(0, 0.2, 0), {Channel::kZrotation, Channel::kXrotation, Channel::kYrotation}, 0,
+               false};
+  joints[2] = {"Knee", 1, Eigen::Vector3d(0, -0.4, 0), {Channel::kXrotation}, 0, false};
+  joints[3] = {"Elbow", 1, Eigen::Vector3d(0.3, 0, 0), {Channel::kZrotation, Channel::kYrotation}, 0, false};
+  joints[4] = {"Wrist", 3, Eigen::Vector3d(0.25, 0, 0), six, 0, false};
+  joints[5] = {"Wrist_End", 4, Eigen::Vector3d(0.1, 0, 0), {}, 0, true};
+  Expected<motion::Skeleton> sk = motion::Skeleton::Create(joints);
+  EXPECT_TRUE(sk.ok()) << sk.error();
+  std::mt19937 engine(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::Matrix3d> references;
+  for (int j = 0; j < sk->num_joints(); ++j) {
+    references.push_back(Eigen::Quaterniond(u(engine), u(engine), u(engine), u(engine)).normalized().toRotationMatrix());
+  }
+  Expected<PostureSpace> space = PostureSpace::FromParts(*sk, motion::Conventions{}, 0, references,
+                                                         std::vector<double>(static_cast<size_t>(sk->num_channels()), 0.0));
+  EXPECT_TRUE(space.ok()) << space.error();
+  GaitSet set;
+  auto shared = std::make_shared<const PostureSpace>(std::move(space).value());
+  const int m = shared->dimension();
+  for (int g = 0; g < 3; ++g) {
+    GaitModel model;
+    model.name = "gait" + std::to_string(g);
+    model.space = shared;
+    model.frequency_hz = 0.9 + 0.1 * g;
+    model.speed_mps = 1.1 + 0.2 * g;
+    model.mean = Eigen::VectorXd::NullaryExpr(m, [&] { return 1.2 * u(engine); });
+    model.mean[0] = 0.9;  // root height
+    for (int k = 0; k < 3; ++k) {
+      GaitComponent c;
+      c.direction = Eigen::VectorXd::NullaryExpr(m, [&] { return u(engine); }).normalized();
+      for (int h = 1; h <= num_harmonics; ++h) {
+        c.harmonics.push_back(h);
+        c.amplitude.push_back(4.0 / h * (0.5 + 0.5 * std::abs(u(engine))));
+        c.phase.push_back(std::numbers::pi * u(engine));
+      }
+      model.components.push_back(std::move(c));
+    }
+    EXPECT_TRUE(set.Add(std::move(model)).ok());
+  }
+  return set;
+}
+
+// Every kernel this CPU can run.
+std::vector<CrowdPoseKernel> Kernels() {
+  std::vector<CrowdPoseKernel> out;
+  for (CrowdPoseKernel k : {CrowdPoseKernel::kBaseline, CrowdPoseKernel::kAvx2, CrowdPoseKernel::kAvx512}) {
+    if (CrowdPoseEvaluator::Supports(k)) out.push_back(k);
+  }
+  return out;
+}
+
+std::string Label(const char* what, CrowdPoseKernel k) {
+  return std::string(what) + " [" + CrowdPoseEvaluator::KernelName(k) + "]";
+}
+
+struct Outputs {
+  std::vector<float> rotations, positions, angles;
+  Outputs(const CrowdPoseEvaluator& e)
+      : rotations(static_cast<size_t>(e.num_characters()) * e.num_rotations() * 4, -7.0f),
+        positions(static_cast<size_t>(e.num_characters()) * 3, -7.0f),
+        angles(static_cast<size_t>(e.num_characters()) * e.num_angles(), -7.0f) {}
+  CrowdPoseOutput view() { return {rotations, positions, angles}; }
+};
+
+// Angle of q_ref^-1 q (q need not be unit), sign-insensitive.
+double QuaternionAngle(const Eigen::Quaterniond& ref, const Eigen::Quaterniond& q) {
+  const Eigen::Quaterniond d = ref.conjugate() * q.normalized();
+  return 2.0 * std::atan2(d.vec().norm(), std::abs(d.w()));
+}
+
+struct Errors {
+  double rotation_rad = 0, unit_norm = 0, position_m = 0, angle_rad = 0;
+  int beyond_pi = 0;  // reference rotations with |v| > pi (the exact fallback)
+  int checked = 0;    // poses compared
+};
+
+// Compares character c of the evaluator (weights w, phase) with the double reference.
+void Compare(const GaitSet& set, const CrowdPoseEvaluator& e, int c, const std::vector<double>& w, double phase,
+             const Outputs& out, Errors* err, bool check_position = true) {
+  Expected<PostureSeries> blend = BlendGaits(set, w);
+  ASSERT_TRUE(blend.ok()) << blend.error();
+  const Eigen::VectorXd p = blend->Evaluate(phase);
+  const PostureSpace& space = *set.space;
+  int r = 0, a = 0;
+  for (const PostureBlock& b : space.blocks()) {
+    switch (b.kind) {
+      case PostureBlock::Kind::kRootPosition: {
+        const double x = p[b.column + 1] + blend->speed_mps / blend->frequency_hz * phase;
+        const Eigen::Vector3d ref(x, p[b.column + 2], p[b.column]);
+        const float* got = &out.positions[static_cast<size_t>(c) * 3];
+        const Eigen::Vector3d q(got[0], got[1], got[2]);
+        if (check_position) {
+          err->position_m = std::max(err->position_m, (q - ref).cwiseAbs().maxCoeff());
+        } else {
+          // Far along the walk: float resolution of x (relative 6e-8) is all that is left.
+          err->position_m = std::max(err->position_m, std::abs(q.y() - ref.y()));
+          err->position_m = std::max(err->position_m, std::abs(q.z() - ref.z()));
+          EXPECT_NEAR(q.x(), ref.x(), 1e-7 * std::abs(ref.x()) + 1e-5);
+        }
+        break;
+      }
+      case PostureBlock::Kind::kRootOrientation:
+      case PostureBlock::Kind::kJointRotation: {
+        const Eigen::Vector3d v = p.segment<3>(b.column);
+        if (v.norm() > std::numbers::pi) ++err->beyond_pi;
+        const Eigen::Quaterniond ref(space.reference(b.joint) * RotationExp(v));
+        EXPECT_EQ(e.rotation_joints()[static_cast<size_t>(r)], b.joint);
+        const float* got = &out.rotations[(static_cast<size_t>(c) * e.num_rotations() + r) * 4];
+        const Eigen::Quaterniond q(got[0], got[1], got[2], got[3]);
+        err->rotation_rad = std::max(err->rotation_rad, QuaternionAngle(ref, q));
+        err->unit_norm = std::max(err->unit_norm, std::abs(q.norm() - 1.0));
+        ++r;
+        break;
+      }
+      case PostureBlock::Kind::kChannelAngle: {
+        EXPECT_EQ(e.angle_channels()[static_cast<size_t>(a)], b.channel);
+        const float got = out.angles[static_cast<size_t>(c) * e.num_angles() + a];
+        err->angle_rad = std::max(err->angle_rad, std::abs(got - p[b.column]));
+        ++a;
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(r, e.num_rotations());
+  EXPECT_EQ(a, e.num_angles());
+  ++err->checked;
+}
+
+void ExpectWithinTolerance(const Errors& err, const std::string& label) {
+  const char* what = label.c_str();
+  std::printf("[ crowd    ] %s: %d poses, max rotation error %.3g rad, |q| - 1 %.3g, root %.3g m, angles %.3g rad, "
+              "%d rotations beyond pi\n",
+              what, err.checked, err.rotation_rad, err.unit_norm, err.position_m, err.angle_rad, err.beyond_pi);
+  EXPECT_LT(err.rotation_rad, 1e-5) << what;
+  EXPECT_LT(err.unit_norm, 1e-5) << what;
+  EXPECT_LT(err.position_m, 1e-5) << what;
+  EXPECT_LT(err.angle_rad, 1e-5) << what;
+}
+
+// ---------------------------------------------------------------------------- invalid inputs
+
+TEST(CrowdPoseTest, CreateRejectsBadCrowdSizesAndSets) {
+  const GaitSet& set = WalkerSet();
+  EXPECT_FALSE(CrowdPoseEvaluator::Create(set, 0).ok());
+  EXPECT_FALSE(CrowdPoseEvaluator::Create(set, -3).ok());
+  EXPECT_FALSE(CrowdPoseEvaluator::Create(set, CrowdPoseEvaluator::kMaxCharacters + 1).ok());
+  EXPECT_FALSE(CrowdPoseEvaluator::Create(GaitSet{}, 10).ok());
+  GaitSet no_space = set;
+  no_space.space = nullptr;
+  EXPECT_FALSE(CrowdPoseEvaluator::Create(no_space, 10).ok());
+  GaitSet short_mean = set;
+  short_mean.gaits[1].mean.conservativeResize(short_mean.gaits[1].mean.size() - 1);
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(short_mean, 10);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().find("brisk"), std::string::npos) << e.error();
+  GaitSet bad_harmonic = set;
+  bad_harmonic.gaits[0].components[0].harmonics[0] = 0;
+  EXPECT_FALSE(CrowdPoseEvaluator::Create(bad_harmonic, 10).ok());
+  GaitSet nan_mean = set;
+  nan_mean.gaits[2].mean[4] = kNaN;
+  EXPECT_FALSE(CrowdPoseEvaluator::Create(nan_mean, 10).ok());
+  EXPECT_TRUE(CrowdPoseEvaluator::Create(set, 1).ok());
+}
+
+TEST(CrowdPoseTest, SetWeightsRejectsBadCharactersAndWeightsAndKeepsTheOldSeries) {
+  const GaitSet& set = WalkerSet();
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, 20);
+  ASSERT_TRUE(e.ok()) << e.error();
+  ASSERT_EQ(e->num_gaits(), 5);
+  const std::vector<double> good = {0.5, 0.0, 0.0, 0.5, 0.0};
+  ASSERT_TRUE(e->SetWeights(3, good).ok());
+  const std::vector<double> phases(20, 0.3);
+  Outputs before(*e);
+  ASSERT_TRUE(e->Evaluate(phases, before.view()).ok());
+
+  EXPECT_FALSE(e->SetWeights(-1, good).ok());
+  EXPECT_FALSE(e->SetWeights(20, good).ok());
+  EXPECT_FALSE(e->SetWeights(3, std::vector<double>{0.5, 0.5}).ok());
+  EXPECT_FALSE(e->SetWeights(3, std::vector<double>(6, 0.1)).ok());
+  EXPECT_FALSE(e->SetWeights(3, std::vector<double>{}).ok());
+  Status nan = e->SetWeights(3, std::vector<double>{0.5, kNaN, 0, 0, 0});
+  ASSERT_FALSE(nan.ok());
+  EXPECT_NE(nan.error().find("brisk"), std::string::npos) << nan.error();
+  EXPECT_FALSE(e->SetWeights(3, std::vector<double>{kInf, 0, 0, 0, 0}).ok());
+  // slow = 4, brisk = -3: the stride frequency turns negative.
+  std::vector<double> backwards(5, 0.0);
+  backwards[static_cast<size_t>(set.Find("slow"))] = 4;
+  backwards[static_cast<size_t>(set.Find("brisk"))] = -3;
+  ASSERT_FALSE(BlendGaits(set, backwards).ok());
+  EXPECT_FALSE(e->SetWeights(3, backwards).ok());
+
+  Outputs after(*e);
+  ASSERT_TRUE(e->Evaluate(phases, after.view()).ok());
+  EXPECT_EQ(after.rotations, before.rotations);
+  EXPECT_EQ(after.positions, before.positions);
+}
+
+TEST(CrowdPoseTest, SetSeriesRejectsSeriesOfAnotherShape) {
+  const GaitSet& set = WalkerSet();
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, 4);
+  ASSERT_TRUE(e.ok()) << e.error();
+  const PostureSeries good = *BlendGaits(set, std::vector<double>(5, 0.2));
+  EXPECT_TRUE(e->SetSeries(0, good).ok());
+  EXPECT_FALSE(e->SetSeries(4, good).ok());
+  EXPECT_FALSE(e->SetSeries(-1, good).ok());
+  PostureSeries s = good;
+  s.constant.conservativeResize(s.dimension() - 1);
+  EXPECT_FALSE(e->SetSeries(0, s).ok());
+  EXPECT_FALSE(e->SetSeries(0, good.WithHarmonics(e->harmonics() + 1)).ok());
+  s = good;
+  s.sine(3, 1) = kNaN;
+  EXPECT_FALSE(e->SetSeries(0, s).ok());
+  s = good;
+  s.frequency_hz = 0;
+  EXPECT_FALSE(e->SetSeries(0, s).ok());
+  s.frequency_hz = kInf;
+  EXPECT_FALSE(e->SetSeries(0, s).ok());
+  s = good;
+  s.speed_mps = kNaN;
+  EXPECT_FALSE(e->SetSeries(0, s).ok());
+}
+
+TEST(CrowdPoseTest, EvaluateRejectsArraysOfTheWrongSizeAndWritesNothing) {
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(WalkerSet(), 5);
+  ASSERT_TRUE(e.ok()) << e.error();
+  Outputs out(*e);
+  const std::vector<double> phases(5, 0.25);
+  EXPECT_TRUE(e->Validate(phases, out.view()).ok());
+  EXPECT_FALSE(e->Validate(std::vector<double>(4, 0.0), out.view()).ok());
+  EXPECT_FALSE(e->Evaluate(std::vector<double>(6, 0.0), out.view()).ok());
+  EXPECT_FALSE(e->Evaluate({}, out.view()).ok());
+  CrowdPoseOutput v = out.view();
+  v.rotations = v.rotations.first(v.rotations.size() - 1);
+  Status st = e->Evaluate(phases, v);
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().find("rotations"), std::string::npos) << st.error();
+  v = out.view();
+  v.root_positions = v.root_positions.first(14);
+  EXPECT_FALSE(e->Evaluate(phases, v).ok());
+  v = out.view();
+  v.rotations = {};
+  EXPECT_FALSE(e->Evaluate(phases, v).ok());
+  std::vector<float> extra(1);
+  v = out.view();
+  v.angles = extra;  // the walker has no channel angles
+  EXPECT_FALSE(e->Evaluate(phases, v).ok());
+  for (float x : out.rotations) ASSERT_EQ(x, -7.0f);
+  for (float x : out.positions) ASSERT_EQ(x, -7.0f);
+  EXPECT_TRUE(e->Evaluate(phases, out.view()).ok());
+}
+
+// ---------------------------------------------------------------------------- numbers
+
+TEST(CrowdPoseTest, LayoutFollowsThePostureSpace) {
+  const GaitSet& set = WalkerSet();
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, 3);
+  ASSERT_TRUE(e.ok()) << e.error();
+  EXPECT_EQ(e->num_characters(), 3);
+  EXPECT_EQ(e->dimension(), set.space->dimension());
+  EXPECT_EQ(e->harmonics(), 2);  // paper form
+  EXPECT_EQ(e->num_angles(), 0);
+  EXPECT_EQ(e->rotation_joints().front(), set.space->body_root());
+  EXPECT_EQ(3 + 3 * e->num_rotations(), set.space->dimension());
+}
+
+TEST(CrowdPoseTest, MatchesTheDoubleReferenceOnTheWalkerIncludingExtrapolation) {
+  const GaitSet& set = WalkerSet();
+  const int n = 37;  // two full blocks and a partial one
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, n);
+  ASSERT_TRUE(e.ok()) << e.error();
+  std::mt19937 engine(11);
+  std::uniform_real_distribution<double> uw(-0.5, 1.5), up(-3.0, 3.0);
+  std::vector<std::vector<double>> weights;
+  for (int g = 0; g < 5; ++g) {
+    std::vector<double> one_hot(5, 0.0);
+    one_hot[static_cast<size_t>(g)] = 1.0;
+    weights.push_back(one_hot);
+    one_hot[static_cast<size_t>(g)] = 2.5;
+    weights.push_back(one_hot);
+    one_hot[static_cast<size_t>(g)] = -1.0;
+    weights.push_back(one_hot);
+  }
+  weights.push_back(std::vector<double>(5, 0.0));  // the average gait
+  weights.push_back({2.5, 0, -1, 0, 0});
+  weights.push_back({-1, 2.5, 0, 2.5, -1});
+  while (static_cast<int>(weights.size()) < n) {
+    std::vector<double> w(5);
+    for (double& x : w) x = uw(engine);
+    weights.push_back(w);
+  }
+  std::vector<double> phases(static_cast<size_t>(n));
+  for (int c = 0; c < n; ++c) {
+    ASSERT_TRUE(e->SetWeights(c, weights[static_cast<size_t>(c)]).ok());
+    EXPECT_NEAR(e->frequency_hz(c), BlendGaits(set, weights[static_cast<size_t>(c)])->frequency_hz, 1e-12);
+    phases[static_cast<size_t>(c)] = up(engine);
+  }
+  phases[0] = 0.0;
+  phases[1] = 0.125;  // quadrant boundaries of the phase reduction
+  phases[2] = -0.375;
+  phases[3] = 0.5;
+  phases[4] = 1.0 - 1e-12;
+  for (CrowdPoseKernel kernel : Kernels()) {
+    ASSERT_TRUE(e->SetKernel(kernel).ok());
+    std::vector<double> p = phases;
+    Errors err;
+    for (int step = 0; step < 8; ++step) {
+      Outputs out(*e);
+      ASSERT_TRUE(e->Evaluate(p, out.view()).ok());
+      for (int c = 0; c < n; ++c) {
+        Compare(set, *e, c, weights[static_cast<size_t>(c)], p[static_cast<size_t>(c)], out, &err);
+      }
+      e->AdvancePhases(0.1, p);
+    }
+    ExpectWithinTolerance(err, Label("walker, 5 gaits, weights -1..2.5", kernel));
+  }
+}
+
+TEST(CrowdPoseTest, FarAlongTheWalkRotationsStayExact) {
+  // The phase is reduced in double: 10^5 strides on, rotations are as accurate as at phase 0;
+  // the root's x is float (relative 6e-8).
+  const GaitSet& set = WalkerSet();
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, 16);
+  ASSERT_TRUE(e.ok()) << e.error();
+  std::vector<double> phases;
+  for (int c = 0; c < 16; ++c) phases.push_back((c % 2 ? -1.0 : 1.0) * (1e5 + 0.37 * c));
+  for (CrowdPoseKernel kernel : Kernels()) {
+    ASSERT_TRUE(e->SetKernel(kernel).ok());
+    Outputs out(*e);
+    ASSERT_TRUE(e->Evaluate(phases, out.view()).ok());
+    Errors err;
+    for (int c = 0; c < 16; ++c) {
+      Compare(set, *e, c, std::vector<double>(5, 0.0), phases[static_cast<size_t>(c)], out, &err, false);
+    }
+    ExpectWithinTolerance(err, Label("walker, phases +-1e5 strides", kernel));
+  }
+}
+
+TEST(CrowdPoseTest, ChannelAnglesHarmonicsAndRotationsBeyondPi) {
+  // 3 harmonics (a compiled-in kernel) and 6 (the generic one).
+  for (int harmonics : {3, 6}) {
+    const GaitSet set = SyntheticSet(harmonics, 5u + static_cast<unsigned>(harmonics));
+    const int n = 50;
+    Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, n);
+    ASSERT_TRUE(e.ok()) << e.error();
+    EXPECT_EQ(e->harmonics(), harmonics);
+    EXPECT_EQ(e->num_rotations(), 3);  // Root, Spine, Wrist
+    EXPECT_EQ(e->num_angles(), 3);     // Knee X, Elbow Z and Y
+    std::mt19937 engine(3);
+    std::uniform_real_distribution<double> uw(-1.0, 2.5), up(0.0, 2.0);
+    std::vector<std::vector<double>> weights;
+    std::vector<double> phases;
+    for (int c = 0; c < n; ++c) {
+      std::vector<double> w = {uw(engine), uw(engine), uw(engine)};
+      // The synthetic gaits' frequencies 0.9, 1.0, 1.1 blend to f > 0 for these weights.
+      ASSERT_TRUE(e->SetWeights(c, w).ok());
+      weights.push_back(w);
+      phases.push_back(up(engine));
+    }
+    for (CrowdPoseKernel kernel : Kernels()) {
+      ASSERT_TRUE(e->SetKernel(kernel).ok());
+      Outputs out(*e);
+      ASSERT_TRUE(e->Evaluate(phases, out.view()).ok());
+      Errors err;
+      for (int c = 0; c < n; ++c) {
+        Compare(set, *e, c, weights[static_cast<size_t>(c)], phases[static_cast<size_t>(c)], out, &err);
+      }
+      ExpectWithinTolerance(err, Label(harmonics == 3 ? "synthetic rig, H = 3" : "synthetic rig, H = 6", kernel));
+      EXPECT_GT(err.beyond_pi, 0) << "the exact fallback was not exercised";
+    }
+  }
+}
+
+TEST(CrowdPoseTest, ExpMapHoldsForAnyAngle) {
+  // Constant series whose rotation vectors have |v| from 0 through the polynomials' limit pi to
+  // many turns (reduced by 2 pi k), on random axes, one per rotation block.
+  const GaitSet& set = WalkerSet();
+  const std::vector<double> angles = {0.0, 1e-6, 1e-3, 0.5, 1.8, 3.0, std::numbers::pi - 1e-6, std::numbers::pi + 1e-6,
+                                      4.0, 2 * std::numbers::pi, 7.0, 3 * std::numbers::pi, 12.0, 30.0, 100.0};
+  const int n = static_cast<int>(angles.size());
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, n);
+  ASSERT_TRUE(e.ok()) << e.error();
+  std::mt19937 engine(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<PostureSeries> series;
+  for (int c = 0; c < n; ++c) {
+    PostureSeries s = *BlendGaits(set, std::vector<double>(5, 0.0));
+    s.sine.setZero();
+    s.cosine.setZero();
+    for (const PostureBlock& b : set.space->blocks()) {
+      if (b.kind == PostureBlock::Kind::kRootOrientation || b.kind == PostureBlock::Kind::kJointRotation) {
+        s.constant.segment<3>(b.column) = angles[static_cast<size_t>(c)] *
+                                          Eigen::Vector3d(u(engine), u(engine), u(engine)).normalized();
+      }
+    }
+    ASSERT_TRUE(e->SetSeries(c, s).ok());
+    series.push_back(s);
+  }
+  const std::vector<double> phases(static_cast<size_t>(n), 0.3);
+  for (CrowdPoseKernel kernel : Kernels()) {
+    ASSERT_TRUE(e->SetKernel(kernel).ok());
+    Outputs out(*e);
+    ASSERT_TRUE(e->Evaluate(phases, out.view()).ok());
+    for (int c = 0; c < n; ++c) {
+      const Eigen::VectorXd p = series[static_cast<size_t>(c)].Evaluate(0.3);
+      int r = 0;
+      double worst = 0;
+      for (const PostureBlock& b : set.space->blocks()) {
+        if (b.kind != PostureBlock::Kind::kRootOrientation && b.kind != PostureBlock::Kind::kJointRotation) continue;
+        const Eigen::Quaterniond ref(set.space->reference(b.joint) * RotationExp(p.segment<3>(b.column)));
+        const float* got = &out.rotations[(static_cast<size_t>(c) * e->num_rotations() + r++) * 4];
+        const Eigen::Quaterniond q(got[0], got[1], got[2], got[3]);
+        worst = std::max(worst, QuaternionAngle(ref, q));
+        EXPECT_NEAR(q.norm(), 1.0, 1e-5);
+      }
+      // Float |v| carries a relative error of ~1e-7, so the bound grows with the angle.
+      EXPECT_LT(worst, 1e-5 + 2e-7 * angles[static_cast<size_t>(c)])
+          << "|v| = " << angles[static_cast<size_t>(c)] << " [" << CrowdPoseEvaluator::KernelName(kernel) << "]";
+    }
+  }
+}
+
+TEST(CrowdPoseTest, StartsAsTheAverageGaitAndSetSeriesMatchesSetWeights) {
+  const GaitSet& set = WalkerSet();
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, 18);
+  ASSERT_TRUE(e.ok()) << e.error();
+  std::vector<double> phases;
+  for (int c = 0; c < 18; ++c) phases.push_back(0.05 * c);
+  Outputs fresh(*e);
+  ASSERT_TRUE(e->Evaluate(phases, fresh.view()).ok());
+  Errors err;
+  for (int c = 0; c < 18; ++c) Compare(set, *e, c, std::vector<double>(5, 0.0), phases[static_cast<size_t>(c)], fresh, &err);
+  ExpectWithinTolerance(err, "walker, initial state");
+
+  const std::vector<double> w = {1.5, -0.25, 0.0, 0.75, 0.0};
+  ASSERT_TRUE(e->SetWeights(4, w).ok());
+  ASSERT_TRUE(e->SetSeries(5, *BlendGaits(set, w)).ok());
+  phases[5] = phases[4];
+  Outputs out(*e);
+  ASSERT_TRUE(e->Evaluate(phases, out.view()).ok());
+  for (int k = 0; k < e->num_rotations() * 4; ++k) {
+    EXPECT_NEAR(out.rotations[static_cast<size_t>(4 * e->num_rotations() * 4 + k)],
+                out.rotations[static_cast<size_t>(5 * e->num_rotations() * 4 + k)], 1e-6);
+  }
+  EXPECT_DOUBLE_EQ(e->frequency_hz(4), e->frequency_hz(5));
+  EXPECT_DOUBLE_EQ(e->speed_mps(4), e->speed_mps(5));
+}
+
+TEST(CrowdPoseTest, MatchesTheDoubleReferenceOnTheSharedClips) {
+  const std::vector<std::string> paths = testing::SharedClipPaths();
+  ASSERT_FALSE(paths.empty()) << "no clips in " << testing::SharedClipsDir();
+  GaitSet set;
+  for (const std::string& path : paths) {
+    Expected<motion::Motion> m = motion::ReadMotion(path);
+    ASSERT_TRUE(m.ok()) << m.error();
+    GaitFitOptions o;
+    o.name = std::filesystem::path(path).stem().string();
+    o.space = set.space;
+    Expected<GaitModel> g = FitGait(*m, o);
+    ASSERT_TRUE(g.ok()) << path << ": " << g.error();
+    ASSERT_TRUE(set.Add(std::move(g).value()).ok());
+  }
+  const int n = 64, num_gaits = static_cast<int>(set.gaits.size());
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, n);
+  ASSERT_TRUE(e.ok()) << e.error();
+  EXPECT_EQ(e->num_rotations(), 21);  // Hips + 20 joints of the 22-joint rig
+  std::mt19937 engine(5);
+  std::uniform_real_distribution<double> uw(-0.5, 1.5), up(0.0, 4.0);
+  std::uniform_int_distribution<int> pick(0, num_gaits - 1);
+  std::vector<std::vector<double>> weights;
+  std::vector<double> phases;
+  for (int c = 0; c < n; ++c) {
+    std::vector<double> w(static_cast<size_t>(num_gaits), 0.0);
+    if (c % 2 == 0) {
+      for (double& x : w) x = uw(engine);  // every gait weighted
+    } else {
+      w[static_cast<size_t>(pick(engine))] = 2.5;  // extrapolation of one or two gaits
+      w[static_cast<size_t>(pick(engine))] += -1.0;
+    }
+    ASSERT_TRUE(e->SetWeights(c, w).ok());
+    weights.push_back(w);
+    phases.push_back(up(engine));
+  }
+  for (CrowdPoseKernel kernel : Kernels()) {
+    ASSERT_TRUE(e->SetKernel(kernel).ok());
+    Outputs out(*e);
+    ASSERT_TRUE(e->Evaluate(phases, out.view()).ok());
+    Errors err;
+    for (int c = 0; c < n; ++c) {
+      Compare(set, *e, c, weights[static_cast<size_t>(c)], phases[static_cast<size_t>(c)], out, &err);
+    }
+    ExpectWithinTolerance(err, Label("shared clips, 28 gaits, weights -1..2.5", kernel));
+  }
+}
+
+TEST(CrowdPoseTest, SameInputsGiveBitIdenticalOutputs) {
+  const GaitSet& set = WalkerSet();
+  const int n = 100;
+  auto make = [&] {
+    Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, n);
+    EXPECT_TRUE(e.ok()) << e.error();
+    std::mt19937 engine(99);
+    std::uniform_real_distribution<double> uw(-1.0, 2.5);
+    for (int c = 0; c < n; ++c) {
+      std::vector<double> w(5);
+      for (double& x : w) x = uw(engine) / 3.0;
+      EXPECT_TRUE(e->SetWeights(c, w).ok());
+    }
+    return std::move(e).value();
+  };
+  CrowdPoseEvaluator a = make();
+  CrowdPoseEvaluator b = make();
+  for (CrowdPoseKernel kernel : Kernels()) {
+    ASSERT_TRUE(a.SetKernel(kernel).ok());
+    ASSERT_TRUE(b.SetKernel(kernel).ok());
+    std::vector<double> phases;
+    for (int c = 0; c < n; ++c) phases.push_back(0.173 * c - 4.0);
+    Outputs first(a), again(a), other(b);
+    for (int step = 0; step < 3; ++step) {
+      ASSERT_TRUE(a.Evaluate(phases, first.view()).ok());
+      ASSERT_TRUE(a.Evaluate(phases, again.view()).ok());
+      ASSERT_TRUE(b.Evaluate(phases, other.view()).ok());
+      for (const Outputs* o : {&again, &other}) {
+        ASSERT_EQ(0, std::memcmp(first.rotations.data(), o->rotations.data(), first.rotations.size() * sizeof(float)))
+            << CrowdPoseEvaluator::KernelName(kernel);
+        ASSERT_EQ(0, std::memcmp(first.positions.data(), o->positions.data(), first.positions.size() * sizeof(float)))
+            << CrowdPoseEvaluator::KernelName(kernel);
+      }
+      a.AdvancePhases(1.0 / 60.0, phases);
+    }
+  }
+}
+
+TEST(CrowdPoseTest, AutoPicksTheBestSupportedKernel) {
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(WalkerSet(), 2);
+  ASSERT_TRUE(e.ok()) << e.error();
+  EXPECT_NE(e->kernel(), CrowdPoseKernel::kAuto);
+  EXPECT_TRUE(CrowdPoseEvaluator::Supports(e->kernel()));
+  EXPECT_EQ(e->kernel(), Kernels().back());
+  ASSERT_TRUE(e->SetKernel(CrowdPoseKernel::kBaseline).ok());
+  EXPECT_EQ(e->kernel(), CrowdPoseKernel::kBaseline);
+  ASSERT_TRUE(e->SetKernel(CrowdPoseKernel::kAuto).ok());
+  EXPECT_EQ(e->kernel(), Kernels().back());
+  std::printf("[ crowd    ] kernels on this CPU:");
+  for (CrowdPoseKernel k : Kernels()) std::printf(" %s", CrowdPoseEvaluator::KernelName(k));
+  std::printf("\n");
+}
+
+TEST(CrowdPoseTest, NonFinitePhasesGiveNonFinitePosesForThatCharacterOnly) {
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(WalkerSet(), 3);
+  ASSERT_TRUE(e.ok()) << e.error();
+  Outputs out(*e);
+  ASSERT_TRUE(e->Evaluate(std::vector<double>{0.2, kNaN, kInf}, out.view()).ok());
+  const size_t per = static_cast<size_t>(e->num_rotations()) * 4;
+  for (size_t k = 0; k < per; ++k) {
+    EXPECT_TRUE(std::isfinite(out.rotations[k]));
+    EXPECT_FALSE(std::isfinite(out.rotations[per + k]));
+    EXPECT_FALSE(std::isfinite(out.rotations[2 * per + k]));
+  }
+  EXPECT_FALSE(std::isfinite(out.positions[3]));
+  EXPECT_FALSE(std::isfinite(out.positions[6]));
+}
+
+}  // namespace
+}  // namespace gaitspace::gait

@@ -326,31 +326,28 @@ std::vector<ShiftBlend> MeasureShiftBlends() {
   return out;
 }
 
-// What two separate fits achieve today (measured when written: root position 0.9-1.05 cm,
-// root orientation 1.1-4.3e-4 rad, joints 4-5e-5 rad, frequency 1.7-2.1e-4 relative). The
-// 1e-6 rad of DESIGN §3 is not reached; the strict version below is disabled, and why:
-//  - root position: the canonical origin is the body root at the segment's first frame
-//    (walk_segment.cc), so the lateral (and forward) posture coordinates carry minus the
-//    sway at the start phase: copies started at another phase differ by up to 2 sway
-//    amplitudes (2 cm measured on the posture mean), the blend by half that;
-//  - root orientation: the heading is taken from the first to the last frame, which are one
-//    frame short of whole strides apart, so the sway velocity tilts it by up to 8e-4 rad
-//    depending on the start phase;
-//  - joints: the Fourier fit's frequency differs by ~4e-4 between the copies (fit noise: the
-//    paper form leaves harmonics unmodelled) plus the alignment's own precision (~1e-5 of a
-//    stride, see ReAligningAnExactShiftedCopyReturnsTheGait).
-// The bounds hold the measured values with a 3-5x margin, far below the gait's own motion
+// What two separate fits achieve (measured: root position 2.7-4.3e-6 m, root orientation
+// 5.6-10e-6 rad, joints 4.2-6.0e-5 rad, frequency 1.7-2.1e-4 relative; the segments' heading,
+// origin and speed agree to 1e-9, so both fits see the same postures, circularly shifted). The
+// 1e-6 rad of DESIGN §3 is not reached by the joints: each copy's Fourier fit refines its own
+// frequency, and the paper form leaves harmonics unmodelled whose time-weighted correlation
+// with the model depends on where the samples start, so the fitted frequency (4e-4 apart) and
+// with it the amplitudes and phases differ between the copies. Richer models (K = 8, H = 3;
+// K = 16, H = 6) shrink the frequency gap to 1e-5 but not the joints' (3-14e-5 rad measured).
+// The strict version below is disabled for that reason. (Before commit affa326, in
+// walk_segment.cc and phase_alignment.cc the root was off by ~1 cm and ~4e-4 rad.)
+// The bounds hold the measured values with a ~5x margin, far below the gait's own motion
 // (tens of degrees, centimetres), which an unaligned blend would show.
 TEST(GaitFitTest, BlendingAGaitWithATimeShiftedCopyOfItselfReturnsTheGait) {
   const std::vector<ShiftBlend> blends = MeasureShiftBlends();
   ASSERT_EQ(blends.size(), 3u);
   for (const ShiftBlend& b : blends) {
     SCOPED_TRACE("shift " + std::to_string(b.shift));
-    EXPECT_LT(b.root.position_m, motion::WalkStyle().hip_sway_m);  // bounded by the sway
-    EXPECT_LT(b.root.rotation_rad, 2e-3);
+    EXPECT_LT(b.root.position_m, 2e-5);
+    EXPECT_LT(b.root.rotation_rad, 5e-5);
     EXPECT_LT(b.joints_rad, 3e-4);
     EXPECT_LT(b.frequency, 1e-3);
-    EXPECT_LT(b.speed, 1e-5);
+    EXPECT_LT(b.speed, 1e-9);
   }
   // Without alignment the copies would not match at all.
   GaitFitOptions o;
@@ -359,11 +356,11 @@ TEST(GaitFitTest, BlendingAGaitWithATimeShiftedCopyOfItselfReturnsTheGait) {
   EXPECT_GT(MaxDifference(a->Series().Shifted(0.2), a->Series()).rotation_rad, 0.1);
 }
 
-// DESIGN §3 as stated, to 1e-6 rad and 1e-6 m. Fails today (see above): root position
-// ~1 cm (BUG: canonical origin at the first frame, walk_segment.cc `s.frame.origin = ...start`),
-// root orientation ~4e-4 rad (BUG: heading from the first to the last frame,
-// walk_segment.cc `s.frame.yaw = atan2(end - start)`), joints ~5e-5 rad (fit noise and the
-// alignment's interpolation; not reachable with two separate fits even after both fixes).
+// DESIGN §3 as stated, to 1e-6 rad and 1e-6 m. Fails on the joints (4-6e-5 rad) and just
+// misses on the root (3-10e-6): fit noise of two separate fits (see above), not a wrong line. A
+// fix would make the fit shift-equivariant, e.g. fix the frequency to the segment's whole-stride
+// rate (num_cycles / (num_frames dt)), at which the least-squares projection commutes with a
+// circular shift of whole-stride samples.
 TEST(GaitFitTest, DISABLED_BlendingAGaitWithATimeShiftedCopyOfItselfReturnsTheGaitTo1e6) {
   for (const ShiftBlend& b : MeasureShiftBlends()) {
     SCOPED_TRACE("shift " + std::to_string(b.shift));
@@ -374,10 +371,10 @@ TEST(GaitFitTest, DISABLED_BlendingAGaitWithATimeShiftedCopyOfItselfReturnsTheGa
 }
 
 // The same property without fit noise: a gait and an exact time-shifted copy of its model,
-// re-aligned the way FitGait aligns (phase 0 at the left heel strike found on the copy). What
-// remains is the alignment's precision: the heel strike is interpolated between 200 samples,
-// so it moves by ~1e-5 of a stride with the sample grid (measured: 4-8e-5 rad here; the
-// shifts are off the 1/200 grid on purpose, on it the error vanishes).
+// re-aligned the way FitGait aligns (phase 0 at the left heel strike found on the copy). Only
+// the alignment's precision remains (measured: 1e-13-1e-12 rad; before commit affa326 in
+// phase_alignment.cc, which refines the strike on the continuous series, 5e-6-3.4e-5 rad).
+// The shifts are off the 1/200 sampling grid on purpose.
 TEST(GaitFitTest, ReAligningAnExactShiftedCopyReturnsTheGait) {
   const motion::Motion walk = Walk(motion::WalkStyle(), 5, 30);
   GaitFitOptions o;
@@ -406,7 +403,7 @@ TEST(GaitFitTest, ReAligningAnExactShiftedCopyReturnsTheGait) {
     std::printf("[ measured ] exact copy shifted %.4f strides: |blend - a| <= %.3g rad, %.3g m\n", d, diff.rotation_rad,
                 diff.position_m);
   }
-  EXPECT_LT(worst, 5e-4);
+  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(GaitFitTest, OtherRigsRecoverTheWalkersPeriodAndSpeed) {
@@ -447,15 +444,15 @@ TEST(GaitFitTest, EverySharedClipFits) {
     o.harmonics = 3;
     Expected<GaitModel> b = FitGait(*m, o, &h3);
     ASSERT_TRUE(b.ok()) << b.error();
-    // Measured when written: variance 86-94 %, paper R2 0.48-0.93, H = 3 R2 0.89-0.99,
-    // rms 2.3-10.3 deg and 31-100 mm, period 1.0-1.5 s, speed 0.6-1.4 m/s.
+    // Measured: variance 86-93 %, paper R2 0.48-0.93, H = 3 R2 0.87-0.99, rms 4.1-10.3 deg
+    // and 47-122 mm, period 0.96-1.18 s, speed 0.64-1.46 m/s.
     EXPECT_GT(paper.variance_explained, 0.8);
     EXPECT_LE(paper.variance_explained, 1.0);
     EXPECT_GT(paper.fit_r2, 0.3);
     EXPECT_GT(h3.fit_r2, 0.85);
     EXPECT_GE(h3.fit_r2, paper.fit_r2 - 1e-9);
     EXPECT_LT(paper.rms_angle_error_deg, 12.0);
-    EXPECT_LT(paper.rms_position_error_m, 0.13);
+    EXPECT_LT(paper.rms_position_error_m, 0.15);
     EXPECT_GE(paper.num_cycles, 4);
     EXPECT_GT(paper.period_s, 0.9);
     EXPECT_LT(paper.period_s, 1.6);

@@ -163,17 +163,17 @@ TEST(GaitSetTest, AddRejectsGaitsOfAnotherSkeletonOrPostureSpace) {
   EXPECT_EQ(set.Find(""), -1);
 }
 
-// Add documents "fails if ... its space differs from the set's"; a gait without any space
-// differs from every set. BUG (gait_set.cc, GaitSet::Add, `if (!space) space = gait.space;`):
-// on an empty set a gait without a space is accepted and leaves set.space null, and
-// GaitSetToJson then dereferences the null space (`const PostureSpace& space = *set.space`).
-// Fix: `if (!gait.space) return Error{"gait '" + name + "' has no posture space"};` first.
-TEST(GaitSetTest, DISABLED_AddRejectsAGaitWithoutAPostureSpaceOnAnEmptySet) {
+// A gait without any posture space differs from every set, the empty one too (else the set's
+// space stays null and GaitSetToJson has nothing to write; fixed in gait_set.cc, commit affa326).
+TEST(GaitSetTest, AddRejectsAGaitWithoutAPostureSpaceOnAnEmptySet) {
   GaitModel no_space = TwoGaits().gaits[0];
   no_space.space = nullptr;
   GaitSet set;
-  EXPECT_FALSE(set.Add(no_space).ok());
+  Status s = set.Add(no_space);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("'normal' has no posture space"), std::string::npos) << s.error();
   EXPECT_EQ(set.space, nullptr);
+  EXPECT_TRUE(set.gaits.empty());
 }
 
 TEST(GaitSetTest, JsonRoundTripKeepsEveryGait) {

@@ -165,26 +165,15 @@ double WorstShiftError(const TrueGait& gait) {
   return worst;
 }
 
+// For DESIGN §3's test (blending a gait with a time-shifted copy returns it, <= 1e-6 rad) the
+// alignment must not depend on the sample grid: with joint rates up to ~5 rad per stride,
+// 1e-6 rad needs the strike to ~1e-7 of a stride. The crossing is refined on the continuous
+// series. (Before commit affa326 (phase_alignment.cc) it was interpolated linearly
+// between the 200 samples and moved by up to 1.1e-4 of a stride with the grid.)
 TEST(PhaseAlignmentTest, HeelStrikesMoveWithTheGaitsPhaseOrigin) {
   const double worst = WorstShiftError(MakeTrueGait(motion::WalkStyle()));
   std::printf("[ measured ] heel strike moved with the phase origin to %.2g strides\n", worst);
-  // The strike is interpolated linearly between 200 samples: its error depends on where the
-  // samples fall (measured: up to 1.1e-4 of a stride on the exact walk, ~2e-5 on a fitted
-  // paper-form gait), well under one sample (0.005).
-  EXPECT_LT(worst, 5e-4);
-}
-
-// For DESIGN §3's test (blending a gait with a time-shifted copy returns it, <= 1e-6 rad) the
-// alignment must not depend on the sample grid: with joint rates up to ~5 rad per stride,
-// 1e-6 rad needs the strike to ~1e-7 of a stride. BUG (precision, phase_alignment.cc
-// HeelStrike(), `const double frac = (a - 0.5) / (a - b)`): the crossing is interpolated
-// linearly in a finite-difference speed over 200 samples, so it moves by ~1e-5 of a stride
-// with the grid (an exact shifted copy re-aligned blends back to 3-8e-5 rad, see
-// gait_fit_test ReAligningAnExactShiftedCopyReturnsTheGait). Fix: after the grid search,
-// refine the crossing on the continuous series (bisection or secant on the ankle's forward
-// speed evaluated by FK at arbitrary phases, or of its analytic derivative) to ~1e-10.
-TEST(PhaseAlignmentTest, DISABLED_HeelStrikesMoveWithThePhaseOriginToRoundoff) {
-  EXPECT_LT(WorstShiftError(MakeTrueGait(motion::WalkStyle())), 1e-9);
+  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(PhaseAlignmentTest, FittedWalkerIsAlignedAtItsLeftHeelStrike) {
@@ -208,7 +197,7 @@ TEST(PhaseAlignmentTest, FittedWalkerIsAlignedAtItsLeftHeelStrike) {
       EXPECT_LT(PhaseDistance(h->right_phase, 0.5), 0.05) << h->right_phase;
       // The shift applied puts the left heel strike near the walker's (time (k + 1/2) T). The
       // model is a smoothed walk: two harmonics round the foot's landing off, so the strike
-      // found on it comes late (measured: paper form 3.2-4.5 %, K = 10, H = 4 0.9-1.7 % of a
+      // found on it comes late (measured: paper form 3.2-4.5 %, K = 10, H = 4 0.9-1.5 % of a
       // stride; the exact walk: well within 2 %, above).
       const double t_left =
           summary.first_frame * walk.clip.frame_time + summary.left_heel_strike_phase / model->frequency_hz;
@@ -244,18 +233,13 @@ TEST(PhaseAlignmentTest, OtherRigsFindTheSameHeelStrikes) {
   }
 }
 
-// The header's rule: "each foot's ankle is its first ancestor at least 2.5 % of the standing
-// height above the floor (the heel-side joint, above any toe joint)". BUG (phase_alignment.cc
-// FindHeelStrikes, lines 65-66: `int j = body.feet[k]; while (... mean(j, 2) - floor <
-// 0.025 * standing_height) j = parent;`): the walk up starts at the leaf itself (not its
-// first ancestor) and compares the leaf's *stride-mean* height, which includes the swing lift.
-// Toe points average 4-5 cm over a stride against a threshold of 4.1-4.4 cm, so the toe end
-// site is taken as the ankle on 11 of the 28 shared clips (for one or both feet, e.g. active_001
-// takes Foot_L but Toes_R_End) and on the fitted walker (normal, brisk, proud; the CMU-style
-// and 19-joint rigs). Heel strikes are then found on the toe joint, 0.4-1.1 % of a stride off
-// the ankle's, and which joint is used varies between gaits of one set. Fix: compare the stance
-// height (the minimum, or a low percentile, over the stride) and start from the leaf's parent.
-TEST(PhaseAlignmentTest, DISABLED_AnkleIsTheHeelSideJointNotTheToes) {
+// The header's rule: the ankle is the foot leaf's first ancestor whose lowest point over the
+// stride is at least 2.5 % of the standing height above the floor: the heel-side joint, never a
+// toe joint or toe tip. (Before commit affa326 (phase_alignment.cc) the walk up started at
+// the leaf itself and compared its stride-mean height, which includes the swing lift: toe points
+// average 4-5 cm against a 4.1-4.4 cm threshold, so the toe end site was taken on 11 of the 28
+// shared clips, on one foot or both, and on the fitted walker and both other rigs.)
+TEST(PhaseAlignmentTest, AnkleIsTheHeelSideJointNotTheToes) {
   {
     // The fitted walker, on its own rig and two others.
     motion::WalkOptions o;

@@ -177,17 +177,30 @@ TEST(WalkSegmentTest, WalkerSegmentIsWholeStridesAtTheStyleSpeedHeadingAlongPlus
     EXPECT_GE(s->num_cycles, cycles - 1);
     EXPECT_LE(s->num_cycles, cycles);
     EXPECT_NEAR(s->speed_mps, style.speed_mps, 1e-6 * style.speed_mps);
-    // The walker faces +Z in its Y-up source frame, which is -Y in the world (Z up).
-    EXPECT_NEAR(s->frame.yaw, -kPi / 2, 2e-3);
-    // The canonical frame puts the body root above its origin at the first frame and walks it
-    // along +X.
+    // The walker faces +Z in its Y-up source frame, which is -Y in the world (Z up). The
+    // heading is the displacement over whole strides, interpolated between frames; when the
+    // clip ends up to half a frame short of the last whole stride it is taken to the last frame
+    // instead, and the sway over that part of a frame tilts it (measured: 1e-4 rad for proud,
+    // see HeadingIsExactWhenTheClipEndsJustShortOfTheLastStride below).
+    EXPECT_NEAR(s->frame.yaw, -kPi / 2, 5e-4);
+    // In the canonical frame the walk goes along +X: the body root's x - v t and y average
+    // to zero over the segment, and it advances v t.
+    double mean_x = 0, mean_y = 0;
+    for (int i = 0; i < s->num_frames; ++i) {
+      const Eigen::Vector3d p = BodyRootIn(m, root, s->first_frame + i, s->frame);
+      mean_x += (p.x() - s->speed_mps * i * m.clip.frame_time) / s->num_frames;
+      mean_y += p.y() / s->num_frames;
+    }
+    EXPECT_LT(std::abs(mean_x), 1e-9);
+    EXPECT_LT(std::abs(mean_y), 1e-9);
     const Eigen::Vector3d start = BodyRootIn(m, root, s->first_frame, s->frame);
     const Eigen::Vector3d end = BodyRootIn(m, root, s->first_frame + s->num_frames - 1, s->frame);
-    EXPECT_LT(start.head<2>().norm(), 1e-9);
+    EXPECT_LT(start.head<2>().norm(), 2 * style.hip_sway_m);  // within the sway of the origin
     EXPECT_GT(start.z(), 0.5);
     const double distance = style.speed_mps * (s->num_frames - 1) * m.clip.frame_time;
-    EXPECT_NEAR(end.x(), distance, 1e-4 * distance);
-    EXPECT_LT(std::abs(end.y()), 1e-9);
+    EXPECT_NEAR(end.x() - start.x(), distance, 1e-4 * distance);
+    EXPECT_LT(std::abs(end.y()), 2 * style.hip_sway_m);
+    EXPECT_EQ(s->frame.origin.z(), 0.0);
   }
 }
 
@@ -225,7 +238,8 @@ TEST(WalkSegmentTest, FramesOptionBoundsTheSegment) {
     ExpectWellFormed(*s, m, period);
     EXPECT_GE(s->first_frame, a);
     EXPECT_LE(s->first_frame + s->num_frames, b);
-    EXPECT_EQ(s->num_cycles, static_cast<int>(std::floor((b - a - 1) / frames_per_cycle)));
+    // Whole strides in the frames, half a frame of rounding allowed (walk_segment.cc).
+    EXPECT_EQ(s->num_cycles, static_cast<int>(std::floor((b - a - 0.5) / frames_per_cycle + 1e-9)));
     // Centred in the frames given.
     EXPECT_LE(std::abs((s->first_frame - a) - (b - s->first_frame - s->num_frames)), 1);
     EXPECT_NEAR(s->speed_mps, style.speed_mps, 1e-5 * style.speed_mps);
@@ -271,34 +285,39 @@ std::vector<FrameAtShift> FramesAtShifts() {
   return out;
 }
 
-// What the segment's canonical frame does today when the same walk starts at another phase
-// (measured: yaw within 1e-3 rad of -pi/2, mean lateral position -sway at the start frame,
-// up to the 2.5 cm sway amplitude). See the disabled test below for what it should do.
-TEST(WalkSegmentTest, CanonicalFrameOfAWalkCutAtAnotherPhase) {
-  for (const FrameAtShift& f : FramesAtShifts()) {
-    EXPECT_NEAR(f.yaw, -kPi / 2, 2e-3);
-    EXPECT_LT(std::abs(f.mean_lateral), 1.2 * motion::WalkStyle().hip_sway_m);
+// A gait's posture must not depend on where in the stride its clip starts (DESIGN §3: a gait
+// blended with a time-shifted copy of itself is the gait): heading and origin come from whole
+// strides. (Until commit affa326 (walk_segment.cc) the origin was the body root at the
+// first frame, which put minus the start phase's sway, up to 2.5 cm, into the lateral
+// coordinate, and the heading ran from the first to the last frame, one frame short of whole
+// strides, tilting it by up to 8e-4 rad.) 32 frames per stride: no interpolation between frames.
+TEST(WalkSegmentTest, CanonicalFrameDoesNotDependOnWhereTheClipStarts) {
+  const std::vector<FrameAtShift> frames = FramesAtShifts();
+  ASSERT_EQ(frames.size(), 11u);
+  for (const FrameAtShift& f : frames) {
+    EXPECT_NEAR(f.yaw, -kPi / 2, 1e-9);  // the walker's exact heading
+    EXPECT_LT(std::abs(f.mean_lateral), 1e-9);
   }
 }
 
-// A gait's posture must not depend on where in the stride its clip starts (DESIGN §3: a gait
-// blended with a time-shifted copy of itself is the gait). Two BUGS in walk_segment.cc,
-// FindWalkSegment, lines 118-120:
-//  - `s.frame.origin = (start.x, start.y, 0)`: the origin is the body root at the first
-//    frame, so the posture's lateral coordinate (and, on real clips, the forward residual)
-//    carries minus the sway at the start phase: up to 2.5 cm on the walker, 2 cm measured
-//    between the posture means of two fitted copies. Fix: put the origin on the mean path,
-//    e.g. shift it sideways by the mean lateral position over the segment (and along the
-//    heading by the intercept of the x(t) regression, so x - v t has zero mean).
-//  - `s.frame.yaw = atan2(end - start)` with end = frame first + num_frames - 1, one frame
-//    short of whole strides after start: the sway velocity over that frame tilts the heading
-//    by up to 8e-4 rad depending on the start phase. Fix: a least-squares direction of the
-//    path over the segment (or frame first + num_frames when the clip has it).
-TEST(WalkSegmentTest, DISABLED_CanonicalFrameDoesNotDependOnWhereTheClipStarts) {
-  for (const FrameAtShift& f : FramesAtShifts()) {
-    EXPECT_NEAR(f.yaw, -kPi / 2, 1e-6);  // the walker's exact heading
-    EXPECT_LT(std::abs(f.mean_lateral), 1e-6);
-  }
+// A clip of N strides has round(N T fps) + 1 frames, so its last whole stride may end up to
+// half a frame after its last frame (proud at 60 fps: 6 strides are 372.41 frames, the clip has
+// 373). FindWalkSegment still counts N strides, and then measures the heading and speed to the
+// last frame, 0.41 frame short of whole strides (fixed: it now measures over N - 1 strides then); the sway would tilt the
+// heading by 1e-4 rad, depending on the start phase again. BUG (walk_segment.cc, FindWalkSegment:
+// `end_frame = std::min(first_frame + cycles * frames_per_cycle, n - 1)`): the clamp silently
+// drops the whole-stride property the fix was for. Fix: when the end falls beyond the clip,
+// measure the displacement over num_cycles - 1 strides (or extrapolate the last half frame with
+// the last frame's velocity), or count only the strides whose end is inside the clip.
+TEST(WalkSegmentTest, HeadingIsExactWhenTheClipEndsJustShortOfTheLastStride) {
+  const motion::WalkStyle style = *motion::WalkStyleByName("proud");
+  const motion::Motion m = Walk(style, 6, 60);
+  const double period = motion::StridePeriod(style);
+  ASSERT_LT(m.clip.num_frames - 1, 6 * period * 60);  // the 6th stride ends after the clip
+  Expected<WalkSegment> s = FindWalkSegment(m, BodyRoot(m), period);
+  ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_NEAR(s->frame.yaw, -kPi / 2, 1e-6);
+  EXPECT_NEAR(s->speed_mps, style.speed_mps, 1e-9);
 }
 
 TEST(WalkSegmentTest, SharedClipsHoldAtLeastFourStridesAtWalkingSpeed) {

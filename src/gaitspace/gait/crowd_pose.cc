@@ -4,26 +4,27 @@
 #include <cassert>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <numbers>
 #include <string>
 
 #include <Eigen/Geometry>
 
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
-
-// One copy of the hot loop per feature level, chosen at load time (see crowd_pose.h).
+// One copy of the hot loop per instruction set (crowd_pose.h: CrowdPoseKernel). The feature
+// lists are spelled out (rather than arch=x86-64-v3/v4) so that they match what
+// __builtin_cpu_supports can check on both GCC and clang.
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define GAITSPACE_CROWD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define GAITSPACE_CROWD_CLONES
+#define GAITSPACE_CROWD_X86 1
+#define GAITSPACE_TARGET_AVX2 __attribute__((target("avx2,fma,bmi,bmi2")))
+#define GAITSPACE_TARGET_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,fma,bmi,bmi2")))
 #endif
 
 #if defined(__GNUC__) || defined(__clang__)
 #define GAITSPACE_INLINE inline __attribute__((always_inline))
+#define GAITSPACE_PREFETCH(p) __builtin_prefetch(p)
 #else
 #define GAITSPACE_INLINE inline
+#define GAITSPACE_PREFETCH(p) ((void)(p))
 #endif
 
 namespace gaitspace::gait {
@@ -36,19 +37,23 @@ constexpr int kL = CrowdPoseEvaluator::kBlockSize;
 constexpr float kSin1 = -1.6666654611e-1f, kSin2 = 8.3321608736e-3f, kSin3 = -1.9515295891e-4f;
 constexpr float kCos1 = 4.166664568298827e-2f, kCos2 = -1.388731625493765e-3f, kCos3 = 2.443315711809948e-5f;
 
-// exp map, t = |v|^2: cos(|v|/2) = sum_k (-t/4)^k / (2k)!, sin(|v|/2)/|v| = 1/2 sum_k (-t/4)^k /
-// (2k+1)!, Taylor to k = 6 and k = 5: the first omitted terms are 6.4e-9 and 3.6e-9 at |v| = pi.
-constexpr double Factorial(int n) { return n <= 1 ? 1.0 : n * Factorial(n - 1); }
-constexpr double Power(double x, int n) { return n == 0 ? 1.0 : x * Power(x, n - 1); }
-constexpr float CosCoefficient(int k) { return static_cast<float>(Power(-0.25, k) / Factorial(2 * k)); }
-constexpr float SincCoefficient(int k) { return static_cast<float>(0.5 * Power(-0.25, k) / Factorial(2 * k + 1)); }
-constexpr float kExpC0 = CosCoefficient(0), kExpC1 = CosCoefficient(1), kExpC2 = CosCoefficient(2),
-                kExpC3 = CosCoefficient(3), kExpC4 = CosCoefficient(4), kExpC5 = CosCoefficient(5),
-                kExpC6 = CosCoefficient(6);
-constexpr float kExpS0 = SincCoefficient(0), kExpS1 = SincCoefficient(1), kExpS2 = SincCoefficient(2),
-                kExpS3 = SincCoefficient(3), kExpS4 = SincCoefficient(4), kExpS5 = SincCoefficient(5);
+// exp map, t = |v|^2 in [0, pi^2]: cos(|v|/2) and sin(|v|/2)/|v| as degree-4 polynomials in t
+// (least squares on Chebyshev nodes; max error 6e-8 and 4e-9 with float coefficients).
+constexpr float kExpC0 = 9.999999532e-01f, kExpC1 = -1.249997627e-01f, kExpC2 = 2.603973683e-03f,
+                kExpC3 = -2.164635457e-05f, kExpC4 = 9.044208597e-08f;
+constexpr float kExpS0 = 4.999999979e-01f, kExpS1 = -2.083332246e-02f, kExpS2 = 2.604078317e-04f,
+                kExpS3 = -1.547581735e-06f, kExpS4 = 5.088214830e-09f;
 constexpr float kPolynomialMaxT =
     static_cast<float>(CrowdPoseEvaluator::kPolynomialMaxAngle * CrowdPoseEvaluator::kPolynomialMaxAngle);
+
+// 2 pi split in a float and its remainder (Cody-Waite), and 1 / (2 pi).
+constexpr float kTwoPiHigh = 6.28318548202514648f;
+constexpr float kTwoPiLow = static_cast<float>(2.0 * std::numbers::pi - 6.28318548202514648);
+constexpr float kInverseTwoPi = static_cast<float>(0.5 / std::numbers::pi);
+
+// Crowds whose series take more than this prefetch the next block in software (measured: +5-100%
+// at 10k characters, 13 MB, depending on what else uses the L3; -7% at 1k, 1.3 MB).
+constexpr size_t kPrefetchBytes = size_t{4} << 20;
 
 // Adding then subtracting 1.5 2^52 rounds a double with |x| < 2^51 to the nearest integer
 // (round-half-even), in SIMD and without an int conversion.
@@ -69,6 +74,7 @@ struct KernelArgs {
   int num_rotations = 0;
   const int* angle_columns = nullptr;  // (num_angles)
   int num_angles = 0;
+  bool prefetch = false;
   float* basis = nullptr;  // scratch: ((2 harmonics + 1) x kL)
   float* rotations = nullptr;
   float* root_positions = nullptr;
@@ -84,6 +90,13 @@ GAITSPACE_INLINE void EvaluateCoordinate(const float* __restrict row, const floa
   for (int t = 1; t < n; ++t) {
     for (int l = 0; l < kL; ++l) out[l] += row[t * kL + l] * basis[t * kL + l];
   }
+}
+
+// Lane l of one coordinate, scalar.
+GAITSPACE_INLINE float CoordinateAt(const float* row, const float* basis, int terms, int l) {
+  float x = row[l];
+  for (int t = 1; t < terms; ++t) x += row[t * kL + l] * basis[t * kL + l];
+  return x;
 }
 
 // Poses of block b. kTerms = 2H + 1 when known at compile time, else 0.
@@ -156,6 +169,11 @@ GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
   const size_t rotation_stride = static_cast<size_t>(a.num_rotations) * 4;
   for (int r = 0; r < a.num_rotations; ++r) {
     const float* row = block + static_cast<size_t>(a.rotation_columns[r]) * coordinate_stride;
+    if (a.prefetch && b + 1 < a.num_blocks) {
+      // The next block's rows of this rotation.
+      const char* next = reinterpret_cast<const char*>(row + static_cast<size_t>(a.rows_per_block) * kL);
+      for (size_t k = 0; k < 3 * coordinate_stride * sizeof(float); k += 64) GAITSPACE_PREFETCH(next + k);
+    }
     if constexpr (kTerms == 0) {
       EvaluateCoordinate<kTerms>(row, basis, terms, vx);
       EvaluateCoordinate<kTerms>(row + coordinate_stride, basis, terms, vy);
@@ -163,7 +181,9 @@ GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
     }
     const float rw = a.references[4 * r + 0], rx = a.references[4 * r + 1];
     const float ry = a.references[4 * r + 2], rz = a.references[4 * r + 3];
-    alignas(64) float qw[kL], qx[kL], qy[kL], qz[kL];
+    // Per lane w, x, y, z: written interleaved, the vectoriser transposes in registers.
+    alignas(64) float q[4 * kL];
+    alignas(64) float angle2[kL];  // |v|^2 per lane, for the fallback
     int beyond = 0;  // an integer OR vectorises, a float max reduction would not
     for (int l = 0; l < kL; ++l) {
       float x, y, z;
@@ -173,14 +193,11 @@ GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
         y = row[coordinate_stride + l];
         z = row[2 * coordinate_stride + l];
         for (int t = 1; t < kTerms; ++t) {
-          const float b = basis[t * kL + l];
-          x += row[t * kL + l] * b;
-          y += row[coordinate_stride + t * kL + l] * b;
-          z += row[2 * coordinate_stride + t * kL + l] * b;
+          const float bt = basis[t * kL + l];
+          x += row[t * kL + l] * bt;
+          y += row[coordinate_stride + t * kL + l] * bt;
+          z += row[2 * coordinate_stride + t * kL + l] * bt;
         }
-        vx[l] = x;
-        vy[l] = y;
-        vz[l] = z;
       } else {
         x = vx[l];
         y = vy[l];
@@ -188,52 +205,40 @@ GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
       }
       const float t = x * x + y * y + z * z;
       // exp(v) = (c, s v); q = ref * exp(v).
-      const float c =
-          kExpC0 + t * (kExpC1 + t * (kExpC2 + t * (kExpC3 + t * (kExpC4 + t * (kExpC5 + t * kExpC6)))));
-      const float s = kExpS0 + t * (kExpS1 + t * (kExpS2 + t * (kExpS3 + t * (kExpS4 + t * kExpS5))));
-      qw[l] = c * rw - s * (rx * x + ry * y + rz * z);
-      qx[l] = c * rx + s * (rw * x + ry * z - rz * y);
-      qy[l] = c * ry + s * (rw * y - rx * z + rz * x);
-      qz[l] = c * rz + s * (rw * z + rx * y - ry * x);
+      const float c = kExpC0 + t * (kExpC1 + t * (kExpC2 + t * (kExpC3 + t * kExpC4)));
+      const float s = kExpS0 + t * (kExpS1 + t * (kExpS2 + t * (kExpS3 + t * kExpS4)));
+      q[4 * l + 0] = c * rw - s * (rx * x + ry * y + rz * z);
+      q[4 * l + 1] = c * rx + s * (rw * x + ry * z - rz * y);
+      q[4 * l + 2] = c * ry + s * (rw * y - rx * z + rz * x);
+      q[4 * l + 3] = c * rz + s * (rw * z + rx * y - ry * x);
+      angle2[l] = t;
       beyond |= t > kPolynomialMaxT ? 1 : 0;
     }
     if (beyond) {
-      // Rare: rotations beyond the polynomials' range, exact in double.
+      // Rare (|v| > pi, strong extrapolation): exp is 2 pi periodic up to sign. With |v| =
+      // theta' + 2 pi k, |theta'| <= pi: exp(v) = (-1)^k (cos(theta'/2), sin(theta'/2)/theta'
+      // theta'/|v| v), the same polynomials at theta'^2. Scalar, for the lanes concerned only.
       for (int l = 0; l < kL; ++l) {
-        const double x = vx[l], y = vy[l], z = vz[l];
-        const double t = x * x + y * y + z * z;
-        if (!(t > kPolynomialMaxT)) continue;
-        const double angle = std::sqrt(t);
-        const double c = std::cos(0.5 * angle), s = std::sin(0.5 * angle) / angle;
-        qw[l] = static_cast<float>(c * rw - s * (rx * x + ry * y + rz * z));
-        qx[l] = static_cast<float>(c * rx + s * (rw * x + ry * z - rz * y));
-        qy[l] = static_cast<float>(c * ry + s * (rw * y - rx * z + rz * x));
-        qz[l] = static_cast<float>(c * rz + s * (rw * z + rx * y - ry * x));
+        if (!(angle2[l] > kPolynomialMaxT)) continue;
+        const float x = CoordinateAt(row, basis, terms, l);
+        const float y = CoordinateAt(row + coordinate_stride, basis, terms, l);
+        const float z = CoordinateAt(row + 2 * coordinate_stride, basis, terms, l);
+        const float theta = std::sqrt(x * x + y * y + z * z);
+        const float k = std::nearbyint(theta * kInverseTwoPi);
+        const float reduced = (theta - k * kTwoPiHigh) - k * kTwoPiLow;
+        const float t = reduced * reduced;
+        const float sign = std::fmod(k, 2.0f) == 0.0f ? 1.0f : -1.0f;
+        const float c = sign * (kExpC0 + t * (kExpC1 + t * (kExpC2 + t * (kExpC3 + t * kExpC4))));
+        const float s =
+            sign * (kExpS0 + t * (kExpS1 + t * (kExpS2 + t * (kExpS3 + t * kExpS4)))) * (reduced / theta);
+        q[4 * l + 0] = c * rw - s * (rx * x + ry * y + rz * z);
+        q[4 * l + 1] = c * rx + s * (rw * x + ry * z - rz * y);
+        q[4 * l + 2] = c * ry + s * (rw * y - rx * z + rz * x);
+        q[4 * l + 3] = c * rz + s * (rw * z + rx * y - ry * x);
       }
     }
     float* out = a.rotations + static_cast<size_t>(first) * rotation_stride + 4 * static_cast<size_t>(r);
-#if defined(__SSE__)
-    if (valid == kL) {
-      // 4 x 4 transposes: lanes (SoA) to one quaternion per character (AoS).
-      for (int g = 0; g < kL; g += 4) {
-        __m128 w = _mm_load_ps(qw + g), x = _mm_load_ps(qx + g);
-        __m128 y = _mm_load_ps(qy + g), z = _mm_load_ps(qz + g);
-        _MM_TRANSPOSE4_PS(w, x, y, z);
-        _mm_storeu_ps(out + (g + 0) * rotation_stride, w);
-        _mm_storeu_ps(out + (g + 1) * rotation_stride, x);
-        _mm_storeu_ps(out + (g + 2) * rotation_stride, y);
-        _mm_storeu_ps(out + (g + 3) * rotation_stride, z);
-      }
-      continue;
-    }
-#endif
-    for (int l = 0; l < valid; ++l) {
-      float* q = out + l * rotation_stride;
-      q[0] = qw[l];
-      q[1] = qx[l];
-      q[2] = qy[l];
-      q[3] = qz[l];
-    }
+    for (int l = 0; l < valid; ++l) std::memcpy(out + l * rotation_stride, q + 4 * l, 4 * sizeof(float));
   }
 
   for (int k = 0; k < a.num_angles; ++k) {
@@ -248,7 +253,7 @@ GAITSPACE_INLINE void EvaluateBlocks(const KernelArgs& a) {
   for (int b = 0; b < a.num_blocks; ++b) EvaluateBlock<kTerms>(a, b);
 }
 
-GAITSPACE_CROWD_CLONES void RunKernel(const KernelArgs& a) {
+GAITSPACE_INLINE void RunKernelBody(const KernelArgs& a) {
   switch (a.harmonics) {
     case 1:
       EvaluateBlocks<3>(a);
@@ -268,9 +273,61 @@ GAITSPACE_CROWD_CLONES void RunKernel(const KernelArgs& a) {
   }
 }
 
+void RunBaseline(const KernelArgs& a) { RunKernelBody(a); }
+#if defined(GAITSPACE_CROWD_X86)
+GAITSPACE_TARGET_AVX2 void RunAvx2(const KernelArgs& a) { RunKernelBody(a); }
+GAITSPACE_TARGET_AVX512 void RunAvx512(const KernelArgs& a) { RunKernelBody(a); }
+#endif
+
 bool AllFinite(const Eigen::MatrixXd& m) { return m.allFinite(); }
 
 }  // namespace
+
+bool CrowdPoseEvaluator::Supports(CrowdPoseKernel kernel) {
+  switch (kernel) {
+    case CrowdPoseKernel::kAuto:
+    case CrowdPoseKernel::kBaseline:
+      return true;
+#if defined(GAITSPACE_CROWD_X86)
+    case CrowdPoseKernel::kAvx2:
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
+             __builtin_cpu_supports("bmi2");
+    case CrowdPoseKernel::kAvx512:
+      return Supports(CrowdPoseKernel::kAvx2) && __builtin_cpu_supports("avx512f") &&
+             __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512dq") &&
+             __builtin_cpu_supports("avx512vl");
+#endif
+    default:
+      return false;
+  }
+}
+
+const char* CrowdPoseEvaluator::KernelName(CrowdPoseKernel kernel) {
+  switch (kernel) {
+    case CrowdPoseKernel::kAuto:
+      return "auto";
+    case CrowdPoseKernel::kBaseline:
+      return "baseline";
+    case CrowdPoseKernel::kAvx2:
+      return "avx2";
+    case CrowdPoseKernel::kAvx512:
+      return "avx512";
+  }
+  return "?";
+}
+
+Status CrowdPoseEvaluator::SetKernel(CrowdPoseKernel kernel) {
+  if (!Supports(kernel)) {
+    return Error{std::string("crowd pose: this CPU (or build) cannot run the ") + KernelName(kernel) + " kernel"};
+  }
+  if (kernel == CrowdPoseKernel::kAuto) {
+    kernel = Supports(CrowdPoseKernel::kAvx512) ? CrowdPoseKernel::kAvx512
+             : Supports(CrowdPoseKernel::kAvx2) ? CrowdPoseKernel::kAvx2
+                                                : CrowdPoseKernel::kBaseline;
+  }
+  kernel_ = kernel;
+  return Status::Ok();
+}
 
 Expected<CrowdPoseEvaluator> CrowdPoseEvaluator::Create(const GaitSet& set, int num_characters) {
   if (num_characters < 1 || num_characters > kMaxCharacters) {
@@ -348,6 +405,7 @@ Expected<CrowdPoseEvaluator> CrowdPoseEvaluator::Create(const GaitSet& set, int 
     e.gait_names_.push_back(gait.name);
   }
   e.scratch_rows_.assign(rows, 0.0);
+  if (Status st = e.SetKernel(CrowdPoseKernel::kAuto); !st) return Error{st.error()};
 
   const size_t num_blocks = (static_cast<size_t>(num_characters) + kL - 1) / kL;
   e.blocks_.assign(num_blocks * rows, Lanes{});
@@ -485,11 +543,24 @@ Status CrowdPoseEvaluator::Evaluate(std::span<const double> phases, const CrowdP
   a.num_rotations = num_rotations();
   a.angle_columns = angle_columns_.data();
   a.num_angles = num_angles();
+  a.prefetch = blocks_.size() * sizeof(Lanes) > kPrefetchBytes;
   a.basis = basis.data()->v;
   a.rotations = output.rotations.data();
   a.root_positions = output.root_positions.data();
   a.angles = output.angles.data();
-  RunKernel(a);
+  switch (kernel_) {
+#if defined(GAITSPACE_CROWD_X86)
+    case CrowdPoseKernel::kAvx512:
+      RunAvx512(a);
+      break;
+    case CrowdPoseKernel::kAvx2:
+      RunAvx2(a);
+      break;
+#endif
+    default:
+      RunBaseline(a);
+      break;
+  }
   return Status::Ok();
 }
 

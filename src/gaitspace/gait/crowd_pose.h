@@ -11,8 +11,9 @@
 //    double), higher harmonics by the angle-addition recurrence;
 //  - every posture coordinate, constant + sum_h S_h sin + C_h cos (2H + 1 terms);
 //  - per rotation block, exp(v) as a quaternion (cos(|v|/2), sin(|v|/2) / |v| v) from Taylor
-//    polynomials in |v|^2 (no sqrt or sin per joint; error < 2e-8 up to |v| = pi, exact double
-//    sin/cos for any lane beyond), times the joint's reference quaternion.
+//    polynomials in |v|^2 (no sqrt or sin per joint; error < 1e-7 up to |v| = pi; a lane beyond,
+//    rare, takes one sqrt to reduce |v| by multiples of 2 pi first), times the joint's reference
+//    quaternion.
 // The float result matches the double reference (BlendGaits + PostureSeries::Evaluate +
 // RotationExp + reference) to ~1e-6 rad and ~1e-6 m (tests/gait/crowd_pose_test.cc).
 //
@@ -24,10 +25,10 @@
 // rotation channel's raw angle. Joints above the body root and position channels below it are
 // static (PostureSpace::static_values()) and not output.
 //
-// The hot loop is compiled for x86-64-v4 (AVX-512), x86-64-v3 (AVX2 + FMA) and baseline x86-64
-// and picks one at load time (GCC/clang target_clones): the results are deterministic on one
-// machine (same inputs, bit-identical outputs) but can differ in the last bits between CPUs of
-// different feature levels (FMA rounds once).
+// The hot loop is compiled three times, for AVX-512 (F/BW/DQ/VL), AVX2 + FMA and baseline
+// x86-64 (SSE2), and Create picks the best the CPU has (CrowdPoseKernel; SetKernel forces one).
+// Results are deterministic for one kernel (same inputs, bit-identical outputs); kernels differ
+// in the last bits (FMA rounds once), all within the accuracy above.
 #pragma once
 
 #include <span>
@@ -39,6 +40,14 @@
 #include "gaitspace/gait/posture_series.h"
 
 namespace gaitspace::gait {
+
+// Which compiled copy of the hot loop runs.
+enum class CrowdPoseKernel {
+  kAuto,      // the best this CPU supports
+  kBaseline,  // x86-64 (SSE2) or whatever the build targets
+  kAvx2,      // AVX2 + FMA (x86-64-v3)
+  kAvx512,    // AVX-512 F/BW/DQ/VL (x86-64-v4)
+};
 
 // Output arrays of CrowdPoseEvaluator::Evaluate, character-major (character c's data is
 // contiguous), sizes exactly as stated.
@@ -52,7 +61,7 @@ class CrowdPoseEvaluator {
  public:
   static constexpr int kBlockSize = 16;         // characters per SIMD block
   static constexpr int kMaxCharacters = 1 << 24;
-  // |v| up to which exp(v) uses the polynomials (beyond: exact double sin/cos per lane).
+  // |v| up to which exp(v) takes the polynomials directly (beyond: reduced by 2 pi k first).
   static constexpr double kPolynomialMaxAngle = 3.14159265358979323846;
 
   // Errors: num_characters outside [1, kMaxCharacters], an empty set, a set without a posture
@@ -68,6 +77,14 @@ class CrowdPoseEvaluator {
   // Any series of this space (dimension() rows, at most harmonics() harmonics, finite numbers,
   // positive frequency), e.g. a blend built elsewhere.
   Status SetSeries(int character, const PostureSeries& series);
+
+  // Whether `kernel` can run here (kAuto and kBaseline always can); its name ("avx2", ...).
+  static bool Supports(CrowdPoseKernel kernel);
+  static const char* KernelName(CrowdPoseKernel kernel);
+  // Forces a kernel (kAuto: the best supported); an error if !Supports(kernel).
+  Status SetKernel(CrowdPoseKernel kernel);
+  // The kernel Evaluate runs (never kAuto).
+  CrowdPoseKernel kernel() const { return kernel_; }
 
   // Checks the sizes of Evaluate's arguments; the error names the array and the size expected.
   // phases: (num_characters()).
@@ -100,6 +117,7 @@ class CrowdPoseEvaluator {
   };
   void Store(int character, const double* rows, double frequency_hz, double speed_mps);
 
+  CrowdPoseKernel kernel_ = CrowdPoseKernel::kBaseline;
   int num_characters_ = 0;
   int num_gaits_ = 0;
   int dimension_ = 0;  // m

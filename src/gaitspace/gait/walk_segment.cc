@@ -114,9 +114,13 @@ Expected<WalkSegment> FindWalkSegment(const motion::Motion& motion, int body_roo
 
   // Canonical frame and speed from whole strides only, so that nothing depends on the phase the
   // segment starts at: the mean velocity is the displacement over exactly num_cycles strides
-  // (position interpolated between frames; the last frame if the clip ends first), and the
+  // (position interpolated between frames; one stride fewer if the clip ends first), and the
   // origin puts the mean of x - v t and of y at zero over the segment's samples.
-  const double end_frame = std::min(s.first_frame + cycles * frames_per_cycle, static_cast<double>(n - 1));
+  // A clip of N strides may end up to half a frame before the N-th stride does: then measure
+  // over N - 1 strides, so the displacement still spans whole strides.
+  int span = cycles;
+  if (s.first_frame + span * frames_per_cycle > n - 1 && span > 1) --span;
+  const double end_frame = std::min(s.first_frame + span * frames_per_cycle, static_cast<double>(n - 1));
   const int e0 = static_cast<int>(std::floor(end_frame));
   const int e1 = std::min(e0 + 1, n - 1);
   const double a = end_frame - e0;
