@@ -44,9 +44,9 @@ for label, gaits in results:
                  f"{rng('rms_angle_error_deg', fmt='{:.2f}')} | {rng('rms_position_error_m', 1000, '{:.0f}')} | "
                  f"{rng('compression_ratio', fmt='{:.0f}')} |")
 lines += ["", "Cells are min / median / max over the 28 clips.", "",
-          "What this says: the paper's one sine per component keeps only 48-93 % of the PC coefficients'",
-          "variance; three harmonics per component keep 89-99 %. More components barely lower the",
-          "position error: the remaining ~5 cm is probably what is not periodic at all (stride-to-stride",
+          "What this says: the paper's one sine per component keeps only part of the PC coefficients'",
+          "variance; three harmonics per component keep most of it. More components barely lower the",
+          "position error: what remains is probably what is not periodic at all (stride-to-stride",
           "variation and a slowly drifting path), which no periodic model holds; not yet measured apart.",
           "Not measured yet: the stance-foot position error and the foot skate that the model adds at",
           "the feet (they need the sole-contact metrics of the physics tier).", "", "## Per clip", "",

@@ -178,11 +178,9 @@ TEST(WalkSegmentTest, WalkerSegmentIsWholeStridesAtTheStyleSpeedHeadingAlongPlus
     EXPECT_LE(s->num_cycles, cycles);
     EXPECT_NEAR(s->speed_mps, style.speed_mps, 1e-6 * style.speed_mps);
     // The walker faces +Z in its Y-up source frame, which is -Y in the world (Z up). The
-    // heading is the displacement over whole strides, interpolated between frames; when the
-    // clip ends up to half a frame short of the last whole stride it is taken to the last frame
-    // instead, and the sway over that part of a frame tilts it (measured: 1e-4 rad for proud,
-    // see HeadingIsExactWhenTheClipEndsJustShortOfTheLastStride below).
-    EXPECT_NEAR(s->frame.yaw, -kPi / 2, 5e-4);
+    // heading is the displacement over whole strides, interpolated between frames (60 fps: the
+    // sway's curvature between two frames tilts it by a few microradians at most).
+    EXPECT_NEAR(s->frame.yaw, -kPi / 2, 2e-5);
     // In the canonical frame the walk goes along +X: the body root's x - v t and y average
     // to zero over the segment, and it advances v t.
     double mean_x = 0, mean_y = 0;
@@ -302,13 +300,9 @@ TEST(WalkSegmentTest, CanonicalFrameDoesNotDependOnWhereTheClipStarts) {
 
 // A clip of N strides has round(N T fps) + 1 frames, so its last whole stride may end up to
 // half a frame after its last frame (proud at 60 fps: 6 strides are 372.41 frames, the clip has
-// 373). FindWalkSegment still counts N strides, and then measures the heading and speed to the
-// last frame, 0.41 frame short of whole strides (fixed: it now measures over N - 1 strides then); the sway would tilt the
-// heading by 1e-4 rad, depending on the start phase again. BUG (walk_segment.cc, FindWalkSegment:
-// `end_frame = std::min(first_frame + cycles * frames_per_cycle, n - 1)`): the clamp silently
-// drops the whole-stride property the fix was for. Fix: when the end falls beyond the clip,
-// measure the displacement over num_cycles - 1 strides (or extrapolate the last half frame with
-// the last frame's velocity), or count only the strides whose end is inside the clip.
+// 373). FindWalkSegment counts N strides; heading and speed must still span whole strides (they
+// are measured over N - 1 then). Before that fix the end was clamped to the last frame, 0.41
+// frame short of whole strides, and the sway tilted the heading by 1e-4 rad.
 TEST(WalkSegmentTest, HeadingIsExactWhenTheClipEndsJustShortOfTheLastStride) {
   const motion::WalkStyle style = *motion::WalkStyleByName("proud");
   const motion::Motion m = Walk(style, 6, 60);
