@@ -163,6 +163,20 @@ void BM_CrowdCollapsed(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * n);
   state.counters["rotations"] = evaluator->num_rotations();
   state.counters["harmonics"] = evaluator->harmonics();
+  // Share of joint rotations with |v| > pi (the slower exp-map lanes): exp(v) = ref^-1 q has
+  // w = cos(|v| / 2) < 0 there.
+  std::vector<Eigen::Quaterniond> references;
+  for (int j : evaluator->rotation_joints()) {
+    Eigen::Quaterniond r(set.space->reference(j));
+    if (r.w() < 0) r.coeffs() = -r.coeffs();  // the evaluator's sign convention
+    references.push_back(r);
+  }
+  size_t beyond = 0;
+  for (size_t k = 0; k < rotations.size(); k += 4) {
+    const Eigen::Quaterniond q(rotations[k], rotations[k + 1], rotations[k + 2], rotations[k + 3]);
+    beyond += (references[(k / 4) % references.size()].conjugate() * q).w() < 0;
+  }
+  state.counters["beyond_pi"] = static_cast<double>(beyond) / static_cast<double>(rotations.size() / 4);
 }
 
 // The baseline: every gait evaluated per character, in double.
@@ -293,6 +307,35 @@ void BM_CrowdNaive(benchmark::State& state) {
   std::vector<float> angles(static_cast<size_t>(n) * crowd.num_angles);
   const Eigen::Index m = set.space->dimension();
   Eigen::VectorXd p_avg(m), p_w(m), p(m);
+  {
+    // Both compute the same poses: the largest angle between their quaternions (rad).
+    auto evaluator = CrowdPoseEvaluator::Create(set, n);
+    if (!evaluator) {
+      state.SkipWithError(evaluator.error().c_str());
+      return;
+    }
+    for (int c = 0; c < n; ++c) {
+      auto st = evaluator->SetWeights(c, std::span(crowd.weights).subspan(static_cast<size_t>(c) * num_gaits, num_gaits));
+      if (!st) {
+        state.SkipWithError(st.error().c_str());
+        return;
+      }
+    }
+    std::vector<float> collapsed(rotations.size()), collapsed_positions(positions.size()), collapsed_angles(angles.size());
+    if (!evaluator->Evaluate(phases, {collapsed, collapsed_positions, collapsed_angles})) {
+      state.SkipWithError("Evaluate failed");
+      return;
+    }
+    crowd.Evaluate(phases, rotations.data(), positions.data(), angles.data(), &p_avg, &p_w, &p);
+    double worst = 0;
+    for (size_t k = 0; k < rotations.size(); k += 4) {
+      const Eigen::Quaterniond a(rotations[k], rotations[k + 1], rotations[k + 2], rotations[k + 3]);
+      const Eigen::Quaterniond b(collapsed[k], collapsed[k + 1], collapsed[k + 2], collapsed[k + 3]);
+      const Eigen::Quaterniond d = a.normalized().conjugate() * b.normalized();
+      worst = std::max(worst, 2 * std::atan2(d.vec().norm(), std::abs(d.w())));
+    }
+    state.counters["vs_collapsed_rad"] = worst;
+  }
   for (auto _ : state) {
     for (size_t c = 0; c < phases.size(); ++c) phases[c] += kDt * crowd.frequency_hz[c];
     crowd.Evaluate(phases, rotations.data(), positions.data(), angles.data(), &p_avg, &p_w, &p);

@@ -1,9 +1,11 @@
 #include "gaitspace/gait/crowd_pose.h"
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <string>
@@ -17,6 +19,14 @@
 #define GAITSPACE_CROWD_X86 1
 #define GAITSPACE_TARGET_AVX2 __attribute__((target("avx2,fma,bmi,bmi2")))
 #define GAITSPACE_TARGET_AVX512 __attribute__((target("avx512f,avx512bw,avx512dq,avx512vl,avx2,fma,bmi,bmi2")))
+#endif
+
+// clang does not see that the lane loops' local arrays and the series do not overlap (GCC
+// does); this tells it, for the loops marked.
+#if defined(__clang__)
+#define GAITSPACE_LANES _Pragma("clang loop vectorize(assume_safety)")
+#else
+#define GAITSPACE_LANES
 #endif
 
 #if defined(__GNUC__) || defined(__clang__)
@@ -50,9 +60,11 @@ constexpr float kPolynomialMaxT =
 constexpr float kTwoPiHigh = 6.28318548202514648f;
 constexpr float kTwoPiLow = static_cast<float>(2.0 * std::numbers::pi - 6.28318548202514648);
 constexpr float kInverseTwoPi = static_cast<float>(0.5 / std::numbers::pi);
+constexpr float kFloatRoundMagic = 12582912.0f;  // 1.5 2^23: rounds |x| < 2^22 to an integer
 
-// Crowds whose series take more than this prefetch the next block in software (measured: +5-100%
-// at 10k characters, 13 MB, depending on what else uses the L3; -7% at 1k, 1.3 MB).
+// Crowds whose series take more than this prefetch the next block in software. Measured on the
+// shared clips: at 10k characters (13 MB) +6% on a quiet machine and up to 2x while other jobs
+// share the L3; at 1k (1.3 MB) it cost 7%, so small crowds leave it to the hardware.
 constexpr size_t kPrefetchBytes = size_t{4} << 20;
 
 // Adding then subtracting 1.5 2^52 rounds a double with |x| < 2^51 to the nearest integer
@@ -81,6 +93,12 @@ struct KernelArgs {
   float* angles = nullptr;
 };
 
+// mask ? a : b, bitwise: a conditional keep-the-old-value written with ?: becomes a conditional
+// store or load for GCC, and the loop no longer vectorises.
+GAITSPACE_INLINE float Select(std::uint32_t mask, float a, float b) {
+  return std::bit_cast<float>((std::bit_cast<std::uint32_t>(a) & mask) | (std::bit_cast<std::uint32_t>(b) & ~mask));
+}
+
 // One posture coordinate for the kL lanes of a block: row points at its (terms x kL) floats.
 template <int kTerms>
 GAITSPACE_INLINE void EvaluateCoordinate(const float* __restrict row, const float* __restrict basis, int terms,
@@ -90,13 +108,6 @@ GAITSPACE_INLINE void EvaluateCoordinate(const float* __restrict row, const floa
   for (int t = 1; t < n; ++t) {
     for (int l = 0; l < kL; ++l) out[l] += row[t * kL + l] * basis[t * kL + l];
   }
-}
-
-// Lane l of one coordinate, scalar.
-GAITSPACE_INLINE float CoordinateAt(const float* row, const float* basis, int terms, int l) {
-  float x = row[l];
-  for (int t = 1; t < terms; ++t) x += row[t * kL + l] * basis[t * kL + l];
-  return x;
 }
 
 // Poses of block b. kTerms = 2H + 1 when known at compile time, else 0.
@@ -183,8 +194,8 @@ GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
     const float ry = a.references[4 * r + 2], rz = a.references[4 * r + 3];
     // Per lane w, x, y, z: written interleaved, the vectoriser transposes in registers.
     alignas(64) float q[4 * kL];
-    alignas(64) float angle2[kL];  // |v|^2 per lane, for the fallback
     int beyond = 0;  // an integer OR vectorises, a float max reduction would not
+    GAITSPACE_LANES
     for (int l = 0; l < kL; ++l) {
       float x, y, z;
       if constexpr (kTerms > 0) {
@@ -198,6 +209,9 @@ GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
           y += row[coordinate_stride + t * kL + l] * bt;
           z += row[2 * coordinate_stride + t * kL + l] * bt;
         }
+        vx[l] = x;  // kept for the fallback below
+        vy[l] = y;
+        vz[l] = z;
       } else {
         x = vx[l];
         y = vy[l];
@@ -211,30 +225,40 @@ GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
       q[4 * l + 1] = c * rx + s * (rw * x + ry * z - rz * y);
       q[4 * l + 2] = c * ry + s * (rw * y - rx * z + rz * x);
       q[4 * l + 3] = c * rz + s * (rw * z + rx * y - ry * x);
-      angle2[l] = t;
       beyond |= t > kPolynomialMaxT ? 1 : 0;
     }
     if (beyond) {
-      // Rare (|v| > pi, strong extrapolation): exp is 2 pi periodic up to sign. With |v| =
-      // theta' + 2 pi k, |theta'| <= pi: exp(v) = (-1)^k (cos(theta'/2), sin(theta'/2)/theta'
-      // theta'/|v| v), the same polynomials at theta'^2. Scalar, for the lanes concerned only.
+      // Rare (|v| > pi: strong extrapolation). exp is 2 pi periodic up to sign: with |v| =
+      // theta' + 2 pi k, |theta'| <= pi, exp(v) = (-1)^k (cos(theta'/2), sin(theta'/2)/theta'
+      // theta'/|v| v), the same polynomials at theta'^2. Vectorised over the block, lanes
+      // within pi keep their value; 1/|v| from a bit-level guess and three Newton steps
+      // (relative error ~1e-7), as std::sqrt does not vectorise (errno). k is exact up to
+      // |v| = 2^22 2 pi, where a float |v| no longer resolves a turn anyway.
       for (int l = 0; l < kL; ++l) {
-        if (!(angle2[l] > kPolynomialMaxT)) continue;
-        const float x = CoordinateAt(row, basis, terms, l);
-        const float y = CoordinateAt(row + coordinate_stride, basis, terms, l);
-        const float z = CoordinateAt(row + 2 * coordinate_stride, basis, terms, l);
-        const float theta = std::sqrt(x * x + y * y + z * z);
-        const float k = std::nearbyint(theta * kInverseTwoPi);
+        const float x = vx[l], y = vy[l], z = vz[l];
+        const float t = x * x + y * y + z * z;
+        float inverse = std::bit_cast<float>(0x5f3759dfu - (std::bit_cast<std::uint32_t>(t) >> 1));
+        inverse = inverse * (1.5f - 0.5f * t * inverse * inverse);  // Newton, three times
+        inverse = inverse * (1.5f - 0.5f * t * inverse * inverse);
+        inverse = inverse * (1.5f - 0.5f * t * inverse * inverse);
+        const float theta = t * inverse;
+        const float k = (theta * kInverseTwoPi + kFloatRoundMagic) - kFloatRoundMagic;
         const float reduced = (theta - k * kTwoPiHigh) - k * kTwoPiLow;
-        const float t = reduced * reduced;
-        const float sign = std::fmod(k, 2.0f) == 0.0f ? 1.0f : -1.0f;
-        const float c = sign * (kExpC0 + t * (kExpC1 + t * (kExpC2 + t * (kExpC3 + t * kExpC4))));
+        const float t2 = reduced * reduced;
+        const float half_k = (0.5f * k + kFloatRoundMagic) - kFloatRoundMagic;
+        const float sign = k == 2.0f * half_k ? 1.0f : -1.0f;  // (-1)^k
+        const float c = sign * (kExpC0 + t2 * (kExpC1 + t2 * (kExpC2 + t2 * (kExpC3 + t2 * kExpC4))));
         const float s =
-            sign * (kExpS0 + t * (kExpS1 + t * (kExpS2 + t * (kExpS3 + t * kExpS4)))) * (reduced / theta);
-        q[4 * l + 0] = c * rw - s * (rx * x + ry * y + rz * z);
-        q[4 * l + 1] = c * rx + s * (rw * x + ry * z - rz * y);
-        q[4 * l + 2] = c * ry + s * (rw * y - rx * z + rz * x);
-        q[4 * l + 3] = c * rz + s * (rw * z + rx * y - ry * x);
+            sign * (kExpS0 + t2 * (kExpS1 + t2 * (kExpS2 + t2 * (kExpS3 + t2 * kExpS4)))) * (reduced * inverse);
+        const float w_big = c * rw - s * (rx * x + ry * y + rz * z);
+        const float x_big = c * rx + s * (rw * x + ry * z - rz * y);
+        const float y_big = c * ry + s * (rw * y - rx * z + rz * x);
+        const float z_big = c * rz + s * (rw * z + rx * y - ry * x);
+        const std::uint32_t big = t > kPolynomialMaxT ? ~0u : 0u;
+        q[4 * l + 0] = Select(big, w_big, q[4 * l + 0]);
+        q[4 * l + 1] = Select(big, x_big, q[4 * l + 1]);
+        q[4 * l + 2] = Select(big, y_big, q[4 * l + 2]);
+        q[4 * l + 3] = Select(big, z_big, q[4 * l + 3]);
       }
     }
     float* out = a.rotations + static_cast<size_t>(first) * rotation_stride + 4 * static_cast<size_t>(r);

@@ -1,29 +1,38 @@
 // CrowdPoseEvaluator: blended poses of a crowd, every character with its own gait weights and
 // phase, at a cost that does not depend on how many gaits the set has (DESIGN §3: a blend of
-// any number of gaits is one PostureSeries).
+// any number of gaits is one PostureSeries). A job in the ozz style: plain data in (weights,
+// phases), plain data out (float arrays), sizes checked by Validate.
 //
-// SetWeights collapses a character's blend (BlendGaits' formula, weights in the set's order)
-// into one Fourier series, stored in float in blocks of kBlockSize characters, structure of
-// arrays: for every posture coordinate i and term k (k = 0 the constant, 2h-1 / 2h the sine /
-// cosine of harmonic h) one run of kBlockSize floats, so that evaluating a block is a chain of
-// fused multiply-adds over whole SIMD registers. Evaluate then, per character:
-//  - one sincos of 2 pi phase (float polynomials after an exact reduction of the phase in
-//    double), higher harmonics by the angle-addition recurrence;
-//  - every posture coordinate, constant + sum_h S_h sin + C_h cos (2H + 1 terms);
-//  - per rotation block, exp(v) as a quaternion (cos(|v|/2), sin(|v|/2) / |v| v) from Taylor
-//    polynomials in |v|^2 (no sqrt or sin per joint; error < 1e-7 up to |v| = pi; a lane beyond,
-//    rare, takes one sqrt to reduce |v| by multiples of 2 pi first), times the joint's reference
-//    quaternion.
+// Layout. SetWeights collapses a character's blend (BlendGaits' formula, weights in the set's
+// order) into one Fourier series in float: m = dimension() coordinates x (2H + 1) terms (the
+// constant, then sin and cos of harmonic h at terms 2h - 1 and 2h). Characters are grouped in
+// blocks of kBlockSize = 16, structure of arrays: block b holds, for coordinate i and term k,
+// the 16 characters' coefficients side by side at row i (2H + 1) + k, so a block is evaluated
+// with whole-register fused multiply-adds and read front to back once. The shared clips
+// (m = 66, H = 2): 1320 bytes per character.
+//
+// Evaluate, per block of 16 characters:
+//  - one sincos of 2 pi phase (phase reduced exactly in double to a quadrant and [-pi/4, pi/4],
+//    then float polynomials), higher harmonics by the angle-addition recurrence;
+//  - every posture coordinate, constant + sum_h S_h sin + C_h cos;
+//  - per rotation block, exp(v) as a quaternion (cos(|v|/2), sin(|v|/2) / |v| v) from degree-4
+//    polynomials in |v|^2 (no sqrt, sin or cos per joint; error < 1e-7 for |v| <= pi; blocks
+//    with a lane beyond, rare: strong extrapolation, take a second vector pass that first
+//    subtracts 2 pi k from |v|), times the joint's reference quaternion; stored
+//    character-major by the vectoriser's interleave.
 // The float result matches the double reference (BlendGaits + PostureSeries::Evaluate +
-// RotationExp + reference) to ~1e-6 rad and ~1e-6 m (tests/gait/crowd_pose_test.cc).
+// RotationExp + reference) to ~1e-6 rad and ~1e-6 m (tests/gait/crowd_pose_test.cc); the speed
+// is measured by bench/crowd_bench.cc.
 //
 // Outputs, per character (layouts below): unit quaternions (w, x, y, z) for the body root's
 // orientation in the canonical frame C (reference(body_root) exp(v), DESIGN §2) and then each
-// three-rotation joint's LOCAL rotation (reference(joint) exp(v)), in the posture's block order;
-// the body root's position in C with the forward travel added back, x = forward residual +
-// speed phase / frequency (phase counted in strides from the left heel strike); every other
-// rotation channel's raw angle. Joints above the body root and position channels below it are
-// static (PostureSpace::static_values()) and not output.
+// three-rotation joint's LOCAL rotation (reference(joint) exp(v)), in the posture's block order
+// (rotation_joints()); the body root's position in C with the forward travel added back,
+// x = forward residual + (speed / frequency) phase, phase in strides from the left heel strike
+// (float: at 1 km from the origin x resolves 0.1 mm); every other rotation channel's raw angle
+// (angle_channels()). Joints above the body root and position channels below it are static
+// (PostureSpace::static_values()) and not output. Quaternion signs follow exp(v) (w of the
+// reference taken >= 0), so they are continuous over the phase.
 //
 // The hot loop is compiled three times, for AVX-512 (F/BW/DQ/VL), AVX2 + FMA and baseline
 // x86-64 (SSE2), and Create picks the best the CPU has (CrowdPoseKernel; SetKernel forces one).
@@ -31,6 +40,7 @@
 // in the last bits (FMA rounds once), all within the accuracy above.
 #pragma once
 
+#include <cassert>
 #include <span>
 #include <string>
 #include <vector>
@@ -94,7 +104,8 @@ class CrowdPoseEvaluator {
   // no state is written but `output`.
   Status Evaluate(std::span<const double> phases, const CrowdPoseOutput& output) const;
 
-  // phases[c] += dt frequency_hz(c), the usual way to move a crowd on. phases: (num_characters()).
+  // phases[c] += dt frequency_hz(c), the usual way to move a crowd on. phases: (num_characters())
+  // (asserted).
   void AdvancePhases(double dt, std::span<double> phases) const;
 
   int num_characters() const { return num_characters_; }
@@ -108,8 +119,15 @@ class CrowdPoseEvaluator {
   const std::vector<int>& rotation_joints() const { return rotation_joints_; }
   // Clip channel of each output angle ((num_angles())).
   const std::vector<int>& angle_channels() const { return angle_channels_; }
-  double frequency_hz(int character) const { return frequency_hz_[static_cast<size_t>(character)]; }
-  double speed_mps(int character) const { return speed_mps_[static_cast<size_t>(character)]; }
+  // Character's blended stride frequency and mean speed (character in [0, num_characters())).
+  double frequency_hz(int character) const {
+    assert(character >= 0 && character < num_characters_);
+    return frequency_hz_[static_cast<size_t>(character)];
+  }
+  double speed_mps(int character) const {
+    assert(character >= 0 && character < num_characters_);
+    return speed_mps_[static_cast<size_t>(character)];
+  }
 
  private:
   struct alignas(64) Lanes {
