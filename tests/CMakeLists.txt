@@ -32,6 +32,7 @@ gaitspace_add_test(motion_test
 )
 gaitspace_add_test(gait_test
   gait/crowd_pose_test.cc
+  gait/foot_contact_test.cc
   gait/fourier_fit_test.cc
   gait/gait_blend_test.cc
   gait/gait_fit_test.cc

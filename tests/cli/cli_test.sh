@@ -120,8 +120,16 @@ one_line_error "no frames message" "short.bvh: stride period: no rotation channe
 awk '/^Frames:/ {print "Frames:\t40"; next} {print} /^Frame Time:/ {n = NR} n && NR >= n + 40 {exit}' "$good" >"$tmp/40frames.bvh"
 check "fit a 1.3 s clip" 2 "$bin" fit "$tmp/40frames.bvh" -o "$tmp/none.json"
 one_line_error "short clip message" "40frames.bvh: stride period: clip of 40 frames is too short"
-check "fit same name twice" 2 "$bin" fit "$good" "$good" -o "$tmp/twice.json"
+# Clips of one style (same name) are fitted together into one gait.
+check "fit two clips of one style" 0 "$bin" fit "$good" "$clips/dataset-2_walk_normal_002.bvh" -o "$tmp/pair.json" --json
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); g=d["gaits"]; assert len(g)==1 and g[0]["name"]=="normal" and len(g[0]["files"])==2 and g[0]["fit_r2"]>0.5, d' "$tmp/out"; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1)); echo "FAIL pair fitted as one gait"; cat "$tmp/out"
+fi
 check "fit synth walk" 0 "$bin" fit "$tmp/walk.bvh" -o "$tmp/walkset.json"
+check "fit one name on two skeletons" 2 "$bin" fit "$good" "$tmp/walk.bvh" --name normal --name normal -o "$tmp/mixed.json"
+one_line_error "two skeletons message" "gait 'normal': clip 2: skeleton differs"
 
 echo "$passed passed, $failed failed"
 [[ $failed == 0 ]]

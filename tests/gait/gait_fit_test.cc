@@ -406,6 +406,112 @@ TEST(GaitFitTest, ReAligningAnExactShiftedCopyReturnsTheGait) {
   EXPECT_LT(worst, 1e-9);
 }
 
+// Two clips of one style fitted together (the span overload): the walker cut into two
+// overlapping takes that start at different phases gives the gait of either take alone.
+TEST(GaitFitTest, TwoTakesOfOneStyleFitTogether) {
+  const motion::Motion walk = Walk(motion::WalkStyle(), 8, 30);
+  const int n = walk.clip.num_frames - 40;
+  const motion::Motion take1 = Frames(walk, 0, n), take2 = Frames(walk, 23, n);
+  GaitFitOptions o;
+  o.name = "normal";
+  GaitFitSummary alone_summary, both_summary;
+  Expected<GaitModel> alone = FitGait(take1, o, &alone_summary);
+  ASSERT_TRUE(alone.ok()) << alone.error();
+  const std::vector<const motion::Motion*> takes = {&take1, &take2};
+  Expected<GaitModel> both = FitGait(takes, o, &both_summary);
+  ASSERT_TRUE(both.ok()) << both.error();
+  const motion::WalkStyle style;
+  EXPECT_NEAR(1.0 / both->frequency_hz, motion::StridePeriod(style), 0.01 * motion::StridePeriod(style));
+  EXPECT_NEAR(both->speed_mps, style.speed_mps, 0.01 * style.speed_mps);
+  EXPECT_EQ(both_summary.num_clips, 2);
+  EXPECT_GT(both_summary.num_frames, alone_summary.num_frames);
+  EXPECT_GT(both_summary.num_cycles, alone_summary.num_cycles);
+  EXPECT_GT(both_summary.fit_r2, 0.8);
+  EXPECT_LT(both_summary.rms_angle_error_deg, alone_summary.rms_angle_error_deg * 1.1 + 0.1);
+  // Phase 0 is the left heel strike, and the pooled gait is the single take's gait.
+  Expected<HeelStrikes> h = FindHeelStrikes(both->Series(), *both->space);
+  ASSERT_TRUE(h.ok()) << h.error();
+  EXPECT_LT(PhaseDistance(h->left_phase, 0.0), 1e-6);
+  const PostureDifference d = MaxDifference(both->Series(), alone->Series());
+  std::printf("[ measured ] two takes vs one: |pooled - alone| <= %.3g rad, %.3g m\n", d.rotation_rad, d.position_m);
+  EXPECT_LT(d.rotation_rad, 0.01);
+  EXPECT_LT(d.position_m, 0.002);
+}
+
+// Two styles pooled (not what a user should do, but it shows the rule): frequency and speed are
+// the frame-weighted means of the clips' own.
+TEST(GaitFitTest, PooledFrequencyAndSpeedAreFrameWeightedMeans) {
+  const motion::Motion slow = Walk(motion::WalkStyleByName("slow").value(), 5, 30);
+  const motion::Motion brisk = Walk(motion::WalkStyleByName("brisk").value(), 7, 30);
+  GaitFitOptions o;
+  o.name = "mix";
+  GaitFitSummary a, b, ab;
+  Expected<GaitModel> first = FitGait(slow, o, &a);
+  ASSERT_TRUE(first.ok()) << first.error();
+  GaitFitOptions in_first_space = o;  // as the pooled fit does: the first clip's posture space
+  in_first_space.space = first->space;
+  ASSERT_TRUE(FitGait(brisk, in_first_space, &b).ok());
+  const std::vector<const motion::Motion*> both = {&slow, &brisk};
+  Expected<GaitModel> mix = FitGait(both, o, &ab);
+  ASSERT_TRUE(mix.ok()) << mix.error();
+  const double na = a.num_frames, nb = b.num_frames;
+  EXPECT_NEAR(mix->frequency_hz, (na * a.frequency_hz + nb * b.frequency_hz) / (na + nb), 1e-9);
+  EXPECT_NEAR(mix->speed_mps, (na * a.speed_mps + nb * b.speed_mps) / (na + nb), 1e-9);
+  EXPECT_EQ(ab.num_frames, a.num_frames + b.num_frames);
+}
+
+TEST(GaitFitTest, FittingTogetherNeedsClipsOfOneSkeleton) {
+  const motion::Motion walk = Walk(motion::WalkStyle(), 4, 30);
+  const motion::Motion cmu = testing::CmuLikeRig(walk);
+  const std::vector<const motion::Motion*> none;
+  Expected<GaitModel> empty = FitGait(none, GaitFitOptions{});
+  ASSERT_FALSE(empty.ok());
+  EXPECT_NE(empty.error().find("no clip"), std::string::npos) << empty.error();
+  const std::vector<const motion::Motion*> mixed = {&walk, &cmu};
+  Expected<GaitModel> m = FitGait(mixed, GaitFitOptions{});
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.error().rfind("clip 2: skeleton differs", 0), 0u) << m.error();
+}
+
+// The four shared takes of each style fitted together: the takes must land on one common
+// phase (their heel strikes found consistently), else the pooled sines cancel. Measured with
+// H = 3: R2 0.84-0.97 (elderly lowest; 0.53 before the heel strike was taken after the swing
+// peak, commit after 48b0bbb, when one elderly take's stance bump was taken as its strike).
+TEST(GaitFitTest, TheFourTakesOfEachSharedStyleFitTogether) {
+  const std::vector<std::string> clips = testing::SharedClipPaths();
+  ASSERT_EQ(clips.size(), 28u);
+  std::vector<motion::Motion> motions;
+  for (const std::string& path : clips) {
+    Expected<motion::Motion> m = motion::ReadMotion(path);
+    ASSERT_TRUE(m.ok()) << m.error();
+    motions.push_back(std::move(m).value());
+  }
+  std::shared_ptr<const PostureSpace> space;
+  for (size_t style = 0; style < 7; ++style) {
+    SCOPED_TRACE(clips[4 * style]);
+    std::vector<const motion::Motion*> takes;
+    for (size_t k = 0; k < 4; ++k) takes.push_back(&motions[4 * style + k]);
+    GaitFitOptions o;
+    o.name = "style";
+    o.harmonics = 3;
+    o.space = space;
+    GaitFitSummary s;
+    Expected<GaitModel> m = FitGait(takes, o, &s);
+    ASSERT_TRUE(m.ok()) << m.error();
+    space = m->space;
+    EXPECT_EQ(s.num_clips, 4);
+    EXPECT_GT(s.fit_r2, 0.75);
+    EXPECT_LT(s.rms_angle_error_deg, 8.0);
+    // Left and right heel strikes half a stride apart (+-0.1) in the pooled gait.
+    Expected<HeelStrikes> h = FindHeelStrikes(m->Series(), *m->space);
+    ASSERT_TRUE(h.ok()) << h.error();
+    EXPECT_LT(PhaseDistance(h->right_phase - h->left_phase, 0.5), 0.1);
+    std::printf("[ measured ] %s: 4 takes, R2 %.3f, rms %.2f deg, right strike %.3f\n",
+                clips[4 * style].c_str() + clips[4 * style].rfind('_', clips[4 * style].size() - 9) + 1, s.fit_r2,
+                s.rms_angle_error_deg, h->right_phase);
+  }
+}
+
 TEST(GaitFitTest, OtherRigsRecoverTheWalkersPeriodAndSpeed) {
   motion::WalkOptions o;
   o.cycles = 4;
@@ -431,7 +537,8 @@ TEST(GaitFitTest, EverySharedClipFits) {
   struct Range {
     double lo = 1e300, hi = -1e300;
     void Add(double v) { lo = std::min(lo, v), hi = std::max(hi, v); }
-  } variance, r2_paper, r2_h3, rms_deg, rms_m, period, speed;
+  } variance, r2_paper, r2_h3, rms_deg, rms_m, period, speed, stance_paper, stance_h3, skate_data, skate_paper,
+      skate_h3;
   for (const std::string& path : clips) {
     SCOPED_TRACE(path);
     Expected<motion::Motion> m = motion::ReadMotion(path);
@@ -462,6 +569,18 @@ TEST(GaitFitTest, EverySharedClipFits) {
     Expected<HeelStrikes> h = FindHeelStrikes(a->Series(), *a->space);
     ASSERT_TRUE(h.ok()) << h.error();
     EXPECT_LT(PhaseDistance(h->left_phase, 0.0), 0.01);
+    // At the feet: the model's stance feet sit centimetres off, and the paper form adds skate.
+    EXPECT_LT(paper.stance_foot_error_m, 0.25);
+    EXPECT_LT(h3.stance_foot_error_m, paper.stance_foot_error_m + 0.01);
+    EXPECT_EQ(paper.data_skate_m_per_m, h3.data_skate_m_per_m);
+    EXPECT_GT(paper.data_skate_m_per_m, 0.0);
+    EXPECT_LT(paper.data_skate_m_per_m, 0.5);
+    EXPECT_GT(paper.model_skate_m_per_m, 0.0);
+    stance_paper.Add(paper.stance_foot_error_m);
+    stance_h3.Add(h3.stance_foot_error_m);
+    skate_data.Add(paper.data_skate_m_per_m);
+    skate_paper.Add(paper.model_skate_m_per_m);
+    skate_h3.Add(h3.model_skate_m_per_m);
     variance.Add(paper.variance_explained);
     r2_paper.Add(paper.fit_r2);
     r2_h3.Add(h3.fit_r2);
@@ -475,6 +594,11 @@ TEST(GaitFitTest, EverySharedClipFits) {
       "%.0f-%.0f mm, period %.2f-%.2f s, speed %.2f-%.2f m/s\n",
       variance.lo, variance.hi, r2_paper.lo, r2_paper.hi, r2_h3.lo, r2_h3.hi, rms_deg.lo, rms_deg.hi, 1000 * rms_m.lo,
       1000 * rms_m.hi, period.lo, period.hi, speed.lo, speed.hi);
+  std::printf(
+      "[ measured ] feet: stance error paper %.0f-%.0f mm, H3 %.0f-%.0f mm; skate data %.3f-%.3f, paper %.3f-%.3f, "
+      "H3 %.3f-%.3f m/m\n",
+      1000 * stance_paper.lo, 1000 * stance_paper.hi, 1000 * stance_h3.lo, 1000 * stance_h3.hi, skate_data.lo,
+      skate_data.hi, skate_paper.lo, skate_paper.hi, skate_h3.lo, skate_h3.hi);
 }
 
 }  // namespace

@@ -194,6 +194,20 @@ TEST(GaitSetTest, JsonRoundTripKeepsEveryGait) {
     EXPECT_TRUE(j["gaits"][0]["fit"].contains(key)) << key;
   }
   EXPECT_DOUBLE_EQ(j["gaits"][0]["fit"]["period_s"].get<double>(), set.fits[0]->period_s);
+  // The summaries are read back (the Fourier report is not stored).
+  ASSERT_TRUE(back->fits[0].has_value());
+  EXPECT_FALSE(back->fits[1].has_value());
+  const GaitFitSummary& a = *set.fits[0];
+  const GaitFitSummary& b = *back->fits[0];
+  EXPECT_EQ(b.first_frame, a.first_frame);
+  EXPECT_EQ(b.num_frames, a.num_frames);
+  EXPECT_EQ(b.num_cycles, a.num_cycles);
+  EXPECT_EQ(b.num_clips, a.num_clips);
+  EXPECT_EQ(b.period_s, a.period_s);
+  EXPECT_EQ(b.speed_mps, a.speed_mps);
+  EXPECT_EQ(b.fit_r2, a.fit_r2);
+  EXPECT_EQ(b.rms_position_error_m, a.rms_position_error_m);
+  EXPECT_EQ(b.compression_ratio, a.compression_ratio);
   // Writing what was read gives the same models again.
   Expected<GaitSet> twice = GaitSetFromJson(GaitSetToJson(*back), "again.json");
   ASSERT_TRUE(twice.ok()) << twice.error();
@@ -238,6 +252,19 @@ TEST(GaitSetTest, RejectsAnotherFormatOrVersion) {
     EXPECT_NE(e.find("supported " + std::to_string(kGaitSetVersion)), std::string::npos) << e;
   }
   EXPECT_NE(ErrorAfter([](json& j) { j.erase("version"); }).find("version: missing"), std::string::npos);
+}
+
+TEST(GaitSetTest, BadFitSummaryFieldsNameTheField) {
+  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][0]["fit"].erase("fit_r2"); }).find("gaits[0].fit.fit_r2: missing"),
+            std::string::npos);
+  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][0]["fit"]["num_cycles"] = 2.5; })
+                .find("gaits[0].fit.num_cycles: expected a whole number"),
+            std::string::npos);
+  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][0]["fit"]["speed_mps"] = "fast"; })
+                .find("gaits[0].fit.speed_mps: expected a number"),
+            std::string::npos);
+  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][0]["fit"] = 3; }).find("gaits[0].fit: expected an object"),
+            std::string::npos);
 }
 
 TEST(GaitSetTest, WrongSizesNameTheField) {

@@ -1,4 +1,5 @@
 // gaitspace fit CLIP.bvh... -o SET.json: fit one gait model per clip into a gait set.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -60,23 +61,43 @@ int RunFit(const FitArgs& args) {
   }
   if (!options.IsValid(&error)) return Fail(error);
 
+  // Clips that share a name are one style, fitted together (in the order first named).
+  std::vector<std::string> names;
+  std::vector<std::vector<size_t>> groups;
+  for (size_t i = 0; i < args.clips.size(); ++i) {
+    const std::string name = args.names.empty() ? DefaultName(args.clips[i]) : args.names[i];
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) {
+      names.push_back(name);
+      groups.push_back({i});
+    } else {
+      groups[static_cast<size_t>(it - names.begin())].push_back(i);
+    }
+  }
+
   gait::GaitSet set;
   nlohmann::json report = nlohmann::json::array();
-  for (size_t i = 0; i < args.clips.size(); ++i) {
-    const std::string& path = args.clips[i];
-    Expected<motion::Motion> m = motion::ReadMotion(path, conv);
-    if (!m) return Fail(m.error());
-    options.name = args.names.empty() ? DefaultName(path) : args.names[i];
-    if (set.Find(options.name) >= 0) {
-      return Fail(path + ": gait name '" + options.name + "' is already taken by another clip (give --name)");
+  for (size_t g = 0; g < groups.size(); ++g) {
+    std::vector<motion::Motion> motions;
+    std::vector<const motion::Motion*> pointers;
+    nlohmann::json files = nlohmann::json::array();
+    for (size_t i : groups[g]) {
+      Expected<motion::Motion> m = motion::ReadMotion(args.clips[i], conv);
+      if (!m) return Fail(m.error());
+      motions.push_back(std::move(m).value());
+      files.push_back(args.clips[i]);
     }
+    for (const motion::Motion& m : motions) pointers.push_back(&m);
+    options.name = names[g];
     options.space = set.space;
     gait::GaitFitSummary summary;
-    Expected<gait::GaitModel> model = gait::FitGait(*m, options, &summary);
-    if (!model) return Fail(path + ": " + model.error());
-    if (Status st = set.Add(std::move(model).value(), summary); !st) return Fail(path + ": " + st.error());
+    Expected<gait::GaitModel> model = gait::FitGait(pointers, options, &summary);
+    // One clip: errors name it; several: the message says which ("clip 2: ...").
+    const std::string where = groups[g].size() == 1 ? args.clips[groups[g][0]] : "gait '" + names[g] + "'";
+    if (!model) return Fail(where + ": " + model.error());
+    if (Status st = set.Add(std::move(model).value(), summary); !st) return Fail(where + ": " + st.error());
     report.push_back({{"name", options.name},
-                      {"file", path},
+                      {"files", files},
                       {"frames", {summary.first_frame, summary.first_frame + summary.num_frames}},
                       {"cycles", summary.num_cycles},
                       {"period_s", summary.period_s},
@@ -86,8 +107,14 @@ int RunFit(const FitArgs& args) {
                       {"fit_r2", summary.fit_r2},
                       {"rms_angle_error_deg", summary.rms_angle_error_deg},
                       {"rms_position_error_m", summary.rms_position_error_m},
-                      {"compression_ratio", summary.compression_ratio}});
-    if (!args.json) std::printf("%-12s %s\n", options.name.c_str(), summary.BriefReport().c_str());
+                      {"compression_ratio", summary.compression_ratio},
+                      {"stance_foot_error_m", summary.stance_foot_error_m},
+                      {"data_skate_m_per_m", summary.data_skate_m_per_m},
+                      {"model_skate_m_per_m", summary.model_skate_m_per_m}});
+    if (!args.json) {
+      std::printf("%-12s %s%s\n", options.name.c_str(), summary.BriefReport().c_str(),
+                  groups[g].size() > 1 ? (", " + std::to_string(groups[g].size()) + " clips").c_str() : "");
+    }
   }
   if (Status st = gait::WriteGaitSet(args.out, set); !st) return Fail(st.error());
   if (args.json) std::cout << nlohmann::json{{"set", args.out}, {"gaits", report}}.dump(2) << "\n";
@@ -105,7 +132,7 @@ void RegisterFit(CLI::App& app, Runner* run) {
   sub->add_option("--harmonics", a->harmonics, "0: the paper's sines (1,1,2,2); H: harmonics 1..H per component")
       ->capture_default_str();
   sub->add_option("--frames", a->frames, "Fit frames A:B instead of the detected steady segment");
-  sub->add_option("--name", a->names, "Gait names, one per clip (default: from the file name)");
+  sub->add_option("--name", a->names, "Gait names, one per clip (default: from the file name); clips with one name are fitted together");
   sub->add_flag("--json", a->json, "Print the fit summaries as JSON");
   a->conventions.Add(sub);
   sub->callback([a, run] { *run = [a] { return RunFit(*a); }; });

@@ -2,6 +2,7 @@ find_package(Ceres 2.1 REQUIRED)
 
 add_library(gaitspace_gait
   crowd_pose.cc
+  foot_contact.cc
   fourier_fit.cc
   gait_blend.cc
   gait_fit.cc

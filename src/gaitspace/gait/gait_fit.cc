@@ -1,9 +1,13 @@
 #include "gaitspace/gait/gait_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 
+#include <Eigen/QR>
+
+#include "gaitspace/gait/foot_contact.h"
 #include "gaitspace/gait/pca.h"
 #include "gaitspace/gait/phase_alignment.h"
 #include "gaitspace/gait/stride_period.h"
@@ -37,12 +41,147 @@ std::string GaitFitSummary::BriefReport() const {
 namespace {
 
 // Angle (rad) between the rotations that two postures give one block.
-double BlockAngle(const PostureSpace& space, const PostureBlock& b, const Eigen::VectorXd& p, const Eigen::VectorXd& q) {
+double BlockAngle(const PostureBlock& b, const Eigen::VectorXd& p, const Eigen::VectorXd& q) {
   if (b.kind == PostureBlock::Kind::kChannelAngle) return std::abs(p[b.column] - q[b.column]);
   const Eigen::Matrix3d Ra = RotationExp(p.segment<3>(b.column));
   const Eigen::Matrix3d Rb = RotationExp(q.segment<3>(b.column));
-  (void)space;
   return Eigen::AngleAxisd(Ra.transpose() * Rb).angle();
+}
+
+// One clip's share of a fit: its steady segment and posture matrix in the fit's space.
+struct ClipData {
+  const motion::Motion* motion = nullptr;
+  WalkSegment segment;
+  double period_s = 0;    // autocorrelation estimate
+  std::vector<int> feet;  // the two foot leaves (body_measures.h)
+  Eigen::MatrixXd P;      // (num_frames x m) postures of the segment
+};
+
+Expected<ClipData> PrepareClip(const motion::Motion& motion, const GaitFitOptions& options,
+                               std::shared_ptr<const PostureSpace>* space) {
+  std::string why;
+  const motion::BodyMeasures body = motion::MeasureBody({motion.skeleton, motion.clip}, motion.X_WS());
+  if (body.body_root < 0) return Error{"no body root found"};
+  Expected<StridePeriod> period = EstimateStridePeriod(motion);
+  if (!period) return Error{"stride period: " + period.error()};
+  Expected<WalkSegment> seg = FindWalkSegment(motion, body.body_root, period->period_s, options.segment);
+  if (!seg) return std::move(seg).take_error();
+  if (*space) {
+    if (!(*space)->skeleton().SameAs(motion.skeleton, 1e-6, &why)) return Error{"skeleton differs from the set's: " + why};
+  } else {
+    Expected<PostureSpace> created =
+        PostureSpace::Create(motion, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
+    if (!created) return std::move(created).take_error();
+    *space = std::make_shared<const PostureSpace>(std::move(created).value());
+  }
+  ClipData c;
+  c.motion = &motion;
+  c.segment = *seg;
+  c.period_s = period->period_s;
+  c.feet = body.feet;
+  c.P = (*space)->FromFrames(motion, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps);
+  if (!c.P.allFinite()) return Error{"non-finite posture in the clip"};
+  return c;
+}
+
+// Moves phase 0 of the model to its left heel strike; returns the strikes found before the
+// shift, left_phase being the shift (stride fractions): the model before alignment at phase u
+// equals the aligned model at u - shift.
+Expected<HeelStrikes> AlignToLeftHeelStrike(GaitModel* model) {
+  Expected<HeelStrikes> strikes = FindHeelStrikes(model->Series(), *model->space);
+  if (!strikes) return std::move(strikes).take_error();
+  const double shift = strikes->left_phase;
+  for (GaitComponent& c : model->components) {
+    for (size_t i = 0; i < c.harmonics.size(); ++i) {
+      c.phase[i] = motion::WrapNear(c.phase[i] + 2.0 * std::numbers::pi * c.harmonics[i] * shift, 0.0);
+    }
+  }
+  return strikes;
+}
+
+// Squared reconstruction errors of one clip: the model at phase f t - shift (t from the segment
+// start) against the data, every rotation block, and every body joint in the canonical frame.
+// The model's root advances at the clip's own speed, so that a set fitted on several clips at
+// slightly different speeds is judged on its postures, not on accumulated drift.
+// At the feet (both ankles and both foot leaves): the position error while the data's point
+// is on the floor, and each source's skate by its own contacts (foot_contact.h).
+struct ErrorSums {
+  double angle_sq = 0, pos_sq = 0, stance_sq = 0;
+  long angle_n = 0, pos_n = 0, stance_n = 0;
+  double data_travel = 0, model_travel = 0, walked = 0;  // metres, summed over the foot points
+};
+void AccumulateErrors(const ClipData& c, const PostureSpace& space, const PostureSeries& series, double frequency_hz,
+                      double shift, const HeelStrikes& ankles, ErrorSums* e) {
+  const motion::Motion& motion = *c.motion;
+  const double dt = motion.clip.frame_time;
+  std::vector<double> channels(static_cast<size_t>(motion.skeleton.num_channels()));
+  Eigen::Matrix3Xd p_data, p_model;
+  std::vector<bool> in_body(static_cast<size_t>(motion.skeleton.num_joints()), false);
+  for (int i = 0; i < motion.skeleton.num_joints(); ++i) {
+    const int parent = motion.skeleton.joint(i).parent;
+    in_body[static_cast<size_t>(i)] = i == space.body_root() || (parent >= 0 && in_body[static_cast<size_t>(parent)]);
+  }
+  std::vector<int> foot_points = {ankles.left_ankle, ankles.right_ankle};
+  foot_points.insert(foot_points.end(), c.feet.begin(), c.feet.end());
+  const long nf = c.segment.num_frames;
+  std::vector<Eigen::Matrix3Xd> data_path(foot_points.size(), Eigen::Matrix3Xd(3, nf));
+  std::vector<Eigen::Matrix3Xd> model_path = data_path;
+  for (int i = 0; i < c.segment.num_frames; ++i) {
+    const double t = i * dt;
+    const Eigen::VectorXd q = series.Evaluate(t * frequency_hz - shift);
+    const Eigen::VectorXd p = c.P.row(i).transpose();
+    for (const PostureBlock& b : space.blocks()) {
+      if (b.kind == PostureBlock::Kind::kRootPosition) continue;
+      const double a = BlockAngle(b, p, q);
+      e->angle_sq += a * a;
+      ++e->angle_n;
+    }
+    space.ToChannels(q, c.segment.speed_mps * t, {}, channels);
+    motion::ComputeWorldPositions(motion.skeleton, channels, motion.X_WS(), &p_model);
+    motion::ComputeWorldPositions(motion.skeleton, motion.clip.frame(c.segment.first_frame + i),
+                                  c.segment.frame.X_CW() * motion.X_WS(), &p_data);
+    for (int j = 0; j < motion.skeleton.num_joints(); ++j) {
+      if (!in_body[static_cast<size_t>(j)]) continue;
+      e->pos_sq += (p_model.col(j) - p_data.col(j)).squaredNorm();
+      ++e->pos_n;
+    }
+    for (size_t k = 0; k < foot_points.size(); ++k) {
+      data_path[k].col(i) = p_data.col(foot_points[k]);
+      model_path[k].col(i) = p_model.col(foot_points[k]);
+    }
+  }
+  for (size_t k = 0; k < foot_points.size(); ++k) {
+    const std::vector<bool> data_contact = FootContacts(data_path[k]);
+    for (long i = 0; i < nf; ++i) {
+      if (!data_contact[static_cast<size_t>(i)]) continue;
+      e->stance_sq += (model_path[k].col(i) - data_path[k].col(i)).squaredNorm();
+      ++e->stance_n;
+    }
+    e->data_travel += ContactTravel(data_path[k], data_contact);
+    e->model_travel += ContactTravel(model_path[k], FootContacts(model_path[k]));
+    e->walked += c.segment.speed_mps * static_cast<double>(nf - 1) * dt;
+  }
+}
+
+void FillErrors(const ErrorSums& e, GaitFitSummary* s) {
+  s->rms_angle_error_deg = std::sqrt(e.angle_sq / static_cast<double>(std::max(1L, e.angle_n))) * 180.0 / std::numbers::pi;
+  s->rms_position_error_m = std::sqrt(e.pos_sq / static_cast<double>(std::max(1L, e.pos_n)));
+  s->stance_foot_error_m = std::sqrt(e.stance_sq / static_cast<double>(std::max(1L, e.stance_n)));
+  s->data_skate_m_per_m = e.walked > 0 ? e.data_travel / e.walked : 0.0;
+  s->model_skate_m_per_m = e.walked > 0 ? e.model_travel / e.walked : 0.0;
+}
+
+double CompressionRatio(const GaitModel& model, long channel_values) {
+  int sines = 0;
+  for (const GaitComponent& c : model.components) sines += static_cast<int>(c.harmonics.size());
+  const double k = static_cast<double>(model.components.size());
+  const double model_numbers = (k + 1) * static_cast<double>(model.space->dimension()) + 2.0 * sines + 2.0;
+  return static_cast<double>(channel_values) / model_numbers;
+}
+
+std::vector<std::vector<int>> HarmonicSets(const GaitFitOptions& options) {
+  return options.harmonics == 0 ? PaperHarmonics(options.num_components)
+                                : AllHarmonics(options.num_components, options.harmonics);
 }
 
 }  // namespace
@@ -50,62 +189,42 @@ double BlockAngle(const PostureSpace& space, const PostureBlock& b, const Eigen:
 Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& options, GaitFitSummary* summary) {
   std::string why;
   if (!options.IsValid(&why)) return Error{why};
-  const motion::BodyMeasures body = motion::MeasureBody({motion.skeleton, motion.clip}, motion.X_WS());
-  if (body.body_root < 0) return Error{"no body root found"};
-  Expected<StridePeriod> period = EstimateStridePeriod(motion);
-  if (!period) return Error{"stride period: " + period.error()};
-  Expected<WalkSegment> seg = FindWalkSegment(motion, body.body_root, period->period_s, options.segment);
-  if (!seg) return std::move(seg).take_error();
-
   std::shared_ptr<const PostureSpace> space = options.space;
-  if (space) {
-    if (!space->skeleton().SameAs(motion.skeleton, 1e-6, &why)) return Error{"skeleton differs from the set's: " + why};
-  } else {
-    Expected<PostureSpace> created =
-        PostureSpace::Create(motion, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
-    if (!created) return std::move(created).take_error();
-    space = std::make_shared<const PostureSpace>(std::move(created).value());
-  }
-  const double dt = motion.clip.frame_time;
-  const Eigen::MatrixXd P = space->FromFrames(motion, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps);
-  if (!P.allFinite()) return Error{"non-finite posture in the clip"};
-  Expected<Pca> pca = ComputePca(P, options.num_components);
+  Expected<ClipData> clip = PrepareClip(motion, options, &space);
+  if (!clip) return std::move(clip).take_error();
+  const WalkSegment& seg = clip->segment;
+  Expected<Pca> pca = ComputePca(clip->P, options.num_components);
   if (!pca) return std::move(pca).take_error();
-  const Eigen::MatrixXd C = (P.rowwise() - pca->mean.transpose()) * pca->basis;  // (n x K)
+  const Eigen::MatrixXd C = (clip->P.rowwise() - pca->mean.transpose()) * pca->basis;  // (n x K)
 
   FourierFitOptions fo;
-  fo.harmonics = options.harmonics == 0 ? PaperHarmonics(options.num_components)
-                                        : AllHarmonics(options.num_components, options.harmonics);
-  fo.initial_period_s = std::clamp(period->period_s, fo.min_period_s, fo.max_period_s);
+  fo.harmonics = HarmonicSets(options);
+  fo.initial_period_s = std::clamp(clip->period_s, fo.min_period_s, fo.max_period_s);
   FourierFitSummary fs;
-  Expected<FourierFit> fit = FitFourier(C, dt, fo, &fs);
+  Expected<FourierFit> fit = FitFourier(C, motion.clip.frame_time, fo, &fs);
   if (!fit) return Error{"Fourier fit: " + fit.error()};
 
   GaitModel model;
   model.name = options.name;
   model.space = space;
   model.frequency_hz = fit->omega / (2.0 * std::numbers::pi);
-  model.speed_mps = seg->speed_mps;
+  model.speed_mps = seg.speed_mps;
   model.mean = pca->mean;
   for (int k = 0; k < options.num_components; ++k) {
     const FourierComponent& fc = fit->components[static_cast<size_t>(k)];
     model.components.push_back({pca->basis.col(k), fc.harmonics, fc.amplitude, fc.phase});
   }
-  // Phase alignment: move phase 0 to the left heel strike.
-  Expected<HeelStrikes> strikes = FindHeelStrikes(model.Series(), *space);
+  Expected<HeelStrikes> strikes = AlignToLeftHeelStrike(&model);
   if (!strikes) return std::move(strikes).take_error();
   const double shift = strikes->left_phase;
-  for (GaitComponent& c : model.components) {
-    for (size_t i = 0; i < c.harmonics.size(); ++i) {
-      c.phase[i] = motion::WrapNear(c.phase[i] + 2.0 * std::numbers::pi * c.harmonics[i] * shift, 0.0);
-    }
-  }
 
   if (summary) {
     GaitFitSummary& s = *summary;
-    s.first_frame = seg->first_frame;
-    s.num_frames = seg->num_frames;
-    s.num_cycles = seg->num_cycles;
+    s = GaitFitSummary{};
+    s.first_frame = seg.first_frame;
+    s.num_frames = seg.num_frames;
+    s.num_cycles = seg.num_cycles;
+    s.num_clips = 1;
     s.frequency_hz = model.frequency_hz;
     s.period_s = 1.0 / model.frequency_hz;
     s.speed_mps = model.speed_mps;
@@ -113,43 +232,121 @@ Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& 
     s.fit_r2 = fs.r2;
     s.fourier = fs;
     s.left_heel_strike_phase = shift;
-    // Reconstruction errors over the segment: model at the data's times (phase = f t - shift).
+    ErrorSums e;
+    AccumulateErrors(*clip, *space, model.Series(), model.frequency_hz, shift, *strikes, &e);
+    FillErrors(e, &s);
+    s.compression_ratio = CompressionRatio(model, static_cast<long>(seg.num_frames) * motion.skeleton.num_channels());
+  }
+  return model;
+}
+
+Expected<GaitModel> FitGait(std::span<const motion::Motion* const> clips, const GaitFitOptions& options,
+                            GaitFitSummary* summary) {
+  if (clips.empty()) return Error{"no clip to fit"};
+  if (clips.size() == 1) return FitGait(*clips[0], options, summary);
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+
+  // 1. Each clip alone, in one posture space, gives its segment, frequency and heel strike.
+  std::shared_ptr<const PostureSpace> space = options.space;
+  std::vector<ClipData> data;
+  std::vector<double> freq, shift;
+  GaitFitOptions single = options;
+  for (size_t i = 0; i < clips.size(); ++i) {
+    const std::string which = "clip " + std::to_string(i + 1) + ": ";
+    Expected<ClipData> c = PrepareClip(*clips[i], options, &space);
+    if (!c) return Error{which + c.error()};
+    single.space = space;
+    GaitFitSummary one;
+    Expected<GaitModel> alone = FitGait(*clips[i], single, &one);
+    if (!alone) return Error{which + alone.error()};
+    data.push_back(std::move(c).value());
+    freq.push_back(alone->frequency_hz);
+    shift.push_back(one.left_heel_strike_phase);
+  }
+
+  // 2. Pooled PCA over every clip's postures.
+  long n = 0;
+  for (const ClipData& c : data) n += c.P.rows();
+  Eigen::MatrixXd P(n, space->dimension());
+  std::vector<double> phase(static_cast<size_t>(n));
+  long row = 0;
+  double f_sum = 0, v_sum = 0;
+  for (size_t i = 0; i < data.size(); ++i) {
+    const ClipData& c = data[i];
+    P.middleRows(row, c.P.rows()) = c.P;
+    const double dt = c.motion->clip.frame_time;
+    for (long j = 0; j < c.P.rows(); ++j) phase[static_cast<size_t>(row + j)] = freq[i] * j * dt - shift[i];
+    row += c.P.rows();
+    f_sum += freq[i] * static_cast<double>(c.P.rows());
+    v_sum += c.segment.speed_mps * static_cast<double>(c.P.rows());
+  }
+  Expected<Pca> pca = ComputePca(P, options.num_components);
+  if (!pca) return std::move(pca).take_error();
+  const Eigen::MatrixXd C = (P.rowwise() - pca->mean.transpose()) * pca->basis;  // (n x K)
+
+  // 3. With every frame on the common phase, the sines are a linear least-squares fit:
+  //    a sin(2 pi h u + f) = (a cos f) sin(2 pi h u) + (a sin f) cos(2 pi h u).
+  GaitModel model;
+  model.name = options.name;
+  model.space = space;
+  model.frequency_hz = f_sum / static_cast<double>(n);
+  model.speed_mps = v_sum / static_cast<double>(n);
+  model.mean = pca->mean;
+  const std::vector<std::vector<int>> sets = HarmonicSets(options);
+  double sse = 0, sst = 0;
+  for (int k = 0; k < options.num_components; ++k) {
+    const std::vector<int>& hs = sets[static_cast<size_t>(k)];
+    Eigen::MatrixXd A(n, 2 * static_cast<long>(hs.size()));
+    for (long r = 0; r < n; ++r) {
+      for (size_t h = 0; h < hs.size(); ++h) {
+        const double x = 2.0 * std::numbers::pi * hs[h] * phase[static_cast<size_t>(r)];
+        A(r, 2 * static_cast<long>(h)) = std::sin(x);
+        A(r, 2 * static_cast<long>(h) + 1) = std::cos(x);
+      }
+    }
+    const Eigen::VectorXd ab = A.colPivHouseholderQr().solve(C.col(k));
+    if (!ab.allFinite()) return Error{"sine fit of component " + std::to_string(k + 1) + " is not finite"};
+    sse += (A * ab - C.col(k)).squaredNorm();
+    sst += C.col(k).squaredNorm();
+    GaitComponent comp{pca->basis.col(k), hs, {}, {}};
+    for (size_t h = 0; h < hs.size(); ++h) {
+      const double alpha = ab[2 * static_cast<long>(h)], beta = ab[2 * static_cast<long>(h) + 1];
+      comp.amplitude.push_back(std::hypot(alpha, beta));
+      comp.phase.push_back(std::atan2(beta, alpha));
+    }
+    model.components.push_back(std::move(comp));
+  }
+  // 4. Re-align: the pooled fit's heel strike is near phase 0 but not exactly on it.
+  Expected<HeelStrikes> strikes = AlignToLeftHeelStrike(&model);
+  if (!strikes) return std::move(strikes).take_error();
+  const double realign = strikes->left_phase;
+
+  if (summary) {
+    GaitFitSummary& s = *summary;
+    s = GaitFitSummary{};
+    s.first_frame = data[0].segment.first_frame;
+    s.num_clips = static_cast<int>(data.size());
+    long channel_values = 0;
+    ErrorSums e;
     const PostureSeries series = model.Series();
-    double angle_sq = 0, pos_sq = 0;
-    long angle_n = 0, pos_n = 0;
-    std::vector<double> channels(static_cast<size_t>(motion.skeleton.num_channels()));
-    Eigen::Matrix3Xd p_data, p_model;
-    std::vector<bool> in_body(static_cast<size_t>(motion.skeleton.num_joints()), false);
-    for (int i = 0; i < motion.skeleton.num_joints(); ++i) {
-      const int parent = motion.skeleton.joint(i).parent;
-      in_body[static_cast<size_t>(i)] = i == space->body_root() || (parent >= 0 && in_body[static_cast<size_t>(parent)]);
+    for (size_t i = 0; i < data.size(); ++i) {
+      const ClipData& c = data[i];
+      s.num_frames += c.segment.num_frames;
+      s.num_cycles += c.segment.num_cycles;
+      channel_values += static_cast<long>(c.segment.num_frames) * c.motion->skeleton.num_channels();
+      // Clip i's frames sit at pooled phase f_i t - shift_i; after re-alignment at that minus realign.
+      AccumulateErrors(c, *space, series, freq[i], shift[i] + realign, *strikes, &e);
     }
-    for (int i = 0; i < seg->num_frames; ++i) {
-      const double t = i * dt;
-      const Eigen::VectorXd q = series.Evaluate(t * model.frequency_hz - shift);
-      const Eigen::VectorXd p = P.row(i).transpose();
-      for (const PostureBlock& b : space->blocks()) {
-        if (b.kind == PostureBlock::Kind::kRootPosition) continue;
-        const double a = BlockAngle(*space, b, p, q);
-        angle_sq += a * a;
-        ++angle_n;
-      }
-      space->ToChannels(q, model.speed_mps * t, {}, channels);
-      motion::ComputeWorldPositions(motion.skeleton, channels, motion.X_WS(), &p_model);
-      motion::ComputeWorldPositions(motion.skeleton, motion.clip.frame(seg->first_frame + i),
-                                    seg->frame.X_CW() * motion.X_WS(), &p_data);
-      for (int j = 0; j < motion.skeleton.num_joints(); ++j) {
-        if (!in_body[static_cast<size_t>(j)]) continue;
-        pos_sq += (p_model.col(j) - p_data.col(j)).squaredNorm();
-        ++pos_n;
-      }
-    }
-    s.rms_angle_error_deg = std::sqrt(angle_sq / std::max(1L, angle_n)) * 180.0 / std::numbers::pi;
-    s.rms_position_error_m = std::sqrt(pos_sq / std::max(1L, pos_n));
-    int sines = 0;
-    for (const GaitComponent& c : model.components) sines += static_cast<int>(c.harmonics.size());
-    const double model_numbers = static_cast<double>((options.num_components + 1) * space->dimension() + 2 * sines + 2);
-    s.compression_ratio = static_cast<double>(seg->num_frames) * motion.skeleton.num_channels() / model_numbers;
+    s.frequency_hz = model.frequency_hz;
+    s.period_s = 1.0 / model.frequency_hz;
+    s.speed_mps = model.speed_mps;
+    s.variance_explained = pca->variance_explained();
+    s.fit_r2 = sst > 0 ? 1.0 - sse / sst : 1.0;
+    s.fourier.r2 = s.fit_r2;
+    s.left_heel_strike_phase = realign;
+    FillErrors(e, &s);
+    s.compression_ratio = CompressionRatio(model, channel_values);
   }
   return model;
 }

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "gaitspace/expected.h"
@@ -30,19 +31,36 @@ struct GaitFitOptions {
 
 // What a fit achieved (names as in `gaitspace fit --json`).
 struct GaitFitSummary {
-  int first_frame = 0, num_frames = 0, num_cycles = 0;  // the segment fitted
+  // The segment fitted (first clip's first frame; frames and strides summed over the clips).
+  int first_frame = 0, num_frames = 0, num_cycles = 0;
+  int num_clips = 1;  // clips fitted together
   double period_s = 0, frequency_hz = 0, speed_mps = 0;
   double variance_explained = 0;   // by the K principal components
   double fit_r2 = 0;               // of the Fourier fit on the PC coefficients
   double rms_angle_error_deg = 0;  // model vs data, every joint rotation (root included)
   double rms_position_error_m = 0;  // model vs data, every body joint, canonical frame
   double compression_ratio = 0;     // clip channel values / model numbers
+  // At the feet (ankles and foot leaves; contact by height, foot_contact.h): model vs data
+  // while the data's point is on the floor, and the skate (horizontal travel on the floor per
+  // metre walked, mean over the points) of the data and of the model by their own contacts.
+  double stance_foot_error_m = 0;
+  double data_skate_m_per_m = 0;
+  double model_skate_m_per_m = 0;
   double left_heel_strike_phase = 0;  // of the unaligned fit (the shift applied)
   FourierFitSummary fourier;
   std::string BriefReport() const;
 };
 
 Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& options,
+                            GaitFitSummary* summary = nullptr);
+
+// Several clips of one style fitted as one gait (all on one skeleton). Each clip is first fitted
+// alone (in one shared posture space) for its segment, stride frequency and left heel strike,
+// which put every frame on the common gait phase u = f_i t - shift_i; the PCA then pools all
+// frames, and the sines of each component are a linear least-squares fit over u (the frequency
+// is known by then). Frequency and speed are the frame-weighted means of the clips'. Errors name
+// the clip ("clip 2: ..."). One clip is FitGait above.
+Expected<GaitModel> FitGait(std::span<const motion::Motion* const> clips, const GaitFitOptions& options,
                             GaitFitSummary* summary = nullptr);
 
 }  // namespace gaitspace::gait

@@ -63,6 +63,7 @@ json SummaryJson(const GaitFitSummary& s) {
   return json{{"first_frame", s.first_frame},
               {"num_frames", s.num_frames},
               {"num_cycles", s.num_cycles},
+              {"num_clips", s.num_clips},
               {"period_s", s.period_s},
               {"frequency_hz", s.frequency_hz},
               {"speed_mps", s.speed_mps},
@@ -70,7 +71,43 @@ json SummaryJson(const GaitFitSummary& s) {
               {"fit_r2", s.fit_r2},
               {"rms_angle_error_deg", s.rms_angle_error_deg},
               {"rms_position_error_m", s.rms_position_error_m},
-              {"compression_ratio", s.compression_ratio}};
+              {"compression_ratio", s.compression_ratio},
+              {"stance_foot_error_m", s.stance_foot_error_m},
+              {"data_skate_m_per_m", s.data_skate_m_per_m},
+              {"model_skate_m_per_m", s.model_skate_m_per_m}};
+}
+
+// The optional "fit" object of a gait: every field present, integers whole, numbers finite.
+Expected<GaitFitSummary> ReadSummary(const Reader& r, const json& fj, const std::string& path) {
+  GaitFitSummary s;
+  const std::pair<const char*, int*> ints[] = {{"first_frame", &s.first_frame},
+                                               {"num_frames", &s.num_frames},
+                                               {"num_cycles", &s.num_cycles},
+                                               {"num_clips", &s.num_clips}};
+  for (const auto& [key, out] : ints) {
+    GS_TRY(v, r.Field(fj, path, key));
+    if (!v->is_number_integer() || v->get<long long>() < 0 || v->get<long long>() > (1LL << 31) - 1) {
+      return r.Fail(path + "." + key, "expected a whole number >= 0");
+    }
+    *out = v->get<int>();
+  }
+  const std::pair<const char*, double*> reals[] = {{"period_s", &s.period_s},
+                                                   {"frequency_hz", &s.frequency_hz},
+                                                   {"speed_mps", &s.speed_mps},
+                                                   {"variance_explained", &s.variance_explained},
+                                                   {"fit_r2", &s.fit_r2},
+                                                   {"rms_angle_error_deg", &s.rms_angle_error_deg},
+                                                   {"rms_position_error_m", &s.rms_position_error_m},
+                                                   {"compression_ratio", &s.compression_ratio},
+                                                   {"stance_foot_error_m", &s.stance_foot_error_m},
+                                                   {"data_skate_m_per_m", &s.data_skate_m_per_m},
+                                                   {"model_skate_m_per_m", &s.model_skate_m_per_m}};
+  for (const auto& [key, out] : reals) {
+    GS_TRY(v, r.Field(fj, path, key));
+    GS_TRY(x, r.Number(*v, path + "." + key));
+    *out = x;
+  }
+  return s;
 }
 
 }  // namespace
@@ -282,7 +319,12 @@ Expected<GaitSet> GaitSetFromJson(std::string_view text, std::string_view source
       c.phase = ph;
       model.components.push_back(std::move(c));
     }
-    if (Status st = set.Add(std::move(model)); !st) return r.Fail(path, st.error());
+    std::optional<GaitFitSummary> fit;
+    if (gj.is_object() && gj.contains("fit")) {
+      GS_TRY(summary, ReadSummary(r, gj["fit"], path + ".fit"));
+      fit = summary;
+    }
+    if (Status st = set.Add(std::move(model), fit); !st) return r.Fail(path, st.error());
   }
   if (set.gaits.empty()) return r.Fail("gaits", "the set holds no gait");
   return set;

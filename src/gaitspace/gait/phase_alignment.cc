@@ -21,16 +21,17 @@ Expected<double> HeelStrike(const std::vector<double>& x, double stride_length) 
     const double next = i + 1 < kSamples ? x[static_cast<size_t>(i + 1)] : x[0] + stride_length;
     u[static_cast<size_t>(i)] = (next - x[static_cast<size_t>(i)]) * kSamples / stride_length;
   }
-  // u is 1 on average; stance is u ~ 0, swing u ~ 2-3. Threshold at half the mean.
-  int best = -1, best_run = 0;
-  for (int i = 0; i < kSamples; ++i) {
+  // u is 1 on average; stance is u ~ 0, swing u ~ 2-3. The heel strike is the first fall
+  // through half the mean after the swing's peak speed: the peak is unambiguous, while the
+  // stance of a shuffling or noisy foot may rise above the threshold and fall again.
+  const int peak = static_cast<int>(std::max_element(u.begin(), u.end()) - u.begin());
+  int best = -1;
+  for (int k = 0; k < kSamples; ++k) {
+    const int i = (peak + k) % kSamples;
     const double a = u[static_cast<size_t>(i)], b = u[static_cast<size_t>((i + 1) % kSamples)];
-    if (!(a >= 0.5 && b < 0.5)) continue;
-    int run = 0;
-    while (run < kSamples && u[static_cast<size_t>((i + 1 + run) % kSamples)] < 0.5) ++run;
-    if (run > best_run) {
-      best_run = run;
+    if (a >= 0.5 && b < 0.5) {
       best = i;
+      break;
     }
   }
   if (best < 0) return Error{"an ankle never slows below half the walking speed: no heel strike found"};

@@ -8,9 +8,10 @@
 // (the heel-side joint, above any toe joint); left is the
 // foot on the +Y side of the canonical frame (walking along +X, Z up). A heel strike is where
 // the ankle's forward speed, in the world, falls through half the walking speed at the end of a
-// swing; of several such crossings, the one followed by the longest slow (stance) run is taken,
-// then refined by bisection on the continuous series (speed by central differences), so the
-// result does not depend on the sampling grid.
+// swing: the first such crossing after the stride's peak ankle speed (mid-swing; a shuffling
+// foot's stance may cross the threshold too, the swing peak is unambiguous), refined by
+// bisection on the continuous series (speed by central differences), so the result does not
+// depend on the sampling grid.
 #pragma once
 
 #include "gaitspace/expected.h"
