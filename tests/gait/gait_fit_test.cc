@@ -531,6 +531,36 @@ TEST(GaitFitTest, OtherRigsRecoverTheWalkersPeriodAndSpeed) {
   }
 }
 
+// Other rigs, frame rates and a turn: a CMU-style 31-joint 120 fps clip and a 19-joint 100 fps
+// clip that walk straight, then turn at 40 deg/s until the clip ends. The fit takes the straight
+// part, without any option, and recovers the walker's period and speed within 1 %.
+TEST(GaitFitTest, ClipsOfOtherRigsThatTurnFitTheirStraightPart) {
+  const motion::WalkStyle style;
+  const double period = motion::StridePeriod(style);
+  for (const double fps : {120.0, 100.0}) {
+    motion::WalkOptions o;
+    o.cycles = 10;
+    o.fps = fps;
+    const motion::Motion walk = *motion::SynthesizeWalk(o);
+    const motion::Motion rig = fps == 120.0 ? testing::CmuLikeRig(walk) : testing::NineteenJointRig(walk);
+    const double turn_at = 5.5 * period;
+    const motion::Motion turning = testing::AddTurn(rig, turn_at, 40.0 * kPi / 180.0);
+    SCOPED_TRACE(rig.skeleton.num_joints());
+    GaitFitSummary s;
+    Expected<GaitModel> m = FitGait(turning, {}, &s);
+    ASSERT_TRUE(m.ok()) << m.error();
+    EXPECT_NEAR(s.period_s, period, 0.01 * period);
+    EXPECT_NEAR(s.speed_mps, style.speed_mps, 0.01 * style.speed_mps);
+    // The segment stays out of the turn, but for what the heading tolerance lets in: 20 deg of
+    // heading range (0.5 s of this turn) on stride-averaged velocities (half a stride more).
+    const double end_s = (s.first_frame + s.num_frames) / fps;
+    std::printf("[ measured ] %d fps: segment ends %.2f s after the turn starts\n", static_cast<int>(fps), end_s - turn_at);
+    EXPECT_LT(end_s, turn_at + 0.5 + 0.5 * period) << "segment " << s.first_frame << "+" << s.num_frames;
+    EXPECT_GE(s.num_cycles, 4);
+    EXPECT_GT(s.fit_r2, 0.8);
+  }
+}
+
 TEST(GaitFitTest, EverySharedClipFits) {
   const std::vector<std::string> clips = testing::SharedClipPaths();
   ASSERT_EQ(clips.size(), 28u);

@@ -1,6 +1,7 @@
 #include "rerig.h"
 
 #include <cassert>
+#include <cmath>
 
 #include "gaitspace/motion/forward_kinematics.h"
 
@@ -183,6 +184,51 @@ Motion SetRotationOrder(const Motion& in, const motion::EulerOrder& order) {
     n.joint.channels = channels;
   }
   return Rebuild(in, spec);
+}
+
+Motion AddTurn(const Motion& in, double start_s, double yaw_rate_rad_s) {
+  Motion m = in;
+  const motion::Joint& root = m.skeleton.joint(0);
+  int pos[3] = {-1, -1, -1}, rot[3] = {-1, -1, -1};
+  motion::EulerOrder order{};
+  int nrot = 0;
+  for (size_t k = 0; k < root.channels.size(); ++k) {
+    const Channel c = root.channels[k];
+    const int column = root.first_channel + static_cast<int>(k);
+    if (motion::IsRotation(c)) {
+      order[static_cast<size_t>(nrot)] = motion::ChannelAxis(c);
+      rot[nrot++] = column;
+    } else {
+      pos[motion::ChannelAxis(c)] = column;
+    }
+  }
+  assert(nrot == 3 && pos[0] >= 0 && pos[1] >= 0 && pos[2] >= 0);
+  const Eigen::Isometry3d X_WS = m.X_WS();
+  const int start = static_cast<int>(std::ceil(start_s / m.clip.frame_time));
+  if (start >= m.clip.num_frames) return m;
+  auto root_pose = [&](int f) {  // X_WR of the root joint in frame f
+    const std::span<const double> v = m.clip.frame(f);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = Eigen::Vector3d(v[static_cast<size_t>(pos[0])], v[static_cast<size_t>(pos[1])], v[static_cast<size_t>(pos[2])]);
+    X.linear() = motion::EulerToMatrix(order, Eigen::Vector3d(v[static_cast<size_t>(rot[0])], v[static_cast<size_t>(rot[1])],
+                                                             v[static_cast<size_t>(rot[2])]));
+    return Eigen::Isometry3d(X_WS * X);
+  };
+  Eigen::Vector3d pivot = root_pose(start).translation();
+  pivot.z() = 0;
+  for (int f = start; f < m.clip.num_frames; ++f) {
+    const double yaw = yaw_rate_rad_s * (f - start) * m.clip.frame_time;
+    const Eigen::Isometry3d turn =
+        Eigen::Translation3d(pivot) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(-pivot);
+    const Eigen::Isometry3d X_SR = X_WS.inverse() * turn * root_pose(f);
+    double* v = m.clip.values.data() + static_cast<std::ptrdiff_t>(f) * m.clip.num_channels;
+    for (int a = 0; a < 3; ++a) v[pos[a]] = X_SR.translation()[a];
+    const Eigen::Vector3d angles = motion::MatrixToEuler(X_SR.linear(), order);
+    for (int a = 0; a < 3; ++a) v[rot[a]] = angles[a];
+  }
+  // Keep the rotation channels continuous (MatrixToEuler wraps to (-pi, pi]).
+  for (int a = 0; a < 3; ++a) motion::UnwrapAngles(m.clip.values.data() + rot[a], m.clip.num_frames, m.clip.num_channels);
+  return m;
 }
 
 Motion CmuLikeRig(const Motion& walk) {

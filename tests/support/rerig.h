@@ -24,6 +24,11 @@ motion::Motion PruneToEndSite(const motion::Motion& in, const std::string& name)
 // Re-expresses every joint's rotation channels in `order` (joints with three rotations).
 motion::Motion SetRotationOrder(const motion::Motion& in, const motion::EulerOrder& order);
 
+// The same motion turning from `start_s` on: the whole body's path (root position and heading)
+// rotates about the world vertical through the root's position at start_s, at `yaw_rate_rad_s`
+// (a left turn for > 0). The first joint must carry three position and three rotation channels.
+motion::Motion AddTurn(const motion::Motion& in, double start_s, double yaw_rate_rad_s);
+
 // The procedural walker's motion re-rigged CMU-style: 31 joints (LHipJoint, LowerBack,
 // Neck1, finger and thumb joints added), ZYX channels, CMU units, Y up. `walk` must be the
 // walker's output (21-joint rig).
