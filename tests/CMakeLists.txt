@@ -3,7 +3,7 @@ include(GoogleTest)
 
 set(GAITSPACE_SHARED_CLIPS "${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
 
-add_library(gaitspace_test_support STATIC support/random_skeleton.cc support/rerig.cc support/test_paths.cc)
+add_library(gaitspace_test_support STATIC support/random_skeleton.cc support/rerig.cc support/test_paths.cc support/walks.cc)
 target_link_libraries(gaitspace_test_support PUBLIC gaitspace_motion GTest::gtest)
 target_include_directories(gaitspace_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(gaitspace_test_support PRIVATE

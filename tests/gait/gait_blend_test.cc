@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "walks.h"
+
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/gait/phase_alignment.h"
 #include "gaitspace/motion/procedural_walker.h"
@@ -18,15 +20,7 @@ namespace {
 
 double PhaseDistance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
 
-motion::Motion Walk(const std::string& style) {
-  motion::WalkOptions o;
-  o.style = *motion::WalkStyleByName(style);
-  o.cycles = 4;
-  o.fps = 30;
-  Expected<motion::Motion> m = motion::SynthesizeWalk(o);
-  EXPECT_TRUE(m.ok()) << m.error();
-  return std::move(m).value();
-}
+motion::Motion Walk(const std::string& style) { return testing::Walk(*motion::WalkStyleByName(style), 4, 30); }
 
 // normal, brisk (paper form) and slow (three harmonics per component) in one posture space.
 const GaitSet& ThreeGaits() {

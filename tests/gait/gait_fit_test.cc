@@ -19,6 +19,7 @@
 #include "gaitspace/motion/procedural_walker.h"
 #include "rerig.h"
 #include "test_paths.h"
+#include "walks.h"
 
 namespace gaitspace::gait {
 namespace {
@@ -27,24 +28,9 @@ constexpr double kPi = std::numbers::pi;
 
 double PhaseDistance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
 
-motion::Motion Walk(const motion::WalkStyle& style, int cycles, double fps) {
-  motion::WalkOptions o;
-  o.style = style;
-  o.cycles = cycles;
-  o.fps = fps;
-  Expected<motion::Motion> m = motion::SynthesizeWalk(o);
-  EXPECT_TRUE(m.ok()) << m.error();
-  return std::move(m).value();
-}
+using testing::Walk;
+using testing::Frames;
 
-// Frames [first, first + count) of a motion.
-motion::Motion Frames(const motion::Motion& m, int first, int count) {
-  motion::Motion out = m;
-  out.clip.num_frames = count;
-  const auto begin = m.clip.values.begin() + static_cast<std::ptrdiff_t>(first) * m.clip.num_channels;
-  out.clip.values.assign(begin, begin + static_cast<std::ptrdiff_t>(count) * m.clip.num_channels);
-  return out;
-}
 
 // Largest difference between two gaits' postures over `samples` phases, split into the root
 // position coordinates (m) and the rotation coordinates (rad).

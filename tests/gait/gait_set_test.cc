@@ -10,6 +10,8 @@
 #include <string>
 
 #include <gtest/gtest.h>
+
+#include "walks.h"
 #include <nlohmann/json.hpp>
 
 #include "gaitspace/motion/procedural_walker.h"
@@ -22,14 +24,7 @@ namespace {
 using nlohmann::json;
 
 motion::Motion Walk(const std::string& style, double stature_m = 1.75) {
-  motion::WalkOptions o;
-  o.style = *motion::WalkStyleByName(style);
-  o.body.stature_m = stature_m;
-  o.cycles = 4;
-  o.fps = 30;
-  Expected<motion::Motion> m = motion::SynthesizeWalk(o);
-  EXPECT_TRUE(m.ok()) << m.error();
-  return std::move(m).value();
+  return testing::Walk(*motion::WalkStyleByName(style), 4, 30, stature_m);
 }
 
 struct Fitted {

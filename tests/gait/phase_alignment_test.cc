@@ -16,6 +16,7 @@
 #include "gaitspace/motion/procedural_walker.h"
 #include "rerig.h"
 #include "test_paths.h"
+#include "walks.h"
 
 namespace gaitspace::gait {
 namespace {
@@ -25,15 +26,7 @@ constexpr double kPi = std::numbers::pi;
 // Distance between two phases on the unit circle, in strides (in [0, 0.5]).
 double PhaseDistance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
 
-motion::Motion Walk(const motion::WalkStyle& style, int cycles, double fps) {
-  motion::WalkOptions o;
-  o.style = style;
-  o.cycles = cycles;
-  o.fps = fps;
-  Expected<motion::Motion> m = motion::SynthesizeWalk(o);
-  EXPECT_TRUE(m.ok()) << m.error();
-  return std::move(m).value();
-}
+using testing::Walk;
 
 // The walker's exact gait as a PostureSeries: one stride sampled at N frames, each posture
 // coordinate expanded in its discrete Fourier series (H harmonics). Phase p is walker time

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "walks.h"
+
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/euler.h"
 #include "gaitspace/motion/forward_kinematics.h"
@@ -23,13 +25,7 @@ constexpr double kPi = std::numbers::pi;
 using motion::Channel;
 
 motion::Motion Walk(double stature_m = 1.75, int cycles = 2, double fps = 30) {
-  motion::WalkOptions o;
-  o.body.stature_m = stature_m;
-  o.cycles = cycles;
-  o.fps = fps;
-  Expected<motion::Motion> m = motion::SynthesizeWalk(o);
-  EXPECT_TRUE(m.ok()) << m.error();
-  return std::move(m).value();
+  return testing::Walk(motion::WalkStyle(), cycles, fps, stature_m);
 }
 
 int BodyRoot(const motion::Motion& m) { return motion::MeasureBody({m.skeleton, m.clip}, m.X_WS()).body_root; }

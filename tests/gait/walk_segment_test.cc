@@ -15,6 +15,7 @@
 #include "gaitspace/motion/forward_kinematics.h"
 #include "gaitspace/motion/procedural_walker.h"
 #include "test_paths.h"
+#include "walks.h"
 
 namespace gaitspace::gait {
 namespace {
@@ -22,15 +23,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-motion::Motion Walk(const motion::WalkStyle& style, int cycles, double fps) {
-  motion::WalkOptions o;
-  o.style = style;
-  o.cycles = cycles;
-  o.fps = fps;
-  Expected<motion::Motion> m = motion::SynthesizeWalk(o);
-  EXPECT_TRUE(m.ok()) << m.error();
-  return std::move(m).value();
-}
+using testing::Walk;
+using testing::Frames;
 
 int BodyRoot(const motion::Motion& m) { return motion::MeasureBody({m.skeleton, m.clip}, m.X_WS()).body_root; }
 
@@ -48,14 +42,6 @@ motion::Motion StandAround(const motion::Motion& walk, int before, int after) {
   return m;
 }
 
-// Frames [first, first + count) of a motion.
-motion::Motion Frames(const motion::Motion& m, int first, int count) {
-  motion::Motion out = m;
-  out.clip.num_frames = count;
-  const auto begin = m.clip.values.begin() + static_cast<std::ptrdiff_t>(first) * m.clip.num_channels;
-  out.clip.values.assign(begin, begin + static_cast<std::ptrdiff_t>(count) * m.clip.num_channels);
-  return out;
-}
 
 Eigen::Vector3d BodyRootIn(const motion::Motion& m, int body_root, int f, const CanonicalFrame& frame) {
   Eigen::Matrix3Xd p;

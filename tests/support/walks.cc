@@ -1,0 +1,27 @@
+#include "walks.h"
+
+#include <gtest/gtest.h>
+
+namespace gaitspace::testing {
+
+motion::Motion Walk(const motion::WalkStyle& style, int cycles, double fps, double stature_m) {
+  motion::WalkOptions o;
+  o.style = style;
+  o.cycles = cycles;
+  o.fps = fps;
+  o.body.stature_m = stature_m;
+  Expected<motion::Motion> m = motion::SynthesizeWalk(o);
+  EXPECT_TRUE(m.ok()) << m.error();
+  return m.ok() ? std::move(m).value() : motion::Motion{};
+}
+
+motion::Motion Frames(const motion::Motion& m, int first, int count) {
+  EXPECT_TRUE(first >= 0 && count >= 0 && first + count <= m.clip.num_frames) << first << "+" << count;
+  motion::Motion out = m;
+  out.clip.num_frames = count;
+  const auto begin = m.clip.values.begin() + static_cast<std::ptrdiff_t>(first) * m.clip.num_channels;
+  out.clip.values.assign(begin, begin + static_cast<std::ptrdiff_t>(count) * m.clip.num_channels);
+  return out;
+}
+
+}  // namespace gaitspace::testing

@@ -1,0 +1,14 @@
+// The procedural walker's clips for tests, and frame ranges of a clip.
+#pragma once
+
+#include "gaitspace/motion/motion.h"
+#include "gaitspace/motion/procedural_walker.h"
+
+namespace gaitspace::testing {
+
+// motion::SynthesizeWalk with this style, length and rate (a failure is a test failure).
+motion::Motion Walk(const motion::WalkStyle& style, int cycles, double fps, double stature_m = 1.75);
+// Frames [first, first + count) of a motion.
+motion::Motion Frames(const motion::Motion& m, int first, int count);
+
+}  // namespace gaitspace::testing
