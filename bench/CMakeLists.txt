@@ -15,3 +15,7 @@ target_link_libraries(crowd_bench PRIVATE gaitspace_gait benchmark::benchmark)
 target_compile_definitions(crowd_bench PRIVATE
   GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
 gaitspace_target_defaults(crowd_bench)
+
+add_executable(nnls_bench nnls_bench.cc)
+target_link_libraries(nnls_bench PRIVATE gaitspace_physics benchmark::benchmark)
+gaitspace_target_defaults(nnls_bench)

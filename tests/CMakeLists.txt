@@ -3,7 +3,7 @@ include(GoogleTest)
 
 set(GAITSPACE_SHARED_CLIPS "${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
 
-add_library(gaitspace_test_support STATIC support/random_skeleton.cc support/rerig.cc support/test_paths.cc support/walks.cc)
+add_library(gaitspace_test_support STATIC support/random_skeleton.cc support/rerig.cc support/edits.cc support/test_paths.cc support/walks.cc)
 target_link_libraries(gaitspace_test_support PUBLIC gaitspace_motion GTest::gtest)
 target_include_directories(gaitspace_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(gaitspace_test_support PRIVATE
@@ -45,6 +45,18 @@ gaitspace_add_test(gait_test
   gait/stride_period_test.cc
   gait/walk_segment_test.cc
 )
+
+gaitspace_add_test(physics_test
+  physics/humanoid_test.cc
+  physics/metrics_test.cc
+  physics/nnls_test.cc
+  physics/verdict_test.cc
+)
+target_link_libraries(physics_test PRIVATE gaitspace_physics)
+
+add_executable(make_edits support/make_edits.cc)
+target_link_libraries(make_edits PRIVATE gaitspace_test_support)
+gaitspace_target_defaults(make_edits)
 
 add_executable(make_test_rigs support/make_test_rigs.cc)
 target_link_libraries(make_test_rigs PRIVATE gaitspace_test_support)

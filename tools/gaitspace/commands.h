@@ -17,5 +17,6 @@ void RegisterSynth(CLI::App& app, Runner* run);
 void RegisterDemo(CLI::App& app, Runner* run);
 void RegisterFit(CLI::App& app, Runner* run);
 void RegisterBlend(CLI::App& app, Runner* run);
+void RegisterCheck(CLI::App& app, Runner* run);
 
 }  // namespace gaitspace::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   gaitspace::cli::RegisterSynth(app, &run);
   gaitspace::cli::RegisterFit(app, &run);
   gaitspace::cli::RegisterBlend(app, &run);
+  gaitspace::cli::RegisterCheck(app, &run);
   gaitspace::cli::RegisterDemo(app, &run);
   try {
     app.parse(argc, argv);

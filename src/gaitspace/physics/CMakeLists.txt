@@ -1,0 +1,23 @@
+# MuJoCo 2.2.2 from Debian ships no CMake package: find the library and headers directly.
+find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
+add_library(gaitspace_physics
+  body_topology.cc
+  check.cc
+  foot_fit.cc
+  humanoid.cc
+  inverse_dynamics.cc
+  kinematic_metrics.cc
+  metrics.cc
+  nnls.cc
+  reference.cc
+  segment_table.cc
+  verdict.cc
+)
+target_link_libraries(gaitspace_physics PUBLIC gaitspace_gait gaitspace_motion ${MUJOCO_LIBRARY}
+  PRIVATE tomlplusplus::tomlplusplus)
+target_include_directories(gaitspace_physics SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
+target_compile_definitions(gaitspace_physics PRIVATE GAITSPACE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+gaitspace_target_defaults(gaitspace_physics)

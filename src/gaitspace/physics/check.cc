@@ -1,0 +1,93 @@
+#include "gaitspace/physics/check.h"
+
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_sampling.h"
+#include "gaitspace/gait/stride_period.h"
+#include "gaitspace/gait/walk_segment.h"
+#include "gaitspace/motion/body_measures.h"
+
+namespace gaitspace::physics {
+
+bool CheckOptions::IsValid(std::string* error) const {
+  return humanoid.IsValid(error) && reference.IsValid(error) && kinematic.IsValid(error) &&
+         inverse_dynamics.IsValid(error);
+}
+
+namespace {
+
+std::vector<Eigen::Matrix3d> References(const gait::PostureSpace& space) {
+  std::vector<Eigen::Matrix3d> refs;
+  for (int j = 0; j < space.skeleton().num_joints(); ++j) refs.push_back(space.reference(j));
+  return refs;
+}
+
+Expected<CheckResult> RunTiers(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
+                            const CheckOptions& options) {
+  CheckResult out;
+  out.reference_duration_s = reference.duration_s();
+  std::unique_ptr<mjData, MjDataDeleter> d(mj_makeData(m));
+  if (!d) return Error{"cannot allocate MuJoCo data"};
+  out.metrics.Merge(KinematicMetrics(humanoid, m, d.get(), reference, options.kinematic));
+  out.tiers_run.emplace_back(TierName(Tier::kKinematic));
+  std::vector<std::string> instabilities;
+  Expected<InverseDynamicsResult> id = InverseDynamics(humanoid, m, reference, options.inverse_dynamics);
+  if (id) {
+    out.metrics.Merge(id->metrics);
+    out.inverse_dynamics = std::move(id).value();
+    out.tiers_run.emplace_back(TierName(Tier::kInverseDynamics));
+  } else {
+    instabilities.push_back("inverse dynamics: " + id.error());
+  }
+  for (int i = 0; i < mjNWARNING; ++i) {
+    if (d->warning[i].number > 0) instabilities.push_back("MuJoCo warning " + std::to_string(i));
+  }
+  out.verdict = physics::Judge(out.metrics, options.thresholds, instabilities);
+  return out;
+}
+
+}  // namespace
+
+Expected<Humanoid> BuildSetHumanoid(const gait::GaitSet& set, const HumanoidOptions& options) {
+  if (!set.space || set.gaits.empty()) return Error{"the gait set is empty"};
+  Expected<gait::PostureSeries> average = gait::BlendGaits(set, std::vector<double>(set.gaits.size(), 0.0));
+  if (!average) return std::move(average).take_error();
+  gait::GaitSamplingOptions so;
+  so.cycles = 2;
+  so.fps = 60;
+  Expected<motion::Motion> samples = gait::SampleGait(*average, *set.space, so);
+  if (!samples) return std::move(samples).take_error();
+  return BuildHumanoid(*samples, References(*set.space), options);
+}
+
+Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidOptions& options) {
+  const motion::BodyMeasures body = motion::MeasureBody({clip.skeleton, clip.clip}, clip.X_WS());
+  if (body.body_root < 0) return Error{"no body root found"};
+  Expected<gait::StridePeriod> period = gait::EstimateStridePeriod(clip);
+  if (!period) return Error{"stride period: " + period.error()};
+  Expected<gait::WalkSegment> seg = gait::FindWalkSegment(clip, body.body_root, period->period_s);
+  if (!seg) return std::move(seg).take_error();
+  Expected<gait::PostureSpace> space =
+      gait::PostureSpace::Create(clip, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
+  if (!space) return std::move(space).take_error();
+  return BuildHumanoid(clip, References(*space), options);
+}
+
+Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,
+                                const gait::PostureSpace& space, const CheckOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+  Expected<Reference> r = ReferenceFromGait(humanoid, m, series, space, options.reference);
+  if (!r) return std::move(r).take_error();
+  return RunTiers(humanoid, m, *r, options);
+}
+
+Expected<CheckResult> CheckClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
+                                const CheckOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+  Expected<Reference> r = ReferenceFromClip(humanoid, m, clip, options.reference);
+  if (!r) return std::move(r).take_error();
+  return RunTiers(humanoid, m, *r, options);
+}
+
+}  // namespace gaitspace::physics

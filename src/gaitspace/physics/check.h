@@ -1,0 +1,55 @@
+// The plausibility check (DESIGN §4) as one job: build the humanoid, sample the reference, run
+// the tiers, judge. Plain data in, plain data out.
+//
+// The humanoid of a gait set is built once from the set (its average gait, whose stance
+// frames fit the soles), so every blend of the set is judged on the same body and a sweep can
+// share one mjModel. The humanoid of a raw clip is built from the clip itself.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gaitspace/expected.h"
+#include "gaitspace/gait/gait_set.h"
+#include "gaitspace/gait/posture_series.h"
+#include "gaitspace/motion/motion.h"
+#include "gaitspace/physics/humanoid.h"
+#include "gaitspace/physics/inverse_dynamics.h"
+#include "gaitspace/physics/kinematic_metrics.h"
+#include "gaitspace/physics/metrics.h"
+#include "gaitspace/physics/reference.h"
+#include "gaitspace/physics/verdict.h"
+
+namespace gaitspace::physics {
+
+struct CheckOptions {
+  HumanoidOptions humanoid;
+  ReferenceOptions reference;
+  KinematicOptions kinematic;
+  InverseDynamicsOptions inverse_dynamics;
+  ThresholdTable thresholds = DefaultThresholds();
+  bool IsValid(std::string* error) const;
+};
+
+struct CheckResult {
+  Verdict verdict;
+  MetricSet metrics;
+  std::vector<std::string> tiers_run;  // TierName() of each tier measured
+  InverseDynamicsResult inverse_dynamics;  // per-frame detail (for --trace)
+  double reference_duration_s = 0;
+};
+
+// The humanoid for every blend of a set (see above).
+Expected<Humanoid> BuildSetHumanoid(const gait::GaitSet& set, const HumanoidOptions& options);
+// The humanoid for a raw clip.
+Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidOptions& options);
+
+// Judges a blend (any series on the set's posture space) on a humanoid from BuildSetHumanoid.
+Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,
+                                const gait::PostureSpace& space, const CheckOptions& options);
+// Judges a raw clip on a humanoid from BuildClipHumanoid.
+Expected<CheckResult> CheckClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
+                                const CheckOptions& options);
+
+}  // namespace gaitspace::physics

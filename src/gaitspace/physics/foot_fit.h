@@ -1,0 +1,60 @@
+// Sole boxes: each foot's collision boxes fitted to the frame where it stands flat.
+//
+// The data pivots about the toe joint a few cm above the floor (shared clips: 4.2-4.9 cm), so
+// the boxes are built down to the floor, not around the bones. Rule, per foot:
+//  - Stance frame: the frame of `samples` minimising the height of the ankle plus the height of
+//    the toe joint (the foot's leaf for a one-segment foot): lowest and flattest.
+//  - In that frame, the sole is horizontal at z_sole, its long axis the
+//    horizontal direction from the ankle to the toe joint (leaf). Footprint: from the heel,
+//    kHeelBack foot lengths behind the ankle, to the toe tip, the farther of the foot's leaf
+//    and kToeTipForward foot lengths ahead of the ankle; the foot box ends at the toe joint and
+//    the toe box covers the rest. Foot length = kFootLength x standing height; width =
+//    kFootWidth / kFootLength of the footprint length. Drillis, Contini & Bluestein (1964) foot
+//    length 0.152 H and width 0.055 H (as in Winter 2009, Fig. 4.1); ankle 22% and toe tip
+//    78% of the foot length from the heel as in the procedural walker (walker_skeleton.cc).
+//  - z_sole = floor_z, kept between kMinSoleDepth and kMaxSoleDepth x stature below the lower of
+//    the ankle and toe joints: a rig pivots its foot a few cm above the sole (shared clips:
+//    4.2-4.9 cm, 0.03 of stature), never decimetres; so a walk that floats or sinks keeps a
+//    plausible foot and shows its error at the soles instead of growing or losing a platform.
+//  - Heights: the foot box reaches from z_sole up to the ankle, the toe box up to the toe
+//    joint (at least 1 cm each).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "gaitspace/expected.h"
+#include "gaitspace/motion/motion.h"
+#include "gaitspace/physics/body_topology.h"
+
+namespace gaitspace::physics {
+
+inline constexpr double kFootLength = 0.152;    // of stature (Drillis et al. 1964)
+inline constexpr double kFootWidth = 0.055;     // of stature (Drillis et al. 1964)
+inline constexpr double kHeelBack = 0.22;       // of foot length, heel behind the ankle
+inline constexpr double kToeTipForward = 0.78;  // of foot length, toe tip ahead of the ankle
+inline constexpr double kMinBoxHeight = 0.01;   // m
+inline constexpr double kMinSoleDepth = 0.005;  // m below the lowest foot joint
+inline constexpr double kMaxSoleDepth = 0.045;  // of stature below the lowest foot joint
+
+struct SoleBox {
+  int joint = -1;                                         // skeleton joint whose body holds it
+  Eigen::Isometry3d X_BG = Eigen::Isometry3d::Identity();  // box centre and axes in that body
+  Eigen::Vector3d half_size = Eigen::Vector3d::Zero();    // m; x along the foot, z up
+  // The 4 bottom corners in the body frame: (3 x 4).
+  Eigen::Matrix<double, 3, 4> BottomCorners() const;
+};
+
+struct FootFit {
+  int stance_frame = 0;        // frame of the samples the boxes were fitted in
+  std::vector<SoleBox> boxes;  // foot box, then toe box if the foot has a toe joint
+  double footprint_m = 0.0;    // heel to toe tip
+};
+
+// Fits the sole boxes of one foot (see the rule above). samples: SI units; floor_z: world Z of
+// the floor; stature_m > 0.
+FootFit FitFoot(const motion::Motion& samples, const FootChain& foot, const Eigen::Vector3d& forward_W,
+                double floor_z, double stature_m);
+
+}  // namespace gaitspace::physics

@@ -1,0 +1,152 @@
+#include "gaitspace/physics/inverse_dynamics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "gaitspace/physics/nnls.h"
+
+namespace gaitspace::physics {
+
+bool InverseDynamicsOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(contact_band_m > 0 && contact_band_m <= 0.2)) return fail("contact_band_m must be in (0, 0.2]");
+  if (!(max_slide_mps > 0 && max_slide_mps <= 10)) return fail("max_slide_mps must be in (0, 10]");
+  if (!(friction > 0 && friction <= 10)) return fail("friction must be in (0, 10]");
+  if (pyramid_edges != 4 && pyramid_edges != 8) return fail("pyramid_edges must be 4 or 8");
+  if (frame_stride < 1) return fail("frame_stride must be >= 1");
+  return true;
+}
+
+namespace {
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+}  // namespace
+
+Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
+                                                const InverseDynamicsOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+  if (m->nq != humanoid.nq || m->nv != humanoid.nv || reference.qpos.rows() != m->nq) {
+    return Error{"the model or reference does not belong to the humanoid"};
+  }
+  if (m->nv < 6 || m->jnt_type[0] != mjJNT_FREE) return Error{"inverse dynamics needs a free-floating root"};
+  // The physics alone: no armature, damping or constraint forces.
+  std::unique_ptr<mjModel, MjModelDeleter> mi(mj_copyModel(nullptr, m));
+  if (!mi) return Error{"cannot copy the MuJoCo model"};
+  for (int i = 0; i < mi->nv; ++i) {
+    mi->dof_armature[i] = 0;
+    mi->dof_damping[i] = 0;
+  }
+  for (int i = 0; i < mi->njnt; ++i) mi->jnt_stiffness[i] = 0;
+  mi->opt.disableflags |= mjDSBL_CONSTRAINT;
+  std::unique_ptr<mjData, MjDataDeleter> d(mj_makeData(mi.get()));
+  if (!d) return Error{"cannot allocate MuJoCo data"};
+
+  const int nv = m->nv;
+  const double mass = humanoid.total_mass_kg;
+  const double weight = mass * std::abs(m->opt.gravity[2]);
+  const int edges = options.pyramid_edges;
+  // Pyramid edge directions in the contact frame (floor normal +Z).
+  std::vector<Eigen::Vector3d> edge_dirs;
+  for (int j = 0; j < edges; ++j) {
+    const double a = 2.0 * std::numbers::pi * j / edges;
+    edge_dirs.push_back(Eigen::Vector3d(options.friction * std::cos(a), options.friction * std::sin(a), 1.0).normalized());
+  }
+  std::vector<const SolePoint*> points;
+  for (const auto& sole : humanoid.soles) {
+    for (const SolePoint& s : sole) points.push_back(&s);
+  }
+
+  NnlsOptions no;
+  no.warm_start = false;  // the candidate set changes between frames
+  NnlsSolver solver;
+  solver.set_options(no);
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jacp(3, nv);
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>> jac_of;  // per candidate
+  Eigen::MatrixXd A;
+  Eigen::VectorXd x, joint_tau(nv - 6);
+  InverseDynamicsResult out;
+  std::vector<double> residuals;
+  double tau_sq = 0, tau_peak = 0;
+  long tau_n = 0;
+  for (int t = 0; t < reference.num_frames; t += options.frame_stride) {
+    mju_copy(d->qpos, reference.qpos.col(t).data(), mi->nq);
+    mju_copy(d->qvel, reference.qvel.col(t).data(), nv);
+    mju_copy(d->qacc, reference.qacc.col(t).data(), nv);
+    mj_inverse(mi.get(), d.get());
+    const Eigen::Map<const Eigen::VectorXd> tau(d->qfrc_inverse, nv);
+    if (!tau.allFinite()) return Error{"inverse dynamics is not finite at t = " + std::to_string(t * reference.dt_s) + " s"};
+
+    // Contact candidates and their pyramid columns on the root rows.
+    jac_of.clear();
+    for (const SolePoint* s : points) {
+      const Eigen::Map<const Eigen::Vector3d> xb(d->xpos + 3 * s->body_id);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * s->body_id);
+      Eigen::Vector3d p = xb + R * s->p_BP;
+      if (p.z() - humanoid.floor_height_m > options.contact_band_m) continue;
+      mj_jac(mi.get(), d.get(), jacp.data(), nullptr, p.data(), s->body_id);
+      const Eigen::Vector3d v = jacp * reference.qvel.col(t);
+      if (v.head<2>().norm() > options.max_slide_mps) continue;
+      jac_of.push_back(jacp);
+    }
+    const int k = static_cast<int>(jac_of.size());
+    A.resize(6, k * edges);
+    for (int c = 0; c < k; ++c) {
+      for (int j = 0; j < edges; ++j) A.col(c * edges + j) = jac_of[static_cast<size_t>(c)].leftCols(6).transpose() * edge_dirs[static_cast<size_t>(j)];
+    }
+    const Eigen::VectorXd b = tau.head<6>();
+    Eigen::VectorXd f_root = Eigen::VectorXd::Zero(6);
+    Eigen::Vector3d contact_force = Eigen::Vector3d::Zero();
+    joint_tau = tau.tail(nv - 6);
+    if (k > 0) {
+      NnlsSummary summary;
+      if (Status st = solver.Solve(A, b, k * edges, &x, &summary); !st) {
+        return Error{"contact forces at t = " + std::to_string(t * reference.dt_s) + " s: " + st.error()};
+      }
+      f_root = A * x;
+      for (int c = 0; c < k; ++c) {
+        Eigen::Vector3d f = Eigen::Vector3d::Zero();
+        for (int j = 0; j < edges; ++j) f += x[c * edges + j] * edge_dirs[static_cast<size_t>(j)];
+        contact_force += f;
+        joint_tau -= jac_of[static_cast<size_t>(c)].rightCols(nv - 6).transpose() * f;
+      }
+    }
+    const Eigen::Vector3d r_force = (b - f_root).head<3>();
+    residuals.push_back(r_force.norm() / weight);
+    for (int i = 0; i < nv - 6; ++i) {
+      tau_sq += joint_tau[i] * joint_tau[i];
+      tau_peak = std::max(tau_peak, std::abs(joint_tau[i]));
+      ++tau_n;
+    }
+    InverseDynamicsFrame frame;
+    frame.time_s = t * reference.dt_s;
+    frame.contacts = k;
+    frame.residual_force = r_force;
+    frame.contact_force = contact_force;
+    frame.max_joint_torque_nm = joint_tau.size() ? joint_tau.cwiseAbs().maxCoeff() : 0.0;
+    out.frames.push_back(frame);
+  }
+  double mean = 0;
+  for (double r : residuals) mean += r;
+  mean /= static_cast<double>(std::max<size_t>(1, residuals.size()));
+  out.metrics.Set("id_residual_mean_bw", mean);
+  out.metrics.Set("id_residual_p95_bw", Percentile(residuals, 0.95));
+  out.metrics.Set("id_torque_rms_nm_per_kg", std::sqrt(tau_sq / static_cast<double>(std::max(1L, tau_n))) / mass);
+  out.metrics.Set("id_torque_peak_nm_per_kg", tau_peak / mass);
+  return out;
+}
+
+}  // namespace gaitspace::physics

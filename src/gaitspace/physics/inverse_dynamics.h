@@ -1,0 +1,64 @@
+// Tier 2 of DESIGN §4: contact-consistent inverse dynamics of the reference alone.
+//
+// Per frame, with (q, v, a) = the reference's qpos, qvel, qacc:
+//  1. tau = M(q) a + c(q, v): mj_inverse on a copy of the model without armature, damping or
+//     constraints (DESIGN §4: controller damping and armature are not physics).
+//  2. Contact candidates: sole points (humanoid.h) within contact_band_m of the floor whose
+//     horizontal speed is at most max_slide_mps (a point that slides cannot push without
+//     slipping). Each gets a friction pyramid of `pyramid_edges` unit edges n + mu t_j.
+//  3. The root's six rows of tau (force and moment the whole body needs) are explained by
+//     non-negative edge coefficients x: min |A x - tau_root|^2, x >= 0, A = the root rows of
+//     J_k^T e_j (nnls.h). What is left, r = tau_root - A x, is the root wrench no contact can
+//     supply; its force part |r_force| is the residual. Non-negative forces at the sole corners
+//     keep the centre of pressure inside the support polygon, so this checks balance (ZMP) and
+//     friction too (Safonova & Hodgins 2007's physical-correctness conditions).
+//  4. Joint torques: tau_joints - (J_c^T f)_joints with the contact forces f found.
+// Metrics (m = total mass, g = gravity):
+//   id_residual_mean_bw / id_residual_p95_bw = mean / 95th percentile over frames of |r_force| / (m g)
+//   id_torque_rms_nm_per_kg  = rms over frames and joint dofs of the joint torque / m
+//   id_torque_peak_nm_per_kg = max over frames and joint dofs of |joint torque| / m
+// A frame without candidates (airborne) leaves the whole root wrench as residual.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <mujoco/mujoco.h>
+
+#include "gaitspace/expected.h"
+#include "gaitspace/physics/humanoid.h"
+#include "gaitspace/physics/metrics.h"
+#include "gaitspace/physics/reference.h"
+
+namespace gaitspace::physics {
+
+struct InverseDynamicsOptions {
+  double contact_band_m = 0.02;  // a sole point this close to the floor may push, in (0, 0.2]
+  double max_slide_mps = 0.25;   // and if its horizontal speed is at most this, in (0, 10]
+  double friction = 1.0;         // pyramid half-angle tan, in (0, 10]
+  int pyramid_edges = 4;         // 4 or 8
+  int frame_stride = 1;          // evaluate every k-th frame, >= 1
+  bool IsValid(std::string* error) const;
+};
+
+// Per evaluated frame, for --trace.
+struct InverseDynamicsFrame {
+  double time_s = 0;
+  int contacts = 0;                               // candidates used
+  Eigen::Vector3d residual_force = Eigen::Vector3d::Zero();   // N, world
+  Eigen::Vector3d contact_force = Eigen::Vector3d::Zero();    // N, world, sum over contacts
+  double max_joint_torque_nm = 0;
+};
+
+struct InverseDynamicsResult {
+  MetricSet metrics;
+  std::vector<InverseDynamicsFrame> frames;
+};
+
+// Errors: invalid options, a model that is not the humanoid's, an NNLS failure or a
+// non-finite torque (named with its frame time).
+Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
+                                                const InverseDynamicsOptions& options = {});
+
+}  // namespace gaitspace::physics

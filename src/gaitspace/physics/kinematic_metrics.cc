@@ -1,0 +1,63 @@
+#include "gaitspace/physics/kinematic_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace gaitspace::physics {
+
+bool KinematicOptions::IsValid(std::string* error) const {
+  if (!(contact_band_m > 0 && contact_band_m <= 0.1)) {
+    if (error) *error = "contact_band_m must be in (0, 0.1]";
+    return false;
+  }
+  return true;
+}
+
+void SolePointPositions(const Humanoid& humanoid, const mjModel* m, mjData* d, const double* qpos,
+                        Eigen::Matrix3Xd* p_W) {
+  mju_copy(d->qpos, qpos, m->nq);
+  mj_kinematics(m, d);
+  const long n = static_cast<long>(humanoid.soles[0].size() + humanoid.soles[1].size());
+  p_W->resize(3, n);
+  long k = 0;
+  for (const std::vector<SolePoint>& sole : humanoid.soles) {
+    for (const SolePoint& s : sole) {
+      const Eigen::Map<const Eigen::Vector3d> x(d->xpos + 3 * s.body_id);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * s.body_id);
+      p_W->col(k++) = x + R * s.p_BP;
+    }
+  }
+}
+
+MetricSet KinematicMetrics(const Humanoid& humanoid, const mjModel* m, mjData* d, const Reference& reference,
+                           const KinematicOptions& options) {
+  const double band = options.contact_band_m;
+  Eigen::Matrix3Xd p, previous;
+  double deepest = 0, z_min_sum = 0, travel = 0;
+  int airborne = 0;
+  for (int t = 0; t < reference.num_frames; ++t) {
+    SolePointPositions(humanoid, m, d, reference.qpos.col(t).data(), &p);
+    p.row(2).array() -= humanoid.floor_height_m;
+    const double z_min = p.row(2).minCoeff();
+    deepest = std::max(deepest, -z_min);
+    z_min_sum += z_min;
+    if (z_min > band) ++airborne;
+    if (t > 0) {
+      for (Eigen::Index k = 0; k < p.cols(); ++k) {
+        if (p(2, k) <= band && previous(2, k) <= band) travel += (p.col(k).head<2>() - previous.col(k).head<2>()).norm();
+      }
+    }
+    previous = p;
+  }
+  const double frames = std::max(1, reference.num_frames);
+  const double walked = reference.speed_mps * reference.duration_s();
+  MetricSet out;
+  out.Set("penetration_m", deepest);
+  out.Set("float_m", z_min_sum / frames);
+  out.Set("airborne_frac", airborne / frames);
+  out.Set("skate_m_per_m", walked > 0 ? travel / static_cast<double>(std::max<Eigen::Index>(1, p.cols())) / walked
+                                      : std::nan(""));
+  return out;
+}
+
+}  // namespace gaitspace::physics

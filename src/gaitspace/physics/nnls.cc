@@ -1,0 +1,343 @@
+#include "gaitspace/physics/nnls.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <Eigen/Core>
+
+namespace gaitspace::physics {
+namespace {
+
+// Added to the unit diagonal of the scaled normal matrix; see the top of nnls.h.
+constexpr double kJitter = 1e-12;
+
+std::string Num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+const char* TerminationName(NnlsSummary::Termination t) {
+  switch (t) {
+    case NnlsSummary::Termination::kConverged:
+      return "converged";
+    case NnlsSummary::Termination::kStalled:
+      return "NOT converged (stalled: entering variables rejected)";
+    case NnlsSummary::Termination::kIterationLimit:
+      return "NOT converged (iteration limit)";
+  }
+  return "?";
+}
+
+}  // namespace
+
+bool NnlsOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return false;
+  };
+  if (max_iterations < 0) {
+    return fail("options.max_iterations must be >= 0 (0: automatic), got " + std::to_string(max_iterations));
+  }
+  if (!std::isfinite(tolerance) || !(tolerance > 0) || !(tolerance < 1)) {
+    return fail("options.tolerance must be in (0, 1), got " + Num(tolerance));
+  }
+  if (!std::isfinite(regularization) || !(regularization >= 0)) {
+    return fail("options.regularization must be finite and >= 0, got " + Num(regularization));
+  }
+  return true;
+}
+
+std::string NnlsSummary::BriefReport() const {
+  return "NNLS: " + std::string(TerminationName(termination)) + " after " + std::to_string(iterations) + " iterations" +
+         (warm_started ? " (warm start)" : "") + ", " + std::to_string(num_positive) + " of " +
+         std::to_string(num_bounded) + " bounded variables positive, |Ax - b| " + Num(residual_norm) + ", cost " +
+         Num(cost) + ", KKT violation " + Num(kkt_violation);
+}
+
+void NnlsSolver::Reserve(int m, int n) {
+  if (gram_.rows() < n) {
+    gram_.resize(n, n);
+    factor_.resize(n, n);
+    scale_.resize(n);
+    rhs_.resize(n);
+    y_.resize(n);
+    z_.resize(n);
+    work_.resize(n);
+    correction_.resize(n);
+    order_.resize(n);
+    passive_.resize(n);
+    rejected_.resize(n);
+  }
+  if (residual_.size() < m) residual_.resize(m);
+}
+
+void NnlsSolver::AddToFactor(int j) {
+  const int p = p_;
+  // New row l of the factor: L l = G(P, j), pivot sqrt(G(j, j) + jitter - |l|^2).
+  for (int k = 0; k < p; ++k) work_(k) = gram_(order_[k], j);
+  factor_.topLeftCorner(p, p).triangularView<Eigen::Lower>().solveInPlace(work_.head(p));
+  // The Schur complement of a PSD matrix plus jitter I is >= jitter; clamp away rounding.
+  const double d2 = std::max(gram_(j, j) + kJitter - work_.head(p).squaredNorm(), kJitter);
+  factor_.row(p).head(p) = work_.head(p).transpose();
+  factor_(p, p) = std::sqrt(d2);
+  order_[p] = j;
+  passive_[j] = 1;
+  ++p_;
+}
+
+void NnlsSolver::RemoveFromFactor(int k) {
+  const int p = p_;
+  const int q = p - 1 - k;  // rows below the removed one
+  // Deleting row and column k of G = L L^T leaves, for the trailing rows, L33 L33^T + l l^T
+  // with l = L(k+1.., k): shift the rows up and the columns left, then a rank-one update.
+  work_.head(q) = factor_.col(k).segment(k + 1, q);
+  for (int i = k + 1; i < p; ++i) {
+    for (int c = 0; c < k; ++c) factor_(i - 1, c) = factor_(i, c);
+    for (int c = k + 1; c <= i; ++c) factor_(i - 1, c - 1) = factor_(i, c);
+  }
+  // Rank-one Cholesky update of the trailing q x q block by work_ (Givens-like, stable).
+  for (int c = 0; c < q; ++c) {
+    double& lcc = factor_(k + c, k + c);
+    const double xc = work_(c);
+    const double r = std::hypot(lcc, xc);
+    const double cs = r / lcc;
+    const double sn = xc / lcc;
+    lcc = r;
+    for (int i = c + 1; i < q; ++i) {
+      double& lic = factor_(k + i, k + c);
+      lic = (lic + sn * work_(i)) / cs;
+      work_(i) = cs * work_(i) - sn * lic;
+    }
+  }
+  passive_[order_[k]] = 0;
+  for (int i = k + 1; i < p; ++i) order_[i - 1] = order_[i];
+  --p_;
+}
+
+void NnlsSolver::SolvePassive() {
+  const int p = p_;
+  const auto l = factor_.topLeftCorner(p, p).triangularView<Eigen::Lower>();
+  for (int k = 0; k < p; ++k) work_(k) = rhs_(order_[k]);
+  l.solveInPlace(work_.head(p));
+  l.adjoint().solveInPlace(work_.head(p));
+  // One step of iterative refinement against the matrix without jitter: the jitter's bias
+  // shrinks by jitter / (eigenvalue + jitter) in every eigendirection, so it is gone where the
+  // subproblem is well determined, and the (near-)null directions, which the right-hand side
+  // does not excite, stay put.
+  for (int k = 0; k < p; ++k) {
+    double s = rhs_(order_[k]);
+    for (int i = 0; i < p; ++i) s -= gram_(order_[k], order_[i]) * work_(i);
+    correction_(k) = s;
+  }
+  l.solveInPlace(correction_.head(p));
+  l.adjoint().solveInPlace(correction_.head(p));
+  for (int k = 0; k < p; ++k) z_(order_[k]) = work_(k) + correction_(k);
+}
+
+void NnlsSolver::ComputeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+                                 int n) {
+  work_.head(n) = scale_.head(n).cwiseProduct(y_.head(n));
+  residual_.head(b.size()) = b;
+  if (b.size() > 0 && n > 0) residual_.head(b.size()).noalias() -= A * work_.head(n);
+}
+
+Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+                         int num_bounded, Eigen::VectorXd* x, NnlsSummary* summary) {
+  assert(x != nullptr && summary != nullptr);
+  *summary = NnlsSummary{};
+  std::string why;
+  if (!options_.IsValid(&why)) return Error{why};
+  const int m = static_cast<int>(A.rows());
+  const int n = static_cast<int>(A.cols());
+  if (b.size() != m) {
+    return Error{"A is " + std::to_string(m) + " x " + std::to_string(n) + " but b has " + std::to_string(b.size()) +
+                 " rows"};
+  }
+  if (num_bounded < 0 || num_bounded > n) {
+    return Error{"num_bounded = " + std::to_string(num_bounded) + " is outside [0, " + std::to_string(n) + "]"};
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < m; ++i) {
+      if (!std::isfinite(A(i, j))) {
+        return Error{"A(" + std::to_string(i) + ", " + std::to_string(j) + ") is not finite: " + Num(A(i, j))};
+      }
+    }
+  }
+  for (int i = 0; i < m; ++i) {
+    if (!std::isfinite(b(i))) return Error{"b(" + std::to_string(i) + ") is not finite: " + Num(b(i))};
+  }
+  Reserve(m, n);
+  const double lambda = options_.regularization;
+  const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : 3 * n + 10;
+
+  // Scaled normal equations. Only the lower triangle is computed, then mirrored.
+  auto gram = gram_.topLeftCorner(n, n);
+  gram.setZero();
+  // (Eigen's products do not accept empty operands backed by null data.)
+  if (m > 0 && n > 0) gram.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+  for (int j = 0; j < n; ++j) {
+    const double g = gram(j, j) + lambda;
+    if (!std::isfinite(g)) return Error{"A^T A overflows at column " + std::to_string(j) + ": rescale the problem"};
+    scale_(j) = g > 0 ? 1 / std::sqrt(g) : 1.0;
+    gram(j, j) = g;
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      gram(i, j) *= scale_(i) * scale_(j);
+      gram(j, i) = gram(i, j);
+    }
+  }
+  rhs_.head(n).setZero();
+  if (m > 0 && n > 0) rhs_.head(n).noalias() = A.transpose() * b;
+  rhs_.head(n).array() *= scale_.head(n).array();
+  const double b_norm = b.norm();
+  const double threshold = options_.tolerance * b_norm;
+
+  p_ = 0;
+  y_.head(n).setZero();
+  std::fill_n(passive_.begin(), n, 0);
+  std::fill_n(rejected_.begin(), n, 0);
+  for (int j = num_bounded; j < n; ++j) AddToFactor(j);
+  summary->warm_started = options_.warm_start && last_n_ == n && last_num_bounded_ == num_bounded;
+  if (summary->warm_started) {
+    for (int j = 0; j < num_bounded; ++j) {
+      if (last_passive_[j]) AddToFactor(j);
+    }
+  }
+  int iterations = 0;
+  NnlsSummary::Termination termination = NnlsSummary::Termination::kIterationLimit;
+
+  // Initial subproblem. Bounded variables of y_ are 0, so stepping towards z_ stays at y_ and
+  // every warm-start variable with a non-positive value is dropped at once.
+  SolvePassive();
+  ++iterations;
+  for (;;) {
+    bool dropped = false;
+    for (int k = p_ - 1; k >= 0; --k) {
+      if (order_[k] < num_bounded && !(z_(order_[k]) > 0)) {
+        RemoveFromFactor(k);
+        dropped = true;
+      }
+    }
+    if (!dropped) break;
+    if (iterations >= max_iterations) break;
+    SolvePassive();
+    ++iterations;
+  }
+  bool feasible_z = true;
+  for (int k = 0; k < p_; ++k) feasible_z = feasible_z && (order_[k] >= num_bounded || z_(order_[k]) > 0);
+  if (feasible_z) {
+    for (int k = 0; k < p_; ++k) y_(order_[k]) = z_(order_[k]);
+  } else {
+    // Iteration limit inside the warm-start repair: z_ is not feasible, y_ = 0 is.
+    for (int k = 0; k < p_; ++k) y_(order_[k]) = 0;
+  }
+
+  bool limit_hit = !feasible_z;
+  while (!limit_hit) {
+    // Scaled negative gradient w_j = D_j a_j^T r for bounded variables at zero (x_j = 0 there).
+    ComputeResidual(A, b, n);
+    int enter = -1;
+    double best = threshold;
+    for (int j = 0; j < num_bounded; ++j) {
+      if (passive_[j] || rejected_[j]) continue;
+      const double w = scale_(j) * A.col(j).dot(residual_.head(m));
+      if (w > best) {
+        best = w;
+        enter = j;
+      }
+    }
+    if (enter < 0) {
+      bool any_rejected = false;
+      for (int j = 0; j < num_bounded; ++j) any_rejected = any_rejected || rejected_[j];
+      termination = any_rejected ? NnlsSummary::Termination::kStalled : NnlsSummary::Termination::kConverged;
+      break;
+    }
+    if (iterations >= max_iterations) break;
+    AddToFactor(enter);
+    SolvePassive();
+    ++iterations;
+    if (!(z_(enter) > 0)) {
+      // Lawson & Hanson's anti-cycling rule: a variable that would leave at once (rounding:
+      // its gradient said it should grow) is rejected until the passive set changes.
+      RemoveFromFactor(p_ - 1);
+      rejected_[enter] = 1;
+      continue;
+    }
+    std::fill_n(rejected_.begin(), n, 0);
+    // Inner loop: step from y_ towards z_ until z_ is feasible.
+    for (;;) {
+      double alpha = 1;
+      int blocking = -1;
+      for (int k = 0; k < p_; ++k) {
+        const int j = order_[k];
+        if (j < num_bounded && !(z_(j) > 0)) {
+          const double a = y_(j) / (y_(j) - z_(j));
+          if (a < alpha || blocking < 0) {
+            alpha = a;
+            blocking = j;
+          }
+        }
+      }
+      if (blocking < 0) {
+        for (int k = 0; k < p_; ++k) y_(order_[k]) = z_(order_[k]);
+        break;
+      }
+      alpha = std::clamp(alpha, 0.0, 1.0);
+      for (int k = 0; k < p_; ++k) {
+        const int j = order_[k];
+        y_(j) += alpha * (z_(j) - y_(j));
+      }
+      y_(blocking) = 0;
+      for (int k = p_ - 1; k >= 0; --k) {
+        const int j = order_[k];
+        if (j < num_bounded && !(y_(j) > 0)) {
+          y_(j) = 0;
+          RemoveFromFactor(k);
+        }
+      }
+      if (iterations >= max_iterations) {
+        limit_hit = true;
+        break;
+      }
+      SolvePassive();
+      ++iterations;
+    }
+  }
+
+  // Report on the final iterate.
+  ComputeResidual(A, b, n);
+  double kkt = 0;
+  for (int j = 0; j < n; ++j) {
+    const double xj = scale_(j) * y_(j);
+    const double g = -scale_(j) * (A.col(j).dot(residual_.head(m)) - lambda * xj);
+    kkt = std::max(kkt, j < num_bounded && !(y_(j) > 0) ? std::max(0.0, -g) : std::abs(g));
+  }
+  const double residual_norm = residual_.head(m).norm();
+  const double y_x_norm2 = scale_.head(n).cwiseProduct(y_.head(n)).squaredNorm();
+  if (!std::isfinite(residual_norm) || !std::isfinite(y_x_norm2) || !y_.head(n).allFinite()) {
+    return Error{"NNLS numerical failure: non-finite iterate after " + std::to_string(iterations) + " iterations"};
+  }
+  summary->termination = termination;
+  summary->converged = termination == NnlsSummary::Termination::kConverged;
+  summary->iterations = iterations;
+  summary->num_bounded = num_bounded;
+  for (int j = 0; j < num_bounded; ++j) summary->num_positive += y_(j) > 0 ? 1 : 0;
+  summary->residual_norm = residual_norm;
+  summary->cost = residual_norm * residual_norm + lambda * y_x_norm2;
+  summary->kkt_violation = b_norm > 0 ? kkt / b_norm : kkt;
+
+  x->resize(n);
+  *x = scale_.head(n).cwiseProduct(y_.head(n));
+  last_passive_.resize(std::max<size_t>(last_passive_.size(), static_cast<size_t>(n)));
+  for (int j = 0; j < n; ++j) last_passive_[j] = j < num_bounded && y_(j) > 0 ? 1 : 0;
+  last_n_ = n;
+  last_num_bounded_ = num_bounded;
+  return Status::Ok();
+}
+
+}  // namespace gaitspace::physics

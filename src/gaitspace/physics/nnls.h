@@ -1,0 +1,140 @@
+// Bounded linear least squares: non-negative least squares with free (signed) variables.
+//
+// Problem (DESIGN §4, contact-consistent inverse dynamics and whole-body tracking), for A
+// (m x n), b (m), lambda >= 0 and the first num_bounded variables bounded:
+//
+//   minimise |A x - b|^2 + lambda |x|^2   subject to x_i >= 0 for i < num_bounded,
+//
+// the other n - num_bounded variables free. The bounded variables are friction-pyramid edge
+// coefficients (non-negative combinations of the edges stay inside the friction cone), the free
+// ones signed residual wrench columns. Callers order their columns bounded first.
+//
+// Method: Lawson & Hanson, "Solving Least Squares Problems" (1974), ch. 23, algorithm NNLS,
+// with free variables that start in the passive set P and never leave it (so no bound is ever
+// imposed on them). Each iteration adds to P the bounded variable at zero whose (scaled)
+// negative gradient is largest, solves the least-squares subproblem on P, and, while a bounded
+// variable of the subproblem solution is <= 0, steps back to the boundary along the segment and
+// drops the variables that reach zero. Termination: the objective decreases strictly between
+// additions, so no passive set repeats in exact arithmetic; in floating point a variable that
+// enters with a non-positive subproblem value is rejected until P changes (Lawson & Hanson's
+// anti-cycling rule), and an iteration cap stops the rest (summary.converged is then false and x
+// is the last feasible iterate).
+//
+// Subproblems: Cholesky factor of the Jacobi-scaled normal matrix D (A^T A + lambda I) D
+// (D = diag(1 / sqrt(|a_j|^2 + lambda))) restricted to P, updated in place: a variable is added
+// by one triangular solve, one is removed by shifting the factor and a rank-one update of the
+// trailing block, both O(|P|^2), so an iteration costs O(m n + |P|^2) after the O(m n^2)
+// normal matrix. A jitter of 1e-12 is added to the unit diagonal of the scaled matrix: it bounds
+// the condition number of every factored block by about 1e12, so linearly dependent columns
+// (contact edges often are; free columns may be) give a finite, near-minimum-norm subproblem
+// solution instead of a breakdown. One step of iterative refinement against the matrix without
+// jitter follows each solve; it shrinks the jitter's bias by jitter / (eigenvalue + jitter) in
+// each eigendirection (so it vanishes where the subproblem is well determined) and leaves the
+// null directions of dependent columns alone. (In exact arithmetic a column enters only with a
+// positive gradient, so it is independent of the passive ones; the jitter matters for rounding
+// and for dependent free columns.) Gradients are computed from the
+// residual b - A x, not from the normal matrix, to avoid squaring its rounding error.
+//
+// Warm start: consecutive frames / control steps give similar problems. With
+// options.warm_start, a solve starts from the final passive set of the previous solve on the same
+// solver if that had the same n and num_bounded (else it starts cold): bounded variables whose
+// subproblem value is <= 0 are dropped first, then the usual iterations run. The answer is the
+// same as from a cold start (up to rounding, and exactly the same solution set when it is unique).
+//
+// Workspace is kept in the solver and only grows, so repeated solves of problems no larger than
+// the largest seen do not allocate.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "gaitspace/expected.h"
+
+namespace gaitspace::physics {
+
+struct NnlsOptions {
+  // Subproblem solves allowed per Solve, >= 0; 0 picks 3 n + 10 (Lawson & Hanson's NNLS uses an
+  // iteration limit of 3 n; the 10 covers the initial and warm-start solves of tiny problems).
+  int max_iterations = 0;
+  // In (0, 1). A bounded variable at zero enters the passive set only when its scaled negative
+  // gradient (a_j^T r - lambda x_j) / sqrt(|a_j|^2 + lambda), r = b - A x, exceeds tolerance |b|;
+  // the solve has converged when none does.
+  double tolerance = 1e-10;
+  double regularization = 0;  // lambda >= 0, Tikhonov weight on |x|^2 (all variables)
+  bool warm_start = false;    // start from the previous solve's passive set (see top of file)
+  // False, with a message naming the bad field, when a field is out of range.
+  bool IsValid(std::string* error) const;
+};
+
+struct NnlsSummary {
+  enum class Termination {
+    kConverged,       // no bounded variable at zero has a gradient beyond the tolerance
+    kStalled,         // such variables exist but each entered with a non-positive value (rounding)
+    kIterationLimit,  // options.max_iterations subproblem solves ran out
+  };
+  Termination termination = Termination::kIterationLimit;
+  bool converged = false;     // termination == kConverged
+  bool warm_started = false;  // the previous passive set was used
+  int iterations = 0;         // subproblem solves (each one add or one removal step)
+  int num_bounded = 0;        // bounded variables
+  int num_positive = 0;       // bounded variables > 0 in x (the passive bounded set)
+  double residual_norm = 0;   // |A x - b|
+  double cost = 0;            // |A x - b|^2 + lambda |x|^2
+  // Largest KKT violation, relative to |b| (0 when b = 0): over free and positive variables
+  // |g_j|, over bounded variables at zero max(0, -g_j), with g_j the scaled gradient
+  // (A^T (A x - b) + lambda x)_j / sqrt(|a_j|^2 + lambda).
+  double kkt_violation = 0;
+  std::string BriefReport() const;  // one line
+};
+
+// Holds the workspace and the warm-start memory. Not thread-safe: one solver per worker.
+class NnlsSolver {
+ public:
+  explicit NnlsSolver(const NnlsOptions& options = NnlsOptions()) : options_(options) {}
+
+  const NnlsOptions& options() const { return options_; }
+  void set_options(const NnlsOptions& options) { options_ = options; }
+  // Forgets the passive set remembered for warm starts.
+  void ForgetWarmStart() { last_n_ = -1; }
+
+  // Solves the problem at the top of the file for A (m x n) and b (m), with variables
+  // [0, num_bounded) bounded and [num_bounded, n) free; *x is resized to n and receives the
+  // solution (x_i >= 0 exactly for bounded i), *summary the report. Not converging within the
+  // iteration cap is not an error: x is then feasible and finite and summary->converged false.
+  // Errors (x left unchanged): invalid options, b.size() != m, num_bounded outside [0, n], a
+  // non-finite entry of A or b, A^T A overflowing, or a non-finite result.
+  Status Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b, int num_bounded,
+               Eigen::VectorXd* x, NnlsSummary* summary);
+
+ private:
+  void Reserve(int m, int n);
+  void AddToFactor(int j);       // appends variable j to the passive set
+  void RemoveFromFactor(int k);  // removes the k-th passive variable (factor order)
+  void SolvePassive();           // z_ on the passive set from the factor
+  void ComputeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+                       int n);  // residual_ = b - A D y_
+
+  NnlsOptions options_;
+  // Workspace, capacity >= the largest problem seen; only the leading (n x n), n or m part is used.
+  Eigen::MatrixXd gram_;        // (n x n) D (A^T A + lambda I) D, both triangles
+  Eigen::MatrixXd factor_;      // (p x p) lower Cholesky factor of gram_(P, P) + jitter I, P in order_
+  Eigen::VectorXd scale_;       // (n) D
+  Eigen::VectorXd rhs_;         // (n) D A^T b
+  Eigen::VectorXd y_;           // (n) current feasible iterate in scaled variables, x = D y
+  Eigen::VectorXd z_;           // (n) subproblem solution (valid on P)
+  Eigen::VectorXd work_;        // (n) scratch
+  Eigen::VectorXd correction_;  // (n) iterative refinement step
+  Eigen::VectorXd residual_;    // (m) b - A x
+  std::vector<int> order_;      // (n) passive variables in factor order, first p_ used
+  std::vector<char> passive_;   // (n) 1 when in P
+  std::vector<char> rejected_;  // (n) 1 when rejected by the anti-cycling rule until P changes
+  int p_ = 0;                   // |P|
+  // Warm start memory: passive set at the end of the last successful solve.
+  std::vector<char> last_passive_;  // (last_n_)
+  int last_n_ = -1;
+  int last_num_bounded_ = -1;
+};
+
+}  // namespace gaitspace::physics

@@ -1,0 +1,137 @@
+#include "gaitspace/physics/verdict.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "gaitspace/motion/bvh_reader.h"
+
+namespace gaitspace::physics {
+
+const Threshold* ThresholdTable::Find(std::string_view metric) const {
+  for (const Threshold& t : rows) {
+    if (t.metric == metric) return &t;
+  }
+  return nullptr;
+}
+
+Threshold* ThresholdTable::Find(std::string_view metric) {
+  return const_cast<Threshold*>(static_cast<const ThresholdTable*>(this)->Find(metric));
+}
+
+ThresholdTable DefaultThresholds() {
+  ThresholdTable t;
+  // Calibrated on the 28 shared clips and four edits of each (docs/calibration.md, from
+  // scripts/calibrate.py): each bound sits between the worst real clip and the edits it must
+  // catch. Worst real / edits: penetration 0.032 / lowered 10 cm >= 0.075; float -0.002 /
+  // raised 15 cm >= 0.112; airborne 0.012 / raised 1.0; skate 0.35 / lowered >= 0.57;
+  // residual mean 0.068 / 2x faster >= 0.13, raised and travel 1.6x >= 0.99; p95 0.16 /
+  // raised and travel >= 1.1. The torque metrics are reported, not judged: real walks reach
+  // 5.3 N m/kg peak and 2x faster starts at 3.3, so they do not separate.
+  t.rows = {
+      {"penetration_m", std::nullopt, 0.05},
+      {"float_m", std::nullopt, 0.05},
+      {"airborne_frac", std::nullopt, 0.1},
+      {"skate_m_per_m", std::nullopt, 0.45},
+      {"id_residual_mean_bw", std::nullopt, 0.1},
+      {"id_residual_p95_bw", std::nullopt, 0.3},
+  };
+  return t;
+}
+
+namespace {
+
+std::string Num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+std::string Where(std::string_view source, const toml::source_region& r) {
+  return std::string(source) + ":" + std::to_string(r.begin.line);
+}
+
+}  // namespace
+
+Expected<ThresholdTable> ParseThresholds(std::string_view text, std::string_view source_name, ThresholdTable base) {
+  toml::table doc;
+  try {
+    doc = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    return Error{Where(source_name, e.source()) + ": " + std::string(e.description())};
+  }
+  for (const auto& [key, node] : doc) {
+    const std::string metric(key.str());
+    if (!FindMetric(metric)) return Error{Where(source_name, key.source()) + ": unknown metric '" + metric + "'"};
+    const toml::table* bounds = node.as_table();
+    if (!bounds) return Error{Where(source_name, node.source()) + ": " + metric + ": expected a table with min and/or max"};
+    Threshold* row = base.Find(metric);
+    if (!row) {
+      base.rows.push_back({metric, std::nullopt, std::nullopt});
+      row = &base.rows.back();
+    }
+    for (const auto& [bkey, bnode] : *bounds) {
+      const std::string b(bkey.str());
+      if (b != "min" && b != "max") {
+        return Error{Where(source_name, bkey.source()) + ": " + metric + "." + b + ": expected min or max"};
+      }
+      std::optional<double>& slot = b == "min" ? row->min : row->max;
+      if (const auto* s = bnode.as_string(); s && s->get() == "off") {
+        slot.reset();
+      } else if (std::optional<double> v = bnode.value<double>(); v && std::isfinite(*v) && !bnode.is_boolean()) {
+        slot = *v;
+      } else {
+        return Error{Where(source_name, bnode.source()) + ": " + metric + "." + b + ": expected a number or \"off\""};
+      }
+    }
+  }
+  return base;
+}
+
+Expected<ThresholdTable> ReadThresholds(const std::string& path, ThresholdTable base) {
+  Expected<std::string> text = motion::ReadTextFile(path, 1 << 20);
+  if (!text) return std::move(text).take_error();
+  return ParseThresholds(*text, path, std::move(base));
+}
+
+std::string FormatThresholds(const ThresholdTable& table) {
+  std::ostringstream out;
+  for (const Threshold& t : table.rows) {
+    if (!t.min && !t.max) continue;
+    out << "[" << t.metric << "]\n";
+    if (t.min) out << "min = " << Num(*t.min) << "\n";
+    if (t.max) out << "max = " << Num(*t.max) << "\n";
+  }
+  return out.str();
+}
+
+std::string_view VerdictName(VerdictKind kind) {
+  switch (kind) {
+    case VerdictKind::kPlausible: return "plausible";
+    case VerdictKind::kImplausible: return "implausible";
+    case VerdictKind::kUnstable: return "unstable";
+  }
+  return "?";
+}
+
+Verdict Judge(const MetricSet& metrics, const ThresholdTable& thresholds, const std::vector<std::string>& instabilities) {
+  Verdict v;
+  for (const std::string& why : instabilities) v.reasons.push_back(why);
+  for (const std::string& name : metrics.NonFinite()) v.reasons.push_back(name + " is not finite");
+  if (!v.reasons.empty()) {
+    v.kind = VerdictKind::kUnstable;
+    return v;
+  }
+  for (const auto& [name, value] : metrics.Values()) {
+    const Threshold* t = thresholds.Find(name);
+    if (!t) continue;
+    if (t->max && value > *t->max) v.reasons.push_back(name + " " + Num(value) + " > max " + Num(*t->max));
+    if (t->min && value < *t->min) v.reasons.push_back(name + " " + Num(value) + " < min " + Num(*t->min));
+  }
+  v.kind = v.reasons.empty() ? VerdictKind::kPlausible : VerdictKind::kImplausible;
+  return v;
+}
+
+}  // namespace gaitspace::physics

@@ -1,0 +1,62 @@
+#include "edits.h"
+
+#include <cassert>
+
+#include "gaitspace/motion/body_measures.h"
+
+namespace gaitspace::testing {
+
+namespace {
+
+// The clip columns of the body root's X, Y and Z position channels (source axes).
+std::array<int, 3> RootPositionColumns(const motion::Motion& m) {
+  const int root = motion::MeasureBody({m.skeleton, m.clip}, m.X_WS()).body_root;
+  assert(root >= 0);
+  const motion::Joint& j = m.skeleton.joint(root);
+  std::array<int, 3> cols = {-1, -1, -1};
+  for (size_t k = 0; k < j.channels.size(); ++k) {
+    if (!motion::IsRotation(j.channels[k])) cols[static_cast<size_t>(motion::ChannelAxis(j.channels[k]))] = j.first_channel + static_cast<int>(k);
+  }
+  assert(cols[0] >= 0 && cols[1] >= 0 && cols[2] >= 0);
+  return cols;
+}
+
+}  // namespace
+
+motion::Motion TimeScaled(const motion::Motion& m, double factor) {
+  motion::Motion out = m;
+  out.clip.frame_time = m.clip.frame_time / factor;
+  return out;
+}
+
+motion::Motion RootRaised(const motion::Motion& m, double dz_m) {
+  motion::Motion out = m;
+  const std::array<int, 3> cols = RootPositionColumns(m);
+  const Eigen::Vector3d up_S = m.X_WS().linear().transpose() * Eigen::Vector3d::UnitZ();
+  for (int f = 0; f < m.clip.num_frames; ++f) {
+    double* v = out.clip.values.data() + static_cast<std::ptrdiff_t>(f) * m.clip.num_channels;
+    for (int a = 0; a < 3; ++a) v[cols[static_cast<size_t>(a)]] += dz_m * up_S[a];
+  }
+  return out;
+}
+
+motion::Motion RootTravelScaled(const motion::Motion& m, double factor) {
+  motion::Motion out = m;
+  const std::array<int, 3> cols = RootPositionColumns(m);
+  const Eigen::Matrix3d R_WS = m.X_WS().linear();
+  auto at = [&](int f) {
+    const double* v = m.clip.values.data() + static_cast<std::ptrdiff_t>(f) * m.clip.num_channels;
+    return Eigen::Vector3d(v[cols[0]], v[cols[1]], v[cols[2]]);
+  };
+  const Eigen::Vector3d p0_W = R_WS * at(0);
+  for (int f = 0; f < m.clip.num_frames; ++f) {
+    Eigen::Vector3d p_W = R_WS * at(f);
+    p_W.head<2>() = p0_W.head<2>() + factor * (p_W.head<2>() - p0_W.head<2>());
+    const Eigen::Vector3d p_S = R_WS.transpose() * p_W;
+    double* v = out.clip.values.data() + static_cast<std::ptrdiff_t>(f) * m.clip.num_channels;
+    for (int a = 0; a < 3; ++a) v[cols[static_cast<size_t>(a)]] = p_S[a];
+  }
+  return out;
+}
+
+}  // namespace gaitspace::testing

@@ -1,0 +1,165 @@
+// gaitspace check (CLIP.bvh | SET.json --weights NAME=W,...): is this walk physically
+// plausible? Prints the verdict, its reasons and every metric; exit 0 plausible, 1 implausible
+// or unstable, 2 bad input.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_set.h"
+#include "gaitspace/motion/bvh_writer.h"
+#include "gaitspace/physics/check.h"
+
+namespace gaitspace::cli {
+
+namespace {
+
+constexpr int kExitImplausible = 1;
+
+struct CheckArgs {
+  std::string input;
+  std::string weights;
+  std::string thresholds;
+  std::string trace;
+  int cycles = 10;
+  double mass = 70.0;
+  bool json = false;
+  bool print_thresholds = false;
+  ConventionFlags conventions;
+};
+
+bool IsJson(const std::string& path) { return std::filesystem::path(path).extension() == ".json"; }
+
+Status WriteTrace(const std::string& path, const physics::CheckResult& r) {
+  std::string text = "time_s,contacts,id_residual_fx,id_residual_fy,id_residual_fz,contact_fx,contact_fy,contact_fz,"
+                     "max_joint_torque_nm\n";
+  char buf[256];
+  for (const physics::InverseDynamicsFrame& f : r.inverse_dynamics.frames) {
+    std::snprintf(buf, sizeof buf, "%.6f,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", f.time_s, f.contacts,
+                  f.residual_force.x(), f.residual_force.y(), f.residual_force.z(), f.contact_force.x(),
+                  f.contact_force.y(), f.contact_force.z(), f.max_joint_torque_nm);
+    text += buf;
+  }
+  return motion::WriteTextFile(path, text);
+}
+
+void PrintText(const std::string& what, const physics::CheckResult& r, const physics::ThresholdTable& thresholds) {
+  std::printf("%s: %s\n", what.c_str(), std::string(physics::VerdictName(r.verdict.kind)).c_str());
+  for (const std::string& why : r.verdict.reasons) std::printf("  reason: %s\n", why.c_str());
+  std::string tier;
+  for (const auto& [name, value] : r.metrics.Values()) {
+    const physics::MetricInfo* info = physics::FindMetric(name);
+    if (std::string(physics::TierName(info->tier)) != tier) {
+      tier = physics::TierName(info->tier);
+      std::printf("%s (%.1f s of reference)\n", tier.c_str(), r.reference_duration_s);
+    }
+    std::string bound;
+    if (const physics::Threshold* t = thresholds.Find(name)) {
+      char buf[96];
+      if (t->min && t->max) {
+        std::snprintf(buf, sizeof buf, "[%.4g, %.4g]", *t->min, *t->max);
+      } else if (t->max) {
+        std::snprintf(buf, sizeof buf, "<= %.4g", *t->max);
+      } else if (t->min) {
+        std::snprintf(buf, sizeof buf, ">= %.4g", *t->min);
+      } else {
+        buf[0] = 0;
+      }
+      bound = buf;
+    }
+    std::printf("  %-26s %10.4g %-7s %s\n", name.c_str(), value, std::string(info->unit).c_str(), bound.c_str());
+  }
+}
+
+int RunCheck(const CheckArgs& args) {
+  physics::CheckOptions options;
+  options.humanoid.total_mass_kg = args.mass;
+  options.reference.cycles = args.cycles;
+  if (!args.thresholds.empty()) {
+    Expected<physics::ThresholdTable> t = physics::ReadThresholds(args.thresholds);
+    if (!t) return Fail(t.error());
+    options.thresholds = std::move(t).value();
+  }
+  if (args.print_thresholds) {
+    std::cout << physics::FormatThresholds(options.thresholds);
+    return kExitOk;
+  }
+  if (args.input.empty()) return Fail("check: give CLIP.bvh, or SET.json with --weights");
+  std::string why;
+  if (!options.IsValid(&why)) return Fail(why);
+
+  Expected<physics::CheckResult> result = Error{""};
+  std::string what = args.input;
+  if (IsJson(args.input)) {
+    if (args.weights.empty()) return Fail(args.input + ": a gait set needs --weights NAME=W,...");
+    Expected<gait::GaitSet> set = gait::ReadGaitSet(args.input);
+    if (!set) return Fail(set.error());
+    Expected<std::vector<gait::GaitWeight>> weights = gait::ParseWeights(args.weights);
+    if (!weights) return Fail(weights.error());
+    Expected<gait::PostureSeries> blend = gait::BlendGaits(*set, *weights);
+    if (!blend) return Fail(args.input + ": " + blend.error());
+    Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(*set, options.humanoid);
+    if (!humanoid) return Fail(args.input + ": humanoid: " + humanoid.error());
+    Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
+    if (!model) return Fail(args.input + ": " + model.error());
+    result = physics::CheckGait(*humanoid, model->get(), *blend, *set->space, options);
+    what += " " + args.weights;
+  } else {
+    if (!args.weights.empty()) return Fail("--weights applies to a gait set (SET.json), not to a clip");
+    motion::ConventionOptions conv;
+    if (!args.conventions.ToOptions(&conv, &why)) return Fail(why);
+    Expected<motion::Motion> clip = motion::ReadMotion(args.input, conv);
+    if (!clip) return Fail(clip.error());
+    Expected<physics::Humanoid> humanoid = physics::BuildClipHumanoid(*clip, options.humanoid);
+    if (!humanoid) return Fail(args.input + ": humanoid: " + humanoid.error());
+    Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
+    if (!model) return Fail(args.input + ": " + model.error());
+    result = physics::CheckClip(*humanoid, model->get(), *clip, options);
+  }
+  if (!result) return Fail(args.input + ": " + result.error());
+  if (!args.trace.empty()) {
+    if (Status st = WriteTrace(args.trace, *result); !st) return Fail(st.error());
+  }
+  if (args.json) {
+    nlohmann::json metrics = nlohmann::json::object();
+    for (const auto& [name, value] : result->metrics.Values()) metrics[name] = value;
+    nlohmann::json j = {{"input", args.input},
+                        {"plausible", result->verdict.plausible()},
+                        {"verdict", std::string(physics::VerdictName(result->verdict.kind))},
+                        {"reasons", result->verdict.reasons},
+                        {"tiers", result->tiers_run},
+                        {"metrics", metrics}};
+    if (!args.weights.empty()) j["weights"] = args.weights;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    PrintText(what, *result, options.thresholds);
+  }
+  return result->verdict.plausible() ? kExitOk : kExitImplausible;
+}
+
+}  // namespace
+
+void RegisterCheck(CLI::App& app, Runner* run) {
+  auto a = std::make_shared<CheckArgs>();
+  CLI::App* sub = app.add_subcommand("check", "Judge a clip or a blend for physical plausibility (exit 0 plausible, 1 not)");
+  sub->add_option("input", a->input, "CLIP.bvh, or SET.json with --weights");
+  sub->add_option("--weights", a->weights, "NAME=W,... for a gait set (missing gaits weigh 0)");
+  sub->add_option("--cycles", a->cycles, "Strides of the reference (a clip gives at most its steady segment)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--mass", a->mass, "Total body mass, kg")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
+  sub->add_option("--trace", a->trace, "Write per-frame detail as CSV");
+  sub->add_flag("--json", a->json, "Print the verdict and metrics as JSON");
+  sub->add_flag("--print-thresholds", a->print_thresholds, "Print the thresholds in force (TOML) and exit");
+  a->conventions.Add(sub);
+  sub->callback([a, run] { *run = [a] { return RunCheck(*a); }; });
+}
+
+}  // namespace gaitspace::cli
