@@ -19,3 +19,9 @@ gaitspace_target_defaults(crowd_bench)
 add_executable(nnls_bench nnls_bench.cc)
 target_link_libraries(nnls_bench PRIVATE gaitspace_physics benchmark::benchmark)
 gaitspace_target_defaults(nnls_bench)
+
+add_executable(check_bench check_bench.cc)
+target_link_libraries(check_bench PRIVATE gaitspace_physics benchmark::benchmark)
+target_compile_definitions(check_bench PRIVATE
+  GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
+gaitspace_target_defaults(check_bench)

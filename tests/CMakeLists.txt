@@ -47,9 +47,13 @@ gaitspace_add_test(gait_test
 )
 
 gaitspace_add_test(physics_test
+  physics/check_test.cc
   physics/humanoid_test.cc
+  physics/inverse_dynamics_test.cc
+  physics/kinematic_metrics_test.cc
   physics/metrics_test.cc
   physics/nnls_test.cc
+  physics/reference_test.cc
   physics/verdict_test.cc
 )
 target_link_libraries(physics_test PRIVATE gaitspace_physics)
@@ -66,4 +70,4 @@ target_link_libraries(gait_test PRIVATE gaitspace_gait)
 # The CLI contract (exit codes, one-line errors) checked on the real binary.
 add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gaitspace> ${GAITSPACE_SHARED_CLIPS}
-          $<TARGET_FILE:make_test_rigs>)
+          $<TARGET_FILE:make_test_rigs> $<TARGET_FILE:make_edits>)

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The CLI contract (DESIGN §5) on the real binary: exit codes, one-line errors naming the file
 # and line, --help everywhere, info on every shared clip, convert round trips.
-# Usage: cli_test.sh PATH/TO/gaitspace SHARED_CLIPS_DIR PATH/TO/make_test_rigs
+# Usage: cli_test.sh PATH/TO/gaitspace SHARED_CLIPS_DIR PATH/TO/make_test_rigs PATH/TO/make_edits
 set -uo pipefail
 bin=$1
 clips=$2
 make_rigs=$3
+make_edits=$4
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 passed=0
@@ -39,7 +40,7 @@ one_line_error() {  # one_line_error NAME PATTERN: stderr is one line matching P
 [[ -d $clips ]] || { echo "shared clips missing: $clips"; exit 1; }
 
 check "top help" 0 "$bin" --help
-for sub in info convert synth demo; do check "$sub --help" 0 "$bin" "$sub" --help; done
+for sub in info convert synth demo fit blend check; do check "$sub --help" 0 "$bin" "$sub" --help; done
 check "no subcommand" 2 "$bin"
 check "unknown subcommand" 2 "$bin" frobnicate
 check "info without clip" 2 "$bin" info
@@ -130,6 +131,37 @@ fi
 check "fit synth walk" 0 "$bin" fit "$tmp/walk.bvh" -o "$tmp/walkset.json"
 check "fit one name on two skeletons" 2 "$bin" fit "$good" "$tmp/walk.bvh" --name normal --name normal -o "$tmp/mixed.json"
 one_line_error "two skeletons message" "gait 'normal': clip 2: skeleton differs"
+
+# check: verdicts, exit codes 0 / 1 / 2, JSON, thresholds, trace.
+check "check a real clip" 0 "$bin" check "$good" --json
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["plausible"] is True and d["verdict"]=="plausible" and d["reasons"]==[] and 0<=d["metrics"]["id_residual_mean_bw"]<0.1 and "penetration_m" in d["metrics"], d' "$tmp/out"; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1)); echo "FAIL check json"; cat "$tmp/out"
+fi
+"$make_edits" "$good" "$tmp" || { failed=$((failed + 1)); echo "FAIL make_edits"; }
+check "check a raised clip" 1 "$bin" check "$tmp/dataset-2_walk_normal_001_raised15cm.bvh"
+grep -q "reason: float_m" "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL raised reason"; cat "$tmp/out"; }
+check "check a sped-up clip" 1 "$bin" check "$tmp/dataset-2_walk_normal_001_fast2x.bvh" --json
+grep -q '"verdict": "implausible"' "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL fast verdict"; }
+printf '[float_m]\nmax = "off"\n[airborne_frac]\nmax = "off"\n[id_residual_mean_bw]\nmax = 2\n[id_residual_p95_bw]\nmax = 3\n' >"$tmp/loose.toml"
+check "check with relaxed thresholds" 0 "$bin" check "$tmp/dataset-2_walk_normal_001_raised15cm.bvh" --thresholds "$tmp/loose.toml"
+printf '[float_m]\nmaximum = 1\n' >"$tmp/bad.toml"
+check "check bad thresholds" 2 "$bin" check "$good" --thresholds "$tmp/bad.toml"
+one_line_error "bad thresholds message" "bad.toml:2: float_m.maximum: expected min or max"
+check "check print thresholds" 0 "$bin" check --print-thresholds
+grep -q '^\[id_residual_mean_bw\]' "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL print thresholds"; }
+check "check trace" 0 "$bin" check "$good" --cycles 2 --trace "$tmp/trace.csv"
+[[ $(head -1 "$tmp/trace.csv") == time_s,contacts,* && $(wc -l <"$tmp/trace.csv") -gt 1000 ]] && passed=$((passed + 1)) \
+  || { failed=$((failed + 1)); echo "FAIL trace"; head -2 "$tmp/trace.csv"; }
+check "check a set without weights" 2 "$bin" check "$tmp/set.json"
+one_line_error "set without weights message" "needs --weights"
+check "check a set, unknown gait" 2 "$bin" check "$tmp/set.json" --weights tired=1
+check "check weights on a clip" 2 "$bin" check "$good" --weights normal=1
+check "check a missing file" 2 "$bin" check "$tmp/missing.bvh"
+one_line_error "missing file message" "missing.bvh"
+check "check nothing" 2 "$bin" check
+check "check a blend" 1 "$bin" check "$tmp/set.json" --weights normal=-1.5,elderly=2.5 --cycles 3
 
 echo "$passed passed, $failed failed"
 [[ $failed == 0 ]]

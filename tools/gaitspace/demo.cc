@@ -2,7 +2,9 @@
 //  1. synthesise every preset walk, write it as BVH and read it back; check that the stride
 //     period the library estimates matches the walker's ground truth;
 //  2. fit a gait model to each walk into one gait set;
-//  3. blend and extrapolate a few weight sets and write each blend as BVH.
+//  3. blend and extrapolate a few weight sets and write each blend as BVH;
+//  4. judge every walk and every blend with the physics check (kinematic and inverse-dynamics
+//     tiers): the walker's own walks must be plausible, the blends' verdicts are reported.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -18,6 +20,7 @@
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/procedural_walker.h"
+#include "gaitspace/physics/check.h"
 
 namespace gaitspace::cli {
 
@@ -80,6 +83,7 @@ int RunDemo(const DemoArgs& args) {
       {"anti_tired", "normal=1.5,tired=-0.5"},
   };
   std::printf("%-13s %-24s %8s %8s %8s\n", "blend", "weights", "period", "speed", "stride");
+  std::vector<std::pair<std::string, gait::PostureSeries>> judged;
   for (const auto& [label, text] : blends) {
     Expected<gait::PostureSeries> blend = text.empty() ? gait::BlendGaits(set, std::vector<double>(set.gaits.size(), 0.0))
                                                        : [&]() -> Expected<gait::PostureSeries> {
@@ -94,8 +98,49 @@ int RunDemo(const DemoArgs& args) {
     if (Status st = motion::WriteMotion(path, *m); !st) return Fail(st.error());
     std::printf("%-13s %-24s %7.3fs %6.2f/s %7.2fm\n", label.c_str(), text.empty() ? "(all 0)" : text.c_str(),
                 blend->period_s(), blend->speed_mps, blend->stride_length_m());
+    judged.emplace_back(label, *blend);
   }
-  std::printf("\n%s\n", failures == 0 ? "demo ok: every stride period recovered within 1%"
+
+  std::printf("\n4. physics check (kinematic + inverse-dynamics tiers, 70 kg humanoid from the rig)\n");
+  std::printf("%-13s %-12s %9s %9s %8s %8s  %s\n", "motion", "verdict", "residual", "res. p95", "skate", "penetr.",
+              "reasons");
+  physics::CheckOptions check;
+  check.reference.cycles = 4;
+  auto report = [](const std::string& label, const physics::CheckResult& r) {
+    std::string reasons;
+    for (const std::string& why : r.verdict.reasons) reasons += (reasons.empty() ? "" : "; ") + why;
+    std::printf("%-13s %-12s %7.3fbw %7.3fbw %6.3f/m %6.1fcm  %s\n", label.c_str(),
+                std::string(physics::VerdictName(r.verdict.kind)).c_str(), *r.metrics.Get("id_residual_mean_bw"),
+                *r.metrics.Get("id_residual_p95_bw"), *r.metrics.Get("skate_m_per_m"),
+                100 * *r.metrics.Get("penetration_m"), reasons.c_str());
+  };
+  int implausible_walks = 0;
+  for (const std::string& name : motion::WalkStyleNames()) {
+    Expected<motion::Motion> walk = motion::ReadMotion(args.out_dir + "/walk_" + name + ".bvh");
+    if (!walk) return Fail(walk.error());
+    Expected<physics::Humanoid> h = physics::BuildClipHumanoid(*walk, check.humanoid);
+    if (!h) return Fail(name + ": humanoid: " + h.error());
+    Expected<physics::MjModelPtr> model = physics::LoadModel(*h);
+    if (!model) return Fail(name + ": " + model.error());
+    Expected<physics::CheckResult> r = physics::CheckClip(*h, model->get(), *walk, check);
+    if (!r) return Fail(name + ": " + r.error());
+    report("walk_" + name, *r);
+    if (!r->verdict.plausible()) ++implausible_walks;
+  }
+  Expected<physics::Humanoid> h = physics::BuildSetHumanoid(set, check.humanoid);
+  if (!h) return Fail("humanoid: " + h.error());
+  Expected<physics::MjModelPtr> model = physics::LoadModel(*h);
+  if (!model) return Fail(model.error());
+  for (const auto& [label, series] : judged) {
+    Expected<physics::CheckResult> r = physics::CheckGait(*h, model->get(), series, *set.space, check);
+    if (!r) return Fail(label + ": " + r.error());
+    report(label, *r);
+  }
+  if (implausible_walks > 0) {
+    std::printf("\ndemo FAILED: %d of the walker's own walks judged implausible\n", implausible_walks);
+    return 1;
+  }
+  std::printf("\n%s\n", failures == 0 ? "demo ok: every stride period recovered within 1%, every walk plausible"
                                       : "demo FAILED: some stride periods were missed");
   return failures == 0 ? kExitOk : 1;
 }

@@ -1,0 +1,140 @@
+// check.h: the calibration the default thresholds rest on (docs/calibration.md), kept as a
+// test: every shared real clip is plausible; edits of them are implausible, each for the
+// right reason; a strong extrapolation of a gait pair is implausible; and the same check twice
+// gives bit-identical metrics.
+#include "gaitspace/physics/check.h"
+
+#include <cstring>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "edits.h"
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_fit.h"
+#include "physics_fixtures.h"
+#include "test_paths.h"
+
+namespace gaitspace::physics {
+namespace {
+
+bool HasReason(const Verdict& v, const std::string& metric) {
+  for (const std::string& r : v.reasons) {
+    if (r.rfind(metric + " ", 0) == 0) return true;
+  }
+  return false;
+}
+
+std::string Reasons(const Verdict& v) {
+  std::string s;
+  for (const std::string& r : v.reasons) s += r + "; ";
+  return s;
+}
+
+CheckResult CheckOrDie(const motion::Motion& clip) {
+  Expected<Humanoid> h = BuildClipHumanoid(clip, {});
+  EXPECT_TRUE(h.ok()) << h.error();
+  Expected<MjModelPtr> m = LoadModel(*h);
+  EXPECT_TRUE(m.ok()) << m.error();
+  Expected<CheckResult> r = CheckClip(*h, m->get(), clip, {});
+  EXPECT_TRUE(r.ok()) << r.error();
+  return r.ok() ? std::move(r).value() : CheckResult{};
+}
+
+TEST(CheckTest, OptionsAreValidatedPerPart) {
+  CheckOptions o;
+  EXPECT_TRUE(o.IsValid(nullptr));
+  o.reference.cycles = 0;
+  std::string e;
+  EXPECT_FALSE(o.IsValid(&e));
+  EXPECT_NE(e.find("cycles"), std::string::npos) << e;
+  o = CheckOptions{};
+  o.inverse_dynamics.friction = 0;
+  EXPECT_FALSE(o.IsValid(&e));
+  EXPECT_NE(e.find("friction"), std::string::npos) << e;
+}
+
+TEST(CheckTest, EverySharedRealClipIsPlausible) {
+  const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
+  ASSERT_EQ(clips.size(), 28u);
+  for (const std::string& path : clips) {
+    Expected<motion::Motion> m = motion::ReadMotion(path);
+    ASSERT_TRUE(m.ok()) << m.error();
+    const CheckResult r = CheckOrDie(*m);
+    EXPECT_TRUE(r.verdict.plausible()) << path << ": " << Reasons(r.verdict);
+    EXPECT_EQ(r.tiers_run.size(), 2u);
+  }
+}
+
+// One take per style, each edit failing on the metric that measures what the edit broke.
+TEST(CheckTest, EditsOfRealClipsAreImplausibleForTheRightReason) {
+  const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
+  ASSERT_EQ(clips.size(), 28u);
+  for (size_t i = 0; i < clips.size(); i += 4) {
+    SCOPED_TRACE(clips[i]);
+    Expected<motion::Motion> m = motion::ReadMotion(clips[i]);
+    ASSERT_TRUE(m.ok()) << m.error();
+    const CheckResult fast = CheckOrDie(gaitspace::testing::TimeScaled(*m, 2.0));
+    EXPECT_FALSE(fast.verdict.plausible());
+    EXPECT_TRUE(HasReason(fast.verdict, "id_residual_mean_bw")) << Reasons(fast.verdict);
+    const CheckResult raised = CheckOrDie(gaitspace::testing::RootRaised(*m, 0.15));
+    EXPECT_TRUE(HasReason(raised.verdict, "float_m")) << Reasons(raised.verdict);
+    EXPECT_TRUE(HasReason(raised.verdict, "id_residual_mean_bw")) << Reasons(raised.verdict);
+    const CheckResult lowered = CheckOrDie(gaitspace::testing::RootRaised(*m, -0.10));
+    EXPECT_TRUE(HasReason(lowered.verdict, "penetration_m")) << Reasons(lowered.verdict);
+    const CheckResult travel = CheckOrDie(gaitspace::testing::RootTravelScaled(*m, 1.6));
+    EXPECT_TRUE(HasReason(travel.verdict, "id_residual_mean_bw")) << Reasons(travel.verdict);
+  }
+}
+
+// normal + 2.5 x (active - normal), from the four takes of each style.
+TEST(CheckTest, StrongExtrapolationOfAGaitPairIsImplausible) {
+  const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
+  ASSERT_EQ(clips.size(), 28u);
+  gait::GaitSet set;
+  for (const char* style : {"normal", "active"}) {
+    std::vector<motion::Motion> takes;
+    for (const std::string& path : clips) {
+      if (path.find(std::string("_") + style + "_") == std::string::npos) continue;
+      Expected<motion::Motion> m = motion::ReadMotion(path);
+      ASSERT_TRUE(m.ok()) << m.error();
+      takes.push_back(std::move(m).value());
+    }
+    ASSERT_EQ(takes.size(), 4u);
+    std::vector<const motion::Motion*> ptrs;
+    for (const motion::Motion& t : takes) ptrs.push_back(&t);
+    gait::GaitFitOptions o;
+    o.name = style;
+    o.space = set.space;
+    Expected<gait::GaitModel> g = gait::FitGait(ptrs, o);
+    ASSERT_TRUE(g.ok()) << g.error();
+    ASSERT_TRUE(set.Add(std::move(g).value()).ok());
+  }
+  Expected<Humanoid> h = BuildSetHumanoid(set, {});
+  ASSERT_TRUE(h.ok()) << h.error();
+  Expected<MjModelPtr> m = LoadModel(*h);
+  ASSERT_TRUE(m.ok()) << m.error();
+  Expected<gait::PostureSeries> far = gait::BlendGaits(set, std::vector<double>{-1.5, 2.5});
+  ASSERT_TRUE(far.ok()) << far.error();
+  Expected<CheckResult> r = CheckGait(*h, m->get(), *far, *set.space, {});
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r->verdict.kind, VerdictKind::kImplausible);
+  EXPECT_TRUE(HasReason(r->verdict, "id_residual_mean_bw")) << Reasons(r->verdict);
+}
+
+TEST(CheckTest, TheSameCheckTwiceIsBitIdentical) {
+  const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
+  ASSERT_FALSE(clips.empty());
+  Expected<motion::Motion> m = motion::ReadMotion(clips.front());
+  ASSERT_TRUE(m.ok()) << m.error();
+  const CheckResult a = CheckOrDie(*m), b = CheckOrDie(*m);
+  const auto va = a.metrics.Values(), vb = b.metrics.Values();
+  ASSERT_EQ(va.size(), vb.size());
+  for (size_t i = 0; i < va.size(); ++i) {
+    EXPECT_EQ(va[i].first, vb[i].first);
+    EXPECT_EQ(std::memcmp(&va[i].second, &vb[i].second, sizeof(double)), 0) << va[i].first;
+  }
+}
+
+}  // namespace
+}  // namespace gaitspace::physics

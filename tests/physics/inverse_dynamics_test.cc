@@ -1,0 +1,129 @@
+// inverse_dynamics.h on cases with known answers: a static standing body (contacts carry its
+// weight, no residual), the same body accelerating upwards (contacts carry m (g + a)), held
+// off the floor (one body weight of residual) and dragged faster than a contact may slide;
+// and damping or armature in the model do not count as physics.
+#include "gaitspace/physics/inverse_dynamics.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "physics_fixtures.h"
+#include "walks.h"
+
+namespace gaitspace::physics {
+namespace {
+
+using testing::BuildOrDie;
+using testing::HeldReference;
+using testing::StandingWalker;
+
+double Weight(const Humanoid& h, const mjModel* m) { return h.total_mass_kg * std::abs(m->opt.gravity[2]); }
+
+TEST(InverseDynamicsTest, OptionsNameTheBadField) {
+  const std::pair<const char*, InverseDynamicsOptions> bad[] = {
+      {"contact_band_m", [] { InverseDynamicsOptions o; o.contact_band_m = 0; return o; }()},
+      {"max_slide_mps", [] { InverseDynamicsOptions o; o.max_slide_mps = -1; return o; }()},
+      {"friction", [] { InverseDynamicsOptions o; o.friction = std::nan(""); return o; }()},
+      {"pyramid_edges", [] { InverseDynamicsOptions o; o.pyramid_edges = 5; return o; }()},
+      {"frame_stride", [] { InverseDynamicsOptions o; o.frame_stride = 0; return o; }()},
+  };
+  for (const auto& [field, o] : bad) {
+    std::string e;
+    EXPECT_FALSE(o.IsValid(&e)) << field;
+    EXPECT_NE(e.find(field), std::string::npos) << e;
+  }
+  EXPECT_TRUE(InverseDynamicsOptions().IsValid(nullptr));
+}
+
+TEST(InverseDynamicsTest, StandingStillTheFeetCarryTheWeight) {
+  const motion::Motion stand = StandingWalker();
+  testing::Built b = BuildOrDie(stand);
+  const Reference r = HeldReference(b.humanoid, b.model.get(), stand, 0.2);
+  Expected<InverseDynamicsResult> id = InverseDynamics(b.humanoid, b.model.get(), r);
+  ASSERT_TRUE(id.ok()) << id.error();
+  EXPECT_LT(*id->metrics.Get("id_residual_mean_bw"), 1e-6);
+  EXPECT_LT(*id->metrics.Get("id_residual_p95_bw"), 1e-6);
+  const double w = Weight(b.humanoid, b.model.get());
+  for (const InverseDynamicsFrame& f : id->frames) {
+    EXPECT_EQ(f.contacts, 16);  // every corner of both feet's two sole boxes
+    EXPECT_NEAR(f.contact_force.z(), w, 1e-6 * w);
+    EXPECT_NEAR(f.contact_force.head<2>().norm(), 0.0, 1e-6 * w);
+  }
+}
+
+// Accelerating upwards at 2 m/s^2 while standing: the contacts push m (g + 2).
+TEST(InverseDynamicsTest, AcceleratingUpTheFeetPushHarder) {
+  const motion::Motion stand = StandingWalker();
+  testing::Built b = BuildOrDie(stand);
+  Reference r = HeldReference(b.humanoid, b.model.get(), stand, 0.1);
+  r.qacc.row(2).setConstant(2.0);
+  Expected<InverseDynamicsResult> id = InverseDynamics(b.humanoid, b.model.get(), r);
+  ASSERT_TRUE(id.ok()) << id.error();
+  EXPECT_LT(*id->metrics.Get("id_residual_mean_bw"), 1e-6);
+  const double up = b.humanoid.total_mass_kg * (std::abs(b.model->opt.gravity[2]) + 2.0);
+  for (const InverseDynamicsFrame& f : id->frames) EXPECT_NEAR(f.contact_force.z(), up, 1e-6 * up);
+}
+
+// Off the floor nothing can push: the residual is exactly the weight.
+TEST(InverseDynamicsTest, ABodyHeldOffTheFloorNeedsOneBodyWeight) {
+  const motion::Motion stand = StandingWalker();
+  testing::Built b = BuildOrDie(stand);
+  Reference r = HeldReference(b.humanoid, b.model.get(), stand, 0.2);
+  r.qpos.row(2).array() += 0.05;
+  Expected<InverseDynamicsResult> id = InverseDynamics(b.humanoid, b.model.get(), r);
+  ASSERT_TRUE(id.ok()) << id.error();
+  EXPECT_NEAR(*id->metrics.Get("id_residual_mean_bw"), 1.0, 1e-9);
+  EXPECT_NEAR(*id->metrics.Get("id_residual_p95_bw"), 1.0, 1e-9);
+  for (const InverseDynamicsFrame& f : id->frames) EXPECT_EQ(f.contacts, 0);
+}
+
+// Sliding slower than max_slide_mps the feet still push; faster, they cannot.
+TEST(InverseDynamicsTest, FeetThatSlideTooFastCannotPush) {
+  const motion::Motion stand = StandingWalker();
+  testing::Built b = BuildOrDie(stand);
+  InverseDynamicsOptions o;
+  for (const double speed : {0.5 * o.max_slide_mps, 2.0 * o.max_slide_mps}) {
+    const Reference r = HeldReference(b.humanoid, b.model.get(), stand, 0.2, Eigen::Vector3d(speed, 0, 0));
+    Expected<InverseDynamicsResult> id = InverseDynamics(b.humanoid, b.model.get(), r, o);
+    ASSERT_TRUE(id.ok()) << id.error();
+    EXPECT_NEAR(*id->metrics.Get("id_residual_mean_bw"), speed < o.max_slide_mps ? 0.0 : 1.0, 1e-6) << speed;
+  }
+}
+
+// DESIGN §4: controller damping and armature are not physics. A walking reference judged on
+// a model with both gives the same metrics as on a model without.
+TEST(InverseDynamicsTest, DampingAndArmatureDoNotCount) {
+  const motion::Motion walk = gaitspace::testing::Walk(motion::WalkStyle(), 4, 30);
+  testing::Built plain = BuildOrDie(walk);
+  HumanoidOptions heavy;
+  heavy.damping = 50;
+  heavy.armature = 0.5;
+  testing::Built damped = BuildOrDie(walk, heavy);
+  ReferenceOptions ro;
+  ro.dt_s = 0.004;
+  ro.cycles = 2;
+  Expected<Reference> r = ReferenceFromClip(plain.humanoid, plain.model.get(), walk, ro);
+  ASSERT_TRUE(r.ok()) << r.error();
+  Expected<InverseDynamicsResult> a = InverseDynamics(plain.humanoid, plain.model.get(), *r);
+  Expected<InverseDynamicsResult> c = InverseDynamics(damped.humanoid, damped.model.get(), *r);
+  ASSERT_TRUE(a.ok() && c.ok());
+  for (const auto& [name, value] : a->metrics.Values()) {
+    EXPECT_NEAR(*c->metrics.Get(name), value, 1e-9 * std::max(1.0, std::abs(value))) << name;
+  }
+  // The walker is a plausible walk: contacts explain its root motion.
+  EXPECT_LT(*a->metrics.Get("id_residual_mean_bw"), 0.1);
+}
+
+TEST(InverseDynamicsTest, RejectsAReferenceOfAnotherModel) {
+  const motion::Motion stand = StandingWalker();
+  testing::Built b = BuildOrDie(stand);
+  Reference r = HeldReference(b.humanoid, b.model.get(), stand, 0.1);
+  r.qpos.conservativeResize(r.qpos.rows() - 1, Eigen::NoChange);
+  Expected<InverseDynamicsResult> id = InverseDynamics(b.humanoid, b.model.get(), r);
+  ASSERT_FALSE(id.ok());
+  EXPECT_NE(id.error().find("does not belong"), std::string::npos) << id.error();
+}
+
+}  // namespace
+}  // namespace gaitspace::physics

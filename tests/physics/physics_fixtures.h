@@ -1,0 +1,80 @@
+// Shared set-up for the physics tests: the procedural walker's humanoid, standing poses and
+// hand-made references with known answers.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include "gaitspace/motion/body_measures.h"
+#include "gaitspace/motion/procedural_walker.h"
+#include "gaitspace/physics/humanoid.h"
+#include "gaitspace/physics/reference.h"
+
+namespace gaitspace::physics::testing {
+
+// Fails the test on any MuJoCo warning raised on `d`.
+inline void ExpectNoWarnings(const mjData* d) {
+  for (int i = 0; i < mjNWARNING; ++i) EXPECT_EQ(d->warning[i].number, 0) << "MuJoCo warning " << i;
+}
+
+struct Built {
+  Humanoid humanoid;
+  MjModelPtr model;
+};
+
+inline Built BuildOrDie(const motion::Motion& samples, const HumanoidOptions& options = {}) {
+  std::vector<Eigen::Matrix3d> refs(static_cast<size_t>(samples.skeleton.num_joints()), Eigen::Matrix3d::Identity());
+  Expected<Humanoid> h = BuildHumanoid(samples, refs, options);
+  EXPECT_TRUE(h.ok()) << h.error();
+  Expected<MjModelPtr> m = LoadModel(*h);
+  EXPECT_TRUE(m.ok()) << m.error();
+  return {std::move(h).value(), std::move(m).value()};
+}
+
+// The walker standing in its rest pose (every rotation zero: legs straight, feet flat), the
+// pelvis at the height that puts the lowest joint 4 cm above the floor, 5 identical frames.
+inline motion::Motion StandingWalker() {
+  motion::WalkOptions o;
+  o.cycles = 1;
+  o.fps = 30;
+  motion::Motion m = *motion::SynthesizeWalk(o);
+  m.clip.num_frames = 5;
+  m.clip.values.assign(static_cast<size_t>(5 * m.clip.num_channels), 0.0);
+  const motion::BodyMeasures rest = motion::MeasureBody({m.skeleton, m.clip}, m.X_WS());
+  const int root = rest.body_root;
+  const motion::Joint& j = m.skeleton.joint(root);
+  const Eigen::Vector3d up_S = m.X_WS().linear().transpose() * Eigen::Vector3d::UnitZ();
+  for (size_t k = 0; k < j.channels.size(); ++k) {
+    if (motion::IsRotation(j.channels[k])) continue;
+    const int axis = motion::ChannelAxis(j.channels[k]);
+    for (int f = 0; f < 5; ++f) {
+      m.clip.values[static_cast<size_t>(f * m.clip.num_channels + j.first_channel + static_cast<int>(k))] =
+          (0.04 - rest.floor_height) * up_S[axis];
+    }
+  }
+  return m;
+}
+
+// A reference holding one configuration still for `seconds`, optionally moving the whole body
+// at `velocity` (world, m/s) with that velocity in qvel; speed_mps = |velocity|.
+inline Reference HeldReference(const Humanoid& h, const mjModel* m, const motion::Motion& pose_source,
+                               double seconds, const Eigen::Vector3d& velocity = Eigen::Vector3d::Zero(),
+                               double dt = 0.002) {
+  Reference r;
+  r.dt_s = dt;
+  r.num_frames = static_cast<int>(seconds / dt) + 1;
+  r.qpos.resize(m->nq, r.num_frames);
+  r.qvel = Eigen::MatrixXd::Zero(m->nv, r.num_frames);
+  r.qacc = Eigen::MatrixXd::Zero(m->nv, r.num_frames);
+  std::vector<double> q(static_cast<size_t>(m->nq));
+  PoseToQpos(h, m, pose_source.clip.frame(0), pose_source.X_WS(), q.data());
+  for (int t = 0; t < r.num_frames; ++t) {
+    for (int i = 0; i < m->nq; ++i) r.qpos(i, t) = q[static_cast<size_t>(i)];
+    r.qpos.block<3, 1>(0, t) += velocity * (t * dt);  // free joint position
+    r.qvel.block<3, 1>(0, t) = velocity;
+  }
+  r.speed_mps = velocity.norm();
+  r.frequency_hz = 1.0;
+  return r;
+}
+
+}  // namespace gaitspace::physics::testing
