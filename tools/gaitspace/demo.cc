@@ -109,7 +109,8 @@ int RunDemo(const DemoArgs& args) {
   auto report = [](const std::string& label, const physics::CheckResult& r) {
     std::string reasons;
     for (const std::string& why : r.verdict.reasons) reasons += (reasons.empty() ? "" : "; ") + why;
-    std::printf("%-13s %-12s %7.3fbw %7.3fbw %6.3f/m %6.1fcm  %s\n", label.c_str(),
+    if (!reasons.empty()) reasons = "  " + reasons;
+    std::printf("%-13s %-12s %7.3fbw %7.3fbw %6.3f/m %6.1fcm%s\n", label.c_str(),
                 std::string(physics::VerdictName(r.verdict.kind)).c_str(), *r.metrics.Get("id_residual_mean_bw"),
                 *r.metrics.Get("id_residual_p95_bw"), *r.metrics.Get("skate_m_per_m"),
                 100 * *r.metrics.Get("penetration_m"), reasons.c_str());
