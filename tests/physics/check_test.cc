@@ -4,6 +4,7 @@
 // gives bit-identical metrics.
 #include "gaitspace/physics/check.h"
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -14,6 +15,7 @@
 #include "gaitspace/gait/gait_fit.h"
 #include "physics_fixtures.h"
 #include "test_paths.h"
+#include "walks.h"
 
 namespace gaitspace::physics {
 namespace {
@@ -120,6 +122,30 @@ TEST(CheckTest, StrongExtrapolationOfAGaitPairIsImplausible) {
   ASSERT_TRUE(r.ok()) << r.error();
   EXPECT_EQ(r->verdict.kind, VerdictKind::kImplausible);
   EXPECT_TRUE(HasReason(r->verdict, "id_residual_mean_bw")) << Reasons(r->verdict);
+}
+
+// A blend that evaluates to NaN is reported as unstable with the reason, not judged or crashed.
+TEST(CheckTest, NonFiniteReferenceIsUnstable) {
+  const motion::Motion walk = gaitspace::testing::Walk(motion::WalkStyle(), 4, 30);
+  gait::GaitFitOptions o;
+  o.name = "normal";
+  Expected<gait::GaitModel> g = gait::FitGait(walk, o);
+  ASSERT_TRUE(g.ok()) << g.error();
+  gait::GaitSet set;
+  ASSERT_TRUE(set.Add(*g).ok());
+  Expected<Humanoid> h = BuildSetHumanoid(set, {});
+  ASSERT_TRUE(h.ok()) << h.error();
+  Expected<MjModelPtr> m = LoadModel(*h);
+  ASSERT_TRUE(m.ok()) << m.error();
+  gait::PostureSeries broken = g->Series();
+  broken.constant[5] = std::nan("");
+  CheckOptions co;
+  co.reference.cycles = 1;
+  Expected<CheckResult> r = CheckGait(*h, m->get(), broken, *set.space, co);
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_EQ(r->verdict.kind, VerdictKind::kUnstable);
+  ASSERT_EQ(r->verdict.reasons.size(), 1u);
+  EXPECT_NE(r->verdict.reasons[0].find("not finite"), std::string::npos) << r->verdict.reasons[0];
 }
 
 TEST(CheckTest, TheSameCheckTwiceIsBitIdentical) {

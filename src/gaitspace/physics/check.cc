@@ -25,6 +25,12 @@ Expected<CheckResult> RunTiers(const Humanoid& humanoid, const mjModel* m, const
                             const CheckOptions& options) {
   CheckResult out;
   out.reference_duration_s = reference.duration_s();
+  if (const int bad = reference.NonFiniteFrames(); bad > 0) {
+    out.verdict = physics::Judge(out.metrics, options.thresholds,
+                                 {"the reference is not finite in " + std::to_string(bad) + " of " +
+                                  std::to_string(reference.num_frames) + " frames"});
+    return out;
+  }
   std::unique_ptr<mjData, MjDataDeleter> d(mj_makeData(m));
   if (!d) return Error{"cannot allocate MuJoCo data"};
   out.metrics.Merge(KinematicMetrics(humanoid, m, d.get(), reference, options.kinematic));

@@ -21,6 +21,14 @@ bool ReferenceOptions::IsValid(std::string* error) const {
   return segment.IsValid(error);
 }
 
+int Reference::NonFiniteFrames() const {
+  int n = 0;
+  for (int t = 0; t < num_frames; ++t) {
+    if (!qpos.col(t).allFinite() || !qvel.col(t).allFinite() || !qacc.col(t).allFinite()) ++n;
+  }
+  return n;
+}
+
 namespace {
 
 constexpr double kDiffStep = 5e-4;  // s, central differences
@@ -51,9 +59,6 @@ Expected<Reference> Sample(const Humanoid& humanoid, const mjModel* m, const Eig
     qpos_at(t - h, q_minus);
     qpos_at(t, q0);
     qpos_at(t + h, q_plus);
-    if (!q0.allFinite() || !q_minus.allFinite() || !q_plus.allFinite()) {
-      return Error{"the pose at t = " + std::to_string(t - t_begin) + " s is not finite"};
-    }
     mj_differentiatePos(mm, v1.data(), h, q_minus.data(), q0.data());
     mj_differentiatePos(mm, v2.data(), h, q0.data(), q_plus.data());
     r.qpos.col(i) = q0;

@@ -11,6 +11,8 @@
 // Velocities and accelerations are central differences of the pose function (analytic for a
 // model, the spline for a clip) on the configuration manifold (mj_differentiatePos), step
 // h = 0.5 ms: the truncation error is O(h^2), about 1e-7 of the values.
+// A pose that evaluates to NaN or infinity is stored as it is (the check reports the reference
+// as numerically unstable instead of judging it).
 // Heights are kept as the motion has them: the humanoid's soles were fitted on the floor by
 // BuildHumanoid, so a motion that floats or sinks shows in the metrics instead of being moved
 // back onto the floor.
@@ -47,6 +49,8 @@ struct Reference {
   double speed_mps = 0;  // mean forward speed
   double frequency_hz = 0;  // strides per second
   double duration_s() const { return (num_frames - 1) * dt_s; }
+  // Frames whose qpos, qvel or qacc hold a NaN or infinity.
+  int NonFiniteFrames() const;
 };
 
 // N strides of a gait (or blend) on `space`'s skeleton, which must be the humanoid's.
