@@ -36,6 +36,7 @@ endfunction()
 add_subdirectory(src/gaitspace/motion)
 add_subdirectory(src/gaitspace/gait)
 add_subdirectory(src/gaitspace/physics)
+add_subdirectory(controllers)
 add_subdirectory(tools/gaitspace)
 
 if(GAITSPACE_BUILD_TESTS)

@@ -25,3 +25,9 @@ target_link_libraries(check_bench PRIVATE gaitspace_physics benchmark::benchmark
 target_compile_definitions(check_bench PRIVATE
   GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
 gaitspace_target_defaults(check_bench)
+
+add_executable(rollout_bench rollout_bench.cc)
+target_link_libraries(rollout_bench PRIVATE gaitspace_controllers benchmark::benchmark)
+target_compile_definitions(rollout_bench PRIVATE
+  GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
+gaitspace_target_defaults(rollout_bench)

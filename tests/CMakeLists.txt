@@ -58,6 +58,11 @@ gaitspace_add_test(physics_test
 )
 target_link_libraries(physics_test PRIVATE gaitspace_physics)
 
+gaitspace_add_test(controllers_test
+  controllers/rollout_test.cc
+)
+target_link_libraries(controllers_test PRIVATE gaitspace_controllers)
+
 add_executable(make_edits support/make_edits.cc)
 target_link_libraries(make_edits PRIVATE gaitspace_test_support)
 gaitspace_target_defaults(make_edits)

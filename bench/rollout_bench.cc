@@ -1,0 +1,134 @@
+// Forward-simulation cost (DESIGN §4 tier 3): bare mj_step on the humanoid generated from a
+// shared clip (dataset-2_walk_normal_001, nv 66, h = 1 ms) against a full tracking rollout with
+// each controller (reference sampling, controller, clamping, metrics and fall checks).
+// items_per_second = simulation steps per second on one core; real-time factor = that / 1000.
+//
+//  BM_BareStep            mj_step with zero applied force from the reference's first state
+//                         (reset every 500 steps, as the rollouts below run 0.5 s).
+//  BM_Rollout/kind        Rollout over the whole reference (setup amortised) (kind: ControllerKind
+//                         order: 0 whole_body, 1 pd, 2 stable_pd, 3 root_assist,
+//                         4 root_torque_assist). A rollout that falls stops early; steps
+//                         actually run are counted. Target: >= 0.9x BM_BareStep for the cheap
+//                         controllers (1-4).
+//  BM_RolloutZero         Rollout with a controller that applies nothing (no fall stop): the
+//                         rollout's own overhead on exactly BM_BareStep's physics.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "controllers/forward_metrics.h"
+#include "gaitspace/physics/check.h"
+
+namespace {
+
+using namespace gaitspace;
+
+struct Scene {
+  physics::Humanoid humanoid;
+  physics::MjModelPtr model;
+  physics::Reference reference;
+};
+
+const Scene* GetScene() {
+  static const Scene* scene = [] () -> const Scene* {
+    const std::string path = std::string(GAITSPACE_SHARED_CLIPS_DIR) + "/dataset-2_walk_normal_001.bvh";
+    Expected<motion::Motion> clip = motion::ReadMotion(path);
+    if (!clip) return nullptr;
+    Expected<physics::Humanoid> h = physics::BuildClipHumanoid(*clip, {});
+    if (!h) return nullptr;
+    Expected<physics::MjModelPtr> m = physics::LoadModel(*h);
+    if (!m) return nullptr;
+    Expected<physics::Reference> r = physics::ReferenceFromClip(*h, m->get(), *clip, {});
+    if (!r) return nullptr;
+    auto* s = new Scene{std::move(h).value(), std::move(m).value(), std::move(r).value()};
+    return s;
+  }();
+  return scene;
+}
+
+void BM_BareStep(benchmark::State& state) {
+  const Scene* s = GetScene();
+  if (s == nullptr) {
+    state.SkipWithError("cannot load the shared clip");
+    return;
+  }
+  const mjModel* m = s->model.get();
+  physics::MjDataPtr d(mj_makeData(m));
+  long steps = 0;
+  for (auto _ : state) {
+    mju_copy(d->qpos, s->reference.qpos.col(0).data(), m->nq);
+    mju_copy(d->qvel, s->reference.qvel.col(0).data(), m->nv);
+    for (int i = 0; i < 500; ++i) mj_step(m, d.get());
+    benchmark::DoNotOptimize(d->qpos[2]);
+    steps += 500;
+  }
+  state.SetItemsProcessed(steps);
+}
+BENCHMARK(BM_BareStep)->Unit(benchmark::kMillisecond);
+
+void BM_Rollout(benchmark::State& state) {
+  const Scene* s = GetScene();
+  if (s == nullptr) {
+    state.SkipWithError("cannot load the shared clip");
+    return;
+  }
+  const auto kind = static_cast<controllers::ControllerKind>(state.range(0));
+  controllers::ForwardOptions o;
+  o.controller = kind;
+  o.rollout.max_frames = 0;  // the whole reference: setup (model copy, two mj_makeData) amortised
+  long steps = 0;
+  for (auto _ : state) {
+    Expected<controllers::ForwardResult> r = controllers::RunForward(s->humanoid, s->model.get(), s->reference, o);
+    if (!r) {
+      state.SkipWithError(r.error().c_str());
+      return;
+    }
+    steps += r->steps;
+  }
+  state.SetItemsProcessed(steps);
+  state.SetLabel(std::string(controllers::ControllerKindName(kind)));
+}
+BENCHMARK(BM_Rollout)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+
+// A controller that applies nothing: the rollout's own overhead on the same physics as
+// BM_BareStep (fall detection off: the unactuated body collapses).
+class ZeroController : public controllers::Controller {
+ public:
+  std::string_view name() const override { return "zero"; }
+  Status Reset(const physics::Humanoid&, mjModel*, const mjData*) override { return {}; }
+  Status Compute(const mjModel*, const mjData*, const controllers::ReferenceSample&,
+                 controllers::ControlOutput* out) override {
+    out->joint_torque.setZero();
+    return {};
+  }
+};
+
+void BM_RolloutZero(benchmark::State& state) {
+  const Scene* s = GetScene();
+  if (s == nullptr) {
+    state.SkipWithError("cannot load the shared clip");
+    return;
+  }
+  controllers::RolloutOptions o;
+  o.max_frames = 0;
+  o.fall_height_fraction = 1e-9;
+  o.fall_tilt_deg = 180;
+  ZeroController c;
+  long steps = 0;
+  for (auto _ : state) {
+    Expected<controllers::RolloutResult> r = controllers::Rollout(s->humanoid, s->model.get(), s->reference, c, o);
+    if (!r) {
+      state.SkipWithError(r.error().c_str());
+      return;
+    }
+    steps += r->steps;
+  }
+  state.SetItemsProcessed(steps);
+}
+BENCHMARK(BM_RolloutZero)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,14 @@
+# Tracking controllers and the forward-simulation tier (DESIGN §4 tier 3). Links physics one way:
+# physics <- controllers. Headers are included as "controllers/<file>.h".
+add_library(gaitspace_controllers
+  controller.cc
+  forward_metrics.cc
+  pd_controller.cc
+  root_assist_controller.cc
+  rollout.cc
+  stable_pd_controller.cc
+  whole_body_controller.cc
+)
+target_link_libraries(gaitspace_controllers PUBLIC gaitspace_physics)
+target_include_directories(gaitspace_controllers PUBLIC ${PROJECT_SOURCE_DIR})
+gaitspace_target_defaults(gaitspace_controllers)

@@ -1,0 +1,367 @@
+// The forward-simulation tier: invalid inputs first, then properties of the controllers and the
+// rollout on a shared real clip (DESIGN §4 tier 3). A fixture fails on any MuJoCo warning.
+#include "controllers/rollout.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controllers/forward_metrics.h"
+#include "controllers/pd_controller.h"
+#include "controllers/root_assist_controller.h"
+#include "controllers/stable_pd_controller.h"
+#include "controllers/whole_body_controller.h"
+#include "gaitspace/physics/check.h"
+#include "test_paths.h"
+
+namespace gaitspace::controllers {
+namespace {
+
+using physics::Humanoid;
+using physics::MjModelPtr;
+using physics::Reference;
+
+std::vector<std::string>* g_mujoco_warnings = nullptr;
+void RecordWarning(const char* msg) {
+  if (g_mujoco_warnings != nullptr) g_mujoco_warnings->push_back(msg);
+}
+
+struct Scene {
+  Humanoid humanoid;
+  MjModelPtr model;
+  Reference reference;
+};
+
+// Humanoid, model and reference of one shared clip (a failure is a test failure).
+std::unique_ptr<Scene> LoadScene(const std::string& path) {
+  Expected<motion::Motion> clip = motion::ReadMotion(path);
+  EXPECT_TRUE(clip.ok()) << path << ": " << clip.error();
+  if (!clip) return nullptr;
+  Expected<Humanoid> h = physics::BuildClipHumanoid(*clip, {});
+  EXPECT_TRUE(h.ok()) << path << ": " << h.error();
+  if (!h) return nullptr;
+  Expected<MjModelPtr> m = physics::LoadModel(*h);
+  EXPECT_TRUE(m.ok()) << m.error();
+  if (!m) return nullptr;
+  Expected<Reference> r = physics::ReferenceFromClip(*h, m->get(), *clip, {});
+  EXPECT_TRUE(r.ok()) << r.error();
+  if (!r) return nullptr;
+  auto s = std::make_unique<Scene>();
+  s->humanoid = std::move(h).value();
+  s->model = std::move(m).value();
+  s->reference = std::move(r).value();
+  return s;
+}
+
+std::string ClipPath(const std::string& name) { return testing::SharedClipsDir() + "/" + name; }
+
+class RolloutTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { scene_ = LoadScene(ClipPath("dataset-2_walk_normal_001.bvh")).release(); }
+  static void TearDownTestSuite() {
+    delete scene_;
+    scene_ = nullptr;
+  }
+  void SetUp() override {
+    ASSERT_NE(scene_, nullptr);
+    warnings_.clear();
+    g_mujoco_warnings = &warnings_;
+    mju_user_warning = RecordWarning;
+  }
+  void TearDown() override {
+    mju_user_warning = nullptr;
+    g_mujoco_warnings = nullptr;
+    for (const std::string& w : warnings_) ADD_FAILURE() << "MuJoCo warning: " << w;
+  }
+  // Runs and checks that the rollout itself succeeded; `frames` reference frames (0: all).
+  static RolloutResult Run(Controller& c, int frames, RolloutOptions o = {}) {
+    o.max_frames = frames;
+    Expected<RolloutResult> r = Rollout(scene_->humanoid, scene_->model.get(), scene_->reference, c, o);
+    EXPECT_TRUE(r.ok()) << r.error();
+    return r ? std::move(r).value() : RolloutResult{};
+  }
+  static double Metric(const RolloutResult& r, const char* name) {
+    return r.metrics.Get(name).value_or(std::numeric_limits<double>::quiet_NaN());
+  }
+  static int Frames(double seconds) { return static_cast<int>(seconds / scene_->reference.dt_s) + 1; }
+
+  static Scene* scene_;
+  std::vector<std::string> warnings_;
+};
+Scene* RolloutTest::scene_ = nullptr;
+
+TEST(RolloutOptionsTest, InvalidOptionsAreRejected) {
+  std::string why;
+  EXPECT_TRUE(RolloutOptions{}.IsValid(&why)) << why;
+  RolloutOptions o;
+  o.max_frames = 1;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.fall_height_fraction = 1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.fall_tilt_deg = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.tracking_stride = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.contact_band_m = -1;
+  EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.trace_stride = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  PdGains g;
+  g.omega = 0;
+  EXPECT_FALSE(g.IsValid(&why));
+  g = {};
+  g.zeta = std::nan("");
+  EXPECT_FALSE(g.IsValid(&why));
+  WholeBodyOptions w;
+  EXPECT_TRUE(w.IsValid(&why)) << why;
+  w.residual_weight = 0;
+  EXPECT_FALSE(w.IsValid(&why));
+  w = {};
+  w.inertia_floor = 0;
+  EXPECT_FALSE(w.IsValid(&why));
+  RootAssistOptions ra;
+  ra.force_kp = -1;
+  EXPECT_FALSE(ra.IsValid(&why));
+}
+
+TEST(ControllerKindTest, NamesRoundTrip) {
+  for (ControllerKind k : {ControllerKind::kWholeBody, ControllerKind::kPd, ControllerKind::kStablePd,
+                           ControllerKind::kRootAssist, ControllerKind::kRootTorqueAssist}) {
+    EXPECT_EQ(ParseControllerKind(ControllerKindName(k)), k);
+  }
+  EXPECT_FALSE(ParseControllerKind("mpc").has_value());
+}
+
+TEST_F(RolloutTest, MismatchedInputsAreErrors) {
+  PdController pd;
+  Reference empty;
+  EXPECT_FALSE(Rollout(scene_->humanoid, scene_->model.get(), empty, pd).ok());
+  Reference one = scene_->reference;
+  one.num_frames = 1;
+  one.qpos = one.qpos.leftCols(1);
+  one.qvel = one.qvel.leftCols(1);
+  one.qacc = one.qacc.leftCols(1);
+  EXPECT_FALSE(Rollout(scene_->humanoid, scene_->model.get(), one, pd).ok());
+  Humanoid other = scene_->humanoid;
+  other.nv += 1;
+  EXPECT_FALSE(Rollout(other, scene_->model.get(), scene_->reference, pd).ok());
+  RolloutOptions bad;
+  bad.tracking_stride = 0;
+  EXPECT_FALSE(Rollout(scene_->humanoid, scene_->model.get(), scene_->reference, pd, bad).ok());
+  PdController bad_gains(PdGains{-1, 1, 0});
+  EXPECT_FALSE(Rollout(scene_->humanoid, scene_->model.get(), scene_->reference, bad_gains).ok());
+}
+
+TEST_F(RolloutTest, SampleReferenceHitsFramesAndInterpolatesBetween) {
+  const mjModel* m = scene_->model.get();
+  const Reference& r = scene_->reference;
+  ReferenceSample a, mid;
+  SampleReference(m, r, 10 * r.dt_s, &a);
+  EXPECT_EQ(a.qpos, Eigen::VectorXd(r.qpos.col(10)));
+  EXPECT_EQ(a.qvel, Eigen::VectorXd(r.qvel.col(10)));
+  SampleReference(m, r, 10.5 * r.dt_s, &mid);
+  EXPECT_TRUE(mid.qvel.isApprox(0.5 * (r.qvel.col(10) + r.qvel.col(11)), 1e-12));
+  // Root height lies between the two frames'.
+  EXPECT_GE(mid.qpos[2], std::min(r.qpos(2, 10), r.qpos(2, 11)) - 1e-12);
+  EXPECT_LE(mid.qpos[2], std::max(r.qpos(2, 10), r.qpos(2, 11)) + 1e-12);
+  // Past the end: the last frame.
+  SampleReference(m, r, 1e6, &a);
+  EXPECT_EQ(a.qpos, Eigen::VectorXd(r.qpos.col(r.num_frames - 1)));
+}
+
+TEST_F(RolloutTest, EveryForwardMetricIsReportedAndFinite) {
+  WholeBodyController c;
+  const RolloutResult r = Run(c, Frames(0.5));
+  EXPECT_TRUE(r.instabilities.empty());
+  for (const physics::MetricInfo& info : physics::AllMetrics()) {
+    if (info.tier != physics::Tier::kForward) continue;
+    ASSERT_TRUE(r.metrics.Get(info.name).has_value()) << info.name;
+  }
+  EXPECT_TRUE(r.metrics.NonFinite().empty());
+  EXPECT_EQ(r.steps, static_cast<int>(std::floor(0.5 / scene_->model->opt.timestep + 1e-9)));
+}
+
+TEST_F(RolloutTest, SameRolloutTwiceIsBitIdentical) {
+  RolloutOptions o;
+  o.trace = true;
+  WholeBodyController a, b;
+  const RolloutResult ra = Run(a, Frames(0.5), o), rb = Run(b, Frames(0.5), o);
+  EXPECT_EQ(ra.metrics.Values(), rb.metrics.Values());
+  ASSERT_EQ(ra.trace.size(), rb.trace.size());
+  for (size_t i = 0; i < ra.trace.size(); ++i) {
+    EXPECT_EQ(ra.trace[i].p_WRoot, rb.trace[i].p_WRoot);
+    EXPECT_EQ(ra.trace[i].assist_force, rb.trace[i].assist_force);
+  }
+  // The controller object is reusable: Reset starts it afresh.
+  const RolloutResult rc = Run(a, Frames(0.5), o);
+  EXPECT_EQ(ra.metrics.Values(), rc.metrics.Values());
+}
+
+TEST_F(RolloutTest, TorqueLimitsAreNeverExceededAndSaturationIsCounted) {
+  // Stiff PD asks for more than the limits; the applied torques never exceed them.
+  RolloutOptions o;
+  o.trace = true;
+  PdController stiff(PdGains{80.0, 1.0, 0.05});
+  const RolloutResult r = Run(stiff, Frames(0.5), o);
+  EXPECT_TRUE(r.instabilities.empty());
+  EXPECT_GT(Metric(r, "saturation_frac"), 0.0);
+  EXPECT_LE(Metric(r, "torque_peak_ratio"), 1.0 + 1e-12);
+  int saturated = 0;
+  for (const TraceRow& row : r.trace) saturated += row.saturated;
+  EXPECT_GT(saturated, 0);
+  // A soft PD stays inside with fewer saturated samples.
+  PdController soft(PdGains{5.0, 1.0, 0.05});
+  const RolloutResult s = Run(soft, Frames(0.5));
+  EXPECT_LT(Metric(s, "saturation_frac"), Metric(r, "saturation_frac"));
+  EXPECT_LE(Metric(s, "torque_peak_ratio"), 1.0 + 1e-12);
+}
+
+TEST_F(RolloutTest, NanReferenceIsAnInstabilityNotACrash) {
+  Reference bad = scene_->reference;
+  bad.qacc(10, 200) = std::numeric_limits<double>::quiet_NaN();
+  bad.qpos(2, 400) = std::numeric_limits<double>::quiet_NaN();
+  for (int k = 0; k < 3; ++k) {
+    std::unique_ptr<Controller> c;
+    if (k == 0) c = std::make_unique<PdController>();
+    if (k == 1) c = std::make_unique<StablePdController>();
+    if (k == 2) c = std::make_unique<WholeBodyController>();
+    RolloutOptions o;
+    o.max_frames = Frames(1.0);
+    Expected<RolloutResult> r = Rollout(scene_->humanoid, scene_->model.get(), bad, *c, o);
+    ASSERT_TRUE(r.ok()) << r.error();
+    ASSERT_FALSE(r->instabilities.empty()) << c->name();
+    EXPECT_NE(r->instabilities[0].find("not finite"), std::string::npos) << r->instabilities[0];
+    EXPECT_LT(r->steps, 400);
+    EXPECT_TRUE(r->metrics.NonFinite().empty());
+  }
+  // A NaN first frame: nothing is simulated.
+  bad.qvel(7, 0) = std::numeric_limits<double>::quiet_NaN();
+  PdController pd;
+  Expected<RolloutResult> r = Rollout(scene_->humanoid, scene_->model.get(), bad, pd);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r->instabilities.empty());
+  EXPECT_EQ(r->steps, 0);
+}
+
+TEST_F(RolloutTest, PdTrackingErrorShrinksAsGainsRise) {
+  // Held up by the root assist, so the error is the joints' own, not a fall's.
+  double last = std::numeric_limits<double>::infinity();
+  for (double omega : {4.0, 8.0, 16.0, 32.0}) {
+    RootAssistOptions o;
+    o.joints.omega = omega;
+    RootAssistController c(o);
+    const RolloutResult r = Run(c, Frames(1.0));
+    EXPECT_TRUE(r.instabilities.empty());
+    const double e = Metric(r, "tracking_error_deg");
+    EXPECT_LT(e, last) << "omega " << omega;
+    last = e;
+  }
+}
+
+TEST_F(RolloutTest, StablePdToleratesGainsThatBreakExplicitPd) {
+  // omega h = 2.5 is beyond explicit Euler's bound; Tan et al.'s stable PD stays finite.
+  const double omega = 2.5 / scene_->model->opt.timestep;
+  StablePdController spd(PdGains{omega, 1.0, 0.05});
+  const RolloutResult r = Run(spd, Frames(0.3));
+  EXPECT_TRUE(r.instabilities.empty());
+  EXPECT_TRUE(r.metrics.NonFinite().empty());
+}
+
+TEST_F(RolloutTest, BodyHeldOffTheFloorNeedsAboutOneBodyWeightOfAssist) {
+  Reference lifted = scene_->reference;
+  lifted.qpos.row(2).array() += 0.5;  // soles 0.5 m above the floor: no contact can help
+  RolloutOptions o;
+  o.max_frames = Frames(1.0);
+  o.trace = true;
+  for (int k = 0; k < 2; ++k) {
+    std::unique_ptr<Controller> c;
+    if (k == 0) c = std::make_unique<WholeBodyController>();
+    if (k == 1) c = std::make_unique<RootAssistController>();
+    Expected<RolloutResult> r = Rollout(scene_->humanoid, scene_->model.get(), lifted, *c, o);
+    ASSERT_TRUE(r.ok()) << r.error();
+    EXPECT_TRUE(r->instabilities.empty());
+    EXPECT_FALSE(r->fell) << c->name();
+    for (const TraceRow& row : r->trace) ASSERT_EQ(row.contacts, 0) << c->name() << " t " << row.time_s;
+    // Weight plus the motion's own vertical accelerations (a walk's are ~0.1 g).
+    EXPECT_NEAR(Metric(*r, "assist_force_mean_bw"), 1.0, 0.1) << c->name();
+  }
+}
+
+TEST_F(RolloutTest, DefaultControllerNeedsLessAssistThanPdRootAssistOnARealWalk) {
+  WholeBodyController c;
+  const RolloutResult r = Run(c, Frames(2.5));
+  EXPECT_TRUE(r.instabilities.empty());
+  EXPECT_FALSE(r.fell);
+  std::printf("normal_001 2.5 s whole_body: assist mean %.3f p95 %.3f bw, tracking %.2f deg %.3f m, slip %.3f, "
+              "torque rms %.2f N m/kg, peak ratio %.2f, saturation %.4f, CoT %.2f\n",
+              Metric(r, "assist_force_mean_bw"), Metric(r, "assist_force_p95_bw"), Metric(r, "tracking_error_deg"),
+              Metric(r, "tracking_error_m"), Metric(r, "foot_slip_m_per_m"), Metric(r, "torque_rms_nm_per_kg"),
+              Metric(r, "torque_peak_ratio"), Metric(r, "saturation_frac"), Metric(r, "cost_of_transport"));
+  RecordProperty("assist_force_mean_bw", std::to_string(Metric(r, "assist_force_mean_bw")));
+  RecordProperty("tracking_error_deg", std::to_string(Metric(r, "tracking_error_deg")));
+  // Contacts pay for most of the weight: far less assist than the PD root assist, which pays
+  // for the drift of naive tracking (DESIGN §4: 0.6-0.9 body weights), and well under the one
+  // body weight of a body held up by the assist alone.
+  RootAssistController baseline;
+  const RolloutResult b = Run(baseline, Frames(2.5));
+  EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.5 * Metric(b, "assist_force_mean_bw"));
+  EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.5);
+  // Known gap (see the report): the DESIGN targets of <= 3 deg and <= 3 cm are not met yet; the
+  // feet and toes lose their reference orientation at contact (planned and MuJoCo's contact
+  // forces disagree). Guard against regressions only: the root stays near its reference.
+  EXPECT_LT(Metric(r, "tracking_error_m"), 0.25);
+}
+
+TEST_F(RolloutTest, UnassistedRunsReportSurvivalTime) {
+  WholeBodyOptions o;
+  o.assist = false;
+  WholeBodyController c(o);
+  const RolloutResult r = Run(c, Frames(2.5));
+  EXPECT_TRUE(r.instabilities.empty());
+  EXPECT_EQ(Metric(r, "assist_force_mean_bw"), 0.0);
+  EXPECT_GT(Metric(r, "fall_time_s"), 0.0);
+  EXPECT_EQ(Metric(r, "fell") == 1.0, r.fell);
+  std::printf("normal_001 whole_body assist off: fell %d at %.2f s\n", r.fell ? 1 : 0, Metric(r, "fall_time_s"));
+}
+
+// The measurement table of the report (slow: run with --gtest_also_run_disabled_tests).
+TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
+  const char* kinds[] = {"whole_body", "whole_body_off", "pd", "stable_pd", "root_assist", "root_torque_assist"};
+  std::printf("clip,controller,fell,fall_time_s,assist_mean_bw,assist_p95_bw,assist_torque_rms,tracking_deg,"
+              "tracking_m,slip,torque_rms,peak_ratio,saturation,cot,instabilities\n");
+  for (const std::string& path : testing::SharedClipPaths()) {
+    std::unique_ptr<Scene> s = LoadScene(path);
+    if (!s) continue;
+    for (const char* k : kinds) {
+      ForwardOptions o;
+      const std::string kind = k;
+      o.controller = kind == "whole_body_off" ? ControllerKind::kWholeBody : *ParseControllerKind(kind);
+      o.assist = kind != "whole_body_off";
+      Expected<ForwardResult> r = RunForward(s->humanoid, s->model.get(), s->reference, o);
+      if (!r) {
+        std::printf("%s,%s,error %s\n", path.c_str(), k, r.error().c_str());
+        continue;
+      }
+      auto g = [&](const char* n) { return r->metrics.Get(n).value_or(-1); };
+      std::printf("%s,%s,%g,%.2f,%.3f,%.3f,%.3f,%.2f,%.3f,%.3f,%.3f,%.3f,%.4f,%.3f,%zu\n",
+                  path.substr(path.rfind('/') + 1).c_str(), k, g("fell"), g("fall_time_s"), g("assist_force_mean_bw"),
+                  g("assist_force_p95_bw"), g("assist_torque_rms_nm_per_kg"), g("tracking_error_deg"),
+                  g("tracking_error_m"), g("foot_slip_m_per_m"), g("torque_rms_nm_per_kg"), g("torque_peak_ratio"),
+                  g("saturation_frac"), g("cost_of_transport"), r->instabilities.size());
+      std::fflush(stdout);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gaitspace::controllers
