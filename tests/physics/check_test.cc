@@ -14,6 +14,7 @@
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_fit.h"
 #include "physics_fixtures.h"
+#include "rerig.h"
 #include "test_paths.h"
 #include "walks.h"
 
@@ -122,6 +123,24 @@ TEST(CheckTest, StrongExtrapolationOfAGaitPairIsImplausible) {
   ASSERT_TRUE(r.ok()) << r.error();
   EXPECT_EQ(r->verdict.kind, VerdictKind::kImplausible);
   EXPECT_TRUE(HasReason(r->verdict, "id_residual_mean_bw")) << Reasons(r->verdict);
+}
+
+// Other skeletons and frame rates, no retuning: the walker re-rigged CMU-style (31 joints, ZYX,
+// 120 fps) and to 19 joints without toes (ZXY, 100 fps, metres, Z up) is plausible, and the
+// same edits give it away. (A rigid toeless sole box once reached the toe tip and dug 4.6 cm
+// into the floor at heel-off; it now ends at the ball of the foot: 0.55 cm.)
+TEST(CheckTest, OtherRigsAndFrameRatesNeedNoRetuning) {
+  for (const double fps : {120.0, 100.0}) {
+    const motion::Motion walk = gaitspace::testing::Walk(motion::WalkStyle(), 5, fps);
+    const motion::Motion rig = fps == 120.0 ? gaitspace::testing::CmuLikeRig(walk) : gaitspace::testing::NineteenJointRig(walk);
+    SCOPED_TRACE(rig.skeleton.num_joints());
+    const CheckResult r = CheckOrDie(rig);
+    EXPECT_TRUE(r.verdict.plausible()) << Reasons(r.verdict);
+    EXPECT_LT(*r.metrics.Get("penetration_m"), 0.02);
+    EXPECT_LT(*r.metrics.Get("id_residual_mean_bw"), 0.1);
+    EXPECT_TRUE(HasReason(CheckOrDie(gaitspace::testing::RootRaised(rig, 0.15)).verdict, "float_m"));
+    EXPECT_TRUE(HasReason(CheckOrDie(gaitspace::testing::TimeScaled(rig, 2.0)).verdict, "id_residual_mean_bw"));
+  }
 }
 
 // A blend that evaluates to NaN is reported as unstable with the reason, not judged or crashed.

@@ -66,7 +66,10 @@ FootFit FitFoot(const motion::Motion& samples, const FootChain& foot, const Eige
   const double foot_length = kFootLength * stature_m;
   const double heel = -kHeelBack * foot_length;
   const double s_front = (p_F - p_A).dot(d);
-  const double tip = std::max({(p_L - p_A).dot(d), kToeTipForward * foot_length, s_front + 0.02});
+  // A one-segment foot is rigid: its box ends at the ball of the foot, where a real foot bends
+  // at push-off (a box reaching the toe tip would dig into the floor as the heel rises).
+  const double tip = foot.toe >= 0 ? std::max({(p_L - p_A).dot(d), kToeTipForward * foot_length, s_front + 0.02})
+                                   : std::max((p_L - p_A).dot(d), kBallForward * foot_length);
   fit.footprint_m = tip - heel;
   const double half_width = 0.5 * (kFootWidth / kFootLength) * fit.footprint_m;
 

@@ -8,7 +8,9 @@
 //    horizontal direction from the ankle to the toe joint (leaf). Footprint: from the heel,
 //    kHeelBack foot lengths behind the ankle, to the toe tip, the farther of the foot's leaf
 //    and kToeTipForward foot lengths ahead of the ankle; the foot box ends at the toe joint and
-//    the toe box covers the rest. Foot length = kFootLength x standing height; width =
+//    the toe box covers the rest. A foot without a toe joint is rigid: its one box ends at the
+//    farther of the leaf and the ball of the foot (kBallForward ahead of the ankle), where a real
+//    foot bends as the heel rises. Foot length = kFootLength x standing height; width =
 //    kFootWidth / kFootLength of the footprint length. Drillis, Contini & Bluestein (1964) foot
 //    length 0.152 H and width 0.055 H (as in Winter 2009, Fig. 4.1); ankle 22% and toe tip
 //    78% of the foot length from the heel as in the procedural walker (walker_skeleton.cc).
@@ -34,6 +36,9 @@ inline constexpr double kFootLength = 0.152;    // of stature (Drillis et al. 19
 inline constexpr double kFootWidth = 0.055;     // of stature (Drillis et al. 1964)
 inline constexpr double kHeelBack = 0.22;       // of foot length, heel behind the ankle
 inline constexpr double kToeTipForward = 0.78;  // of foot length, toe tip ahead of the ankle
+// Ball of the foot (metatarsal heads) ahead of the ankle: ~0.73 of foot length from the heel
+// (a round anatomical figure, not from one source) minus kHeelBack.
+inline constexpr double kBallForward = 0.51;
 inline constexpr double kMinBoxHeight = 0.01;   // m
 inline constexpr double kMinSoleDepth = 0.005;  // m below the lowest foot joint
 inline constexpr double kMaxSoleDepth = 0.045;  // of stature below the lowest foot joint
