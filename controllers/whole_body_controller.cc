@@ -1,10 +1,16 @@
 #include "controllers/whole_body_controller.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Cholesky>
 
 namespace gaitspace::controllers {
+namespace {
+// The planned torques of limited dofs stay this fraction inside the limits.
+constexpr double kLimitMargin = 0.95;
+}  // namespace
 
 bool WholeBodyOptions::IsValid(std::string* error) const {
   if (!gains.IsValid(error)) return false;
@@ -12,13 +18,19 @@ bool WholeBodyOptions::IsValid(std::string* error) const {
     if (error != nullptr) *error = m;
     return false;
   };
-  if (!(residual_weight > 0 && std::isfinite(residual_weight))) return fail("WholeBodyOptions.residual_weight must be > 0");
+  if (!(residual_weight > 0 && std::isfinite(residual_weight)))
+    return fail("WholeBodyOptions.residual_weight must be > 0");
   if (!(inertia_floor > 0 && std::isfinite(inertia_floor))) return fail("WholeBodyOptions.inertia_floor must be > 0");
-  if (!(contact_weight >= 0 && std::isfinite(contact_weight))) return fail("WholeBodyOptions.contact_weight must be >= 0");
+  if (!(contact_weight >= 0 && std::isfinite(contact_weight)))
+    return fail("WholeBodyOptions.contact_weight must be >= 0");
   if (!(contact_damping >= 0 && std::isfinite(contact_damping))) {
     return fail("WholeBodyOptions.contact_damping must be >= 0");
   }
-  if (!(regularization >= 0 && std::isfinite(regularization))) return fail("WholeBodyOptions.regularization must be >= 0");
+  if (!(regularization >= 0 && std::isfinite(regularization)))
+    return fail("WholeBodyOptions.regularization must be >= 0");
+  if (!(release_height_m > 0)) return fail("WholeBodyOptions.release_height_m must be > 0");
+  if (!(limit_weight >= 0 && std::isfinite(limit_weight))) return fail("WholeBodyOptions.limit_weight must be >= 0");
+  if (!(torque_weight >= 0 && std::isfinite(torque_weight))) return fail("WholeBodyOptions.torque_weight must be >= 0");
   return true;
 }
 
@@ -28,11 +40,27 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
   if (!options_.IsValid(&why)) return Error{why};
   if (m->nv < 6 || m->jnt_type[0] != mjJNT_FREE) return Error{"whole-body tracking needs a free-floating root"};
   is_sole_body_.assign(static_cast<size_t>(m->nbody), 0);
-  for (const auto& sole : humanoid.soles) {
-    for (const physics::SolePoint& p : sole) {
-      if (p.body_id > 0 && p.body_id < m->nbody) is_sole_body_[static_cast<size_t>(p.body_id)] = 1;
+  for (int side = 0; side < 2; ++side) {
+    for (const physics::SolePoint& p : humanoid.soles[static_cast<size_t>(side)]) {
+      if (p.body_id > 0 && p.body_id < m->nbody)
+        is_sole_body_[static_cast<size_t>(p.body_id)] = static_cast<char>(1 + side);
     }
   }
+  floor_z_ = humanoid.floor_height_m;
+  soles_ = humanoid.soles;
+  limit_inv_.setZero(m->nv);
+  limited_.clear();
+  for (int i = 6; i < m->nv; ++i) {
+    const double limit = humanoid.dofs[static_cast<size_t>(i)].torque_limit_nm;
+    limit_inv_[i] = limit > 0 ? 1.0 / limit : 0.0;
+    const physics::JointClass jc = humanoid.dofs[static_cast<size_t>(i)].joint_class;
+    if (limit > 0 && options_.limit_weight > 0 &&
+        (jc == physics::JointClass::kAnkle || jc == physics::JointClass::kToe)) {
+      limited_.push_back(i);
+    }
+  }
+  d_ref_.reset(mj_makeData(m));
+  if (!d_ref_) return Error{"whole-body tracking: cannot allocate MuJoCo data"};
   physics::NnlsOptions no;
   no.regularization = options_.regularization;
   no.warm_start = true;  // consecutive steps give similar problems; same answer as a cold start
@@ -55,21 +83,23 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
   c_ = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, nv) - Eigen::Map<const Eigen::VectorXd>(d->qfrc_passive, nv);
   w_inv_ = M_.diagonal().cwiseMax(options_.inertia_floor).cwiseInverse();
 
-  // Root-row elimination of qacc (header, step 3).
-  const auto Mr = M_.topRows<6>();
-  const Eigen::MatrixXd X = w_inv_.asDiagonal() * Mr.transpose();  // (nv x 6)
-  const Eigen::Matrix<double, 6, 6> S = Mr * X;
-  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(S);
-  if (llt.info() != Eigen::Success) return Error{"whole-body tracking: singular root inertia"};
-  P_ = X * llt.solve(Eigen::Matrix<double, 6, 6>::Identity());
-  const Eigen::Matrix<double, 6, 6> Linv =
-      llt.matrixL().solve(Eigen::Matrix<double, 6, 6>::Identity());
-  const Eigen::Matrix<double, 6, 1> b = Mr * a_des_ + c_.head<6>();
-
   // Sole contacts MuJoCo has.
   edges_.clear();
   std::vector<int> foot_of;
   std::vector<const mjContact*> cons;
+  double lowest_ref[2] = {0, 0};  // per side, the reference's lowest sole point (world z)
+  if (options_.release_height_m < kNoRelease) {
+    mju_copy(d_ref_->qpos, reference.qpos.data(), m->nq);
+    mj_kinematics(m, d_ref_.get());
+    for (int side = 0; side < 2; ++side) {
+      lowest_ref[side] = std::numeric_limits<double>::infinity();
+      for (const physics::SolePoint& sp : soles_[static_cast<size_t>(side)]) {
+        const Eigen::Map<const Eigen::Vector3d> xr(d_ref_->xpos + 3 * sp.body_id);
+        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Rr(d_ref_->xmat + 9 * sp.body_id);
+        lowest_ref[side] = std::min(lowest_ref[side], (xr + Rr * sp.p_BP).z());
+      }
+    }
+  }
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& con = d->contact[i];
     const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
@@ -77,6 +107,17 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
     if (b1 == 0 && is_sole_body_[static_cast<size_t>(b2)]) foot = b2;
     if (b2 == 0 && is_sole_body_[static_cast<size_t>(b1)]) foot = b1;
     if (foot < 0) continue;
+    if (options_.release_height_m < kNoRelease) {
+      // The contact point carried by its foot into the reference pose: released when the
+      // reference has it higher than release_height_m above both the floor and that foot's
+      // lowest sole point (heel-off; a reference that floats or a body that sank keeps it).
+      const Eigen::Map<const Eigen::Vector3d> p(con.pos), xb(d->xpos + 3 * foot), xr(d_ref_->xpos + 3 * foot);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * foot),
+          Rr(d_ref_->xmat + 9 * foot);
+      const Eigen::Vector3d p_ref = xr + Rr * (R.transpose() * (p - xb));
+      const int side = is_sole_body_[static_cast<size_t>(foot)] - 1;
+      if (p_ref.z() - std::min(floor_z_, lowest_ref[side]) > options_.release_height_m) continue;
+    }
     // The normal points from geom1 to geom2: the force on geom2 is along it.
     const Eigen::Map<const Eigen::Vector3d> n(con.frame), t1(con.frame + 3), t2(con.frame + 6);
     const Eigen::Vector3d nf = foot == b2 ? Eigen::Vector3d(n) : Eigen::Vector3d(-n);
@@ -103,11 +144,35 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
   vc_ = Jc_ * v;
   const auto A = G_.topRows<6>();
 
-  // The least-squares problem over z = [x; r].
+  // Tracking metric H = W + w_c^2 J^T J and its unconstrained minimiser (header, step 3).
+  const auto Mr = M_.topRows<6>();
+  const double wc2 = options_.contact_weight * options_.contact_weight;
+  H_ = w_inv_.cwiseInverse().asDiagonal();
+  Eigen::VectorXd g = w_inv_.cwiseInverse().cwiseProduct(a_des_);
+  if (k > 0 && wc2 > 0) {
+    H_.noalias() += wc2 * Jc_.transpose() * Jc_;
+    g.noalias() -= wc2 * options_.contact_damping * (Jc_.transpose() * vc_);
+  }
+  const Eigen::LLT<Eigen::MatrixXd> hllt(H_);
+  if (hllt.info() != Eigen::Success) return Error{"whole-body tracking: singular tracking metric"};
+  a_u_ = hllt.solve(g);
+  const Eigen::MatrixXd X = hllt.solve(Mr.transpose());  // (nv x 6)
+  const Eigen::Matrix<double, 6, 6> S = Mr * X;
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(S);
+  if (llt.info() != Eigen::Success) return Error{"whole-body tracking: singular root inertia"};
+  P_ = X * llt.solve(Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::Matrix<double, 6, 6> Linv = llt.matrixL().solve(Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::Matrix<double, 6, 1> b = Mr * a_u_ + c_.head<6>();
+
+  // The least-squares problem over z = [x >= 0; s >= 0; r], s the torque-limit slacks.
+  // tau = M qacc + c - G x = tau_0 + (M P A - G) x + M P r (header, step 3).
   const bool assist = options_.assist;
-  const int nz = nb + (assist ? 6 : 0);
-  const bool contact_rows = options_.contact_weight > 0 && k > 0;
-  const int rows = 6 + (assist ? 6 : 0) + (contact_rows ? 3 * k : 0);
+  const int nl = static_cast<int>(limited_.size());
+  const int ns = 2 * nl;
+  const int nbounded = nb + ns;
+  const int nz = nbounded + (assist ? 6 : 0);
+  const bool torque_rows = options_.torque_weight > 0;
+  const int rows = 6 + (assist ? 6 : 0) + (torque_rows ? nv - 6 : 0) + ns;
   A_ls_.setZero(rows, nz);
   b_ls_.setZero(rows);
   // Tracking: L^-1 (A x + r - b).
@@ -115,27 +180,44 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
   b_ls_.head<6>() = Linv * b;
   int row = 6;
   if (assist) {
-    A_ls_.block(0, nb, 6, 6) = Linv;
-    A_ls_.block(row, nb, 6, 6) = std::sqrt(options_.residual_weight) * Linv;
+    A_ls_.block(0, nbounded, 6, 6) = Linv;
+    A_ls_.block(row, nbounded, 6, 6) = std::sqrt(options_.residual_weight) * Linv;
     row += 6;
   }
-  if (contact_rows) {
-    // J qacc + k_c v_c = J a_des - J P b + J P A x + J P r + k_c v_c -> 0.
-    const double w = options_.contact_weight;
-    const Eigen::MatrixXd JP = Jc_ * P_;  // (3k x 6)
-    A_ls_.block(row, 0, 3 * k, nb) = w * JP * A;
-    if (assist) A_ls_.block(row, nb, 3 * k, 6) = w * JP;
-    b_ls_.segment(row, 3 * k) = -w * (Jc_ * a_des_ - JP * b + options_.contact_damping * vc_);
-    row += 3 * k;
+  const Eigen::MatrixXd MP = M_.bottomRows(nv - 6) * P_;  // (nv - 6 x 6)
+  const Eigen::VectorXd tau0 = M_.bottomRows(nv - 6) * (a_u_ - P_ * b) + c_.tail(nv - 6);
+  Tx_ = MP * A - G_.bottomRows(nv - 6);  // (nv - 6 x nb)
+  if (torque_rows) {
+    // Effort: w_t tau_i / L_i -> 0 (picks the contact-force distribution within the limits).
+    const Eigen::VectorXd s_t = options_.torque_weight * limit_inv_.tail(nv - 6);
+    A_ls_.block(row, 0, nv - 6, nb) = s_t.asDiagonal() * Tx_;
+    if (assist) A_ls_.block(row, nbounded, nv - 6, 6) = s_t.asDiagonal() * MP;
+    b_ls_.segment(row, nv - 6) = -s_t.cwiseProduct(tau0);
+    row += nv - 6;
   }
-  if (Status st = solver_.Solve(A_ls_, b_ls_, nb, &z_, &summary_); !st) {
+  // Limits of the distal dofs, as equalities with non-negative slacks weighted w_l / L:
+  // tau_i + s_u = L' and tau_i - s_l = -L' (L' = kLimitMargin L), so |tau_i| <= L' up to 1 / w_l.
+  for (int j = 0; j < nl; ++j) {
+    const int i = limited_[static_cast<size_t>(j)] - 6;
+    const double w = options_.limit_weight * limit_inv_[i + 6];
+    const double L = kLimitMargin / limit_inv_[i + 6];
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      A_ls_.block(row, 0, 1, nb) = w * Tx_.row(i);
+      if (assist) A_ls_.block(row, nbounded, 1, 6) = w * MP.row(i);
+      A_ls_(row, nb + 2 * j + side) = w * sign;
+      b_ls_[row] = w * (sign * L - tau0[i]);
+      ++row;
+    }
+  }
+  if (Status st = solver_.Solve(A_ls_, b_ls_, nbounded, &z_, &summary_); !st) {
     return Error{"whole-body tracking: " + st.error()};
   }
   Eigen::Matrix<double, 6, 1> r = Eigen::Matrix<double, 6, 1>::Zero();
   if (assist) r = z_.tail<6>();
   const Eigen::VectorXd x = z_.head(nb);
   const Eigen::Matrix<double, 6, 1> e = b - A * x - r;
-  qacc_ = a_des_ - P_ * e;
+  qacc_ = a_u_ - P_ * e;
   tau_ = M_ * qacc_ + c_ - G_ * x;
   out->joint_torque = tau_;
   out->joint_torque.head<6>().setZero();

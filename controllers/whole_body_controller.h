@@ -4,39 +4,79 @@
 //  1. Desired accelerations on every coordinate, root included:
 //       a_des = qacc_ref + K_p e + K_d (v_ref - v),  e = q_ref (-) q (controller.h).
 //  2. Contacts: the sole contacts MuJoCo actually has (d->contact between the floor and a sole
-//     box; DESIGN §4.1: planning force at near-contacts pushed the pelvis off course), each
-//     with a 4-edge friction pyramid g_j = n +- mu t_1, n +- mu t_2 (mu = the contact's
-//     friction) in its contact frame, so f_k = sum_j x_kj g_j with x >= 0 stays inside the cone
-//     and sum x is the normal force.
+//     box; DESIGN §4.1: planning force at near-contacts pushed the pelvis off course) whose
+//     point, carried by its foot into the reference pose, lies within release_height_m of the
+//     floor there (a contact the reference lifts, e.g. the heel at heel-off, is released: no
+//     force and no hold, else the plan pins the heel down forever), each with a 4-edge friction
+//     pyramid g_j = n +- mu t_1, n +- mu t_2 (mu = the contact's friction) in its contact frame,
+//     so f_k = sum_j x_kj g_j with x >= 0 stays inside the cone and sum x is the normal force.
 //  3. One bounded least-squares problem (physics::NnlsSolver) over z = [x >= 0; r free], r the
 //     root residual wrench (6). Joint torques are free, so joint rows of the equations of motion
 //     M qacc + c = [r; tau] + J_c^T f are satisfied by tau; only the 6 root rows constrain qacc.
-//     Among qacc with M_r qacc + c_r = A x + r (A = root rows of J_c^T G), the one nearest a_des
-//     in the tracking metric W = diag(max(M_ii, 1 kg m^2)) (DESIGN §4.1: without the floor the
-//     optimiser uses head twist and arms as reaction wheels) is
-//       qacc = a_des - P e,  e = b - A x - r,  b = M_r a_des + c_r,  P = W^-1 M_r^T S^-1,
-//       S = M_r W^-1 M_r^T,
-//     with tracking cost |W^1/2 (qacc - a_des)|^2 = e^T S^-1 e. The solve minimises
-//       |L^-1 e|^2                                  tracking (L L^T = S)
+//     The accelerations minimise
+//       |W^1/2 (qacc - a_des)|^2 + w_c^2 sum_k |J_k qacc + k_c v_k|^2     (contacts held still)
+//     with W = diag(max(M_ii, 1 kg m^2)) (DESIGN §4.1: without the floor the optimiser uses head
+//     twist and arms as reaction wheels), subject to M_r qacc + c_r = A x + r (A = root rows of
+//     J_c^T G). With H = W + w_c^2 J^T J, a_u = H^-1 (W a_des - w_c^2 k_c J^T v_c) its
+//     unconstrained minimiser, that is
+//       qacc = a_u - P e,  e = b - A x - r,  b = M_r a_u + c_r,  P = H^-1 M_r^T S^-1,
+//       S = M_r H^-1 M_r^T,
+//     at a cost of e^T S^-1 e over the unconstrained one, so the solve minimises
+//       |L^-1 e|^2                                  tracking and contacts (L L^T = S)
 //     + rho |L^-1 r|^2                              residual penalty (assist on only)
-//     + w_c^2 sum_k |J_k qacc + k_c v_k|^2          contacts held still (DESIGN §4.1 joint solve)
-//     + lambda |z|^2                                uniqueness of the contact forces,
-//     all linear in z because qacc is. J_k qacc omits the small dJ_k/dt v term (MuJoCo 2.2.2 has
-//     no mj_jacDot); k_c damps the sliding MuJoCo's contact solve would otherwise pay for.
+//     + lambda |z|^2                                uniqueness of the contact forces.
+//     The contact rows act on all of qacc, not only through the root: the joints are planned
+//     to keep the stance foot still, so MuJoCo's contact solve finds about the planned forces.
+//     (The first version put the contact rows after the elimination, where only the
+//     6-dimensional root correction P e could satisfy them: the planned stance foot then
+//     accelerated into or off the floor as joint PD asked, MuJoCo's actual normal contact force
+//     differed from the planned one by 0.27 body weights (mean |difference|, normal_001) and
+//     the feet and toes lost 44-61 deg; held in the air, without contacts, it tracked to
+//     0.04 deg, so the tracking part was right.)
+//     J_k qacc omits the small dJ_k/dt v term (MuJoCo 2.2.2 has no mj_jacDot); k_c damps the
+//     sliding MuJoCo's contact solve would otherwise pay for.
 //  4. tau = (M qacc + c - J_c^T f) on the joint rows; the root rows equal r.
 // Assist on applies r as the root wrench (the minimal residual: contacts pay first, r only for
 // what they cannot, rho = 0.01 leaves ~1 % of that gap to tracking). Assist off drops the r
 // columns (the plan then stays consistent with what is applied): survival time is the metric.
 //
-// Gains and weights (defaults):
+// Step 3 also carries two optional terms, both linear in z since tau is (tau = tau_0 +
+// (M P A - G) x + M P r):
+//  - effort w_t^2 sum_i (tau_i / L_i)^2 over the joint dofs (L_i: Humanoid torque limits): the
+//    contact forces are not unique (many sole corners, 6 root rows); this picks a distribution
+//    within the limits. It cannot help when a toe corner is the only contact (normal_001 at
+//    t = 0: the toe, limit 21 N m, is asked for 70-100 N m; clamped, toe and foot flop by
+//    35-60 deg within 50 ms), the main remaining source of foot error.
+//  - hard-ish limits of the ankle and toe dofs (limit_weight w_l > 0): tau_i + s_u = 0.95 L_i,
+//    tau_i - s_l = -0.95 L_i with slacks s >= 0 in rows weighted w_l / L_i. Off by default:
+//    measured on normal_001 (2.5 s, assist on) it removed toe saturation but raised the mean
+//    assist from 0.28 to 0.76 body weights and left the feet at 45-54 deg (the residual then
+//    pays for what a toe stance cannot, and the plan leaned on it).
+//
+// Gains and weights (defaults), measured on the shared clips (2.5 s, assist on; notes in the
+// report of this change: tests/controllers/rollout_test.cc Diag.WholeBody reproduces them):
 //   omega = 10 rad/s, zeta = 1 (K_p = 100 s^-2, K_d = 20 s^-1): the acceleration-level gains of
-//     Macchietto et al. 2009 (K_t 20-200, D = 2 sqrt K); Lee et al. 2010 used K_t = 20, which
-//     this tracker measured as too soft for a few-degree tracking error with assist on.
-//   rho = 0.01 (above), inertia floor 1 kg m^2 (DESIGN §4.1), w_c = 1 sqrt(kg) (the contact
-//     rows weigh like the tracking of a 1 kg body), k_c = 20 s^-1 (slip decays in 50 ms),
-//     lambda = 1e-8 (negligible next to the tracking cost of 1 N of root error, ~1e-2).
+//     Macchietto et al. 2009 (K_t 20-200, D = 2 sqrt K). Higher gains are not reliably better:
+//     results swing with intermittent foot flops rather than with the gain (normal_001 / active_001:
+//     omega 10: 11.8 / 11.1 deg, assist 0.28 / 0.58; 15: 21.8 / 6.5 deg, 0.44 / 0.67; 20: falls
+//     at 1.0 s / 14.1 deg, 0.26).
+//   rho = 0.01 (above): rho = 0.1 normal_001 16.0 deg / 0.23, active_001 23.9 deg / 0.77;
+//     rho = 10 fell (1.7 s, 1.3 s): the residual pays for drift, as DESIGN §4.1 found.
+//   inertia floor 1 kg m^2 (DESIGN §4.1).
+//   w_c = 1 sqrt(kg), k_c = 20 s^-1 (slip decays in 50 ms): on normal_001, w_c = 3 gave
+//     11.5 deg but 0.42 body weights of assist (vs 11.8 deg, 0.28), w_c = 30-300 0.38-0.59
+//     body weights and 20-70 deg at the feet: stronger holds fight the foot-orientation PD
+//     (a foot that lands tilted stays tilted).
+//   release_height_m = 0.01 (heel-off): on normal_001 0.005 gave 26.4 deg and 0.57 body weights,
+//     0.02 14.2 deg and 0.18, 0.01 11.8 deg and 0.28; active_001 barely moved (11.0-11.3 deg,
+//     0.56-0.63). An absolute rule (reference point above the floor, not above that foot's
+//     lowest sole point) released every contact of a body that sank a few mm: 14-45 deg.
+//   k_c: 0 or 50 s^-1 no better (normal_001 12.6 deg / 0.27; 19.5 deg / 0.51).
+//   w_t = 0.1 (0: 12.8 deg on normal_001 vs 11.8; 1: assist 0.43), w_l = 0 (above).
+//   lambda = 1e-8 (negligible next to the tracking cost of 1 N of root error, ~1e-2).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "controllers/controller.h"
@@ -44,14 +84,19 @@
 
 namespace gaitspace::controllers {
 
+inline constexpr double kNoRelease = 1e300;
+
 struct WholeBodyOptions {
-  PdGains gains{10.0, 1.0, 0.0};    // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
-  bool assist = true;               // apply the root residual (false: `assist off`)
-  double residual_weight = 0.01;    // rho > 0
-  double inertia_floor = 1.0;       // kg m^2 on the tracking weight diag(M), > 0
-  double contact_weight = 1.0;      // w_c >= 0, sqrt(kg)
-  double contact_damping = 20.0;    // k_c >= 0, 1/s
-  double regularization = 1e-8;     // lambda >= 0
+  PdGains gains{10.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
+  bool assist = true;              // apply the root residual (false: `assist off`)
+  double residual_weight = 0.01;   // rho > 0
+  double inertia_floor = 1.0;      // kg m^2 on the tracking weight diag(M), > 0
+  double contact_weight = 1.0;     // w_c >= 0, sqrt(kg)
+  double contact_damping = 20.0;   // k_c >= 0, 1/s
+  double regularization = 1e-8;    // lambda >= 0
+  double limit_weight = 0.0;       // w_l >= 0 on the ankle and toe torque limits (0: none, see above)
+  double torque_weight = 0.1;      // w_t >= 0 on |tau_i / limit_i|
+  double release_height_m = 0.01;  // > 0; kNoRelease: plan with every sole contact MuJoCo has
   bool IsValid(std::string* error) const;
 };
 
@@ -63,20 +108,28 @@ class WholeBodyController : public Controller {
   Status Compute(const mjModel* m, const mjData* d, const ReferenceSample& reference, ControlOutput* out) override;
   // The last solve's report (for tests and the benchmark).
   const physics::NnlsSummary& last_summary() const { return summary_; }
+  const Eigen::VectorXd& last_desired_qacc() const { return a_des_; }  // (nv) step 1
+  const Eigen::VectorXd& last_planned_qacc() const { return qacc_; }   // (nv) step 3
 
  private:
   WholeBodyOptions options_;
   physics::NnlsSolver solver_;
   physics::NnlsSummary summary_;
-  std::vector<char> is_sole_body_;  // (nbody)
+  std::vector<char> is_sole_body_;  // (nbody) 0, or 1 + side (0 left, 1 right) of a sole box's body
+  std::array<std::vector<physics::SolePoint>, 2> soles_;
   // Workspace (sizes per step).
-  Eigen::MatrixXd M_;        // (nv x nv)
-  Eigen::VectorXd err_, a_des_, w_inv_, c_, qacc_, tau_;  // (nv)
-  Eigen::MatrixXd P_;        // (nv x 6)
-  Eigen::MatrixXd G_;        // (nv x 4 k) generalized forces of the pyramid edges
-  Eigen::MatrixXd Jc_;       // (3 k x nv)
-  Eigen::VectorXd vc_;       // (3 k) contact point velocities
-  Eigen::MatrixXd A_ls_;     // rows x cols of the least-squares problem
+  physics::MjDataPtr d_ref_;  // the reference's kinematics (contact release)
+  double floor_z_ = 0;
+  std::vector<int> limited_;                                    // dofs whose limits the plan respects (ankles, toes)
+  Eigen::MatrixXd Tx_;                                          // (nv - 6 x 4 k) joint torques per pyramid coefficient
+  Eigen::VectorXd limit_inv_;                                   // (nv) 1 / torque limit, 0 on the root
+  Eigen::MatrixXd M_, H_;                                       // (nv x nv)
+  Eigen::VectorXd err_, a_des_, a_u_, w_inv_, c_, qacc_, tau_;  // (nv)
+  Eigen::MatrixXd P_;                                           // (nv x 6)
+  Eigen::MatrixXd G_;                                           // (nv x 4 k) generalized forces of the pyramid edges
+  Eigen::MatrixXd Jc_;                                          // (3 k x nv)
+  Eigen::VectorXd vc_;                                          // (3 k) contact point velocities
+  Eigen::MatrixXd A_ls_;                                        // rows x cols of the least-squares problem
   Eigen::VectorXd b_ls_, z_;
   std::vector<Eigen::Matrix<double, 3, 4>> edges_;  // per contact, world
 };

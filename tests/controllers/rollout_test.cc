@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <string>
@@ -297,16 +298,17 @@ TEST_F(RolloutTest, BodyHeldOffTheFloorNeedsAboutOneBodyWeightOfAssist) {
   }
 }
 
-TEST_F(RolloutTest, DefaultControllerNeedsLessAssistThanPdRootAssistOnARealWalk) {
+TEST_F(RolloutTest, DefaultControllerTracksARealWalkWithLessAssistThanPdRootAssist) {
   WholeBodyController c;
   const RolloutResult r = Run(c, Frames(2.5));
   EXPECT_TRUE(r.instabilities.empty());
   EXPECT_FALSE(r.fell);
-  std::printf("normal_001 2.5 s whole_body: assist mean %.3f p95 %.3f bw, tracking %.2f deg %.3f m, slip %.3f, "
-              "torque rms %.2f N m/kg, peak ratio %.2f, saturation %.4f, CoT %.2f\n",
-              Metric(r, "assist_force_mean_bw"), Metric(r, "assist_force_p95_bw"), Metric(r, "tracking_error_deg"),
-              Metric(r, "tracking_error_m"), Metric(r, "foot_slip_m_per_m"), Metric(r, "torque_rms_nm_per_kg"),
-              Metric(r, "torque_peak_ratio"), Metric(r, "saturation_frac"), Metric(r, "cost_of_transport"));
+  std::printf(
+      "normal_001 2.5 s whole_body: assist mean %.3f p95 %.3f bw, tracking %.2f deg %.3f m, slip %.3f, "
+      "torque rms %.2f N m/kg, peak ratio %.2f, saturation %.4f, CoT %.2f\n",
+      Metric(r, "assist_force_mean_bw"), Metric(r, "assist_force_p95_bw"), Metric(r, "tracking_error_deg"),
+      Metric(r, "tracking_error_m"), Metric(r, "foot_slip_m_per_m"), Metric(r, "torque_rms_nm_per_kg"),
+      Metric(r, "torque_peak_ratio"), Metric(r, "saturation_frac"), Metric(r, "cost_of_transport"));
   RecordProperty("assist_force_mean_bw", std::to_string(Metric(r, "assist_force_mean_bw")));
   RecordProperty("tracking_error_deg", std::to_string(Metric(r, "tracking_error_deg")));
   // Contacts pay for most of the weight: far less assist than the PD root assist, which pays
@@ -315,11 +317,17 @@ TEST_F(RolloutTest, DefaultControllerNeedsLessAssistThanPdRootAssistOnARealWalk)
   RootAssistController baseline;
   const RolloutResult b = Run(baseline, Frames(2.5));
   EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.5 * Metric(b, "assist_force_mean_bw"));
-  EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.5);
-  // Known gap (see the report): the DESIGN targets of <= 3 deg and <= 3 cm are not met yet; the
-  // feet and toes lose their reference orientation at contact (planned and MuJoCo's contact
-  // forces disagree). Guard against regressions only: the root stays near its reference.
-  EXPECT_LT(Metric(r, "tracking_error_m"), 0.25);
+  // Known gap: the DESIGN targets (<= 3 deg, <= 3 cm, assist mean <= 0.1 and p95 <= 0.3 body
+  // weights) are NOT met. Measured here (Release, this machine): 11.8 deg, 0.019 m, assist mean
+  // 0.28, p95 1.20 (the first version: 26.1 deg, 0.132 m, 0.30, 1.36). Over all 28 shared clips
+  // the median went 31.1 -> 22.2 deg and 0.132 -> 0.056 m, but the median assist rose 0.39 ->
+  // 0.54 body weights (normal_001 is one of the better clips). The bounds below are
+  // those measurements with margin, to catch regressions, not the targets; the feet and toes
+  // still carry most of the angle error (whole_body_controller.h).
+  EXPECT_LT(Metric(r, "tracking_error_deg"), 16.0);
+  EXPECT_LT(Metric(r, "tracking_error_m"), 0.04);
+  EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.4);
+  EXPECT_LT(Metric(r, "assist_force_p95_bw"), 1.6);
 }
 
 TEST_F(RolloutTest, UnassistedRunsReportSurvivalTime) {
@@ -332,13 +340,17 @@ TEST_F(RolloutTest, UnassistedRunsReportSurvivalTime) {
   EXPECT_GT(Metric(r, "fall_time_s"), 0.0);
   EXPECT_EQ(Metric(r, "fell") == 1.0, r.fell);
   std::printf("normal_001 whole_body assist off: fell %d at %.2f s\n", r.fell ? 1 : 0, Metric(r, "fall_time_s"));
+  // Measured 1.36 s (the first version 1.56 s; all 28 clips 0.68-2.90 s, median 1.23): far from
+  // the DESIGN stretch goal of 10 unassisted cycles (no balance feedback yet). Regression guard.
+  EXPECT_GT(Metric(r, "fall_time_s"), 1.0);
 }
 
 // The measurement table of the report (slow: run with --gtest_also_run_disabled_tests).
 TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
   const char* kinds[] = {"whole_body", "whole_body_off", "pd", "stable_pd", "root_assist", "root_torque_assist"};
-  std::printf("clip,controller,fell,fall_time_s,assist_mean_bw,assist_p95_bw,assist_torque_rms,tracking_deg,"
-              "tracking_m,slip,torque_rms,peak_ratio,saturation,cot,instabilities\n");
+  std::printf(
+      "clip,controller,fell,fall_time_s,assist_mean_bw,assist_p95_bw,assist_torque_rms,tracking_deg,"
+      "tracking_m,slip,torque_rms,peak_ratio,saturation,cot,instabilities\n");
   for (const std::string& path : testing::SharedClipPaths()) {
     std::unique_ptr<Scene> s = LoadScene(path);
     if (!s) continue;
