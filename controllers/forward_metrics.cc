@@ -9,14 +9,6 @@ namespace gaitspace::controllers {
 
 namespace {
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = p * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
 
 int NumSolePoints(const physics::Humanoid& h) { return static_cast<int>(h.soles[0].size() + h.soles[1].size()); }
 
@@ -95,7 +87,7 @@ physics::MetricSet ForwardMetricsAccumulator::Finish(bool fell, double simulated
   out.Set("fell", fell ? 1.0 : 0.0);
   out.Set("fall_time_s", simulated_s);
   out.Set("assist_force_mean_bw", steps_ > 0 ? mean / steps : 0.0);
-  out.Set("assist_force_p95_bw", Percentile(assist_force_bw_, 0.95));
+  out.Set("assist_force_p95_bw", physics::Percentile(assist_force_bw_, 0.95));
   out.Set("assist_torque_rms_nm_per_kg", std::sqrt(assist_torque_sq_ / steps) / mass);
   const double walked = reference_speed_mps * simulated_s;
   out.Set("foot_slip_m_per_m", slip_.size() > 0 && walked > 0 ? slip_.mean() / walked : 0.0);

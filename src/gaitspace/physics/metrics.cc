@@ -40,6 +40,15 @@ size_t IndexOf(std::string_view name) {
 
 }  // namespace
 
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = p * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
 std::string_view TierName(Tier tier) {
   switch (tier) {
     case Tier::kKinematic: return "kinematic";

@@ -42,6 +42,9 @@ std::span<const MetricInfo> AllMetrics();
 // The metric of that name, or null.
 const MetricInfo* FindMetric(std::string_view name);
 
+// The p-quantile (p in [0, 1]) of `values`, linear between order statistics; 0 if empty.
+double Percentile(std::vector<double> values, double p);
+
 // Measured values by name; a tier that was not run leaves its metrics out.
 class MetricSet {
  public:
