@@ -149,9 +149,10 @@ TEST_F(RolloutTest, MismatchedInputsAreErrors) {
   EXPECT_FALSE(Rollout(scene_->humanoid, scene_->model.get(), empty, pd).ok());
   Reference one = scene_->reference;
   one.num_frames = 1;
-  one.qpos = one.qpos.leftCols(1);
-  one.qvel = one.qvel.leftCols(1);
-  one.qacc = one.qacc.leftCols(1);
+  // .eval(): assigning a matrix its own block would free the block's storage mid-copy.
+  one.qpos = one.qpos.leftCols(1).eval();
+  one.qvel = one.qvel.leftCols(1).eval();
+  one.qacc = one.qacc.leftCols(1).eval();
   EXPECT_FALSE(Rollout(scene_->humanoid, scene_->model.get(), one, pd).ok());
   Humanoid other = scene_->humanoid;
   other.nv += 1;
