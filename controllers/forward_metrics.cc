@@ -41,9 +41,7 @@ void ForwardMetricsAccumulator::AddStep(const mjData* d, const Eigen::VectorXd& 
   int k = 0;
   for (const auto& sole : humanoid_.soles) {
     for (const physics::SolePoint& s : sole) {
-      const Eigen::Map<const Eigen::Vector3d> xb(d->xpos + 3 * s.body_id);
-      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * s.body_id);
-      const Eigen::Vector3d p = xb + R * s.p_BP;
+      const Eigen::Vector3d p = physics::SolePointInWorld(d, s);
       if (steps_ > 0) {
         const double z0 = sole_prev_(2, k) - humanoid_.floor_height_m, z1 = p.z() - humanoid_.floor_height_m;
         if (z0 <= band_ && z1 <= band_) slip_[k] += (p.head<2>() - sole_prev_.col(k).head<2>()).norm();

@@ -94,9 +94,7 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
     for (int side = 0; side < 2; ++side) {
       lowest_ref[side] = std::numeric_limits<double>::infinity();
       for (const physics::SolePoint& sp : soles_[static_cast<size_t>(side)]) {
-        const Eigen::Map<const Eigen::Vector3d> xr(d_ref_->xpos + 3 * sp.body_id);
-        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Rr(d_ref_->xmat + 9 * sp.body_id);
-        lowest_ref[side] = std::min(lowest_ref[side], (xr + Rr * sp.p_BP).z());
+        lowest_ref[side] = std::min(lowest_ref[side], physics::SolePointInWorld(d_ref_.get(), sp).z());
       }
     }
   }

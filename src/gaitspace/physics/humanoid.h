@@ -107,6 +107,13 @@ struct SolePoint {
   Eigen::Vector3d p_BP = Eigen::Vector3d::Zero();  // in the body frame, m
 };
 
+// p_WP of a sole point from a state whose kinematics are current (xpos, xmat).
+inline Eigen::Vector3d SolePointInWorld(const mjData* d, const SolePoint& s) {
+  const Eigen::Map<const Eigen::Vector3d> p_WB(d->xpos + 3 * s.body_id);
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WB(d->xmat + 9 * s.body_id);
+  return p_WB + R_WB * s.p_BP;
+}
+
 struct Humanoid {
   std::string mjcf;                  // the generated MJCF document
   motion::Skeleton skeleton;         // the skeleton it was built from (SI)

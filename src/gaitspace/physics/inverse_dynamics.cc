@@ -81,9 +81,7 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
     // Contact candidates and their pyramid columns on the root rows.
     jac_of.clear();
     for (const SolePoint* s : points) {
-      const Eigen::Map<const Eigen::Vector3d> xb(d->xpos + 3 * s->body_id);
-      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * s->body_id);
-      Eigen::Vector3d p = xb + R * s->p_BP;
+      Eigen::Vector3d p = SolePointInWorld(d.get(), *s);
       if (p.z() - humanoid.floor_height_m > options.contact_band_m) continue;
       mj_jac(mi.get(), d.get(), jacp.data(), nullptr, p.data(), s->body_id);
       const Eigen::Vector3d v = jacp * reference.qvel.col(t);

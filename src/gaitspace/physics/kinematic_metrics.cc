@@ -22,9 +22,7 @@ void SolePointPositions(const Humanoid& humanoid, const mjModel* m, mjData* d, c
   long k = 0;
   for (const std::vector<SolePoint>& sole : humanoid.soles) {
     for (const SolePoint& s : sole) {
-      const Eigen::Map<const Eigen::Vector3d> x(d->xpos + 3 * s.body_id);
-      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * s.body_id);
-      p_W->col(k++) = x + R * s.p_BP;
+      p_W->col(k++) = SolePointInWorld(d, s);
     }
   }
 }
