@@ -6,6 +6,7 @@ find_package(tomlplusplus REQUIRED)
 add_library(gaitspace_physics
   body_topology.cc
   check.cc
+  contact_cleanup.cc
   foot_fit.cc
   humanoid.cc
   inverse_dynamics.cc
