@@ -1,8 +1,8 @@
 // contact_cleanup.h: invalid options and inputs first; then properties on the shared clips: a
-// real clip's reference is changed only a little and stays plausible, feet made to slide (the
-// root's travel scaled; a fitted gait model) skate less and need less unexplained root force
-// after the clean-up, only the legs move, the cleaned qvel matches the cleaned qpos, and the
-// result is deterministic. A fixture fails on any MuJoCo warning.
+// real clip's reference is changed only a little and stays plausible, a fitted gait model's
+// sliding feet skate less and need less unexplained root force after the clean-up, plants the
+// legs cannot reach (the root's travel scaled) are a reported failure, only the legs move, the
+// cleaned qvel matches the cleaned qpos, and the result is deterministic. A fixture fails on any MuJoCo warning.
 #include "gaitspace/physics/contact_cleanup.h"
 
 #include <cmath>
@@ -165,6 +165,7 @@ TEST(ContactCleanupOptions, RejectsEveryInvalidField) {
   bad([](ContactCleanupOptions& o) { o.ik_damping = 0; }, "ik_damping");
   bad([](ContactCleanupOptions& o) { o.ik_position_tolerance_m = 0; }, "ik_position_tolerance_m");
   bad([](ContactCleanupOptions& o) { o.ik_orientation_tolerance_deg = 90; }, "ik_orientation_tolerance_deg");
+  bad([](ContactCleanupOptions& o) { o.max_unheld_m = -0.01; }, "max_unheld_m");
 }
 
 TEST_F(ContactCleanupTest, RejectsInvalidOptionsAndInputsFirst) {
@@ -207,8 +208,12 @@ TEST_F(ContactCleanupTest, RealClipChangesLittleAndStaysPlausible) {
     EXPECT_GE(s.stance_phases[0], 2) << stem;
     EXPECT_GE(s.stance_phases[1], 2) << stem;
     EXPECT_TRUE(s.ik_converged) << stem << ": " << s.BriefReport();
-    EXPECT_LT(s.max_correction_m, 0.06) << stem;  // a few cm: heel strike to flat foot
-    EXPECT_LT(after.skate, before.skate + 0.05) << stem;
+    // Measured on the 28 clips (10 strides): corrections <= 3.7 cm, residual mean change -0.013
+    // to +0.020 bw (median +0.002), p95 -0.036 to +0.020: a real walk's feet already stand still.
+    EXPECT_LT(s.max_correction_m, 0.05) << stem;
+    EXPECT_LT(after.skate, before.skate + 0.02) << stem;
+    EXPECT_LT(after.residual_mean, before.residual_mean + 0.03) << stem;
+    EXPECT_LT(after.residual_p95, before.residual_p95 + 0.03) << stem;
     EXPECT_LT(after.residual_mean, 0.1) << stem;  // the calibrated threshold
     EXPECT_LT(after.residual_p95, 0.3) << stem;
     ExpectOnlyLegsMoved(c.humanoid, c.reference, out);
@@ -216,32 +221,44 @@ TEST_F(ContactCleanupTest, RealClipChangesLittleAndStaysPlausible) {
   }
 }
 
-// The root's travel scaled 1.1x: the stance feet slide forward. After the clean-up they
-// should skate less and need less unexplained root force.
-// DISABLED: known defect (measured: skate 0.215 -> 0.175 m/m, but residual mean 0.022 -> 1.83
-// bw): with the root held the goals of 644 (frame, foot) pairs are beyond the leg's reach, the
-// unconverged per-frame IK jumps between frames and the second differences explode.
-TEST_F(ContactCleanupTest, DISABLED_SlidingFeetOfAScaledTravelAreFixed) {
+// The root's travel scaled: the stance feet slide forward, and holding them with the root
+// where it is needs longer legs. Within max_unheld_m (1.1x) the reach limit gives up a little
+// of the hold, smoothly and reported, and the result is judged, not garbage (the old per-frame
+// IK jumped: residual 0.02 -> 1.83 bw); beyond it (1.3x) the clean-up is a reported failure.
+Reference ScaledTravel(const Reference& r, double scale) {
+  Reference slid = r;
+  const double x0 = slid.qpos(0, 0), y0 = slid.qpos(1, 0);
+  slid.qpos.row(0) = ((slid.qpos.row(0).array() - x0) * scale + x0).matrix();
+  slid.qpos.row(1) = ((slid.qpos.row(1).array() - y0) * scale + y0).matrix();
+  slid.qvel.topRows(2) *= scale;
+  slid.qacc.topRows(2) *= scale;
+  slid.speed_mps *= scale;
+  return slid;
+}
+
+TEST_F(ContactCleanupTest, PlantsOfAScaledTravelAreHeldWithinReachElseAReportedFailure) {
   const ClipCase& c = Clip("walk_normal_002");
   const mjModel* m = c.model.get();
-  Reference slid = c.reference;
-  const double x0 = slid.qpos(0, 0), y0 = slid.qpos(1, 0);
-  constexpr double kScale = 1.1;
-  slid.qpos.row(0) = ((slid.qpos.row(0).array() - x0) * kScale + x0).matrix();
-  slid.qpos.row(1) = ((slid.qpos.row(1).array() - y0) * kScale + y0).matrix();
-  slid.qvel.topRows(2) *= kScale;
-  slid.qacc.topRows(2) *= kScale;
-  slid.speed_mps *= kScale;
+  const Reference slid = ScaledTravel(c.reference, 1.1);
   ContactCleanupSummary s;
   const Reference out = CleanOrDie(c.humanoid, m, slid, &s);
   const Judged before = Judge(c.humanoid, m, slid), after = Judge(c.humanoid, m, out);
-  std::printf("[ travel   ] x%.2f: %s\n  skate %.3f -> %.3f m/m, residual mean %.4f -> %.4f, p95 %.4f -> %.4f bw\n",
-              kScale, s.BriefReport().c_str(), before.skate, after.skate, before.residual_mean, after.residual_mean,
+  std::printf("[ travel   ] x1.1: %s\n  skate %.3f -> %.3f m/m, residual mean %.4f -> %.4f, p95 %.4f -> %.4f bw\n",
+              s.BriefReport().c_str(), before.skate, after.skate, before.residual_mean, after.residual_mean,
               before.residual_p95, after.residual_p95);
-  EXPECT_LT(after.skate, 0.5 * before.skate);
-  EXPECT_LT(after.residual_mean, 0.5 * before.residual_mean);
+  EXPECT_GT(s.reach_limited_frames, 0);
+  EXPECT_LE(s.max_reach_shortfall_m, ContactCleanupOptions().max_unheld_m);
+  EXPECT_LT(after.skate, before.skate);
+  EXPECT_LT(after.residual_mean, before.residual_mean + 0.05);
   ExpectOnlyLegsMoved(c.humanoid, slid, out);
   EXPECT_LT(VelocityInconsistency(m, out), 1e-3);
+
+  ContactCleanupSummary s_far;
+  Expected<Reference> far = CleanFootContacts(c.humanoid, m, ScaledTravel(c.reference, 1.3), {}, &s_far);
+  std::printf("[ travel   ] x1.3: %s\n", s_far.BriefReport().c_str());
+  ASSERT_FALSE(far.ok());
+  EXPECT_NE(far.error().find("reach"), std::string::npos) << far.error();
+  EXPECT_GT(s_far.max_reach_shortfall_m, ContactCleanupOptions().max_unheld_m);
 }
 
 // A fitted gait model (normal's four takes, the paper's form) slides its stance feet
@@ -278,8 +295,10 @@ TEST_F(ContactCleanupTest, FittedGaitSkatesLessAndNeedsLessResidualDeterministic
               s.BriefReport().c_str(), before.skate, after.skate, before.residual_mean, after.residual_mean,
               before.residual_p95, after.residual_p95);
   EXPECT_GE(s.stance_phases[0] + s.stance_phases[1], 4);
-  EXPECT_LT(after.skate, before.skate);
-  EXPECT_LT(after.residual_mean, before.residual_mean);
+  // Measured (3 strides): skate 0.458 -> 0.372 m/m, residual mean 0.835 -> 0.346 bw (p95 stays
+  // ~1.0: about a third of the frames still have no static sole point, see the report).
+  EXPECT_LT(after.skate, 0.9 * before.skate);
+  EXPECT_LT(after.residual_mean, 0.6 * before.residual_mean);
   ExpectOnlyLegsMoved(*h, *r, out);
   EXPECT_LT(VelocityInconsistency(m->get(), out), 1e-3);
   ContactCleanupSummary s2;

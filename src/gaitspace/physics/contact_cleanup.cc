@@ -20,8 +20,8 @@ constexpr double kRotationScale_m = 0.1;  // m/rad: weight of the rotation error
 constexpr double kMaxStep_m = 0.02;       // IK error clamp per iteration
 constexpr double kMaxStep_rad = 0.1;
 constexpr double kContactSoftness_m = 0.005;  // soft-min length of the contact point's height
-constexpr double kSolveTolerance = 1e-9;  // m and rad
-constexpr bool kHoldContact = true;
+constexpr double kReachMargin_m = 0.01;  // a corrected leg stays this much short of straight
+constexpr double kSolveTolerance = 1e-11;  // rad: IK step norm at convergence
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 using RowJac = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
@@ -48,17 +48,11 @@ struct Foot {
   std::vector<int> leg_dofs;     // hip .. ankle dofs (the IK's columns)
   std::vector<int> leg_joints;   // skeleton joints of those dofs
   int toe_joint = -1;            // skeleton joint, -1 if none or not simulated
-  std::vector<int> all_dofs;     // leg + toe dofs (rows whose qvel/qacc are recomputed)
-  std::vector<bool> qpos_mask;   // (nq): qpos of this leg's joints (leg + toe)
+  int hip_body = -1;             // MuJoCo body of the chain's top joint
+  double length_m = 0;           // hip to ankle, straight
+  std::vector<bool> qpos_mask;   // (nq): qpos of the IK's joints (hip .. ankle)
 };
 
-struct Phase {
-  int first = 0, last = 0;  // frames, inclusive
-  Eigen::Vector3d p_target = Eigen::Vector3d::Zero();
-  Eigen::Quaterniond R_target = Eigen::Quaterniond::Identity();
-  Eigen::VectorXd toe_qpos;  // the toe joint's qpos at the middle frame
-  std::vector<Eigen::Vector2d> offset;  // (last - first + 1): horizontal correction per frame
-};
 
 void AppendJointDofs(const HumanoidJoint& hj, std::vector<int>* dofs) {
   for (int k = 0; k < hj.num_dofs; ++k) dofs->push_back(hj.dof_address + k);
@@ -116,6 +110,7 @@ bool ContactCleanupOptions::IsValid(std::string* error) const {
   if (!(ik_position_tolerance_m > 0 && ik_position_tolerance_m <= 0.1)) {
     return fail("ik_position_tolerance_m must be in (0, 0.1]");
   }
+  if (!(max_unheld_m >= 0 && max_unheld_m <= 0.5)) return fail("max_unheld_m must be in [0, 0.5]");
   if (!(ik_orientation_tolerance_deg > 0 && ik_orientation_tolerance_deg <= 45)) {
     return fail("ik_orientation_tolerance_deg must be in (0, 45]");
   }
@@ -126,10 +121,10 @@ std::string ContactCleanupSummary::BriefReport() const {
   char buf[512];
   std::snprintf(buf, sizeof(buf),
                 "stance phases L %d R %d, %d frames corrected, correction max %.4f m mean %.4f m, joint change max "
-                "%.2f deg, IK %s (%d unconverged, worst %.4f m %.2f deg)",
+                "%.2f deg, IK %s (%d unconverged, worst %.4f m %.2f deg), reach-limited %d (worst %.4f m short)",
                 stance_phases[0], stance_phases[1], corrected_frames, max_correction_m, mean_correction_m,
                 max_joint_change_deg, ik_converged ? "converged" : "NOT converged", ik_unconverged_frames,
-                max_ik_position_error_m, max_ik_orientation_error_deg);
+                max_ik_position_error_m, max_ik_orientation_error_deg, reach_limited_frames, max_reach_shortfall_m);
   return buf;
 }
 
@@ -174,12 +169,13 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
       MarkQpos(hj, &f.qpos_mask);
     }
     if (f.leg_dofs.size() < 6) return Error{"a leg has fewer than 6 dofs to place its foot"};
-    f.all_dofs = f.leg_dofs;
+    // The hip (top of the chain) and the leg's length when straight: its bones below the hip.
+    f.hip_body = humanoid.joints[static_cast<size_t>(f.leg_joints.back())].body_id;
+    for (size_t i = 0; i + 1 < f.leg_joints.size(); ++i) {
+      f.length_m += humanoid.joints[static_cast<size_t>(f.leg_joints[i])].translation.norm();
+    }
     if (chain.toe >= 0 && HasDofs(humanoid.joints[static_cast<size_t>(chain.toe)])) {
       f.toe_joint = chain.toe;
-      const HumanoidJoint& toe = humanoid.joints[static_cast<size_t>(chain.toe)];
-      AppendJointDofs(toe, &f.all_dofs);
-      MarkQpos(toe, &f.qpos_mask);
     }
   }
 
@@ -187,17 +183,16 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
   if (!d) return Error{"cannot allocate MuJoCo data"};
 
   // 1. Per frame: the input foot poses, lowest sole point and sole centroid per foot.
-  std::array<std::vector<Eigen::Vector3d>, 2> p_in, centroid;
+  std::array<std::vector<Eigen::Vector3d>, 2> p_in, centroid, hip;
   std::array<std::vector<Eigen::Quaterniond>, 2> R_in;
   std::array<std::vector<double>, 2> z_low;
-  std::array<std::vector<Eigen::Vector2d>, 2> slip;  // contact velocity (horizontal), m/s
   std::vector<Eigen::Matrix3Xd> sole_at(static_cast<size_t>(n));
   for (int s = 0; s < 2; ++s) {
     p_in[static_cast<size_t>(s)].resize(static_cast<size_t>(n));
+    hip[static_cast<size_t>(s)].resize(static_cast<size_t>(n));
     centroid[static_cast<size_t>(s)].resize(static_cast<size_t>(n));
     R_in[static_cast<size_t>(s)].resize(static_cast<size_t>(n));
     z_low[static_cast<size_t>(s)].resize(static_cast<size_t>(n));
-    slip[static_cast<size_t>(s)].resize(static_cast<size_t>(n));
   }
   auto sole_world = [&](const SolePoint& sp) {
     return Eigen::Vector3d(BodyPosition(d.get(), sp.body_id) + BodyRotation(d.get(), sp.body_id) * sp.p_BP);
@@ -207,6 +202,7 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
     mj_kinematics(m, d.get());
     for (size_t s = 0; s < 2; ++s) {
       p_in[s][static_cast<size_t>(t)] = BodyPosition(d.get(), feet[s].body);
+      hip[s][static_cast<size_t>(t)] = BodyPosition(d.get(), feet[s].hip_body);
       R_in[s][static_cast<size_t>(t)] = Eigen::Quaterniond(BodyRotation(d.get(), feet[s].body));
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       double low = std::numeric_limits<double>::infinity();
@@ -223,29 +219,27 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
     }
   }
 
-  // The contact's horizontal velocity: sole point velocities weighted by how low each is.
+  // The foot's turn about the vertical from frame t to t + 1: the vertical component of the
+  // rotation vector of R_{t+1} R_t^T (its yaw rate; pitch about a horizontal axis, the roll from
+  // heel to toe, does not count).
+  std::array<std::vector<double>, 2> yaw_step;
   for (size_t s = 0; s < 2; ++s) {
-    const Eigen::Index c0 = s == 0 ? 0 : static_cast<Eigen::Index>(humanoid.soles[0].size());
-    const Eigen::Index nc = static_cast<Eigen::Index>(humanoid.soles[s].size());
-    for (int t = 0; t < n; ++t) {
-      const int a = std::max(0, t - 1), b = std::min(n - 1, t + 1);
-      const Eigen::Matrix3Xd& P = sole_at[static_cast<size_t>(t)];
-      const double z_min = P.row(2).segment(c0, nc).minCoeff();
-      Eigen::Vector2d v = Eigen::Vector2d::Zero();
-      double total = 0;
-      for (Eigen::Index k = c0; k < c0 + nc; ++k) {
-        const double wk = std::exp(-(P(2, k) - z_min) / kContactSoftness_m);
-        v += wk * (sole_at[static_cast<size_t>(b)].col(k) - sole_at[static_cast<size_t>(a)].col(k)).head<2>() / ((b - a) * dt);
-        total += wk;
-      }
-      slip[s][static_cast<size_t>(t)] = v / total;
+    yaw_step[s].assign(static_cast<size_t>(n), 0.0);
+    for (int t = 0; t + 1 < n; ++t) {
+      const Eigen::Matrix3d dR = R_in[s][static_cast<size_t>(t + 1)].toRotationMatrix() *
+                                 R_in[s][static_cast<size_t>(t)].toRotationMatrix().transpose();
+      yaw_step[s][static_cast<size_t>(t)] = RotationVector(dR).z();
     }
   }
 
-  // 2. Stance phases and their targets.
+  // 2. Stance phases, per foot.
   const int min_gap = static_cast<int>(std::lround(options.min_gap_s / dt));
   const int min_len = std::max(1, static_cast<int>(std::lround(options.min_stance_s / dt)));
-  std::array<std::vector<Phase>, 2> phases;
+  const int ramp = std::max(1, static_cast<int>(std::lround(options.blend_s / dt)));
+  std::array<std::vector<std::pair<int, int>>, 2> phases;
+  // hold[s][t]: how much of foot s's contact slip is removed at frame t (1 in the core of a
+  // stance phase, smoothly 0 at its first and last frames).
+  std::array<std::vector<double>, 2> hold;
   for (size_t s = 0; s < 2; ++s) {
     std::vector<bool> on(static_cast<size_t>(n), false);
     bool in_phase = false;
@@ -258,116 +252,149 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
       in_phase = z <= k * options.contact_height_m && v <= k * options.contact_speed_mps;
       on[static_cast<size_t>(t)] = in_phase;
     }
-    for (const auto& [first, last] : Runs(on, min_gap, min_len)) {
-      Phase ph;
-      ph.first = first;
-      ph.last = last;
-      const int mid = (first + last) / 2;
-      mju_copy(d->qpos, in.qpos.col(mid).data(), nq);
-      mj_kinematics(m, d.get());
-      const Eigen::Vector3d p_mid = BodyPosition(d.get(), feet[s].body);
-      const Eigen::Matrix3d R_mid = BodyRotation(d.get(), feet[s].body);
-      std::vector<Eigen::Vector3d> p_F;  // sole points in the foot frame at the middle frame
-      for (const SolePoint& sp : humanoid.soles[s]) p_F.push_back(R_mid.transpose() * (sole_world(sp) - p_mid));
-      // The foot box's sole normal (first four points), pointing from the sole to the foot.
-      Eigen::Vector3d n_F = (p_F[1] - p_F[0]).cross(p_F[2] - p_F[0]);
-      if (n_F.norm() < 1e-12) n_F = (p_F[1] - p_F[0]).cross(p_F[3] - p_F[0]);
-      n_F.normalize();
-      if (n_F.dot(-p_F[0]) < 0) n_F = -n_F;
-      const Eigen::Matrix3d R_level =
-          Eigen::Quaterniond::FromTwoVectors(R_mid * n_F, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      const Eigen::Matrix3d R_target = R_level * R_mid;
-      double low = std::numeric_limits<double>::infinity();
-      for (const Eigen::Vector3d& q : p_F) low = std::min(low, p_mid.z() + (R_target * q).z() - floor_z);
-      ph.p_target = p_mid - low * Eigen::Vector3d::UnitZ();
-      ph.R_target = Eigen::Quaterniond(R_target);
-      if (feet[s].toe_joint >= 0) {
-        const HumanoidJoint& toe = humanoid.joints[static_cast<size_t>(feet[s].toe_joint)];
-        const int tq = toe.kind == JointKind::kBall ? 4 : toe.num_dofs;
-        ph.toe_qpos = in.qpos.col(mid).segment(toe.qpos_address, tq);
+    phases[s] = Runs(on, min_gap, min_len);
+    hold[s].assign(static_cast<size_t>(n), 0.0);
+    for (const auto& [first, last] : phases[s]) {
+      const double r = std::min<double>(ramp, 0.5 * (last - first));
+      for (int t = first; t <= last; ++t) {
+        hold[s][static_cast<size_t>(t)] = r <= 0 ? 0.0 : SmootherStep((t - first) / r) * SmootherStep((last - t) / r);
       }
-      ph.offset.assign(static_cast<size_t>(last - first + 1), Eigen::Vector2d::Zero());
-      for (int t = mid + 1; t <= last; ++t) {
-        ph.offset[static_cast<size_t>(t - first)] = ph.offset[static_cast<size_t>(t - 1 - first)] -
-            0.5 * dt * (slip[s][static_cast<size_t>(t - 1)] + slip[s][static_cast<size_t>(t)]);
-      }
-      for (int t = mid - 1; t >= first; --t) {
-        ph.offset[static_cast<size_t>(t - first)] = ph.offset[static_cast<size_t>(t + 1 - first)] +
-            0.5 * dt * (slip[s][static_cast<size_t>(t + 1)] + slip[s][static_cast<size_t>(t)]);
-      }
-      phases[s].push_back(std::move(ph));
     }
   }
 
-  // 3. Blend weights: per foot and frame the winning phase and its weight.
-  const int ramp = static_cast<int>(std::lround(options.blend_s / dt));
-  std::array<std::vector<double>, 2> weight;
-  std::array<std::vector<int>, 2> phase_of;
+  // 3. Per foot and frame the correction: a yaw psi about the vertical through the foot body's
+  // origin and a horizontal translation tau, both integrated so that, where hold = 1, the
+  // foot's yaw and its contact point (the height-weighted sole point) stay still; anchored at 0
+  // in the middle of each phase; between phases (swing) interpolated by the quintic from one
+  // phase's end value to the next one's start value; held before the first and after the last.
+  std::array<std::vector<Eigen::Vector2d>, 2> tau;
+  std::array<std::vector<double>, 2> psi, lift;
   for (size_t s = 0; s < 2; ++s) {
-    weight[s].assign(static_cast<size_t>(n), 0.0);
-    phase_of[s].assign(static_cast<size_t>(n), -1);
-    for (size_t p = 0; p < phases[s].size(); ++p) {
-      const Phase& ph = phases[s][p];
-      for (int t = std::max(0, ph.first - ramp); t <= std::min(n - 1, ph.last + ramp); ++t) {
-        double w = 1.0;
-        if (t < ph.first) w = SmootherStep(1.0 - static_cast<double>(ph.first - t) / (ramp + 1));
-        if (t > ph.last) w = SmootherStep(1.0 - static_cast<double>(t - ph.last) / (ramp + 1));
-        if (w > weight[s][static_cast<size_t>(t)]) {
-          weight[s][static_cast<size_t>(t)] = w;
-          phase_of[s][static_cast<size_t>(t)] = static_cast<int>(p);
+    tau[s].assign(static_cast<size_t>(n), Eigen::Vector2d::Zero());
+    psi[s].assign(static_cast<size_t>(n), 0.0);
+    const Eigen::Index c0 = s == 0 ? 0 : static_cast<Eigen::Index>(humanoid.soles[0].size());
+    const Eigen::Index nc = static_cast<Eigen::Index>(humanoid.soles[s].size());
+    // Normalised contact weights of the foot's sole points at frame t.
+    auto weights = [&](int t) {
+      const Eigen::Matrix3Xd& P = sole_at[static_cast<size_t>(t)];
+      const double z_min = P.row(2).segment(c0, nc).minCoeff();
+      Eigen::VectorXd w(nc);
+      for (Eigen::Index k = 0; k < nc; ++k) w[k] = std::exp(-(P(2, c0 + k) - z_min) / kContactSoftness_m);
+      return Eigen::VectorXd(w / w.sum());
+    };
+    // The contact point of the yaw-corrected foot (horizontal), with weights w.
+    auto contact = [&](int t, double yaw, const Eigen::VectorXd& w) {
+      const Eigen::Vector2d p = p_in[s][static_cast<size_t>(t)].head<2>();
+      const Eigen::Rotation2Dd Rz(yaw);
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (Eigen::Index k = 0; k < nc; ++k) c += w[k] * (p + Rz * (sole_at[static_cast<size_t>(t)].col(c0 + k).head<2>() - p));
+      return c;
+    };
+    auto step = [&](int from, int to) {  // one trapezoidal step of the integration, from -> to
+      const double sb = 0.5 * (hold[s][static_cast<size_t>(from)] + hold[s][static_cast<size_t>(to)]);
+      const double dh = to > from ? yaw_step[s][static_cast<size_t>(from)] : -yaw_step[s][static_cast<size_t>(to)];
+      psi[s][static_cast<size_t>(to)] = psi[s][static_cast<size_t>(from)] - sb * dh;
+      const Eigen::VectorXd w = 0.5 * (weights(from) + weights(to));
+      const Eigen::Vector2d moved = contact(to, psi[s][static_cast<size_t>(to)], w) - contact(from, psi[s][static_cast<size_t>(from)], w);
+      tau[s][static_cast<size_t>(to)] = tau[s][static_cast<size_t>(from)] - sb * moved;
+    };
+    const auto& ph = phases[s];
+    for (const auto& [first, last] : ph) {
+      const int mid = (first + last) / 2;
+      for (int t = mid; t < last; ++t) step(t, t + 1);
+      for (int t = mid; t > first; --t) step(t, t - 1);
+    }
+    // Height: where h = 1 the contact point is on the floor (a planted foot neither hovers nor
+    // sinks); h blends it in and out, so lift is 0 at the phase edges and in the swing.
+    lift[s].assign(static_cast<size_t>(n), 0.0);
+    for (int t = 0; t < n; ++t) {
+      const double h = hold[s][static_cast<size_t>(t)];
+      if (h <= 0) continue;
+      const Eigen::VectorXd w = weights(t);
+      const double z_c = sole_at[static_cast<size_t>(t)].row(2).segment(c0, nc).dot(w) - floor_z;
+      lift[s][static_cast<size_t>(t)] = -h * z_c;
+    }
+    for (size_t p = 0; p < ph.size(); ++p) {
+      if (p == 0) {
+        for (int t = 0; t < ph[p].first; ++t) {
+          tau[s][static_cast<size_t>(t)] = tau[s][static_cast<size_t>(ph[p].first)];
+          psi[s][static_cast<size_t>(t)] = psi[s][static_cast<size_t>(ph[p].first)];
         }
       }
+      const int a = ph[p].second, b = p + 1 < ph.size() ? ph[p + 1].first : n;
+      for (int t = a + 1; t < b; ++t) {
+        const double u = b < n ? SmootherStep(static_cast<double>(t - a) / (b - a)) : 0.0;
+        const size_t to = static_cast<size_t>(b < n ? b : a);
+        tau[s][static_cast<size_t>(t)] = tau[s][static_cast<size_t>(a)] + u * (tau[s][to] - tau[s][static_cast<size_t>(a)]);
+        psi[s][static_cast<size_t>(t)] = psi[s][static_cast<size_t>(a)] + u * (psi[s][to] - psi[s][static_cast<size_t>(a)]);
+      }
     }
   }
 
-  // 4. IK per frame and foot.
+  // 4. IK per frame and foot, warm-started from the previous frame's solution moved by the
+  // input's own change of the leg; Gauss-Newton on |e|^2 + mu |q - q_in|^2 to kSolveTolerance.
   Reference out = in;
   ContactCleanupSummary sum;
   sum.stance_phases[0] = static_cast<int>(phases[0].size());
   sum.stance_phases[1] = static_cast<int>(phases[1].size());
   const double pos_tol = options.ik_position_tolerance_m;
   const double rot_tol = options.ik_orientation_tolerance_deg / kRadToDeg;
-  const double lambda2 = options.ik_damping * options.ik_damping;
   RowJac jacp(3, nv), jacr(3, nv);
-  Eigen::VectorXd q(nq), q_before(nq), q_toe(nq), v(nv), step(nv);
+  Eigen::VectorXd q(nq), q_before(nq), v(nv), stepv(nv), q_prev_out(nq);
   double correction_sum = 0;
   long correction_n = 0;
+  int first_failure = -1;
+  std::array<bool, 2> changed_any = {false, false};
   for (int t = 0; t < n; ++t) {
     bool any = false;
     q = in.qpos.col(t);
     for (size_t s = 0; s < 2; ++s) {
-      const double w = weight[s][static_cast<size_t>(t)];
-      if (w <= 0) continue;
+      const Eigen::Vector2d& c_t = tau[s][static_cast<size_t>(t)];
+      const double yaw = psi[s][static_cast<size_t>(t)];
+      const double dz = lift[s][static_cast<size_t>(t)];
+      if (c_t.squaredNorm() == 0 && yaw == 0 && dz == 0) continue;
       any = true;
+      changed_any[s] = true;
       const Foot& f = feet[s];
-      const Phase& ph = phases[s][static_cast<size_t>(phase_of[s][static_cast<size_t>(t)])];
-      Eigen::Vector3d p_goal, R_dummy;
-      Eigen::Matrix3d R_goal;
-      if (kHoldContact) {
-        const int te = std::clamp(t, ph.first, ph.last);
-        p_goal = p_in[s][static_cast<size_t>(t)];
-        p_goal.head<2>() += w * ph.offset[static_cast<size_t>(te - ph.first)];
-        R_goal = R_in[s][static_cast<size_t>(t)].toRotationMatrix();
-      } else {
-        p_goal = p_in[s][static_cast<size_t>(t)] + w * (ph.p_target - p_in[s][static_cast<size_t>(t)]);
-        R_goal = R_in[s][static_cast<size_t>(t)].slerp(w, ph.R_target).toRotationMatrix();
+      Eigen::Vector3d p_goal = p_in[s][static_cast<size_t>(t)] + Eigen::Vector3d(c_t.x(), c_t.y(), dz);
+      // The reach limit: the correction may lengthen the leg (hip to ankle) only up to
+      // kReachMargin_m short of straight, softly (tanh), so the IK never has to pass the
+      // stretched knee's singularity; what it cannot hold is reported.
+      {
+        const Eigen::Vector3d h = hip[s][static_cast<size_t>(t)];
+        const double l_in = (p_in[s][static_cast<size_t>(t)] - h).norm();
+        const double l_goal = (p_goal - h).norm();
+        if (l_goal > l_in) {
+          const double room = std::max(0.0, f.length_m - kReachMargin_m - l_in);
+          const double l_new = l_in + (room > 0 ? room * std::tanh((l_goal - l_in) / room) : 0.0);
+          const Eigen::Vector3d limited = h + (p_goal - h) * (l_new / l_goal);
+          const double given_up = (limited - p_goal).norm();
+          if (given_up > pos_tol) {
+            ++sum.reach_limited_frames;
+            if (first_failure < 0) first_failure = t;
+          }
+          sum.max_reach_shortfall_m = std::max(sum.max_reach_shortfall_m, given_up);
+          p_goal = limited;
+        }
       }
-      // The toe: w of the way from its input angle to its middle-frame angle.
-      if (!kHoldContact && f.toe_joint >= 0) {
-        const HumanoidJoint& toe = humanoid.joints[static_cast<size_t>(f.toe_joint)];
-        q_toe = q;
-        q_toe.segment(toe.qpos_address, ph.toe_qpos.size()) = ph.toe_qpos;
-        mj_differentiatePos(m, v.data(), 1.0, q.data(), q_toe.data());
-        step.setZero();
-        for (int k = 0; k < toe.num_dofs; ++k) step[toe.dof_address + k] = w * v[toe.dof_address + k];
-        q_before = q;
-        mj_integratePos(m, q.data(), step.data(), 1.0);
-        for (int i = 0; i < toe.qpos_address; ++i) q[i] = q_before[i];
-        for (int i = toe.qpos_address + static_cast<int>(ph.toe_qpos.size()); i < nq; ++i) q[i] = q_before[i];
+      const Eigen::Matrix3d R_goal =
+          Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_in[s][static_cast<size_t>(t)].toRotationMatrix();
+      // Warm start: this leg as solved at t - 1, moved by the input's change from t - 1 to t.
+      if (t > 0) {
+        mj_differentiatePos(m, v.data(), 1.0, in.qpos.col(t - 1).data(), in.qpos.col(t).data());
+        q_before = out.qpos.col(t - 1);
+        stepv.setZero();
+        for (int i : f.leg_dofs) stepv[i] = v[i];
+        mj_integratePos(m, q_before.data(), stepv.data(), 1.0);
+        for (int i = 0; i < nq; ++i) {
+          if (f.qpos_mask[static_cast<size_t>(i)]) q[i] = q_before[i];
+        }
       }
       const int k = static_cast<int>(f.leg_dofs.size());
       Eigen::MatrixXd J(6, k);
       Eigen::Matrix<double, 6, 1> e;
+      Eigen::VectorXd d0(k);
+      const double mu = options.ik_damping * options.ik_damping;
       double pos_err = 0, rot_err = 0;
       for (int it = 0;; ++it) {
         mju_copy(d->qpos, q.data(), nq);
@@ -376,31 +403,39 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
         const Eigen::Vector3d e_r = RotationVector(R_goal * BodyRotation(d.get(), f.body).transpose());
         pos_err = e_p.norm();
         rot_err = e_r.norm();
-        // Converge far below the tolerances: qacc is a second difference over 1 ms, so 1e-4 m of
-        // IK noise would be 100 m/s^2.
-        if ((pos_err <= kSolveTolerance && rot_err <= kSolveTolerance) || it == options.ik_iterations) break;
+        if (it == options.ik_iterations) break;
         mj_comPos(m, d.get());
         mj_jacBody(m, d.get(), jacp.data(), jacr.data(), f.body);
         for (int c = 0; c < k; ++c) {
           J.block<3, 1>(0, c) = jacp.col(f.leg_dofs[static_cast<size_t>(c)]);
           J.block<3, 1>(3, c) = kRotationScale_m * jacr.col(f.leg_dofs[static_cast<size_t>(c)]);
         }
-        // Clamped steps (Buss & Kim 2005): DLS with a large error takes |e| / 2 lambda steps.
+        // Clamped errors (Buss & Kim 2005) for the first, large steps.
         e.head<3>() = e_p.norm() > kMaxStep_m ? Eigen::Vector3d(e_p * (kMaxStep_m / e_p.norm())) : e_p;
         e.tail<3>() = kRotationScale_m * (e_r.norm() > kMaxStep_rad ? Eigen::Vector3d(e_r * (kMaxStep_rad / e_r.norm())) : e_r);
-        const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity();
-        const Eigen::VectorXd dq = J.transpose() * A.ldlt().solve(e);
-        step.setZero();
-        for (int c = 0; c < k; ++c) step[f.leg_dofs[static_cast<size_t>(c)]] = dq[c];
+        // d0: from the current leg pose to the input's, in the joints' tangent spaces.
+        mj_differentiatePos(m, v.data(), 1.0, q.data(), in.qpos.col(t).data());
+        for (int c = 0; c < k; ++c) d0[c] = v[f.leg_dofs[static_cast<size_t>(c)]];
+        // Gauss-Newton step of min |e|^2 + mu |q - q_in|^2: a strictly convex problem near the
+        // solution, so the solution is a smooth function of the goal and of the input pose even
+        // where the stretched leg is nearly singular (there it gives up a little of the goal
+        // instead of swinging the knee), and does not depend on the warm start.
+        const Eigen::MatrixXd H = J.transpose() * J + mu * Eigen::MatrixXd::Identity(k, k);
+        const Eigen::VectorXd dq = H.ldlt().solve(J.transpose() * e + mu * d0);
+        stepv.setZero();
+        for (int c = 0; c < k; ++c) stepv[f.leg_dofs[static_cast<size_t>(c)]] = dq[c];
         q_before = q;
-        mj_integratePos(m, q.data(), step.data(), 1.0);
+        mj_integratePos(m, q.data(), stepv.data(), 1.0);
         for (int i = 0; i < nq; ++i) {
           if (!f.qpos_mask[static_cast<size_t>(i)]) q[i] = q_before[i];
         }
+        // qacc is a second difference over dt: converge far below what it would amplify.
+        if (dq.norm() <= kSolveTolerance) break;
       }
       if (pos_err > pos_tol || rot_err > rot_tol) {
         sum.ik_converged = false;
         ++sum.ik_unconverged_frames;
+        if (first_failure < 0) first_failure = t;
       }
       sum.max_ik_position_error_m = std::max(sum.max_ik_position_error_m, pos_err);
       sum.max_ik_orientation_error_deg = std::max(sum.max_ik_orientation_error_deg, rot_err * kRadToDeg);
@@ -409,10 +444,10 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
       correction_sum += c;
       ++correction_n;
     }
-    if (!any) continue;
     if (!q.allFinite()) return Error{"the clean-up is not finite at t = " + std::to_string(t * dt) + " s"};
-    ++sum.corrected_frames;
     out.qpos.col(t) = q;
+    if (!any) continue;
+    ++sum.corrected_frames;
     // How far each leg joint turned.
     for (const Foot& f : feet) {
       std::vector<int> joints = f.leg_joints;
@@ -436,37 +471,44 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
     }
   }
   sum.mean_correction_m = correction_n > 0 ? correction_sum / static_cast<double>(correction_n) : 0.0;
+  if (summary) *summary = sum;
+  if (!sum.ik_converged || sum.max_reach_shortfall_m > options.max_unheld_m) {
+    char buf[320];
+    std::snprintf(buf, sizeof(buf),
+                  "the planted feet are beyond the legs' reach with the root held: the foot cannot be held within "
+                  "%.3f m (worst %.4f m short, %d (frame, foot) pairs more than %.3f m short, first at t = %.3f s; "
+                  "IK %d unconverged)",
+                  options.max_unheld_m, sum.max_reach_shortfall_m, sum.reach_limited_frames, pos_tol,
+                  first_failure * dt, sum.ik_unconverged_frames);
+    return Error{buf};
+  }
 
   // 5. qvel and qacc of the changed legs from the cleaned qpos.
   Eigen::VectorXd d1(nv), d2(nv), d3(nv);
   for (size_t s = 0; s < 2; ++s) {
-    const std::vector<double>& w = weight[s];
-    auto changed = [&](int t) { return t >= 0 && t < n && w[static_cast<size_t>(t)] > 0; };
+    if (!changed_any[s]) continue;
     for (int t = 0; t < n; ++t) {
       Eigen::VectorXd vel(nv), acc(nv);
       if (t == 0 || t == n - 1) {
         const int dir = t == 0 ? 1 : -1;
-        if (!(changed(t) || changed(t + dir) || changed(t + 2 * dir) || changed(t + 3 * dir))) continue;
         mj_differentiatePos(m, d1.data(), 1.0, out.qpos.col(t).data(), out.qpos.col(t + dir).data());
         mj_differentiatePos(m, d2.data(), 1.0, out.qpos.col(t).data(), out.qpos.col(t + 2 * dir).data());
         mj_differentiatePos(m, d3.data(), 1.0, out.qpos.col(t).data(), out.qpos.col(t + 3 * dir).data());
         vel = dir * (4.0 * d1 - d2) / (2.0 * dt);
         acc = (-5.0 * d1 + 4.0 * d2 - d3) / (dt * dt);
       } else {
-        if (!(changed(t - 1) || changed(t) || changed(t + 1))) continue;
         mj_differentiatePos(m, d1.data(), dt, out.qpos.col(t - 1).data(), out.qpos.col(t).data());
         mj_differentiatePos(m, d2.data(), dt, out.qpos.col(t).data(), out.qpos.col(t + 1).data());
         vel = 0.5 * (d1 + d2);
         acc = (d2 - d1) / dt;
       }
-      for (int i : feet[s].all_dofs) {
+      for (int i : feet[s].leg_dofs) {
         out.qvel(i, t) = vel[i];
         out.qacc(i, t) = acc[i];
       }
     }
   }
   if (!out.qvel.allFinite() || !out.qacc.allFinite()) return Error{"the cleaned velocities are not finite"};
-  if (summary) *summary = sum;
   return out;
 }
 

@@ -12,34 +12,52 @@
 //     started continues while z_low <= kHysteresis * contact_height_m and
 //     v <= kHysteresis * contact_speed_mps (kHysteresis = 1.5). Gaps shorter than min_gap_s
 //     are closed, then phases shorter than min_stance_s dropped.
-//  2. Correction per phase: the foot's contact point must not slide. The contact velocity
-//     v_c(t) is the horizontal velocity of the foot's sole points weighted by exp(-(z_k -
-//     z_low) / 5 mm) (the lowest points: heel at strike, the flat foot, the toes at push-off,
-//     switching smoothly). The horizontal offset c(t) = -integral of v_c from the phase's
-//     middle frame (trapezoidal), held at its edge values beyond the phase. The foot's goal is
-//     its input pose moved horizontally by w(t) c(t): orientation, height and the toe joint
-//     stay as the input has them (the roll over heel and toes is the motion's own).
-//  3. Blend weight w(t): 1 inside the phase, falling to 0 over blend_s before its first and
-//     after its last frame by the quintic smoothstep 6s^5 - 15s^4 + 10s^3 (continuous velocity
-//     and acceleration, which inverse dynamics differentiates). Where ramps of two phases of
-//     one foot overlap, the phase with the larger weight wins.
-//  4. IK per frame and foot with w > 0, starting from the input pose: damped least squares
-//     on the 6-D foot body error (world position; world rotation vector scaled by
-//     kRotationScale_m = 0.1 m/rad, so 1 rad weighs like 10 cm) with MuJoCo's body Jacobian
-//     (mj_jacBody) restricted to the leg chain's dofs (every joint from the ankle up to, not
-//     including, the pelvis: hip, knee, ankle; body_topology.h). The step is a qvel masked to
-//     those dofs applied with mj_integratePos (ball joints stay unit quaternions), errors
-//     clamped per iteration (2 cm, 0.1 rad) and iterated to 1e-9 (IK noise would be amplified
-//     by the 1 ms second differences). Nothing else moves: the root,
-//     trunk, arms and the other leg are bit-identical.
-//  5. qvel and qacc of the changed leg dofs are recomputed from the cleaned qpos on the
-//     configuration manifold (mj_differentiatePos) over neighbouring frames (the reference is
-//     sampled every dt): v_t = (d(q_{t-1}, q_t) + d(q_t, q_{t+1})) / 2dt, a_t = (d(q_t, q_{t+1}) -
-//     d(q_{t-1}, q_t)) / dt^2, second-order one-sided stencils at the two ends. Frames whose
-//     stencil touches no changed frame keep their input qvel and qacc.
-// IK that ends farther than the tolerances from its goal (e.g. the goal is beyond the leg's
-// reach with the root held) is reported in the summary (ik_converged = false, the frame count
-// and the worst error), never hidden. Deterministic: no threads, no randomness.
+//  2. Hold weight h(t) per foot: 1 in the core of each phase, falling to 0 at its first and last
+//     frames over blend_s (at most half the phase) by the quintic smoothstep 6s^5 - 15s^4 +
+//     10s^3 (continuous velocity and acceleration, which inverse dynamics differentiates).
+//  3. Correction per foot: a rigid horizontal motion of the foot, a yaw psi(t) about the vertical
+//     through the foot body's origin and a translation tau(t), integrated step by step so that
+//     where h = 1 the foot's yaw and its contact point stand still:
+//       psi_{t+1} = psi_t - h yaw_t   (yaw_t: vertical component of the rotation vector of
+//                                      R_{t+1} R_t^T, the foot's turn about the vertical),
+//       tau_{t+1} = tau_t - h (c_{t+1} - c_t),
+//     h the mean of the two frames' weights, c the horizontal position of the yaw-corrected
+//     foot's contact point: its sole points weighted by exp(-(z_k - z_low) / 5 mm) (the lowest
+//     points: heel at strike, the flat foot, the toes at push-off, switching smoothly). So a
+//     planted foot neither slides nor twists, while its pitch (the roll from heel to toe), its
+//     roll and the toe joint stay as the input has them. Height: the contact point is moved
+//     vertically by -h z_c (z_c its height above the floor), so a planted foot neither hovers
+//     nor sinks (0 at the phase edges and in the swing). Integrated from 0 at each phase's
+//     middle frame; between two phases (the swing) the correction moves from the one phase's
+//     end value to the next one's start value by the same quintic; before the first and after
+//     the last phase it is held. The correction is C2 in time everywhere: no velocity jump at
+//     the phase edges.
+//  4. Reach limit: the goal may lengthen the leg (hip to ankle) only up to 1 cm short of
+//     straight, softly (tanh), so the IK never passes the stretched knee's singularity (a
+//     folding knee was the source of the residual spikes at heel strike). How far a goal was
+//     moved is reported (reach_limited_frames, max_reach_shortfall_m); beyond max_unheld_m the
+//     clean-up fails (below).
+//  5. IK per frame and foot with a nonzero correction: Gauss-Newton on |e|^2 + mu |q - q_in|^2,
+//     e the 6-D foot body error (world position; world rotation vector scaled by
+//     kRotationScale_m = 0.1 m/rad, so 1 rad weighs like 10 cm), mu = ik_damping^2, with
+//     MuJoCo's body Jacobian (mj_jacBody) restricted to the leg chain's dofs (every joint from
+//     the ankle up to, not including, the pelvis: hip, knee, ankle; body_topology.h). The
+//     regularised problem has a unique solution that is a smooth function of the goal and the
+//     input pose (the redundant knee and hip twist do not wander), reached from a warm start:
+//     the previous frame's solution moved by the input's own change of the leg. Errors are
+//     clamped per iteration (2 cm, 0.1 rad), steps applied with mj_integratePos (ball joints
+//     stay unit quaternions), iterated until the step is below 1e-11 (IK noise would be
+//     amplified by the 1 ms second differences). Nothing else moves: the root, trunk, arms,
+//     toes and the other leg are bit-identical.
+//  6. qvel and qacc of the leg dofs of a corrected foot are recomputed from the cleaned qpos on
+//     the configuration manifold (mj_differentiatePos) over neighbouring frames (the reference
+//     is sampled every dt): v_t = (d(q_{t-1}, q_t) + d(q_t, q_{t+1})) / 2dt, a_t = (d(q_t,
+//     q_{t+1}) - d(q_{t-1}, q_t)) / dt^2, second-order one-sided stencils at the two ends.
+// A plant the leg cannot reach with the root held (the reach limit gives up more than
+// max_unheld_m, or IK ends beyond the tolerances; e.g. the root travels faster than the planted
+// feet allow) is a reported failure: an error naming the count, the first frame and the worst
+// shortfall (the summary, if given, is filled too), never a reference with jumping legs.
+// Deterministic: no threads, no randomness.
 #pragma once
 
 #include <string>
@@ -62,31 +80,36 @@ struct ContactCleanupOptions {
   double contact_speed_mps = 0.6;
   double min_stance_s = 0.08;  // shorter phases are dropped, in [0, 2]
   double min_gap_s = 0.04;     // shorter gaps inside a phase are closed, in [0, 1]
-  double blend_s = 0.1;        // ramp of the correction at each phase edge, in [0, 1]
-  int ik_iterations = 200;     // DLS iterations per frame and foot, in [1, 1000]
-  double ik_damping = 0.02;    // DLS damping lambda (m), in (0, 1]
+  double blend_s = 0.05;       // ramp of the hold weight inside each phase edge, in [0, 1]
+  int ik_iterations = 200;     // Gauss-Newton iterations per frame and foot, in [1, 1000]
+  double ik_damping = 0.005;   // IK regularisation sqrt(mu) (m/rad) towards the input pose, in (0, 1]
   double ik_position_tolerance_m = 0.002;      // converged within this, in (0, 0.1]
   double ik_orientation_tolerance_deg = 1.0;   // and this, in (0, 45]
+  // The reach limit may leave a planted foot's goal this far unheld before the clean-up fails
+  // (reported as unreachable), m, in [0, 0.5].
+  double max_unheld_m = 0.02;
   bool IsValid(std::string* error) const;
 };
 
 struct ContactCleanupSummary {
   int stance_phases[2] = {0, 0};   // [0] left, [1] right
-  int corrected_frames = 0;        // frames where either foot's weight w > 0
+  int corrected_frames = 0;        // frames where either foot's correction is nonzero
   double max_correction_m = 0;     // max over frames and feet of |p_out - p_in| of the foot body
-  double mean_correction_m = 0;    // its mean over frames and feet with w > 0
+  double mean_correction_m = 0;    // its mean over corrected (frame, foot) pairs
   double max_joint_change_deg = 0; // max over frames and leg joints of the rotation out vs in
   bool ik_converged = true;        // every IK within the tolerances
   int ik_unconverged_frames = 0;   // (frame, foot) pairs beyond a tolerance
   double max_ik_position_error_m = 0;
   double max_ik_orientation_error_deg = 0;
+  int reach_limited_frames = 0;    // (frame, foot) pairs whose goal the reach limit moved > tolerance
+  double max_reach_shortfall_m = 0;  // the most the reach limit moved a goal
   std::string BriefReport() const;
 };
 
 // The cleaned reference (same size, dt, speed and frequency). `m` must come from
 // LoadModel(humanoid). Errors: invalid options; a model or reference that does not belong to
-// the humanoid (sizes), fewer than 3 frames, a non-finite qpos; a foot without sole points or
-// leg dofs; a non-finite result. `summary` may be null.
+// the humanoid (sizes), fewer than 4 frames, a non-finite qpos; a foot without sole points or
+// leg dofs; an unreachable goal (above); a non-finite result. `summary` may be null.
 Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m, const Reference& in,
                                       const ContactCleanupOptions& options, ContactCleanupSummary* summary = nullptr);
 
