@@ -5,6 +5,7 @@
 #include "gaitspace/physics/check.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -42,6 +43,29 @@ CheckResult CheckOrDie(const motion::Motion& clip) {
   Expected<CheckResult> r = CheckClip(*h, m->get(), clip, {});
   EXPECT_TRUE(r.ok()) << r.error();
   return r.ok() ? std::move(r).value() : CheckResult{};
+}
+
+// The four shared takes of each style fitted together, one gait per style, into *set.
+void FitSharedStyles(const std::vector<std::string>& styles, gait::GaitFitOptions options, gait::GaitSet* set) {
+  const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
+  ASSERT_EQ(clips.size(), 28u);
+  for (const std::string& style : styles) {
+    std::vector<motion::Motion> takes;
+    for (const std::string& path : clips) {
+      if (path.find("_" + style + "_") == std::string::npos) continue;
+      Expected<motion::Motion> m = motion::ReadMotion(path);
+      ASSERT_TRUE(m.ok()) << m.error();
+      takes.push_back(std::move(m).value());
+    }
+    ASSERT_EQ(takes.size(), 4u) << style;
+    std::vector<const motion::Motion*> ptrs;
+    for (const motion::Motion& t : takes) ptrs.push_back(&t);
+    options.name = style;
+    options.space = set->space;
+    Expected<gait::GaitModel> g = gait::FitGait(ptrs, options);
+    ASSERT_TRUE(g.ok()) << g.error();
+    ASSERT_TRUE(set->Add(std::move(g).value()).ok());
+  }
 }
 
 TEST(CheckTest, OptionsAreValidatedPerPart) {
@@ -92,27 +116,8 @@ TEST(CheckTest, EditsOfRealClipsAreImplausibleForTheRightReason) {
 
 // normal + 2.5 x (active - normal), from the four takes of each style.
 TEST(CheckTest, StrongExtrapolationOfAGaitPairIsImplausible) {
-  const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
-  ASSERT_EQ(clips.size(), 28u);
   gait::GaitSet set;
-  for (const char* style : {"normal", "active"}) {
-    std::vector<motion::Motion> takes;
-    for (const std::string& path : clips) {
-      if (path.find(std::string("_") + style + "_") == std::string::npos) continue;
-      Expected<motion::Motion> m = motion::ReadMotion(path);
-      ASSERT_TRUE(m.ok()) << m.error();
-      takes.push_back(std::move(m).value());
-    }
-    ASSERT_EQ(takes.size(), 4u);
-    std::vector<const motion::Motion*> ptrs;
-    for (const motion::Motion& t : takes) ptrs.push_back(&t);
-    gait::GaitFitOptions o;
-    o.name = style;
-    o.space = set.space;
-    Expected<gait::GaitModel> g = gait::FitGait(ptrs, o);
-    ASSERT_TRUE(g.ok()) << g.error();
-    ASSERT_TRUE(set.Add(std::move(g).value()).ok());
-  }
+  ASSERT_NO_FATAL_FAILURE(FitSharedStyles({"normal", "active"}, gait::GaitFitOptions{}, &set));
   Expected<Humanoid> h = BuildSetHumanoid(set, {});
   ASSERT_TRUE(h.ok()) << h.error();
   Expected<MjModelPtr> m = LoadModel(*h);
@@ -123,6 +128,81 @@ TEST(CheckTest, StrongExtrapolationOfAGaitPairIsImplausible) {
   ASSERT_TRUE(r.ok()) << r.error();
   EXPECT_EQ(r->verdict.kind, VerdictKind::kImplausible);
   EXPECT_TRUE(HasReason(r->verdict, "id_residual_mean_bw")) << Reasons(r->verdict);
+}
+
+// The shared styles fitted for physics (8 PCs, harmonics 1..3, the `fit` default; four takes
+// each) judged with their feet cleaned: every input gait and every 50/50 pair of them is
+// plausible, and a strong pair extrapolation (normal -1.5, other +2.5) is implausible for its
+// residual. Measured (4 strides): inputs and pairs residual mean <= 0.07 bw; the extrapolations
+// 0.114 (exhausted), 0.115 (feminine), 0.27-3.0 (the others). In the paper's form (4 PCs,
+// sines 1,1,2,2) only elderly passes: its stance feet slide at 0.3-1.3 m/s (active), beyond
+// what a clean-up within the legs' reach can hold (README, docs/calibration.md).
+class GaitSetCalibration : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    set_ = new gait::GaitSet;
+    gait::GaitFitOptions o;
+    o.num_components = 8;
+    o.harmonics = 3;
+    ASSERT_NO_FATAL_FAILURE(FitSharedStyles(
+        {"active", "elderly", "exhausted", "feminine", "masculine", "normal", "youthful"}, o, set_));
+    Expected<Humanoid> h = BuildSetHumanoid(*set_, {});
+    ASSERT_TRUE(h.ok()) << h.error();
+    humanoid_ = new Humanoid(std::move(h).value());
+    Expected<MjModelPtr> m = LoadModel(*humanoid_);
+    ASSERT_TRUE(m.ok()) << m.error();
+    model_ = new MjModelPtr(std::move(m).value());
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete humanoid_;
+    delete set_;
+  }
+  static CheckResult Check(const std::string& weights) {
+    Expected<std::vector<gait::GaitWeight>> w = gait::ParseWeights(weights);
+    EXPECT_TRUE(w.ok()) << w.error();
+    Expected<gait::PostureSeries> blend = gait::BlendGaits(*set_, *w);
+    EXPECT_TRUE(blend.ok()) << blend.error();
+    CheckOptions o;
+    o.reference.cycles = 4;
+    Expected<CheckResult> r = CheckGait(*humanoid_, model_->get(), *blend, *set_->space, o);
+    EXPECT_TRUE(r.ok()) << r.error();
+    if (r.ok()) {
+      std::printf("[ gait set ] %-28s %-12s residual %.3f / %.3f bw, foot shift %.3f m, root drop %.3f m\n",
+                  weights.c_str(), std::string(VerdictName(r->verdict.kind)).c_str(),
+                  *r->metrics.Get("id_residual_mean_bw"), *r->metrics.Get("id_residual_p95_bw"),
+                  *r->metrics.Get("cleanup_foot_shift_m"), *r->metrics.Get("cleanup_root_drop_m"));
+    }
+    return r.ok() ? std::move(r).value() : CheckResult{};
+  }
+  static inline gait::GaitSet* set_ = nullptr;
+  static inline Humanoid* humanoid_ = nullptr;
+  static inline MjModelPtr* model_ = nullptr;
+};
+
+TEST_F(GaitSetCalibration, EveryInputGaitAndEveryPairBlendIsPlausible) {
+  ASSERT_NE(model_, nullptr);
+  for (size_t i = 0; i < set_->gaits.size(); ++i) {
+    const std::string a = set_->gaits[i].name;
+    const CheckResult r = Check(a + "=1");
+    EXPECT_TRUE(r.verdict.plausible()) << a << ": " << Reasons(r.verdict);
+    for (size_t k = i + 1; k < set_->gaits.size(); ++k) {
+      const std::string w = a + "=0.5," + set_->gaits[k].name + "=0.5";
+      const CheckResult rb = Check(w);
+      EXPECT_TRUE(rb.verdict.plausible()) << w << ": " << Reasons(rb.verdict);
+    }
+  }
+}
+
+TEST_F(GaitSetCalibration, StrongPairExtrapolationsAreImplausibleForTheirResidual) {
+  ASSERT_NE(model_, nullptr);
+  for (const gait::GaitModel& g : set_->gaits) {
+    if (g.name == "normal") continue;
+    const std::string w = "normal=-1.5," + g.name + "=2.5";
+    const CheckResult r = Check(w);
+    EXPECT_EQ(r.verdict.kind, VerdictKind::kImplausible) << w;
+    EXPECT_TRUE(HasReason(r.verdict, "id_residual_mean_bw")) << w << ": " << Reasons(r.verdict);
+  }
 }
 
 // Other skeletons and frame rates, no retuning: the walker re-rigged CMU-style (31 joints, ZYX,

@@ -107,13 +107,20 @@ Reference CleanOrDie(const Humanoid& h, const mjModel* m, const Reference& r, Co
 }
 
 // Every qpos outside the two legs (root, trunk, arms, head) is bit-identical, as are the
-// velocities and accelerations of every dof outside the legs.
-void ExpectOnlyLegsMoved(const Humanoid& h, const Reference& a, const Reference& b) {
+// velocities and accelerations of every dof outside the legs, except the root's height where
+// the clean-up lowered the root (root_drop_m > 0): that moved by at most root_drop_m.
+void ExpectOnlyLegsMoved(const Humanoid& h, const Reference& a, const Reference& b, double root_drop_m) {
   std::vector<bool> leg_dof(static_cast<size_t>(h.nv), false), leg_qpos(static_cast<size_t>(h.nq), false);
   for (size_t j = 0; j < h.joints.size(); ++j) {
     const HumanoidJoint& hj = h.joints[j];
     const bool leg = h.topology.segment[j] == SegmentClass::kThigh || h.topology.segment[j] == SegmentClass::kShank ||
                      h.topology.segment[j] == SegmentClass::kFoot;
+    if (hj.kind == JointKind::kFree && root_drop_m > 0) {
+      leg_qpos[static_cast<size_t>(hj.qpos_address + 2)] = true;
+      leg_dof[static_cast<size_t>(hj.dof_address + 2)] = true;
+      EXPECT_LE((a.qpos.row(hj.qpos_address + 2) - b.qpos.row(hj.qpos_address + 2)).cwiseAbs().maxCoeff(),
+                root_drop_m + 1e-12);
+    }
     if (!leg || hj.num_dofs == 0) continue;
     for (int k = 0; k < hj.num_dofs; ++k) leg_dof[static_cast<size_t>(hj.dof_address + k)] = true;
     const int nq = hj.kind == JointKind::kBall ? 4 : hj.num_dofs;
@@ -166,6 +173,7 @@ TEST(ContactCleanupOptions, RejectsEveryInvalidField) {
   bad([](ContactCleanupOptions& o) { o.ik_position_tolerance_m = 0; }, "ik_position_tolerance_m");
   bad([](ContactCleanupOptions& o) { o.ik_orientation_tolerance_deg = 90; }, "ik_orientation_tolerance_deg");
   bad([](ContactCleanupOptions& o) { o.max_unheld_m = -0.01; }, "max_unheld_m");
+  bad([](ContactCleanupOptions& o) { o.max_root_drop_m = 0.3; }, "max_root_drop_m");
 }
 
 TEST_F(ContactCleanupTest, RejectsInvalidOptionsAndInputsFirst) {
@@ -216,7 +224,7 @@ TEST_F(ContactCleanupTest, RealClipChangesLittleAndStaysPlausible) {
     EXPECT_LT(after.residual_p95, before.residual_p95 + 0.03) << stem;
     EXPECT_LT(after.residual_mean, 0.1) << stem;  // the calibrated threshold
     EXPECT_LT(after.residual_p95, 0.3) << stem;
-    ExpectOnlyLegsMoved(c.humanoid, c.reference, out);
+    ExpectOnlyLegsMoved(c.humanoid, c.reference, out, s.max_root_drop_m);
     EXPECT_LT(VelocityInconsistency(m, out), 1e-3) << stem;
   }
 }
@@ -250,7 +258,7 @@ TEST_F(ContactCleanupTest, PlantsOfAScaledTravelAreHeldWithinReachElseAReportedF
   EXPECT_LE(s.max_reach_shortfall_m, ContactCleanupOptions().max_unheld_m);
   EXPECT_LT(after.skate, before.skate);
   EXPECT_LT(after.residual_mean, before.residual_mean + 0.05);
-  ExpectOnlyLegsMoved(c.humanoid, slid, out);
+  ExpectOnlyLegsMoved(c.humanoid, slid, out, s.max_root_drop_m);
   EXPECT_LT(VelocityInconsistency(m, out), 1e-3);
 
   ContactCleanupSummary s_far;
@@ -259,6 +267,28 @@ TEST_F(ContactCleanupTest, PlantsOfAScaledTravelAreHeldWithinReachElseAReportedF
   ASSERT_FALSE(far.ok());
   EXPECT_NE(far.error().find("reach"), std::string::npos) << far.error();
   EXPECT_GT(s_far.max_reach_shortfall_m, ContactCleanupOptions().max_unheld_m);
+}
+
+// Where a plant is beyond the leg's reach, lowering the root (by a smooth envelope, within
+// max_root_drop_m) brings it back: the same edit that fails with the root held is cleaned, the
+// root's height is the only non-leg coordinate that moved, and its velocity stays consistent.
+TEST_F(ContactCleanupTest, LoweringTheRootReachesPlantsTheHeldRootCannot) {
+  const ClipCase& c = Clip("walk_normal_002");
+  const mjModel* m = c.model.get();
+  const Reference slid = ScaledTravel(c.reference, 1.2);
+  ContactCleanupOptions held;
+  held.max_root_drop_m = 0;
+  ContactCleanupSummary s_held, s;
+  EXPECT_FALSE(CleanFootContacts(c.humanoid, m, slid, held, &s_held).ok());
+  std::printf("[ drop     ] held: %s\n", s_held.BriefReport().c_str());
+  EXPECT_EQ(s_held.max_root_drop_m, 0.0);
+  const Reference out = CleanOrDie(c.humanoid, m, slid, &s);
+  std::printf("[ drop     ] lowered: %s\n", s.BriefReport().c_str());
+  EXPECT_GT(s.max_root_drop_m, 0.005);
+  EXPECT_LE(s.max_root_drop_m, ContactCleanupOptions().max_root_drop_m);
+  EXPECT_LT(s.max_reach_shortfall_m, s_held.max_reach_shortfall_m);
+  ExpectOnlyLegsMoved(c.humanoid, slid, out, s.max_root_drop_m);
+  EXPECT_LT(VelocityInconsistency(m, out), 1e-3);
 }
 
 // A fitted gait model (normal's four takes, the paper's form) slides its stance feet
@@ -299,7 +329,7 @@ TEST_F(ContactCleanupTest, FittedGaitSkatesLessAndNeedsLessResidualDeterministic
   // ~1.0: about a third of the frames still have no static sole point, see the report).
   EXPECT_LT(after.skate, 0.9 * before.skate);
   EXPECT_LT(after.residual_mean, 0.6 * before.residual_mean);
-  ExpectOnlyLegsMoved(*h, *r, out);
+  ExpectOnlyLegsMoved(*h, *r, out, s.max_root_drop_m);
   EXPECT_LT(VelocityInconsistency(m->get(), out), 1e-3);
   ContactCleanupSummary s2;
   const Reference again = CleanOrDie(*h, m->get(), *r, &s2);

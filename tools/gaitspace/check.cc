@@ -31,6 +31,7 @@ struct CheckArgs {
   double mass = 70.0;
   bool json = false;
   bool print_thresholds = false;
+  std::string feet = "clean";
   ConventionFlags conventions;
 };
 
@@ -52,6 +53,7 @@ Status WriteTrace(const std::string& path, const physics::CheckResult& r) {
 void PrintText(const std::string& what, const physics::CheckResult& r, const physics::ThresholdTable& thresholds) {
   std::printf("%s: %s\n", what.c_str(), std::string(physics::VerdictName(r.verdict.kind)).c_str());
   for (const std::string& why : r.verdict.reasons) std::printf("  reason: %s\n", why.c_str());
+  if (r.cleanup) std::printf("feet clean-up: %s\n", r.cleanup->BriefReport().c_str());
   std::string tier;
   for (const auto& [name, value] : r.metrics.Values()) {
     const physics::MetricInfo* info = physics::FindMetric(name);
@@ -81,6 +83,7 @@ int RunCheck(const CheckArgs& args) {
   physics::CheckOptions options;
   options.humanoid.total_mass_kg = args.mass;
   options.reference.cycles = args.cycles;
+  if (args.feet == "raw") options.contact_cleanup.reset();
   if (!args.thresholds.empty()) {
     Expected<physics::ThresholdTable> t = physics::ReadThresholds(args.thresholds);
     if (!t) return Fail(t.error());
@@ -156,6 +159,11 @@ void RegisterCheck(CLI::App& app, Runner* run) {
   sub->add_option("--mass", a->mass, "Total body mass, kg")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
   sub->add_option("--trace", a->trace, "Write per-frame detail as CSV");
+  sub->add_option("--feet", a->feet,
+                  "Gait sets: 'clean' plants the blend's feet by leg IK before judging (as an engine would), "
+                  "'raw' judges the blend's own feet")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"clean", "raw"}));
   sub->add_flag("--json", a->json, "Print the verdict and metrics as JSON");
   sub->add_flag("--print-thresholds", a->print_thresholds, "Print the thresholds in force (TOML) and exit");
   a->conventions.Add(sub);

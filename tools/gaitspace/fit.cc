@@ -21,8 +21,10 @@ struct FitArgs {
   std::vector<std::string> names;
   std::string out;
   std::string frames;
-  int pcs = 4;
-  int harmonics = 0;
+  // Not the paper's form (--pcs 4 --harmonics 0) by default: its stance feet slide too far
+  // for any of its gaits, even the inputs, to be judged physically plausible (README).
+  int pcs = 8;
+  int harmonics = 3;
   bool json = false;
   ConventionFlags conventions;
 };
@@ -129,7 +131,8 @@ void RegisterFit(CLI::App& app, Runner* run) {
   sub->add_option("clips", a->clips, "BVH walk clips (one skeleton)")->required();
   sub->add_option("-o,--output", a->out, "Gait set JSON to write")->required();
   sub->add_option("--pcs", a->pcs, "Principal components K")->capture_default_str();
-  sub->add_option("--harmonics", a->harmonics, "0: the paper's sines (1,1,2,2); H: harmonics 1..H per component")
+  sub->add_option("--harmonics", a->harmonics,
+                  "H: harmonics 1..H per component; 0: the paper's sines (1,1,2,2; with --pcs 4 the paper's form)")
       ->capture_default_str();
   sub->add_option("--frames", a->frames, "Fit frames A:B instead of the detected steady segment");
   sub->add_option("--name", a->names, "Gait names, one per clip (default: from the file name); clips with one name are fitted together");

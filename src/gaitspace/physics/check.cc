@@ -10,7 +10,7 @@ namespace gaitspace::physics {
 
 bool CheckOptions::IsValid(std::string* error) const {
   return humanoid.IsValid(error) && reference.IsValid(error) && kinematic.IsValid(error) &&
-         inverse_dynamics.IsValid(error);
+         inverse_dynamics.IsValid(error) && (!contact_cleanup || contact_cleanup->IsValid(error));
 }
 
 namespace {
@@ -26,9 +26,9 @@ Expected<CheckResult> RunTiers(const Humanoid& humanoid, const mjModel* m, const
   CheckResult out;
   out.reference_duration_s = reference.duration_s();
   if (const int bad = reference.NonFiniteFrames(); bad > 0) {
-    out.verdict = physics::Judge(out.metrics, options.thresholds,
-                                 {"the reference is not finite in " + std::to_string(bad) + " of " +
-                                  std::to_string(reference.num_frames) + " frames"});
+    out.instabilities = {"the reference is not finite in " + std::to_string(bad) + " of " +
+                         std::to_string(reference.num_frames) + " frames"};
+    out.verdict = physics::Judge(out.metrics, options.thresholds, out.instabilities);
     return out;
   }
   std::unique_ptr<mjData, MjDataDeleter> d(mj_makeData(m));
@@ -48,6 +48,7 @@ Expected<CheckResult> RunTiers(const Humanoid& humanoid, const mjModel* m, const
     if (d->warning[i].number > 0) instabilities.push_back("MuJoCo warning " + std::to_string(i));
   }
   out.verdict = physics::Judge(out.metrics, options.thresholds, instabilities);
+  out.instabilities = std::move(instabilities);
   return out;
 }
 
@@ -84,7 +85,22 @@ Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, cons
   if (!options.IsValid(&why)) return Error{why};
   Expected<Reference> r = ReferenceFromGait(humanoid, m, series, space, options.reference);
   if (!r) return std::move(r).take_error();
-  return RunTiers(humanoid, m, *r, options);
+  if (!options.contact_cleanup) return RunTiers(humanoid, m, *r, options);
+  ContactCleanupSummary summary;
+  Expected<Reference> cleaned = CleanFootContacts(humanoid, m, *r, *options.contact_cleanup, &summary);
+  // Feet the legs cannot plant are a finding about the blend, not an input error: judge the
+  // blend's own feet then, and say why they were not cleaned.
+  Expected<CheckResult> out = RunTiers(humanoid, m, cleaned ? *cleaned : *r, options);
+  if (!out) return out;
+  out->cleanup = summary;
+  out->metrics.Set("cleanup_foot_shift_m", summary.max_correction_m);
+  out->metrics.Set("cleanup_root_drop_m", summary.max_root_drop_m);
+  out->verdict = Judge(out->metrics, options.thresholds, out->instabilities);
+  if (!cleaned && out->verdict.kind != VerdictKind::kUnstable) {  // unstable says why already
+    out->verdict.kind = VerdictKind::kImplausible;
+    out->verdict.reasons.push_back("feet not cleaned: " + cleaned.error());
+  }
+  return out;
 }
 
 Expected<CheckResult> CheckClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,

@@ -14,6 +14,7 @@
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/gait/posture_series.h"
 #include "gaitspace/motion/motion.h"
+#include "gaitspace/physics/contact_cleanup.h"
 #include "gaitspace/physics/humanoid.h"
 #include "gaitspace/physics/inverse_dynamics.h"
 #include "gaitspace/physics/kinematic_metrics.h"
@@ -29,6 +30,9 @@ struct CheckOptions {
   KinematicOptions kinematic;
   InverseDynamicsOptions inverse_dynamics;
   ThresholdTable thresholds = DefaultThresholds();
+  // Gait models only: clean the feet before judging (contact_cleanup.h), as any engine would
+  // after blending; unset judges the blend's own feet.
+  std::optional<ContactCleanupOptions> contact_cleanup = ContactCleanupOptions{};
   bool IsValid(std::string* error) const;
 };
 
@@ -37,6 +41,8 @@ struct CheckResult {
   MetricSet metrics;
   std::vector<std::string> tiers_run;  // TierName() of each tier measured
   InverseDynamicsResult inverse_dynamics;  // per-frame detail (for --trace)
+  std::optional<ContactCleanupSummary> cleanup;  // set when the feet were cleaned (gaits)
+  std::vector<std::string> instabilities;  // what made the verdict unstable, if anything
   double reference_duration_s = 0;
 };
 

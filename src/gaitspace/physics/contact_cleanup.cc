@@ -21,6 +21,7 @@ constexpr double kMaxStep_m = 0.02;       // IK error clamp per iteration
 constexpr double kMaxStep_rad = 0.1;
 constexpr double kContactSoftness_m = 0.005;  // soft-min length of the contact point's height
 constexpr double kReachMargin_m = 0.01;  // a corrected leg stays this much short of straight
+constexpr double kRootDropSigma_s = 0.04;  // smoothing of the root drop envelope
 constexpr double kSolveTolerance = 1e-11;  // rad: IK step norm at convergence
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
@@ -111,6 +112,7 @@ bool ContactCleanupOptions::IsValid(std::string* error) const {
     return fail("ik_position_tolerance_m must be in (0, 0.1]");
   }
   if (!(max_unheld_m >= 0 && max_unheld_m <= 0.5)) return fail("max_unheld_m must be in [0, 0.5]");
+  if (!(max_root_drop_m >= 0 && max_root_drop_m <= 0.2)) return fail("max_root_drop_m must be in [0, 0.2]");
   if (!(ik_orientation_tolerance_deg > 0 && ik_orientation_tolerance_deg <= 45)) {
     return fail("ik_orientation_tolerance_deg must be in (0, 45]");
   }
@@ -121,10 +123,10 @@ std::string ContactCleanupSummary::BriefReport() const {
   char buf[512];
   std::snprintf(buf, sizeof(buf),
                 "stance phases L %d R %d, %d frames corrected, correction max %.4f m mean %.4f m, joint change max "
-                "%.2f deg, IK %s (%d unconverged, worst %.4f m %.2f deg), reach-limited %d (worst %.4f m short)",
+                "%.2f deg, IK %s (%d unconverged, worst %.4f m %.2f deg), reach-limited %d (worst %.4f m short), root lowered up to %.4f m",
                 stance_phases[0], stance_phases[1], corrected_frames, max_correction_m, mean_correction_m,
                 max_joint_change_deg, ik_converged ? "converged" : "NOT converged", ik_unconverged_frames,
-                max_ik_position_error_m, max_ik_orientation_error_deg, reach_limited_frames, max_reach_shortfall_m);
+                max_ik_position_error_m, max_ik_orientation_error_deg, reach_limited_frames, max_reach_shortfall_m, max_root_drop_m);
   return buf;
 }
 
@@ -331,6 +333,58 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
     }
   }
 
+  // 3b. Root drop: where a planted goal is beyond the leg's reach, the root is lowered by a
+  // smooth envelope of the drop that goal needs (the whole body moves down; both feet then
+  // keep their goals by IK), at most max_root_drop_m. Needed drop of foot s at frame t, with
+  // r = hip - goal and L = leg length - kReachMargin_m: the least dz >= 0 with
+  // |r - dz e_z| <= L, i.e. r_z - sqrt(L^2 - |r_xy|^2). The envelope: the per-frame need
+  // (capped) dilated over +-2 sigma, then Gaussian-smoothed with sigma (so it is smooth for the
+  // second differences and covers >= 95 % of each need; the reach limit takes the rest).
+  std::vector<double> drop(static_cast<size_t>(n), 0.0);
+  int root_z_qpos = -1, root_z_dof = -1;
+  for (const HumanoidJoint& hj : humanoid.joints) {
+    if (hj.kind == JointKind::kFree) {
+      root_z_qpos = hj.qpos_address + 2;
+      root_z_dof = hj.dof_address + 2;
+    }
+  }
+  if (options.max_root_drop_m > 0 && root_z_qpos >= 0) {
+    std::vector<double> need(static_cast<size_t>(n), 0.0);
+    for (int t = 0; t < n; ++t) {
+      for (size_t s = 0; s < 2; ++s) {
+        if (hold[s][static_cast<size_t>(t)] <= 0) continue;
+        const Eigen::Vector2d& c_t = tau[s][static_cast<size_t>(t)];
+        const Eigen::Vector3d goal =
+            p_in[s][static_cast<size_t>(t)] + Eigen::Vector3d(c_t.x(), c_t.y(), lift[s][static_cast<size_t>(t)]);
+        const Eigen::Vector3d r = hip[s][static_cast<size_t>(t)] - goal;
+        const double L = feet[s].length_m - kReachMargin_m;
+        const double rxy2 = r.head<2>().squaredNorm();
+        const double dz = rxy2 < L * L ? r.z() - std::sqrt(L * L - rxy2) : r.z();
+        need[static_cast<size_t>(t)] = std::max(need[static_cast<size_t>(t)], std::min(dz, options.max_root_drop_m));
+      }
+    }
+    const int sigma = std::max(1, static_cast<int>(std::lround(kRootDropSigma_s / dt)));
+    std::vector<double> dilated(static_cast<size_t>(n), 0.0);
+    for (int t = 0; t < n; ++t) {
+      for (int u = std::max(0, t - 2 * sigma); u <= std::min(n - 1, t + 2 * sigma); ++u) {
+        dilated[static_cast<size_t>(t)] = std::max(dilated[static_cast<size_t>(t)], need[static_cast<size_t>(u)]);
+      }
+    }
+    std::vector<double> kernel(static_cast<size_t>(6 * sigma + 1));
+    for (int k = -3 * sigma; k <= 3 * sigma; ++k) {
+      kernel[static_cast<size_t>(k + 3 * sigma)] = std::exp(-0.5 * k * k / (static_cast<double>(sigma) * sigma));
+    }
+    for (int t = 0; t < n; ++t) {
+      double sw = 0, sv = 0;
+      for (int k = -3 * sigma; k <= 3 * sigma; ++k) {
+        const int u = std::clamp(t + k, 0, n - 1);  // held at the ends
+        sw += kernel[static_cast<size_t>(k + 3 * sigma)];
+        sv += kernel[static_cast<size_t>(k + 3 * sigma)] * dilated[static_cast<size_t>(u)];
+      }
+      drop[static_cast<size_t>(t)] = sv / sw;
+    }
+  }
+
   // 4. IK per frame and foot, warm-started from the previous frame's solution moved by the
   // input's own change of the leg; Gauss-Newton on |e|^2 + mu |q - q_in|^2 to kSolveTolerance.
   Reference out = in;
@@ -348,11 +402,14 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
   for (int t = 0; t < n; ++t) {
     bool any = false;
     q = in.qpos.col(t);
+    const double root_drop = drop[static_cast<size_t>(t)];
+    if (root_drop > 0) q[root_z_qpos] -= root_drop;
+    sum.max_root_drop_m = std::max(sum.max_root_drop_m, root_drop);
     for (size_t s = 0; s < 2; ++s) {
       const Eigen::Vector2d& c_t = tau[s][static_cast<size_t>(t)];
       const double yaw = psi[s][static_cast<size_t>(t)];
       const double dz = lift[s][static_cast<size_t>(t)];
-      if (c_t.squaredNorm() == 0 && yaw == 0 && dz == 0) continue;
+      if (c_t.squaredNorm() == 0 && yaw == 0 && dz == 0 && root_drop == 0) continue;
       any = true;
       changed_any[s] = true;
       const Foot& f = feet[s];
@@ -361,8 +418,8 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
       // kReachMargin_m short of straight, softly (tanh), so the IK never has to pass the
       // stretched knee's singularity; what it cannot hold is reported.
       {
-        const Eigen::Vector3d h = hip[s][static_cast<size_t>(t)];
-        const double l_in = (p_in[s][static_cast<size_t>(t)] - h).norm();
+        const Eigen::Vector3d h = hip[s][static_cast<size_t>(t)] - Eigen::Vector3d(0, 0, root_drop);
+        const double l_in = (p_in[s][static_cast<size_t>(t)] - Eigen::Vector3d(0, 0, root_drop) - h).norm();
         const double l_goal = (p_goal - h).norm();
         if (l_goal > l_in) {
           const double room = std::max(0.0, f.length_m - kReachMargin_m - l_in);
@@ -475,10 +532,10 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
   if (!sum.ik_converged || sum.max_reach_shortfall_m > options.max_unheld_m) {
     char buf[320];
     std::snprintf(buf, sizeof(buf),
-                  "the planted feet are beyond the legs' reach with the root held: the foot cannot be held within "
+                  "the planted feet are beyond the legs' reach (root lowered up to %.3f m): the foot cannot be held within "
                   "%.3f m (worst %.4f m short, %d (frame, foot) pairs more than %.3f m short, first at t = %.3f s; "
                   "IK %d unconverged)",
-                  options.max_unheld_m, sum.max_reach_shortfall_m, sum.reach_limited_frames, pos_tol,
+                  sum.max_root_drop_m, options.max_unheld_m, sum.max_reach_shortfall_m, sum.reach_limited_frames, pos_tol,
                   first_failure * dt, sum.ik_unconverged_frames);
     return Error{buf};
   }
@@ -506,6 +563,18 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
         out.qvel(i, t) = vel[i];
         out.qacc(i, t) = acc[i];
       }
+    }
+  }
+  // The root's vertical velocity and acceleration lose the drop's (free joint: world-frame
+  // linear velocity), by the same stencils on the smooth drop.
+  if (sum.max_root_drop_m > 0) {
+    for (int t = 0; t < n; ++t) {
+      const int a = std::max(0, t - 1), b = std::min(n - 1, t + 1);
+      const int c = std::clamp(t, 1, n - 2);
+      const double v_drop = (drop[static_cast<size_t>(b)] - drop[static_cast<size_t>(a)]) / ((b - a) * dt);
+      const double a_drop = (drop[static_cast<size_t>(c + 1)] - 2 * drop[static_cast<size_t>(c)] + drop[static_cast<size_t>(c - 1)]) / (dt * dt);
+      out.qvel(root_z_dof, t) -= v_drop;
+      out.qacc(root_z_dof, t) -= a_drop;
     }
   }
   if (!out.qvel.allFinite() || !out.qacc.allFinite()) return Error{"the cleaned velocities are not finite"};

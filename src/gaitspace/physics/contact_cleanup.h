@@ -88,6 +88,9 @@ struct ContactCleanupOptions {
   // The reach limit may leave a planted foot's goal this far unheld before the clean-up fails
   // (reported as unreachable), m, in [0, 0.5].
   double max_unheld_m = 0.02;
+  // The root may be lowered this much, m, where a planted foot is beyond the leg's reach
+  // (Kovar et al. 2002 adjust the root too), in [0, 0.2]; 0 holds the root.
+  double max_root_drop_m = 0.05;
   bool IsValid(std::string* error) const;
 };
 
@@ -103,6 +106,7 @@ struct ContactCleanupSummary {
   double max_ik_orientation_error_deg = 0;
   int reach_limited_frames = 0;    // (frame, foot) pairs whose goal the reach limit moved > tolerance
   double max_reach_shortfall_m = 0;  // the most the reach limit moved a goal
+  double max_root_drop_m = 0;        // the most the root was lowered
   std::string BriefReport() const;
 };
 

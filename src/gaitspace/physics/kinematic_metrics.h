@@ -8,7 +8,10 @@
 //   float_m        = mean_t z_min(t)                          how high the lowest point floats
 //   airborne_frac  = #{t : z_min(t) > band} / #frames         no sole point on the floor
 //   skate_m_per_m  = mean_k sum_t [z_k(t) <= band and z_k(t-1) <= band] |xy_k(t) - xy_k(t-1)|
-//                    / distance walked (speed x duration)     travel on the floor per metre
+//                    / distance walked                         travel on the floor per metre
+//                  distance walked = max(|speed|, kMinSkateSpeed_mps) x duration: a blend that
+//                  stands or walks backwards (extrapolations do) is judged on the scale of a
+//                  slow walk, 0.1 m/s, not divided by zero.
 // band = contact_band_m: a point within it of the floor counts as touching.
 #pragma once
 
@@ -21,6 +24,8 @@
 #include "gaitspace/physics/reference.h"
 
 namespace gaitspace::physics {
+
+inline constexpr double kMinSkateSpeed_mps = 0.1;
 
 struct KinematicOptions {
   double contact_band_m = 0.01;  // in (0, 0.1]

@@ -13,6 +13,8 @@ constexpr MetricInfo kMetrics[] = {
     {"float_m", "m", Tier::kKinematic, "mean height of the lowest sole point"},
     {"airborne_frac", "1", Tier::kKinematic, "frames with no sole point on the floor"},
     {"skate_m_per_m", "m/m", Tier::kKinematic, "sole travel while on the floor per metre walked"},
+    {"cleanup_foot_shift_m", "m", Tier::kKinematic, "most a foot was moved to plant it (gait models)"},
+    {"cleanup_root_drop_m", "m", Tier::kKinematic, "most the root was lowered so the legs reach (gait models)"},
     {"id_residual_mean_bw", "bw", Tier::kInverseDynamics, "root force contacts cannot supply, mean"},
     {"id_residual_p95_bw", "bw", Tier::kInverseDynamics, "root force contacts cannot supply, 95th percentile"},
     {"id_torque_rms_nm_per_kg", "N m/kg", Tier::kInverseDynamics, "joint torque rms per kg"},

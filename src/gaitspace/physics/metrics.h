@@ -6,6 +6,8 @@
 //   airborne_frac    fraction of frames with no sole point within the contact band of the floor
 //   skate_m_per_m    horizontal travel of sole points while within the contact band, summed
 //                    over the points of each foot, per metre the root walked (mean of the feet)
+//   cleanup_foot_shift_m, cleanup_root_drop_m   gait models only: the foot-contact clean-up
+//                    (contact_cleanup.h) the blend needed, max over frames; reported, not judged
 // Tier 2, contact-consistent inverse dynamics (the reference alone, no simulation):
 //   id_residual_mean_bw / id_residual_p95_bw   root force that no non-negative friction-cone
 //                    contact forces at touching sole points supply, / (m g); mean and 95th pct
