@@ -1,7 +1,9 @@
 # Tracking controllers and the forward-simulation tier (DESIGN §4 tier 3). Links physics one way:
 # physics <- controllers. Headers are included as "controllers/<file>.h".
 add_library(gaitspace_controllers
+  balance_feedback_controller.cc
   controller.cc
+  forward_check.cc
   forward_metrics.cc
   pd_controller.cc
   root_assist_controller.cc

@@ -107,20 +107,22 @@ std::string_view ControllerKindName(ControllerKind kind) {
     case ControllerKind::kStablePd: return "stable_pd";
     case ControllerKind::kRootAssist: return "root_assist";
     case ControllerKind::kRootTorqueAssist: return "root_torque_assist";
+    case ControllerKind::kBalanceFeedback: return "balance_feedback";
   }
   return "?";
 }
 
 std::optional<ControllerKind> ParseControllerKind(std::string_view name) {
   for (ControllerKind k : {ControllerKind::kWholeBody, ControllerKind::kPd, ControllerKind::kStablePd,
-                           ControllerKind::kRootAssist, ControllerKind::kRootTorqueAssist}) {
+                           ControllerKind::kRootAssist, ControllerKind::kRootTorqueAssist,
+                           ControllerKind::kBalanceFeedback}) {
     if (ControllerKindName(k) == name) return k;
   }
   return std::nullopt;
 }
 
 bool ForwardOptions::IsValid(std::string* error) const {
-  return whole_body.IsValid(error) && pd.IsValid(error) && root_assist.IsValid(error) && rollout.IsValid(error);
+  return whole_body.IsValid(error) && balance.IsValid(error) && pd.IsValid(error) && root_assist.IsValid(error) && rollout.IsValid(error);
 }
 
 Expected<ForwardResult> RunForward(const physics::Humanoid& humanoid, const mjModel* m,
@@ -147,6 +149,13 @@ Expected<ForwardResult> RunForward(const physics::Humanoid& humanoid, const mjMo
       RootAssistOptions o = options.root_assist;
       o.force = options.controller == ControllerKind::kRootAssist;
       RootAssistController c(o);
+      return Rollout(humanoid, m, reference, c, options.rollout);
+    }
+    case ControllerKind::kBalanceFeedback: {
+      BalanceFeedbackOptions o = options.balance;
+      o.tracker = options.whole_body;
+      o.tracker.assist = options.assist;
+      BalanceFeedbackController c(o);
       return Rollout(humanoid, m, reference, c, options.rollout);
     }
   }

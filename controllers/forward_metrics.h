@@ -35,6 +35,7 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
+#include "controllers/balance_feedback_controller.h"
 #include "controllers/pd_controller.h"
 #include "controllers/stable_pd_controller.h"
 #include "controllers/root_assist_controller.h"
@@ -83,14 +84,16 @@ enum class ControllerKind {
   kStablePd,          // stable_pd_controller.h
   kRootAssist,        // root_assist_controller.h, force and torque
   kRootTorqueAssist,  // root_assist_controller.h, torque only
+  kBalanceFeedback,   // balance_feedback_controller.h around the default tracker (assist on or off)
 };
-std::string_view ControllerKindName(ControllerKind kind);  // "whole_body", "pd", "stable_pd", "root_assist", "root_torque_assist"
+std::string_view ControllerKindName(ControllerKind kind);  // "whole_body", "pd", "stable_pd", "root_assist", "root_torque_assist", "balance_feedback"
 std::optional<ControllerKind> ParseControllerKind(std::string_view name);
 
 struct ForwardOptions {
   ControllerKind controller = ControllerKind::kWholeBody;
   bool assist = true;           // whole body: apply the root residual (overrides whole_body.assist)
-  WholeBodyOptions whole_body;  // gains of the default controller
+  WholeBodyOptions whole_body;  // gains of the default controller (also balance_feedback's tracker)
+  BalanceFeedbackOptions balance;  // balance_feedback (its tracker is whole_body above)
   PdGains pd;                   // joint gains of pd, stable_pd
   RootAssistOptions root_assist;  // root_assist, root_torque_assist (its `force` is set by the kind)
   RolloutOptions rollout;

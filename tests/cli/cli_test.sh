@@ -162,6 +162,22 @@ check "check a missing file" 2 "$bin" check "$tmp/missing.bvh"
 one_line_error "missing file message" "missing.bvh"
 check "check nothing" 2 "$bin" check
 check "check a blend" 1 "$bin" check "$tmp/set.json" --weights normal=-1.5,elderly=2.5 --cycles 3
+check "check a 50/50 blend" 0 "$bin" check "$tmp/set.json" --weights normal=0.5,elderly=0.5 --cycles 3
+grep -q "^feet clean-up: stance phases" "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL clean-up line"; cat "$tmp/out"; }
+check "check a blend's raw feet" 0 "$bin" check "$tmp/set.json" --weights normal=0.5,elderly=0.5 --cycles 3 --feet raw --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "cleanup_foot_shift_m" not in d["metrics"], d' "$tmp/out" \
+  && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL --feet raw still cleaned"; }
+check "check bad --feet" 2 "$bin" check "$tmp/set.json" --weights normal=1 --feet maybe
+check "check with a controller" 0 "$bin" check "$good" --cycles 2 --controller whole_body --json --trace "$tmp/ftrace.csv"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "forward simulation" in d["tiers"] and d["metrics"]["fell"]==0 and d["metrics"]["assist_force_mean_bw"]>0, d' "$tmp/out" \
+  && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL forward tier json"; cat "$tmp/out"; }
+[[ $(head -1 "$tmp/ftrace.csv") == time_s,root_x,root_y,root_z,com_x,* && $(wc -l <"$tmp/ftrace.csv") -gt 1000 ]] && passed=$((passed + 1)) \
+  || { failed=$((failed + 1)); echo "FAIL forward trace"; head -2 "$tmp/ftrace.csv"; }
+check "check unassisted" 0 "$bin" check "$good" --cycles 2 --controller balance_feedback --assist off --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["metrics"]["assist_force_mean_bw"]==0 and d["metrics"]["fall_time_s"]>0, d' "$tmp/out" \
+  && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL unassisted json"; cat "$tmp/out"; }
+check "check unknown controller" 2 "$bin" check "$good" --controller mpc
+one_line_error "unknown controller message" "controller"
 
 echo "$passed passed, $failed failed"
 [[ $failed == 0 ]]

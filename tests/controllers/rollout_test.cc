@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "controllers/balance_feedback_controller.h"
+#include "controllers/forward_check.h"
 #include "controllers/forward_metrics.h"
 #include "controllers/pd_controller.h"
 #include "controllers/root_assist_controller.h"
@@ -137,7 +139,8 @@ TEST(RolloutOptionsTest, InvalidOptionsAreRejected) {
 
 TEST(ControllerKindTest, NamesRoundTrip) {
   for (ControllerKind k : {ControllerKind::kWholeBody, ControllerKind::kPd, ControllerKind::kStablePd,
-                           ControllerKind::kRootAssist, ControllerKind::kRootTorqueAssist}) {
+                           ControllerKind::kRootAssist, ControllerKind::kRootTorqueAssist,
+                           ControllerKind::kBalanceFeedback}) {
     EXPECT_EQ(ParseControllerKind(ControllerKindName(k)), k);
   }
   EXPECT_FALSE(ParseControllerKind("mpc").has_value());
@@ -346,9 +349,124 @@ TEST_F(RolloutTest, UnassistedRunsReportSurvivalTime) {
   EXPECT_GT(Metric(r, "fall_time_s"), 1.0);
 }
 
+TEST(BalanceFeedbackOptionsTest, InvalidOptionsAreRejected) {
+  EXPECT_TRUE(BalanceFeedbackOptions().IsValid(nullptr));
+  auto bad = [](auto mutate) {
+    BalanceFeedbackOptions o;
+    mutate(o);
+    std::string why;
+    EXPECT_FALSE(o.IsValid(&why));
+    EXPECT_FALSE(why.empty());
+  };
+  bad([](BalanceFeedbackOptions& o) { o.sagittal_position_gain = -1; });
+  bad([](BalanceFeedbackOptions& o) { o.coronal_velocity_gain = NAN; });
+  bad([](BalanceFeedbackOptions& o) { o.torso_kd = -1; });
+  bad([](BalanceFeedbackOptions& o) { o.ramp_s = 0; });
+  bad([](BalanceFeedbackOptions& o) { o.max_angle_rad = 2; });
+  bad([](BalanceFeedbackOptions& o) { o.tracker.residual_weight = 0; });
+}
+
+// The balance feedback is reference modulation: where the simulation is on its reference (no
+// root error) it is exactly the tracker; a root running ahead of its reference turns the
+// swing thigh about the horizontal axis (fwd x up) that swings the foot forward, to catch it.
+TEST_F(RolloutTest, BalanceFeedbackIsTheTrackerWithoutErrorAndStepsTowardsAnError) {
+  const mjModel* m0 = scene_->model.get();
+  MjModelPtr m(mj_copyModel(nullptr, m0));
+  physics::MjDataPtr d(mj_makeData(m.get()));
+  mju_copy(d->qpos, scene_->reference.qpos.col(0).data(), m->nq);
+  mju_copy(d->qvel, scene_->reference.qvel.col(0).data(), m->nv);
+  mj_forward(m.get(), d.get());
+  ReferenceSample sample;
+  SampleReference(m.get(), scene_->reference, 0.0, &sample);
+  WholeBodyController tracker;
+  BalanceFeedbackController balance;
+  ASSERT_TRUE(tracker.Reset(scene_->humanoid, m.get(), d.get()).ok());
+  ASSERT_TRUE(balance.Reset(scene_->humanoid, m.get(), d.get()).ok());
+  ControlOutput a, b;
+  a.joint_torque.setZero(m->nv);
+  b.joint_torque.setZero(m->nv);
+  ASSERT_TRUE(tracker.Compute(m.get(), d.get(), sample, &a).ok());
+  ASSERT_TRUE(balance.Compute(m.get(), d.get(), sample, &b).ok());
+  EXPECT_EQ(balance.last_turn().norm(), 0.0);
+  EXPECT_TRUE((a.joint_torque.array() == b.joint_torque.array()).all());
+  EXPECT_TRUE((a.root_wrench.array() == b.root_wrench.array()).all());
+
+  // 0.15 s into one swing (feedback fully ramped in), the root 0.5 m/s faster than its
+  // reference along the walking direction: the first such moment of the clip whose stance is
+  // the same at the swing's start and 0.15 s later.
+  auto place = [&](double t, double extra_speed) {
+    SampleReference(m.get(), scene_->reference, t, &sample);
+    mju_copy(d->qpos, sample.qpos.data(), m->nq);
+    mju_copy(d->qvel, sample.qvel.data(), m->nv);
+    const Eigen::Vector2d f = sample.qvel.head<2>().normalized();
+    d->qvel[0] += extra_speed * f.x();
+    d->qvel[1] += extra_speed * f.y();
+    mj_forward(m.get(), d.get());
+    return f;
+  };
+  bool found = false;
+  Eigen::Vector2d fwd;
+  for (double t0 = 0.1; t0 < 3.0 && !found; t0 += 0.05) {
+    ASSERT_TRUE(balance.Reset(scene_->humanoid, m.get(), d.get()).ok());
+    place(t0, 0.0);
+    ASSERT_TRUE(balance.Compute(m.get(), d.get(), sample, &b).ok());
+    const int stance = balance.stance();
+    fwd = place(t0 + 0.15, 0.5);
+    ASSERT_TRUE(balance.Compute(m.get(), d.get(), sample, &b).ok());
+    found = balance.stance() == stance;
+  }
+  ASSERT_TRUE(found) << "no single-stance 0.15 s in the clip's first 3 s";
+  const Eigen::Vector3d axis = Eigen::Vector3d(fwd.x(), fwd.y(), 0).cross(Eigen::Vector3d::UnitZ());
+  const BalanceFeedbackOptions o;
+  EXPECT_NEAR(balance.last_turn().dot(axis), o.sagittal_velocity_gain * 0.5, 0.02);
+  EXPECT_NEAR(balance.last_turn().z(), 0.0, 1e-12);
+}
+
+TEST_F(RolloutTest, BalanceFeedbackUnassistedReportsSurvival) {
+  BalanceFeedbackOptions o;
+  o.tracker.assist = false;
+  BalanceFeedbackController c(o);
+  const RolloutResult r = Run(c, Frames(2.5));
+  EXPECT_TRUE(r.instabilities.empty());
+  EXPECT_EQ(Metric(r, "assist_force_mean_bw"), 0.0);
+  std::printf("normal_001 balance_feedback assist off: fell %d at %.2f s\n", r.fell ? 1 : 0, Metric(r, "fall_time_s"));
+  // Measured 1.43 s (whole_body alone 1.36 s): foot placement alone does not keep it up
+  // (docs/controllers.md). Regression guard.
+  EXPECT_GT(Metric(r, "fall_time_s"), 1.0);
+}
+
+// The forward tier joins a check: its metrics and tier name are added and the verdict judged
+// again; a check that kept no reference is an error, not a silent skip.
+TEST_F(RolloutTest, ForwardTierJoinsACheck) {
+  Expected<motion::Motion> clip = motion::ReadMotion(ClipPath("dataset-2_walk_normal_001.bvh"));
+  ASSERT_TRUE(clip.ok()) << clip.error();
+  physics::CheckOptions co;
+  co.reference.cycles = 2;
+  Expected<physics::CheckResult> plain = physics::CheckClip(scene_->humanoid, scene_->model.get(), *clip, co);
+  ASSERT_TRUE(plain.ok()) << plain.error();
+  EXPECT_FALSE(AddForwardTier(scene_->humanoid, scene_->model.get(), {}, co.thresholds, &*plain).ok());
+  co.keep_reference = true;
+  Expected<physics::CheckResult> r = physics::CheckClip(scene_->humanoid, scene_->model.get(), *clip, co);
+  ASSERT_TRUE(r.ok()) << r.error();
+  ASSERT_TRUE(r->verdict.plausible());
+  std::vector<TraceRow> trace;
+  ASSERT_TRUE(AddForwardTier(scene_->humanoid, scene_->model.get(), {}, co.thresholds, &*r, &trace).ok());
+  EXPECT_EQ(r->tiers_run.back(), physics::TierName(physics::Tier::kForward));
+  EXPECT_TRUE(r->metrics.Get("assist_force_mean_bw").has_value());
+  EXPECT_EQ(static_cast<double>(trace.size()), std::round(r->reference_duration_s / scene_->model->opt.timestep));
+  EXPECT_TRUE(r->verdict.plausible()) << "the default thresholds bound no forward metric";
+  // A table that bounds the assist makes the tier count.
+  physics::ThresholdTable strict = co.thresholds;
+  strict.rows.push_back({"assist_force_mean_bw", std::nullopt, 0.01});
+  physics::Rejudge(strict, &*r);
+  EXPECT_EQ(r->verdict.kind, physics::VerdictKind::kImplausible);
+}
+
 // The measurement table of the report (slow: run with --gtest_also_run_disabled_tests).
 TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
-  const char* kinds[] = {"whole_body", "whole_body_off", "pd", "stable_pd", "root_assist", "root_torque_assist"};
+  const char* kinds[] = {"whole_body",  "whole_body_off",     "pd",
+                         "stable_pd",   "root_assist",        "root_torque_assist",
+                         "balance_feedback_off"};
   std::printf(
       "clip,controller,fell,fall_time_s,assist_mean_bw,assist_p95_bw,assist_torque_rms,tracking_deg,"
       "tracking_m,slip,torque_rms,peak_ratio,saturation,cot,instabilities\n");
@@ -358,8 +476,10 @@ TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
     for (const char* k : kinds) {
       ForwardOptions o;
       const std::string kind = k;
-      o.controller = kind == "whole_body_off" ? ControllerKind::kWholeBody : *ParseControllerKind(kind);
-      o.assist = kind != "whole_body_off";
+      o.controller = kind == "whole_body_off"         ? ControllerKind::kWholeBody
+                     : kind == "balance_feedback_off" ? ControllerKind::kBalanceFeedback
+                                                      : *ParseControllerKind(kind);
+      o.assist = kind != "whole_body_off" && kind != "balance_feedback_off";
       Expected<ForwardResult> r = RunForward(s->humanoid, s->model.get(), s->reference, o);
       if (!r) {
         std::printf("%s,%s,error %s\n", path.c_str(), k, r.error().c_str());

@@ -10,5 +10,5 @@ add_executable(gaitspace
   synth.cc
 )
 set_target_properties(gaitspace PROPERTIES OUTPUT_NAME gaitspace)
-target_link_libraries(gaitspace PRIVATE gaitspace_physics gaitspace_gait CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gaitspace PRIVATE gaitspace_controllers gaitspace_physics gaitspace_gait CLI11::CLI11 nlohmann_json::nlohmann_json)
 gaitspace_target_defaults(gaitspace)

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -14,6 +16,7 @@
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/bvh_writer.h"
+#include "controllers/forward_check.h"
 #include "gaitspace/physics/check.h"
 
 namespace gaitspace::cli {
@@ -32,6 +35,8 @@ struct CheckArgs {
   bool json = false;
   bool print_thresholds = false;
   std::string feet = "clean";
+  std::string controller = "none";
+  std::string assist = "on";
   ConventionFlags conventions;
 };
 
@@ -45,6 +50,20 @@ Status WriteTrace(const std::string& path, const physics::CheckResult& r) {
     std::snprintf(buf, sizeof buf, "%.6f,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", f.time_s, f.contacts,
                   f.residual_force.x(), f.residual_force.y(), f.residual_force.z(), f.contact_force.x(),
                   f.contact_force.y(), f.contact_force.z(), f.max_joint_torque_nm);
+    text += buf;
+  }
+  return motion::WriteTextFile(path, text);
+}
+
+Status WriteForwardTrace(const std::string& path, const std::vector<controllers::TraceRow>& rows) {
+  std::string text = "time_s,root_x,root_y,root_z,com_x,com_y,com_z,contacts,contact_normal_force_n,assist_fx,"
+                     "assist_fy,assist_fz,assist_tx,assist_ty,assist_tz,max_abs_torque_nm,saturated_dofs\n";
+  char buf[512];
+  for (const controllers::TraceRow& r : rows) {
+    std::snprintf(buf, sizeof buf, "%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n",
+                  r.time_s, r.p_WRoot.x(), r.p_WRoot.y(), r.p_WRoot.z(), r.p_WCom.x(), r.p_WCom.y(), r.p_WCom.z(),
+                  r.contacts, r.contact_normal_force_n, r.assist_force.x(), r.assist_force.y(), r.assist_force.z(),
+                  r.assist_torque.x(), r.assist_torque.y(), r.assist_torque.z(), r.max_abs_torque_nm, r.saturated);
     text += buf;
   }
   return motion::WriteTextFile(path, text);
@@ -97,7 +116,17 @@ int RunCheck(const CheckArgs& args) {
   std::string why;
   if (!options.IsValid(&why)) return Fail(why);
 
+  std::optional<controllers::ForwardOptions> forward;
+  if (args.controller != "none") {
+    forward.emplace();
+    forward->controller = *controllers::ParseControllerKind(args.controller);  // checked by the parser
+    forward->assist = args.assist == "on";
+    options.keep_reference = true;
+  }
+
   Expected<physics::CheckResult> result = Error{""};
+  Expected<physics::Humanoid> humanoid = Error{""};
+  Expected<physics::MjModelPtr> model = Error{""};
   std::string what = args.input;
   if (IsJson(args.input)) {
     if (args.weights.empty()) return Fail(args.input + ": a gait set needs --weights NAME=W,...");
@@ -107,9 +136,9 @@ int RunCheck(const CheckArgs& args) {
     if (!weights) return Fail(weights.error());
     Expected<gait::PostureSeries> blend = gait::BlendGaits(*set, *weights);
     if (!blend) return Fail(args.input + ": " + blend.error());
-    Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(*set, options.humanoid);
+    humanoid = physics::BuildSetHumanoid(*set, options.humanoid);
     if (!humanoid) return Fail(args.input + ": humanoid: " + humanoid.error());
-    Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
+    model = physics::LoadModel(*humanoid);
     if (!model) return Fail(args.input + ": " + model.error());
     result = physics::CheckGait(*humanoid, model->get(), *blend, *set->space, options);
     what += " " + args.weights;
@@ -119,15 +148,22 @@ int RunCheck(const CheckArgs& args) {
     if (!args.conventions.ToOptions(&conv, &why)) return Fail(why);
     Expected<motion::Motion> clip = motion::ReadMotion(args.input, conv);
     if (!clip) return Fail(clip.error());
-    Expected<physics::Humanoid> humanoid = physics::BuildClipHumanoid(*clip, options.humanoid);
+    humanoid = physics::BuildClipHumanoid(*clip, options.humanoid);
     if (!humanoid) return Fail(args.input + ": humanoid: " + humanoid.error());
-    Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
+    model = physics::LoadModel(*humanoid);
     if (!model) return Fail(args.input + ": " + model.error());
     result = physics::CheckClip(*humanoid, model->get(), *clip, options);
   }
   if (!result) return Fail(args.input + ": " + result.error());
+  std::vector<controllers::TraceRow> forward_trace;
+  if (forward && result->verdict.kind != physics::VerdictKind::kUnstable) {
+    Status st = controllers::AddForwardTier(*humanoid, model->get(), *forward, options.thresholds, &*result,
+                                            args.trace.empty() ? nullptr : &forward_trace);
+    if (!st) return Fail(args.input + ": " + st.error());
+  }
   if (!args.trace.empty()) {
-    if (Status st = WriteTrace(args.trace, *result); !st) return Fail(st.error());
+    Status st = forward ? WriteForwardTrace(args.trace, forward_trace) : WriteTrace(args.trace, *result);
+    if (!st) return Fail(st.error());
   }
   if (args.json) {
     nlohmann::json metrics = nlohmann::json::object();
@@ -158,12 +194,25 @@ void RegisterCheck(CLI::App& app, Runner* run) {
       ->check(CLI::Range(1, 100000));
   sub->add_option("--mass", a->mass, "Total body mass, kg")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
-  sub->add_option("--trace", a->trace, "Write per-frame detail as CSV");
+  sub->add_option("--trace", a->trace,
+                  "Write detail as CSV: per reference frame (contacts, residual, forces, torques), or with "
+                  "--controller per simulation step (root, CoM, contacts, contact force, assist, torques)");
   sub->add_option("--feet", a->feet,
                   "Gait sets: 'clean' plants the blend's feet by leg IK before judging (as an engine would), "
                   "'raw' judges the blend's own feet")
       ->capture_default_str()
       ->check(CLI::IsMember({"clean", "raw"}));
+  sub->add_option("--controller", a->controller,
+                  "Also run the forward tier with this controller (reported; judged only by a --thresholds table "
+                  "that bounds forward metrics): none, whole_body (the default tracker), pd, stable_pd, root_assist, "
+                  "root_torque_assist, balance_feedback (SIMBICON-style foot placement around whole_body)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(
+          {"none", "whole_body", "pd", "stable_pd", "root_assist", "root_torque_assist", "balance_feedback"}));
+  sub->add_option("--assist", a->assist,
+                  "whole_body, balance_feedback: apply the root residual (on) or not (off: survival is the metric)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
   sub->add_flag("--json", a->json, "Print the verdict and metrics as JSON");
   sub->add_flag("--print-thresholds", a->print_thresholds, "Print the thresholds in force (TOML) and exit");
   a->conventions.Add(sub);

@@ -47,12 +47,20 @@ Expected<CheckResult> RunTiers(const Humanoid& humanoid, const mjModel* m, const
   for (int i = 0; i < mjNWARNING; ++i) {
     if (d->warning[i].number > 0) instabilities.push_back("MuJoCo warning " + std::to_string(i));
   }
-  out.verdict = physics::Judge(out.metrics, options.thresholds, instabilities);
   out.instabilities = std::move(instabilities);
+  Rejudge(options.thresholds, &out);
+  if (options.keep_reference) out.reference = reference;
   return out;
 }
 
 }  // namespace
+
+void Rejudge(const ThresholdTable& thresholds, CheckResult* result) {
+  result->verdict = Judge(result->metrics, thresholds, result->instabilities);
+  if (result->verdict.kind == VerdictKind::kUnstable) return;  // it says why already
+  if (!result->findings.empty()) result->verdict.kind = VerdictKind::kImplausible;
+  result->verdict.reasons.insert(result->verdict.reasons.end(), result->findings.begin(), result->findings.end());
+}
 
 Expected<Humanoid> BuildSetHumanoid(const gait::GaitSet& set, const HumanoidOptions& options) {
   if (!set.space || set.gaits.empty()) return Error{"the gait set is empty"};
@@ -95,11 +103,8 @@ Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, cons
   out->cleanup = summary;
   out->metrics.Set("cleanup_foot_shift_m", summary.max_correction_m);
   out->metrics.Set("cleanup_root_drop_m", summary.max_root_drop_m);
-  out->verdict = Judge(out->metrics, options.thresholds, out->instabilities);
-  if (!cleaned && out->verdict.kind != VerdictKind::kUnstable) {  // unstable says why already
-    out->verdict.kind = VerdictKind::kImplausible;
-    out->verdict.reasons.push_back("feet not cleaned: " + cleaned.error());
-  }
+  if (!cleaned) out->findings.push_back("feet not cleaned: " + cleaned.error());
+  Rejudge(options.thresholds, &*out);
   return out;
 }
 

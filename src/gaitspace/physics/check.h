@@ -33,6 +33,8 @@ struct CheckOptions {
   // Gait models only: clean the feet before judging (contact_cleanup.h), as any engine would
   // after blending; unset judges the blend's own feet.
   std::optional<ContactCleanupOptions> contact_cleanup = ContactCleanupOptions{};
+  // Keep the judged reference in the result (for a forward tier run on it afterwards).
+  bool keep_reference = false;
   bool IsValid(std::string* error) const;
 };
 
@@ -43,8 +45,16 @@ struct CheckResult {
   InverseDynamicsResult inverse_dynamics;  // per-frame detail (for --trace)
   std::optional<ContactCleanupSummary> cleanup;  // set when the feet were cleaned (gaits)
   std::vector<std::string> instabilities;  // what made the verdict unstable, if anything
+  // Implausible whatever the thresholds say, e.g. "feet not cleaned: ..." (reasons as given).
+  std::vector<std::string> findings;
+  std::optional<Reference> reference;  // the reference judged (cleaned if so), with keep_reference
   double reference_duration_s = 0;
 };
+
+// Judges `result` again from its metrics, instabilities and findings (after metrics were added,
+// e.g. by the forward tier): unstable if any instability or non-finite metric, else implausible
+// if a threshold fails or there is a finding, else plausible.
+void Rejudge(const ThresholdTable& thresholds, CheckResult* result);
 
 // The humanoid for every blend of a set (see above).
 Expected<Humanoid> BuildSetHumanoid(const gait::GaitSet& set, const HumanoidOptions& options);
