@@ -37,6 +37,7 @@ add_subdirectory(src/gaitspace/motion)
 add_subdirectory(src/gaitspace/gait)
 add_subdirectory(src/gaitspace/physics)
 add_subdirectory(controllers)
+add_subdirectory(experiments)
 add_subdirectory(tools/gaitspace)
 
 if(GAITSPACE_BUILD_TESTS)

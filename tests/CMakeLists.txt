@@ -76,3 +76,12 @@ target_link_libraries(gait_test PRIVATE gaitspace_gait)
 add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gaitspace> ${GAITSPACE_SHARED_CLIPS}
           $<TARGET_FILE:make_test_rigs> $<TARGET_FILE:make_edits>)
+
+gaitspace_add_test(experiments_test
+  experiments/limit_search_test.cc
+  experiments/results_csv_test.cc
+  experiments/sweep_test.cc
+  experiments/weight_sampler_test.cc
+)
+target_link_libraries(experiments_test PRIVATE gaitspace_experiments)
+

@@ -1,0 +1,230 @@
+#include "experiments/results_csv.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cassert>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "experiments/exact_number.h"
+#include "gaitspace/physics/metrics.h"
+
+namespace gaitspace::experiments {
+
+namespace {
+
+constexpr size_t kLeadingColumns = 2;   // id, key
+constexpr size_t kTrailingColumns = 2;  // verdict, reasons
+
+std::string Field(std::string_view text) {
+  std::string clean(text);
+  for (char& c : clean) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  if (clean.find_first_of(",\"") == std::string::npos) return clean;
+  std::string quoted = "\"";
+  for (char c : clean) {
+    if (c == '"') quoted += '"';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// Splits one line into fields (RFC 4180 quoting); false on an unterminated quote.
+bool SplitFields(std::string_view line, std::vector<std::string>* fields) {
+  fields->clear();
+  std::string cur;
+  bool quoted = false, after_quote = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c != '"') {
+        cur += c;
+      } else if (i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else {
+        quoted = false;
+        after_quote = true;
+      }
+    } else if (c == ',') {
+      fields->push_back(std::move(cur));
+      cur.clear();
+      after_quote = false;
+    } else if (c == '"' && cur.empty() && !after_quote) {
+      quoted = true;
+    } else {
+      cur += c;
+    }
+  }
+  if (quoted) return false;
+  fields->push_back(std::move(cur));
+  return true;
+}
+
+std::string JoinReasons(const std::vector<std::string>& reasons) {
+  std::string s;
+  for (const std::string& r : reasons) s += (s.empty() ? "" : "; ") + r;
+  return s;
+}
+
+std::vector<std::string> SplitReasons(std::string_view text) {
+  std::vector<std::string> out;
+  while (!text.empty()) {
+    const size_t at = text.find("; ");
+    out.emplace_back(text.substr(0, at));
+    text = at == std::string_view::npos ? std::string_view() : text.substr(at + 2);
+  }
+  return out;
+}
+
+std::string ErrnoText() { return std::strerror(errno); }
+
+// Appends ",field" (two appends, not "," + field: GCC 12 warns falsely on that, -Wrestrict).
+void AddField(std::string* line, std::string_view field) {
+  *line += ',';
+  *line += field;
+}
+
+}  // namespace
+
+std::string ResultsCsvHeader(std::span<const std::string> gait_names) {
+  std::string h = "id,key";
+  for (const std::string& name : gait_names) AddField(&h, Field("w_" + name));
+  for (const physics::MetricInfo& m : physics::AllMetrics()) AddField(&h, m.name);
+  AddField(&h, "verdict");
+  AddField(&h, "reasons");
+  return h;
+}
+
+std::string FormatResultRow(const PointResult& r) {
+  assert(r.metrics.size() == physics::AllMetrics().size());
+  std::string row = std::to_string(r.id);
+  AddField(&row, Field(r.key));
+  for (double w : r.weights) AddField(&row, FormatExact(w));
+  for (const std::optional<double>& m : r.metrics) AddField(&row, m ? FormatExact(*m) : std::string());
+  AddField(&row, Field(r.verdict));
+  AddField(&row, Field(JoinReasons(r.reasons)));
+  return row;
+}
+
+Expected<PointResult> ParseResultRow(std::string_view line, size_t num_gaits) {
+  const size_t num_metrics = physics::AllMetrics().size();
+  const size_t want = kLeadingColumns + num_gaits + num_metrics + kTrailingColumns;
+  std::vector<std::string> f;
+  if (!SplitFields(line, &f)) return Error{"unterminated quote"};
+  if (f.size() != want) return Error{"expected " + std::to_string(want) + " fields, found " + std::to_string(f.size())};
+  PointResult r;
+  double id = 0;
+  if (!ParseExact(f[0], &id) || id < 0 || id != static_cast<int>(id)) return Error{"id '" + f[0] + "' is not a whole number"};
+  r.id = static_cast<int>(id);
+  r.key = f[1];
+  for (size_t i = 0; i < num_gaits; ++i) {
+    double w = 0;
+    if (!ParseExact(f[kLeadingColumns + i], &w)) return Error{"weight '" + f[kLeadingColumns + i] + "' is not a number"};
+    r.weights.push_back(w);
+  }
+  for (size_t i = 0; i < num_metrics; ++i) {
+    const std::string& text = f[kLeadingColumns + num_gaits + i];
+    if (text.empty()) {
+      r.metrics.emplace_back();
+      continue;
+    }
+    double v = 0;
+    if (!ParseExact(text, &v)) return Error{"metric " + std::string(physics::AllMetrics()[i].name) + " '" + text + "' is not a number"};
+    r.metrics.emplace_back(v);
+  }
+  r.verdict = f[want - 2];
+  if (r.verdict.empty()) return Error{"empty verdict"};
+  r.reasons = SplitReasons(f[want - 1]);
+  return r;
+}
+
+Expected<ResultsCsvContents> ReadResultsCsv(const std::string& path, std::span<const std::string> gait_names) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path + ": cannot read"};
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  ResultsCsvContents out;
+  const std::string header = ResultsCsvHeader(gait_names);
+  size_t pos = 0;
+  int line_no = 0;
+  while (pos < text.size()) {
+    const size_t nl = text.find('\n', pos);
+    ++line_no;
+    if (nl == std::string::npos) {  // the row being written when the writer died
+      out.dropped_partial_line = true;
+      break;
+    }
+    const std::string_view line(text.data() + pos, nl - pos);
+    if (line_no == 1) {
+      if (line != header) {
+        return Error{path + ":1: the header does not match this sweep's gait set (expected '" + header + "')"};
+      }
+    } else {
+      Expected<PointResult> row = ParseResultRow(line, gait_names.size());
+      if (!row) return Error{path + ":" + std::to_string(line_no) + ": " + row.error()};
+      out.rows.push_back(std::move(row).value());
+    }
+    pos = nl + 1;
+    out.valid_bytes = pos;
+  }
+  if (line_no == 0 || (line_no == 1 && out.valid_bytes == 0)) return Error{path + ":1: no header (not a sweep's CSV)"};
+  return out;
+}
+
+Expected<ResultsCsvWriter> ResultsCsvWriter::Create(const std::string& path, std::span<const std::string> gait_names) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) return Error{path + ": cannot create: " + ErrnoText()};
+  ResultsCsvWriter w(path, fd);
+  if (Status st = w.WriteLine(ResultsCsvHeader(gait_names)); !st) return Error{st.error()};
+  return w;
+}
+
+Expected<ResultsCsvWriter> ResultsCsvWriter::Continue(const std::string& path, uint64_t valid_bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) return Error{path + ": cannot open: " + ErrnoText()};
+  ResultsCsvWriter w(path, fd);
+  if (::ftruncate(fd, static_cast<off_t>(valid_bytes)) != 0) return Error{path + ": cannot truncate: " + ErrnoText()};
+  return w;
+}
+
+ResultsCsvWriter::ResultsCsvWriter(ResultsCsvWriter&& other) noexcept
+    : path_(std::move(other.path_)), fd_(other.fd_) {
+  other.fd_ = -1;
+}
+
+ResultsCsvWriter& ResultsCsvWriter::operator=(ResultsCsvWriter&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    path_ = std::move(other.path_);
+    fd_ = other.fd_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+ResultsCsvWriter::~ResultsCsvWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Status ResultsCsvWriter::Write(const PointResult& result) { return WriteLine(FormatResultRow(result)); }
+
+Status ResultsCsvWriter::WriteLine(const std::string& line) {
+  const std::string bytes = line + "\n";
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return Error{path_ + ": cannot write: " + ErrnoText()};
+    done += static_cast<size_t>(n);
+  }
+  if (::fsync(fd_) != 0) return Error{path_ + ": cannot flush to disk: " + ErrnoText()};
+  return Status::Ok();
+}
+
+}  // namespace gaitspace::experiments

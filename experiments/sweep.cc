@@ -1,0 +1,183 @@
+#include "experiments/sweep.h"
+
+#include <cassert>
+#include <filesystem>
+
+#include "experiments/parallel_runner.h"
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/physics/metrics.h"
+
+namespace gaitspace::experiments {
+
+std::vector<std::string> GaitNames(const gait::GaitSet& set) {
+  std::vector<std::string> names;
+  for (const gait::GaitModel& g : set.gaits) names.push_back(g.name);
+  return names;
+}
+
+PointResult ToPointResult(const WeightPoint& point, const Expected<physics::CheckResult>& check) {
+  PointResult r;
+  r.id = point.id;
+  r.key = point.key;
+  r.weights = point.weights;
+  r.metrics.resize(physics::AllMetrics().size());
+  if (!check) {
+    r.verdict = kVerdictError;
+    r.reasons = {check.error()};
+    return r;
+  }
+  const std::span<const physics::MetricInfo> all = physics::AllMetrics();
+  for (size_t i = 0; i < all.size(); ++i) r.metrics[i] = check->metrics.Get(all[i].name);
+  r.verdict = std::string(physics::VerdictName(check->verdict.kind));
+  r.reasons = check->verdict.reasons;
+  return r;
+}
+
+Expected<BlendEvaluator> BlendEvaluator::Create(gait::GaitSet set, const physics::CheckOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+  if (!set.space || set.gaits.empty()) return Error{"the gait set is empty"};
+  Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(set, options.humanoid);
+  if (!humanoid) return Error{"humanoid: " + humanoid.error()};
+  Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
+  if (!model) return std::move(model).take_error();
+  BlendEvaluator e;
+  e.names_ = GaitNames(set);
+  e.set_ = std::move(set);
+  e.options_ = options;
+  e.humanoid_ = std::move(humanoid).value();
+  e.model_ = std::move(model).value();
+  return e;
+}
+
+PointResult BlendEvaluator::Evaluate(const WeightPoint& point) const {
+  Expected<gait::PostureSeries> blend = gait::BlendGaits(set_, point.weights);
+  if (!blend) return ToPointResult(point, Error{"blend: " + blend.error()});
+  return ToPointResult(point, physics::CheckGait(humanoid_, model_.get(), *blend, *set_.space, options_));
+}
+
+bool SweepOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (csv_path.empty()) return fail("sweep: no output CSV given");
+  if (jobs < 1) return fail("--jobs must be >= 1");
+  return true;
+}
+
+Sweep::Sweep(std::vector<std::string> names, PointEvaluator evaluate, SweepOptions options, ResultsCsvWriter writer)
+    : names_(std::move(names)),
+      evaluate_(std::move(evaluate)),
+      options_(std::move(options)),
+      writer_(std::move(writer)),
+      start_(std::chrono::steady_clock::now()) {}
+
+Expected<Sweep> Sweep::Open(std::vector<std::string> gait_names, PointEvaluator evaluate, SweepOptions options) {
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+  const std::string& path = options.csv_path;
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(path, ec);
+  if (exists && !options.resume) return Error{path + ": exists (give --resume to continue it, or remove it)"};
+  if (!exists) {
+    Expected<ResultsCsvWriter> w = ResultsCsvWriter::Create(path, gait_names);
+    if (!w) return std::move(w).take_error();
+    return Sweep(std::move(gait_names), std::move(evaluate), std::move(options), std::move(w).value());
+  }
+  Expected<ResultsCsvContents> contents = ReadResultsCsv(path, gait_names);
+  if (!contents) return std::move(contents).take_error();
+  std::map<int, PointResult> resumed;
+  for (PointResult& r : contents->rows) {
+    const int id = r.id;
+    if (id != static_cast<int>(resumed.size())) {
+      return Error{path + ": row " + std::to_string(resumed.size() + 1) + " has id " + std::to_string(id) +
+                   ", expected " + std::to_string(resumed.size()) + " (not a sweep's file, or edited)"};
+    }
+    resumed.emplace(id, std::move(r));
+  }
+  Expected<ResultsCsvWriter> w = ResultsCsvWriter::Continue(path, contents->valid_bytes);
+  if (!w) return std::move(w).take_error();
+  Sweep s(std::move(gait_names), std::move(evaluate), std::move(options), std::move(w).value());
+  s.resumed_ = std::move(resumed);
+  return s;
+}
+
+void Sweep::Count(const PointResult& r) {
+  ++counts_.points;
+  if (r.verdict == "plausible") {
+    ++counts_.plausible;
+  } else if (r.verdict == "implausible") {
+    ++counts_.implausible;
+  } else if (r.verdict == "unstable") {
+    ++counts_.unstable;
+  } else {
+    ++counts_.errors;
+  }
+}
+
+double Sweep::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+Expected<Sweep::Outcome> Sweep::Run(const std::vector<std::vector<double>>& weights) {
+  std::vector<WeightPoint> points;
+  for (const std::vector<double>& w : weights) {
+    assert(w.size() == names_.size());
+    points.push_back(MakePoint(next_id_ + static_cast<int>(points.size()), names_, w));
+    const auto it = resumed_.find(points.back().id);
+    if (it != resumed_.end() && it->second.key != points.back().key) {
+      return Error{options_.csv_path + ": row of point " + std::to_string(it->first) + " is '" + it->second.key +
+                   "', this sweep's point " + std::to_string(it->first) + " is '" + points.back().key +
+                   "' (the file belongs to another sweep)"};
+    }
+  }
+  Outcome out;
+  out.results.reserve(points.size());
+  Status write_status;
+  ParallelRun<PointResult> run;
+  run.count = static_cast<int>(points.size());
+  run.jobs = options_.jobs;
+  run.stop = options_.stop;
+  // Resumed points are answered from their rows (taken out of resumed_ before the run starts,
+  // so workers only read their own copies).
+  std::vector<std::optional<PointResult>> from_file(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const auto it = resumed_.find(points[i].id);
+    if (it == resumed_.end()) continue;
+    from_file[i] = std::move(it->second);
+    resumed_.erase(it);
+  }
+  run.evaluate = [&](int i) {
+    const size_t k = static_cast<size_t>(i);
+    return from_file[k] ? *from_file[k] : evaluate_(points[k]);
+  };
+  run.deliver = [&](int i, PointResult&& r) {
+    const size_t k = static_cast<size_t>(i);
+    if (from_file[k]) {
+      ++counts_.resumed;
+    } else {
+      ++counts_.rollouts;
+      if (write_status.ok()) write_status = writer_.Write(r);
+    }
+    Count(r);
+    out.results.push_back(std::move(r));
+    if (options_.progress) {
+      options_.progress({static_cast<int>(out.results.size()), run.count, counts_.rollouts, counts_.resumed,
+                         elapsed_s()});
+    }
+  };
+  const int delivered = RunInOrder(run);
+  next_id_ += delivered;
+  if (!write_status.ok()) return Error{write_status.error()};
+  out.stopped = delivered < run.count;
+  return out;
+}
+
+Status Sweep::Finish() const {
+  if (resumed_.empty()) return Status::Ok();
+  return Error{options_.csv_path + ": " + std::to_string(resumed_.size()) + " rows from point " +
+               std::to_string(resumed_.begin()->first) + " on are not points of this sweep (another sweep's file)"};
+}
+
+}  // namespace gaitspace::experiments

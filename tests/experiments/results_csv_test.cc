@@ -1,0 +1,119 @@
+// results_csv.h: the header, rows that read back to the same bytes, a torn last line dropped
+// (as kill -9 mid-write leaves it) and cut off before appending, errors naming file and line.
+#include "experiments/results_csv.h"
+
+#include <cmath>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "gaitspace/physics/metrics.h"
+#include "temp_files.h"
+
+namespace gaitspace::experiments {
+namespace {
+
+const std::vector<std::string> kNames = {"normal", "tired"};
+
+PointResult Row(int id, double t) {
+  PointResult r;
+  r.id = id;
+  r.weights = {1 - t, t};
+  r.key = "normal=" + std::to_string(1 - t) + ",tired=" + std::to_string(t);
+  r.metrics.resize(physics::AllMetrics().size());
+  r.metrics[0] = 0.1 * id + 1e-17;
+  r.metrics[1] = -1.0 / 3.0;
+  r.metrics[2] = std::nan("");
+  r.metrics[3] = 1e300 * t;
+  r.verdict = id % 2 ? "implausible" : "plausible";
+  if (id % 2) r.reasons = {"id_residual_mean_bw 0.6554 > max 0.1", "a \"quoted\", comma reason"};
+  return r;
+}
+
+TEST(ResultsCsvTest, HeaderNamesWeightsEveryMetricVerdictAndReasons) {
+  const std::string h = ResultsCsvHeader(kNames);
+  EXPECT_EQ(h.rfind("id,key,w_normal,w_tired,penetration_m,", 0), 0u) << h;
+  EXPECT_NE(h.find(",id_residual_p95_bw,"), std::string::npos);
+  EXPECT_EQ(h.substr(h.size() - 16), ",verdict,reasons");
+  size_t commas = 0;
+  for (char c : h) commas += c == ',';
+  EXPECT_EQ(commas + 1, 2 + kNames.size() + physics::AllMetrics().size() + 2);
+}
+
+TEST(ResultsCsvTest, RowsReadBackToTheSameBytes) {
+  for (int id = 0; id < 4; ++id) {
+    const PointResult r = Row(id, 0.3 * id);
+    const std::string line = FormatResultRow(r);
+    EXPECT_EQ(line.find('\n'), std::string::npos);
+    Expected<PointResult> back = ParseResultRow(line, kNames.size());
+    ASSERT_TRUE(back.ok()) << back.error() << "\n" << line;
+    EXPECT_EQ(FormatResultRow(*back), line);
+    EXPECT_EQ(back->id, id);
+    EXPECT_EQ(back->key, r.key);
+    EXPECT_EQ(back->weights, r.weights);
+    EXPECT_EQ(back->reasons, r.reasons);
+    EXPECT_EQ(*back->metrics[1], -1.0 / 3.0);  // exact
+    EXPECT_TRUE(std::isnan(*back->metrics[2]));
+    EXPECT_FALSE(back->metrics[5].has_value());  // not measured stays empty
+  }
+  EXPECT_FALSE(ParseResultRow("1,2,3", kNames.size()).ok());
+  EXPECT_FALSE(ParseResultRow("x" + FormatResultRow(Row(0, 0)), kNames.size()).ok());
+}
+
+TEST(ResultsCsvTest, ATornLastLineIsDroppedAndCutBeforeAppending) {
+  const std::string whole = testing::FreshPath("whole.csv"), torn = testing::FreshPath("torn.csv");
+  {
+    Expected<ResultsCsvWriter> w = ResultsCsvWriter::Create(whole, kNames);
+    ASSERT_TRUE(w.ok()) << w.error();
+    for (int id = 0; id < 5; ++id) ASSERT_TRUE(w->Write(Row(id, 0.25 * id)).ok());
+  }
+  {
+    Expected<ResultsCsvWriter> w = ResultsCsvWriter::Create(torn, kNames);
+    ASSERT_TRUE(w.ok()) << w.error();
+    for (int id = 0; id < 3; ++id) ASSERT_TRUE(w->Write(Row(id, 0.25 * id)).ok());
+  }
+  const std::string row3 = FormatResultRow(Row(3, 0.75));
+  {
+    std::ofstream out(torn, std::ios::app | std::ios::binary);
+    out << row3.substr(0, row3.size() / 2);  // killed mid-write
+  }
+  Expected<ResultsCsvContents> c = ReadResultsCsv(torn, kNames);
+  ASSERT_TRUE(c.ok()) << c.error();
+  EXPECT_EQ(c->rows.size(), 3u);
+  EXPECT_TRUE(c->dropped_partial_line);
+  EXPECT_EQ(c->rows[2].id, 2);
+  {
+    Expected<ResultsCsvWriter> w = ResultsCsvWriter::Continue(torn, c->valid_bytes);
+    ASSERT_TRUE(w.ok()) << w.error();
+    for (int id = 3; id < 5; ++id) ASSERT_TRUE(w->Write(Row(id, 0.25 * id)).ok());
+  }
+  EXPECT_EQ(testing::FileBytes(torn), testing::FileBytes(whole));
+  c = ReadResultsCsv(whole, kNames);
+  ASSERT_TRUE(c.ok()) << c.error();
+  EXPECT_EQ(c->rows.size(), 5u);
+  EXPECT_FALSE(c->dropped_partial_line);
+}
+
+TEST(ResultsCsvTest, ErrorsNameTheFileAndLine) {
+  const std::string p = testing::FreshPath("errors.csv");
+  EXPECT_FALSE(ReadResultsCsv(p, kNames).ok());  // missing
+  {
+    Expected<ResultsCsvWriter> w = ResultsCsvWriter::Create(p, kNames);
+    ASSERT_TRUE(w.ok()) << w.error();
+    ASSERT_TRUE(w->Write(Row(0, 0)).ok());
+  }
+  EXPECT_FALSE(ResultsCsvWriter::Create(p, kNames).ok());  // never overwrites
+  Expected<ResultsCsvContents> c = ReadResultsCsv(p, std::vector<std::string>{"normal", "proud"});
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().find(p + ":1: the header"), std::string::npos) << c.error();
+  {
+    std::ofstream out(p, std::ios::app | std::ios::binary);
+    out << "1,garbage\n";
+  }
+  c = ReadResultsCsv(p, kNames);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().find(p + ":3: expected"), std::string::npos) << c.error();
+}
+
+}  // namespace
+}  // namespace gaitspace::experiments

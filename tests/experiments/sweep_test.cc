@@ -1,0 +1,198 @@
+// sweep.h: the results CSV is the same bytes for any number of jobs (a fake evaluator with
+// jittered timing, then real checks of the procedural walker's gaits), a stopped sweep leaves a
+// prefix that --resume completes to the uninterrupted file, and files of another sweep are
+// refused.
+#include "experiments/sweep.h"
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "gaitspace/gait/gait_fit.h"
+#include "gaitspace/motion/procedural_walker.h"
+#include "gaitspace/physics/metrics.h"
+#include "temp_files.h"
+#include "walks.h"
+
+namespace gaitspace::experiments {
+namespace {
+
+const std::vector<std::string> kNames = {"a", "b"};
+
+// Plausible iff w_b < 0.6; later points finish sooner, so completion order differs from
+// point order whenever there is more than one job.
+PointResult Fake(const WeightPoint& p) {
+  std::this_thread::sleep_for(std::chrono::microseconds(200 * (20 - p.id % 20)));
+  Expected<physics::CheckResult> check = physics::CheckResult{};
+  physics::CheckResult& c = *check;
+  c.metrics.Set("skate_m_per_m", p.weights[1] / 3.0);
+  if (p.weights[1] >= 0.6) {
+    c.verdict.kind = physics::VerdictKind::kImplausible;
+    c.verdict.reasons = {"skate_m_per_m " + std::to_string(p.weights[1] / 3.0) + " > max 0.2"};
+  }
+  return ToPointResult(p, check);
+}
+
+std::vector<std::vector<double>> LineWeights(int n) {
+  std::vector<std::vector<double>> w;
+  for (int i = 0; i < n; ++i) w.push_back({1 - 0.1 * i, 0.1 * i});
+  return w;
+}
+
+SweepOptions Options(const std::string& path, int jobs) {
+  SweepOptions o;
+  o.csv_path = path;
+  o.jobs = jobs;
+  return o;
+}
+
+TEST(SweepTest, InvalidOptionsAreRefused) {
+  std::string e;
+  EXPECT_FALSE(SweepOptions{}.IsValid(&e));
+  SweepOptions o = Options(testing::FreshPath("x.csv"), 0);
+  EXPECT_FALSE(o.IsValid(&e));
+  EXPECT_NE(e.find("--jobs"), std::string::npos) << e;
+  EXPECT_FALSE(Sweep::Open(kNames, Fake, o).ok());
+}
+
+TEST(SweepTest, TheCsvIsTheSameBytesForAnyNumberOfJobs) {
+  std::string first;
+  for (const int jobs : {1, 2, 3, 8}) {
+    const std::string path = testing::FreshPath("jobs" + std::to_string(jobs) + ".csv");
+    Expected<Sweep> s = Sweep::Open(kNames, Fake, Options(path, jobs));
+    ASSERT_TRUE(s.ok()) << s.error();
+    Expected<Sweep::Outcome> out = s->Run(LineWeights(25));
+    ASSERT_TRUE(out.ok()) << out.error();
+    EXPECT_FALSE(out->stopped);
+    ASSERT_EQ(out->results.size(), 25u);
+    for (size_t i = 0; i < out->results.size(); ++i) EXPECT_EQ(out->results[i].id, static_cast<int>(i));
+    EXPECT_EQ(s->counts().plausible, 6);
+    EXPECT_EQ(s->counts().implausible, 19);
+    EXPECT_EQ(s->counts().rollouts, 25);
+    if (first.empty()) first = testing::FileBytes(path);
+    EXPECT_EQ(testing::FileBytes(path), first) << "jobs " << jobs;
+  }
+}
+
+TEST(SweepTest, AStoppedSweepLeavesAPrefixThatResumeCompletes) {
+  const std::string whole = testing::FreshPath("whole.csv"), part = testing::FreshPath("part.csv");
+  {
+    Expected<Sweep> s = Sweep::Open(kNames, Fake, Options(whole, 2));
+    ASSERT_TRUE(s.ok()) << s.error();
+    ASSERT_TRUE(s->Run(LineWeights(12)).ok());
+  }
+  std::atomic<bool> stop{false};
+  {
+    SweepOptions o = Options(part, 3);
+    o.stop = &stop;
+    o.progress = [&](const SweepProgress& p) {
+      if (p.done == 4) stop = true;
+    };
+    Expected<Sweep> s = Sweep::Open(kNames, Fake, o);
+    ASSERT_TRUE(s.ok()) << s.error();
+    Expected<Sweep::Outcome> out = s->Run(LineWeights(12));
+    ASSERT_TRUE(out.ok()) << out.error();
+    EXPECT_TRUE(out->stopped);
+    EXPECT_GE(out->results.size(), 4u);
+    EXPECT_LT(out->results.size(), 12u);
+  }
+  EXPECT_EQ(testing::FileBytes(whole).rfind(testing::FileBytes(part), 0), 0u);  // a prefix
+  // Not without --resume.
+  Expected<Sweep> refused = Sweep::Open(kNames, Fake, Options(part, 1));
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().find("--resume"), std::string::npos) << refused.error();
+  SweepOptions o = Options(part, 1);
+  o.resume = true;
+  Expected<Sweep> s = Sweep::Open(kNames, Fake, o);
+  ASSERT_TRUE(s.ok()) << s.error();
+  Expected<Sweep::Outcome> out = s->Run(LineWeights(12));
+  ASSERT_TRUE(out.ok()) << out.error();
+  EXPECT_EQ(out->results.size(), 12u);
+  EXPECT_GE(s->counts().resumed, 4);
+  EXPECT_EQ(s->counts().resumed + s->counts().rollouts, 12);
+  EXPECT_TRUE(s->Finish().ok());
+  EXPECT_EQ(testing::FileBytes(part), testing::FileBytes(whole));
+}
+
+TEST(SweepTest, AnotherSweepsFileIsRefusedOnResume) {
+  const std::string path = testing::FreshPath("other.csv");
+  {
+    Expected<Sweep> s = Sweep::Open(kNames, Fake, Options(path, 1));
+    ASSERT_TRUE(s.ok()) << s.error();
+    ASSERT_TRUE(s->Run(LineWeights(3)).ok());
+  }
+  SweepOptions o = Options(path, 1);
+  o.resume = true;
+  Expected<Sweep> names = Sweep::Open({"a", "c"}, Fake, o);
+  ASSERT_FALSE(names.ok());
+  EXPECT_NE(names.error().find("header"), std::string::npos) << names.error();
+  Expected<Sweep> s = Sweep::Open(kNames, Fake, o);
+  ASSERT_TRUE(s.ok()) << s.error();
+  Expected<Sweep::Outcome> other = s->Run({{0.5, 0.5}});
+  ASSERT_FALSE(other.ok());
+  EXPECT_NE(other.error().find("another sweep"), std::string::npos) << other.error();
+  Expected<Sweep> shorter = Sweep::Open(kNames, Fake, o);
+  ASSERT_TRUE(shorter.ok());
+  ASSERT_TRUE(shorter->Run(LineWeights(2)).ok());
+  EXPECT_FALSE(shorter->Finish().ok());  // row 2 is no point of this sweep
+}
+
+// Real checks: two of the walker's gaits, 2 strides per blend, a few points.
+gait::GaitSet WalkerSet() {
+  gait::GaitSet set;
+  for (const char* style : {"normal", "tired"}) {
+    Expected<motion::WalkStyle> ws = motion::WalkStyleByName(style);
+    EXPECT_TRUE(ws.ok());
+    gait::GaitFitOptions o;
+    o.name = style;
+    o.space = set.space;
+    Expected<gait::GaitModel> g = gait::FitGait(gaitspace::testing::Walk(*ws, 4, 30), o);
+    EXPECT_TRUE(g.ok()) << g.error();
+    if (g.ok()) {
+      EXPECT_TRUE(set.Add(std::move(g).value()).ok());
+    }
+  }
+  return set;
+}
+
+TEST(SweepTest, RealChecksAreBitIdenticalForOneAndTwoJobs) {
+  physics::CheckOptions check;
+  check.reference.cycles = 2;
+  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), check);
+  ASSERT_TRUE(ev.ok()) << ev.error();
+  EXPECT_EQ(ev->gait_names(), (std::vector<std::string>{"normal", "tired"}));
+  const std::vector<std::vector<double>> weights = {{1, 0}, {0.5, 0.5}, {0, 1}, {-0.5, 1.5}, {0, 0}};
+  std::string first;
+  for (const int jobs : {1, 2}) {
+    const std::string path = testing::FreshPath("real" + std::to_string(jobs) + ".csv");
+    Expected<Sweep> s = Sweep::Open(
+        ev->gait_names(), [&](const WeightPoint& p) { return ev->Evaluate(p); }, Options(path, jobs));
+    ASSERT_TRUE(s.ok()) << s.error();
+    Expected<Sweep::Outcome> out = s->Run(weights);
+    ASSERT_TRUE(out.ok()) << out.error();
+    ASSERT_EQ(out->results.size(), weights.size());
+    for (const PointResult& r : out->results) {
+      EXPECT_NE(r.verdict, kVerdictError) << r.key << ": " << (r.reasons.empty() ? "" : r.reasons[0]);
+      EXPECT_TRUE(r.metrics[0].has_value()) << r.key;
+    }
+    if (first.empty()) first = testing::FileBytes(path);
+    EXPECT_EQ(testing::FileBytes(path), first);
+  }
+}
+
+TEST(SweepTest, ABlendThatIsNoWalkIsAnErrorRowNotACrash) {
+  physics::CheckOptions check;
+  check.reference.cycles = 1;
+  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), check);
+  ASSERT_TRUE(ev.ok()) << ev.error();
+  // Far enough along (slow - average) that the blend's stride frequency goes negative.
+  const PointResult r = ev->Evaluate(MakePoint(0, ev->gait_names(), {-200, 200}));
+  EXPECT_EQ(r.verdict, kVerdictError);
+  ASSERT_EQ(r.reasons.size(), 1u);
+  EXPECT_NE(r.reasons[0].find("blend"), std::string::npos) << r.reasons[0];
+}
+
+}  // namespace
+}  // namespace gaitspace::experiments
