@@ -85,3 +85,7 @@ gaitspace_add_test(experiments_test
 )
 target_link_libraries(experiments_test PRIVATE gaitspace_experiments)
 
+# Kill -9 / SIGINT and --resume on the real binary; the sweep's errors and exit codes.
+add_test(NAME cli.sweep_resume
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_resume_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(cli.sweep_resume PROPERTIES TIMEOUT 600)

@@ -7,8 +7,9 @@ add_executable(gaitspace
   demo.cc
   fit.cc
   info.cc
+  sweep.cc
   synth.cc
 )
 set_target_properties(gaitspace PROPERTIES OUTPUT_NAME gaitspace)
-target_link_libraries(gaitspace PRIVATE gaitspace_physics gaitspace_gait CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gaitspace PRIVATE gaitspace_experiments gaitspace_physics gaitspace_gait CLI11::CLI11 nlohmann_json::nlohmann_json)
 gaitspace_target_defaults(gaitspace)

@@ -18,5 +18,6 @@ void RegisterDemo(CLI::App& app, Runner* run);
 void RegisterFit(CLI::App& app, Runner* run);
 void RegisterBlend(CLI::App& app, Runner* run);
 void RegisterCheck(CLI::App& app, Runner* run);
+void RegisterSweep(CLI::App& app, Runner* run);
 
 }  // namespace gaitspace::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   gaitspace::cli::RegisterFit(app, &run);
   gaitspace::cli::RegisterBlend(app, &run);
   gaitspace::cli::RegisterCheck(app, &run);
+  gaitspace::cli::RegisterSweep(app, &run);
   gaitspace::cli::RegisterDemo(app, &run);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# gaitspace sweep on the real binary (issue 5, "nothing lost"): a run killed with -9 after some
+# rows (its last row torn as if killed mid-write) and resumed, and a run stopped with SIGINT and
+# resumed, both end with the same bytes as an uninterrupted run; with other --jobs too. Plus
+# the sweep's one-line errors and exit codes (DESIGN §5).
+# Usage: sweep_resume_test.sh PATH/TO/gaitspace REPO_DATA_DIR
+set -uo pipefail
+bin=$1
+data=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+passed=0
+failed=0
+ok() { passed=$((passed + 1)); }
+bad() { failed=$((failed + 1)); echo "FAIL $*"; }
+
+expect_exit() {  # expect_exit NAME WANT COMMAND...: WANT may be "0|1"
+  local name=$1 want=$2
+  shift 2
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local got=$?
+  if [[ $got =~ ^($want)$ ]]; then ok; else bad "$name: exit $got, expected $want"; head -5 "$tmp/err"; fi
+}
+one_line_error() {  # one_line_error NAME PATTERN
+  if [[ $(wc -l <"$tmp/err") == 1 ]] && grep -qE -- "$2" "$tmp/err"; then ok; else bad "$1: stderr is not one line matching '$2':"; cat "$tmp/err"; fi
+}
+rows() { [[ -f $1 ]] && echo $(($(wc -l <"$1") - 1)) || echo 0; }
+wait_rows() {  # wait_rows FILE N PID: until FILE has N complete rows or PID is gone
+  for _ in $(seq 1 1200); do
+    (($(rows "$1") >= $2)) && return 0
+    kill -0 "$3" 2>/dev/null || return 1
+    sleep 0.05
+  done
+  return 1
+}
+
+expect_exit "fit walker set" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired -o "$tmp/set.json"
+expect_exit "fit other set" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_proud.bvh" --name normal --name proud -o "$tmp/other.json"
+sweep=("$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --cycles 2 --quiet)  # 21 points
+
+expect_exit "sweep --help" 0 "$bin" sweep --help
+expect_exit "uninterrupted" "0|1" "${sweep[@]}" --jobs 2 -o "$tmp/full.csv" --summary "$tmp/full.json"
+[[ $(rows "$tmp/full.csv") == 21 ]] && ok || bad "uninterrupted run has $(rows "$tmp/full.csv") rows, expected 21"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["points"]==21 and d["rollouts"]==21 and d["mode"]=="line" and 0<=d["plausible_fraction"]<=1, d' "$tmp/full.json" && ok || bad "summary fields"
+
+# kill -9 once two rows are on disk, tear the last line as a mid-write kill would, resume.
+"${sweep[@]}" --jobs 2 -o "$tmp/killed.csv" >/dev/null 2>&1 &
+pid=$!
+if wait_rows "$tmp/killed.csv" 2 $pid; then
+  kill -9 $pid 2>/dev/null
+  wait $pid 2>/dev/null
+  n=$(rows "$tmp/killed.csv")
+  ((n < 21)) && ok || bad "the run finished before it was killed ($n rows)"
+  printf '%s' "$(sed -n '$p' "$tmp/full.csv" | cut -c1-20)" >>"$tmp/killed.csv"
+  expect_exit "resume after kill -9" "0|1" "${sweep[@]}" --jobs 1 -o "$tmp/killed.csv" --resume
+  cmp -s "$tmp/full.csv" "$tmp/killed.csv" && ok || { bad "kill -9 + --resume differs from the uninterrupted run"; diff "$tmp/full.csv" "$tmp/killed.csv" | head; }
+else
+  wait $pid 2>/dev/null
+  bad "the run to kill never wrote 2 rows"
+fi
+
+# SIGINT: stops taking points, leaves a valid CSV, exits 130 with one line.
+"${sweep[@]}" --jobs 2 -o "$tmp/int.csv" >"$tmp/out" 2>"$tmp/err" &
+pid=$!
+if wait_rows "$tmp/int.csv" 1 $pid; then
+  kill -INT $pid
+  wait $pid
+  got=$?
+  if ((got == 130)); then
+    ok
+    one_line_error "SIGINT message" "stopped by signal.*--resume"
+  else
+    (($(rows "$tmp/int.csv") == 21)) && echo "note: the run finished before SIGINT arrived" && ok || bad "SIGINT: exit $got, expected 130"
+  fi
+  expect_exit "resume after SIGINT" "0|1" "${sweep[@]}" --jobs 2 -o "$tmp/int.csv" --resume
+  cmp -s "$tmp/full.csv" "$tmp/int.csv" && ok || bad "SIGINT + --resume differs from the uninterrupted run"
+else
+  wait $pid 2>/dev/null
+  bad "the run to interrupt never wrote a row"
+fi
+
+# A finished file resumed again evaluates nothing and is unchanged.
+cp "$tmp/full.csv" "$tmp/again.csv"
+expect_exit "resume a finished sweep" "0|1" "${sweep[@]}" -o "$tmp/again.csv" --resume --summary "$tmp/again.json"
+cmp -s "$tmp/full.csv" "$tmp/again.csv" && ok || bad "resuming a finished sweep changed it"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["rollouts"]==0 and d["resumed"]==21, d' "$tmp/again.json" && ok || bad "finished resume did rollouts"
+
+# Limits: a small search, resumable too.
+expect_exit "limits" "0|1" "$bin" sweep "$tmp/set.json" --limits --max-weight 1 --step 0.5 --tolerance 0.25 --cycles 1 --quiet -o "$tmp/lim.csv" --summary "$tmp/lim.json"
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); l=d["limits"]; assert [x["ray"] for x in l]==["+normal","-normal","+tired","-tired"] and all(x["status"] and x["samples"] for x in l), d' "$tmp/lim.json" && ok || bad "limits summary"
+
+# Errors: one line naming the file or option, exit 2.
+expect_exit "existing OUT.csv" 2 "${sweep[@]}" -o "$tmp/full.csv"
+one_line_error "existing OUT.csv" "full.csv: exists.*--resume"
+expect_exit "header mismatch on --resume" 2 "$bin" sweep "$tmp/other.json" --line normal:proud --range 0:1 --step 0.5 --cycles 1 -o "$tmp/full.csv" --resume --quiet
+one_line_error "header mismatch" "full.csv:1: the header"
+expect_exit "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 1 -o "$tmp/full.csv" --resume --quiet
+one_line_error "other points" "another sweep"
+expect_exit "unknown gait in --line" 2 "$bin" sweep "$tmp/set.json" --line normal:sleepy --range 0:1 --step 0.5 -o "$tmp/x.csv"
+one_line_error "unknown gait" "set.json: --line: unknown gait 'sleepy'"
+expect_exit "bad range" 2 "$bin" sweep "$tmp/set.json" --line normal:tired --range 2:1 --step 0.5 -o "$tmp/x.csv"
+one_line_error "bad range" "--range: .*empty"
+expect_exit "range not LO:HI" 2 "$bin" sweep "$tmp/set.json" --direction tired --range 2 --step 0.5 -o "$tmp/x.csv"
+one_line_error "range not LO:HI" "--range: '2' is not LO:HI"
+expect_exit "no mode" 2 "$bin" sweep "$tmp/set.json" -o "$tmp/x.csv"
+one_line_error "no mode" "exactly one of"
+expect_exit "two modes" 2 "$bin" sweep "$tmp/set.json" --limits --direction tired --range 0:1 --step 1 -o "$tmp/x.csv"
+expect_exit "unknown origin" 2 "$bin" sweep "$tmp/set.json" --limits --origin sleepy -o "$tmp/x.csv"
+one_line_error "unknown origin" "--origin: unknown gait 'sleepy'"
+expect_exit "missing set" 2 "$bin" sweep "$tmp/none.json" --direction tired --range 0:1 --step 1 -o "$tmp/x.csv"
+expect_exit "--jobs 0" 2 "${sweep[@]}" --jobs 0 -o "$tmp/x.csv"
+[[ ! -e $tmp/x.csv ]] && ok || bad "a refused sweep left $tmp/x.csv"
+
+echo "sweep cli: $passed passed, $failed failed"
+((failed == 0))

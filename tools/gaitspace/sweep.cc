@@ -1,0 +1,288 @@
+// gaitspace sweep SET.json (--line A:B | --direction G | --grid A,B | --samples N | --limits)
+// -o OUT.csv: judge many blends of a gait set in parallel (experiments/sweep.h), one CSV row per
+// finished point, flushed; --resume continues a killed run; Ctrl-C stops cleanly (exit 130).
+// Exit 0 every point plausible (--limits: every ray found its limit or stayed plausible),
+// 1 some implausible or failed, 2 bad input.
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "cli_util.h"
+#include "commands.h"
+#include "experiments/limit_search.h"
+#include "experiments/sweep.h"
+#include "experiments/sweep_summary.h"
+#include "experiments/weight_sampler.h"
+#include "gaitspace/gait/gait_set.h"
+
+namespace gaitspace::cli {
+
+namespace {
+
+constexpr int kExitSomeFailed = 1;
+constexpr int kExitInterrupted = 130;  // 128 + SIGINT, the shell's convention
+
+// Set by SIGINT / SIGTERM; read by the sweep's workers before they take a new point. A
+// lock-free atomic is async-signal-safe; this is the one global the signal handler needs.
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void OnSignal(int) {
+  if (g_stop.exchange(true)) {
+    // A second signal abandons the points in flight: every finished one is on disk already.
+    constexpr char kMessage[] = "gaitspace: sweep abandoned (second signal); --resume continues it\n";
+    (void)!::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+    ::_exit(kExitInterrupted);
+  }
+}
+
+void InstallSignalHandlers() {
+  struct sigaction sa = {};
+  sa.sa_handler = OnSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+struct SweepArgs {
+  std::string set;
+  std::string line, direction, grid;
+  int samples = 0;
+  bool limits = false;
+  std::string origin = "average";
+  std::string range;
+  double step = 0;
+  double max_weight = 3.0;
+  double tolerance = 0.05;
+  std::string out_csv, summary, thresholds;
+  int jobs = 0;
+  int cycles = 10;
+  bool resume = false, quiet = false;
+};
+
+// A one-line bar with ETA on stderr, redrawn after each point (stderr a TTY, not --quiet).
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+  void Show(const std::string& what, const experiments::SweepProgress& p) {
+    if (!enabled_) return;
+    constexpr int kWidth = 30;
+    const int filled = p.total > 0 ? kWidth * p.done / p.total : 0;
+    std::string eta = "--:--";
+    if (p.rollouts > 0 && p.total > p.done) {
+      const int s = static_cast<int>((p.total - p.done) * p.elapsed_s / p.rollouts + 0.5);
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%d:%02d", s / 60, s % 60);
+      eta = buf;
+    }
+    std::fprintf(stderr, "\r%s [%s%s] %d/%d  %d rollouts  ETA %s ", what.c_str(), std::string(static_cast<size_t>(filled), '#').c_str(),
+                 std::string(static_cast<size_t>(kWidth - filled), '.').c_str(), p.done, p.total, p.rollouts, eta.c_str());
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void Done() {
+    if (shown_) std::fputs("\r\033[K", stderr);
+    shown_ = false;
+  }
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+};
+
+// The sampler options of the mode given, or an error naming the option.
+Expected<experiments::SamplerOptions> SamplerFromArgs(const SweepArgs& a) {
+  experiments::SamplerOptions o;
+  auto split = [](const std::string& text, char sep) {
+    std::vector<std::string> parts;
+    size_t start = 0;
+    for (size_t at; (at = text.find(sep, start)) != std::string::npos; start = at + 1) parts.push_back(text.substr(start, at - start));
+    parts.push_back(text.substr(start));
+    return parts;
+  };
+  if (!a.line.empty()) {
+    o.kind = experiments::SamplerKind::kLine;
+    o.gaits = split(a.line, ':');
+  } else if (!a.direction.empty()) {
+    o.kind = experiments::SamplerKind::kDirection;
+    o.gaits = {a.direction};
+  } else if (!a.grid.empty()) {
+    o.kind = experiments::SamplerKind::kGrid;
+    o.gaits = split(a.grid, ',');
+  } else {
+    o.kind = experiments::SamplerKind::kHalton;
+    o.count = a.samples;
+  }
+  if (a.range.empty()) return Error{"--range LO:HI is required"};
+  if (Status st = experiments::ParseInterval(a.range, "--range", &o.range); !st) return Error{st.error()};
+  if (o.kind != experiments::SamplerKind::kHalton) {
+    if (a.step <= 0) return Error{"--step S (> 0) is required"};
+    o.range.step = a.step;
+  }
+  return o;
+}
+
+int RunSweep(const SweepArgs& a) {
+  const int modes = !a.line.empty() + !a.direction.empty() + !a.grid.empty() + (a.samples > 0) + a.limits;
+  if (modes != 1) return Fail("sweep: give exactly one of --line, --direction, --grid, --samples, --limits");
+  physics::CheckOptions check;
+  check.reference.cycles = a.cycles;
+  if (!a.thresholds.empty()) {
+    Expected<physics::ThresholdTable> t = physics::ReadThresholds(a.thresholds);
+    if (!t) return Fail(t.error());
+    check.thresholds = std::move(t).value();
+  }
+  Expected<gait::GaitSet> set = gait::ReadGaitSet(a.set);
+  if (!set) return Fail(set.error());
+  const std::vector<std::string> names = experiments::GaitNames(*set);
+
+  // Everything the user typed is checked before the (slow) humanoid is built.
+  std::vector<experiments::WeightPoint> points;
+  std::vector<experiments::Ray> rays;
+  experiments::LimitSearchOptions lo;
+  std::string mode;
+  if (a.limits) {
+    mode = "limits";
+    int origin = -1;
+    if (a.origin != "average") {
+      origin = set->Find(a.origin);
+      if (origin < 0) {
+        std::string all;
+        for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+        return Fail(a.set + ": --origin: unknown gait '" + a.origin + "' (the set has: " + all + ")");
+      }
+    }
+    if (origin >= 0 && names.size() < 2) return Fail(a.set + ": --origin " + a.origin + " needs a second gait to aim at");
+    lo.max_t = a.max_weight;
+    lo.tolerance = a.tolerance;
+    if (a.step > 0) lo.bracket_step = a.step;
+    if (std::string why; !lo.IsValid(&why)) return Fail(why);
+    rays = experiments::LimitRays(names, origin);
+  } else {
+    Expected<experiments::SamplerOptions> so = SamplerFromArgs(a);
+    if (!so) return Fail(so.error());
+    Expected<std::vector<experiments::WeightPoint>> p = experiments::SamplePoints(names, *so);
+    if (!p) return Fail(a.set + ": " + p.error());
+    points = std::move(p).value();
+    mode = !a.line.empty() ? "line" : !a.direction.empty() ? "direction" : !a.grid.empty() ? "grid" : "samples";
+  }
+
+  const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
+  ProgressBar bar(!a.quiet && ::isatty(STDERR_FILENO));
+  std::string stage = "sweep";
+  experiments::SweepOptions options;
+  options.csv_path = a.out_csv;
+  options.resume = a.resume;
+  options.jobs = jobs;
+  options.stop = &g_stop;
+  options.progress = [&](const experiments::SweepProgress& p) { bar.Show(stage, p); };
+  // The CSV is opened (and a resumed one checked) before the humanoid is built: a refused file
+  // fails at once.
+  std::unique_ptr<experiments::BlendEvaluator> ev;
+  Expected<experiments::Sweep> sweep = experiments::Sweep::Open(
+      names, [&ev](const experiments::WeightPoint& p) { return ev->Evaluate(p); }, options);
+  if (!sweep) return Fail(sweep.error());
+  Expected<experiments::BlendEvaluator> evaluator = experiments::BlendEvaluator::Create(*set, check);
+  if (!evaluator) return Fail(a.set + ": " + evaluator.error());
+  ev = std::make_unique<experiments::BlendEvaluator>(std::move(evaluator).value());
+  InstallSignalHandlers();
+
+  experiments::SweepSummary summary;
+  summary.set_path = a.set;
+  summary.csv_path = a.out_csv;
+  summary.mode = mode;
+  summary.gaits = names;
+  summary.jobs = jobs;
+  std::string run_error;
+  if (a.limits) {
+    summary.rays = rays;
+    summary.limit_options = lo;
+    int round = 0;
+    summary.limits = experiments::SearchLimits(rays, lo, [&](const std::vector<std::vector<double>>& batch)
+                                                   -> std::optional<std::vector<bool>> {
+      stage = "limits, round " + std::to_string(++round);
+      Expected<experiments::Sweep::Outcome> out = sweep->Run(batch);
+      if (!out) run_error = out.error();
+      if (!out || out->stopped) return std::nullopt;
+      std::vector<bool> plausible;
+      for (const experiments::PointResult& r : out->results) plausible.push_back(r.plausible());
+      return plausible;
+    });
+    summary.stopped = summary.limits.stopped && run_error.empty();
+  } else {
+    std::vector<std::vector<double>> weights;
+    for (const experiments::WeightPoint& p : points) weights.push_back(p.weights);
+    Expected<experiments::Sweep::Outcome> out = sweep->Run(weights);
+    if (!out) run_error = out.error();
+    summary.stopped = out && out->stopped;
+  }
+  bar.Done();
+  if (!run_error.empty()) return Fail(run_error);
+  summary.counts = sweep->counts();
+  summary.wall_time_s = sweep->elapsed_s();
+  if (!summary.stopped) {
+    if (Status st = sweep->Finish(); !st) return Fail(st.error());
+  }
+  if (!a.summary.empty()) {
+    if (Status st = experiments::WriteSummary(a.summary, summary); !st) return Fail(st.error());
+  }
+  const experiments::SweepCounts& c = summary.counts;
+  if (summary.stopped) {
+    std::fprintf(stderr, "gaitspace: sweep stopped by signal: %d points in %s; run again with --resume to continue\n",
+                 c.points, a.out_csv.c_str());
+    return kExitInterrupted;
+  }
+  bool failed = c.errors > 0 || c.unstable > 0;
+  if (!a.quiet) {
+    std::printf("%s: %d points (%d rollouts, %d resumed): %d plausible, %d implausible, %d unstable, %d errors; %.1f s on %d jobs\n",
+                a.out_csv.c_str(), c.points, c.rollouts, c.resumed, c.plausible, c.implausible, c.unstable, c.errors,
+                summary.wall_time_s, jobs);
+  }
+  for (size_t r = 0; r < summary.limits.rays.size(); ++r) {
+    const experiments::RayLimit& l = summary.limits.rays[r];
+    if (l.kind == experiments::LimitKind::kImplausibleAtOrigin) failed = true;
+    if (a.quiet) continue;
+    if (l.kind == experiments::LimitKind::kFound) {
+      std::printf("  %-16s limit %.4g (plausible to %.4g, not at %.4g; %zu points)\n", rays[r].name.c_str(),
+                  l.last_plausible_t, l.last_plausible_t, l.first_implausible_t, l.t.size());
+    } else {
+      std::printf("  %-16s %s (%zu points)\n", rays[r].name.c_str(), experiments::LimitKindName(l.kind), l.t.size());
+    }
+  }
+  if (!a.limits) failed = failed || c.plausible < c.points;
+  return failed ? kExitSomeFailed : kExitOk;
+}
+
+}  // namespace
+
+void RegisterSweep(CLI::App& app, Runner* run) {
+  auto a = std::make_shared<SweepArgs>();
+  CLI::App* sub = app.add_subcommand("sweep", "Judge many blends of a gait set (line, direction, grid, samples, limits)");
+  sub->add_option("set", a->set, "Gait set JSON")->required();
+  sub->add_option("--line", a->line, "A:B: w_A = 1 - t, w_B = t for t over --range");
+  sub->add_option("--direction", a->direction, "NAME: w_NAME = t (the average moved along NAME's deviation)");
+  sub->add_option("--grid", a->grid, "A,B: w_A = s, w_B = t, s and t over --range");
+  sub->add_option("--samples", a->samples, "N Halton points in the box --range ^ gaits")->check(CLI::Range(1, 1000000));
+  sub->add_flag("--limits", a->limits, "Search the extrapolation limit along every gait's direction, both ways");
+  sub->add_option("--origin", a->origin, "--limits from 'average' or from gait NAME toward each other gait")
+      ->capture_default_str();
+  sub->add_option("--range", a->range, "LO:HI of t (line, direction, grid) or of every weight (samples)");
+  sub->add_option("--step", a->step, "Step of t over --range; with --limits the bracketing step (default 0.5)");
+  sub->add_option("--max-weight", a->max_weight, "--limits: search t in [0, max]")->capture_default_str();
+  sub->add_option("--tolerance", a->tolerance, "--limits: width of the final bracket")->capture_default_str();
+  sub->add_option("-o,--output", a->out_csv, "Results CSV (one row per point, flushed as it finishes)")->required();
+  sub->add_option("--summary", a->summary, "Write a JSON summary (counts, limits, wall time)");
+  sub->add_option("--jobs", a->jobs, "Worker threads (default: hardware threads)")->check(CLI::Range(1, 1024));
+  sub->add_flag("--resume", a->resume, "Continue OUT.csv: skip its finished points");
+  sub->add_option("--cycles", a->cycles, "Strides of each blend's reference")->capture_default_str()->check(CLI::Range(1, 100000));
+  sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
+  sub->add_flag("--quiet", a->quiet, "No progress bar and no summary line");
+  sub->callback([a, run] { *run = [a] { return RunSweep(*a); }; });
+}
+
+}  // namespace gaitspace::cli
