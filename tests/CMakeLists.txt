@@ -80,10 +80,11 @@ add_test(NAME cli.contract
 gaitspace_add_test(experiments_test
   experiments/limit_search_test.cc
   experiments/results_csv_test.cc
+  experiments/sweep_summary_test.cc
   experiments/sweep_test.cc
   experiments/weight_sampler_test.cc
 )
-target_link_libraries(experiments_test PRIVATE gaitspace_experiments)
+target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_json::nlohmann_json)
 
 # Kill -9 / SIGINT and --resume on the real binary; the sweep's errors and exit codes.
 add_test(NAME cli.sweep_resume

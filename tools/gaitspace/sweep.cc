@@ -148,6 +148,7 @@ int RunSweep(const SweepArgs& a) {
   std::string mode;
   if (a.limits) {
     mode = "limits";
+    if (!a.range.empty()) return Fail("--range does not apply to --limits (its search range is 0..--max-weight)");
     int origin = -1;
     if (a.origin != "average") {
       origin = set->Find(a.origin);
