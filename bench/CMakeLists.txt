@@ -31,3 +31,9 @@ target_link_libraries(rollout_bench PRIVATE gaitspace_controllers benchmark::ben
 target_compile_definitions(rollout_bench PRIVATE
   GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
 gaitspace_target_defaults(rollout_bench)
+
+add_executable(sweep_bench sweep_bench.cc)
+target_link_libraries(sweep_bench PRIVATE gaitspace_experiments benchmark::benchmark)
+target_compile_definitions(sweep_bench PRIVATE
+  GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
+gaitspace_target_defaults(sweep_bench)

@@ -1,0 +1,80 @@
+// Sweep throughput (issue 5): rollouts per minute of `gaitspace sweep` with 1 and 2 jobs on a
+// gait set fitted to shared clips (normal, exhausted and active, one take each), 8 blends on
+// the normal:exhausted line from -0.5 to 1.25, 10 strides each (the CLI default), results CSV
+// written and fsynced per row as the CLI does. The 2-job run also reports the parallel
+// efficiency rate(2) / (2 rate(1)) against the 1-job run before it.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "experiments/sweep.h"
+#include "gaitspace/gait/gait_fit.h"
+#include "gaitspace/gait/gait_set.h"
+
+namespace {
+
+using namespace gaitspace;
+
+const std::string kClips = GAITSPACE_SHARED_CLIPS_DIR;
+
+const experiments::BlendEvaluator& Evaluator() {
+  static const experiments::BlendEvaluator ev = [] {
+    gait::GaitSet set;
+    for (const char* style : {"normal", "exhausted", "active"}) {
+      const motion::Motion clip = *motion::ReadMotion(kClips + "/dataset-2_walk_" + style + "_001.bvh");
+      gait::GaitFitOptions o;
+      o.name = style;
+      o.space = set.space;
+      (void)set.Add(*gait::FitGait(clip, o));
+    }
+    physics::CheckOptions check;
+    check.reference.cycles = 10;
+    return std::move(experiments::BlendEvaluator::Create(std::move(set), check).value());
+  }();
+  return ev;
+}
+
+std::vector<std::vector<double>> Points() {
+  std::vector<std::vector<double>> w;
+  for (int i = 0; i < 8; ++i) {
+    const double t = -0.5 + 0.25 * i;
+    w.push_back({1 - t, t, 0});
+  }
+  return w;
+}
+
+double g_rate_one_job = 0;  // rollouts per second of the 1-job run
+
+void BM_SweepRolloutsPerMinute(benchmark::State& state) {
+  const experiments::BlendEvaluator& ev = Evaluator();
+  const std::vector<std::vector<double>> points = Points();
+  const std::string path = (std::filesystem::temp_directory_path() / "gaitspace_sweep_bench.csv").string();
+  const int jobs = static_cast<int>(state.range(0));
+  double seconds = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::filesystem::remove(path);
+    state.ResumeTiming();
+    experiments::SweepOptions o;
+    o.csv_path = path;
+    o.jobs = jobs;
+    Expected<experiments::Sweep> s =
+        experiments::Sweep::Open(ev.gait_names(), [&](const experiments::WeightPoint& p) { return ev.Evaluate(p); }, o);
+    Expected<experiments::Sweep::Outcome> out = s->Run(points);
+    benchmark::DoNotOptimize(out->results.data());
+    seconds += s->elapsed_s();
+  }
+  std::filesystem::remove(path);
+  const double rollouts = static_cast<double>(state.iterations()) * static_cast<double>(points.size());
+  const double rate = rollouts / seconds;
+  state.counters["rollouts_per_min"] = rate * 60.0;
+  if (jobs == 1) g_rate_one_job = rate;
+  if (jobs == 2 && g_rate_one_job > 0) state.counters["efficiency"] = rate / (2.0 * g_rate_one_job);
+}
+BENCHMARK(BM_SweepRolloutsPerMinute)->Arg(1)->Arg(2)->Iterations(2)->UseRealTime()->Unit(benchmark::kSecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
