@@ -78,8 +78,10 @@ Expected<Sweep> Sweep::Open(std::vector<std::string> gait_names, PointEvaluator 
   if (!options.IsValid(&why)) return Error{why};
   const std::string& path = options.csv_path;
   std::error_code ec;
-  const bool exists = std::filesystem::exists(path, ec);
+  bool exists = std::filesystem::exists(path, ec);
   if (exists && !options.resume) return Error{path + ": exists (give --resume to continue it, or remove it)"};
+  // Killed between creating the file and writing its header: nothing to resume.
+  if (exists && std::filesystem::file_size(path, ec) == 0 && !ec) exists = !std::filesystem::remove(path, ec);
   if (!exists) {
     Expected<ResultsCsvWriter> w = ResultsCsvWriter::Create(path, gait_names);
     if (!w) return std::move(w).take_error();

@@ -116,6 +116,18 @@ TEST(SweepTest, AStoppedSweepLeavesAPrefixThatResumeCompletes) {
   EXPECT_EQ(testing::FileBytes(part), testing::FileBytes(whole));
 }
 
+TEST(SweepTest, AnEmptyFileIsResumedAsANewSweep) {
+  const std::string path = testing::FreshPath("empty.csv");
+  { std::ofstream touch(path); }
+  SweepOptions o = Options(path, 1);
+  o.resume = true;
+  Expected<Sweep> s = Sweep::Open(kNames, Fake, o);
+  ASSERT_TRUE(s.ok()) << s.error();
+  ASSERT_TRUE(s->Run(LineWeights(2)).ok());
+  EXPECT_EQ(s->counts().rollouts, 2);
+  EXPECT_EQ(testing::FileBytes(path).rfind("id,key,w_a,w_b,", 0), 0u);
+}
+
 TEST(SweepTest, AnotherSweepsFileIsRefusedOnResume) {
   const std::string path = testing::FreshPath("other.csv");
   {
