@@ -2,9 +2,13 @@
 // gait set fitted to shared clips (normal, exhausted and active, one take each), 8 blends on
 // the normal:exhausted line from -0.5 to 1.25, 10 strides each (the CLI default), results CSV
 // written and fsynced per row as the CLI does. The 2-job run also reports the parallel
-// efficiency rate(2) / (2 rate(1)) against the 1-job run before it.
+// efficiency rate(2) / (2 rate(1)) against the 1-job run before it. On a shared machine the
+// wall-clock rate also measures the other processes, so each run reports the CPU seconds of
+// the whole process (every thread) per rollout too: equal at 1 and 2 jobs means the engine adds
+// no work when it runs in parallel.
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -47,12 +51,19 @@ std::vector<std::vector<double>> Points() {
 
 double g_rate_one_job = 0;  // rollouts per second of the 1-job run
 
+double ProcessCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 void BM_SweepRolloutsPerMinute(benchmark::State& state) {
   const experiments::BlendEvaluator& ev = Evaluator();
   const std::vector<std::vector<double>> points = Points();
   const std::string path = (std::filesystem::temp_directory_path() / "gaitspace_sweep_bench.csv").string();
   const int jobs = static_cast<int>(state.range(0));
   double seconds = 0;
+  const double cpu_start = ProcessCpuSeconds();
   for (auto _ : state) {
     state.PauseTiming();
     std::filesystem::remove(path);
@@ -66,10 +77,12 @@ void BM_SweepRolloutsPerMinute(benchmark::State& state) {
     benchmark::DoNotOptimize(out->results.data());
     seconds += s->elapsed_s();
   }
+  const double cpu = ProcessCpuSeconds() - cpu_start;
   std::filesystem::remove(path);
   const double rollouts = static_cast<double>(state.iterations()) * static_cast<double>(points.size());
   const double rate = rollouts / seconds;
   state.counters["rollouts_per_min"] = rate * 60.0;
+  state.counters["cpu_s_per_rollout"] = cpu / rollouts;
   if (jobs == 1) g_rate_one_job = rate;
   if (jobs == 2 && g_rate_one_job > 0) state.counters["efficiency"] = rate / (2.0 * g_rate_one_job);
 }
