@@ -14,6 +14,12 @@ namespace gaitspace::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;
 
+// The gait form `fit` and `demo` use: 8 PCs, harmonics 1..3. Not the paper's (4 PCs, sines
+// 1,1,2,2): its stance feet slide too far for even its input gaits to be judged physically
+// plausible (README, docs/calibration.md).
+inline constexpr int kDefaultPcs = 8;
+inline constexpr int kDefaultHarmonics = 3;
+
 // Prints a one-line error and returns the bad-input exit code.
 inline int Fail(const std::string& message) {
   std::cerr << "gaitspace: " << message << "\n";

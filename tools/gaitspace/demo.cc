@@ -61,6 +61,8 @@ int RunDemo(const DemoArgs& args) {
     gait::GaitFitOptions fo;
     fo.name = name;
     fo.space = set.space;
+    fo.num_components = kDefaultPcs;
+    fo.harmonics = kDefaultHarmonics;
     gait::GaitFitSummary summary;
     Expected<gait::GaitModel> model = gait::FitGait(*back, fo, &summary);
     if (!model) return Fail(path + ": " + model.error());
@@ -70,7 +72,8 @@ int RunDemo(const DemoArgs& args) {
 
   const std::string set_path = args.out_dir + "/walks.json";
   if (Status st = gait::WriteGaitSet(set_path, set); !st) return Fail(st.error());
-  std::printf("\n2. gait models (paper form: 4 PCs, sines 1,1,2,2) -> %s\n", set_path.c_str());
+  std::printf("\n2. gait models (%d PCs, harmonics 1..%d, as `fit`) -> %s\n", kDefaultPcs, kDefaultHarmonics,
+              set_path.c_str());
   for (const auto& [name, s] : fits) std::printf("%-8s %s\n", name.c_str(), s.BriefReport().c_str());
 
   std::printf("\n3. blends and extrapolations -> BVH\n");
@@ -101,7 +104,7 @@ int RunDemo(const DemoArgs& args) {
     judged.emplace_back(label, *blend);
   }
 
-  std::printf("\n4. physics check (kinematic + inverse-dynamics tiers, 70 kg humanoid from the rig)\n");
+  std::printf("\n4. physics check (kinematic + inverse-dynamics tiers, 70 kg humanoid from the rig; blends' feet cleaned)\n");
   std::printf("%-13s %-12s %9s %9s %8s %8s  %s\n", "motion", "verdict", "residual", "res. p95", "skate", "penetr.",
               "reasons");
   physics::CheckOptions check;

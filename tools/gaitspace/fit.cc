@@ -21,10 +21,8 @@ struct FitArgs {
   std::vector<std::string> names;
   std::string out;
   std::string frames;
-  // Not the paper's form (--pcs 4 --harmonics 0) by default: its stance feet slide too far
-  // for any of its gaits, even the inputs, to be judged physically plausible (README).
-  int pcs = 8;
-  int harmonics = 3;
+  int pcs = kDefaultPcs;
+  int harmonics = kDefaultHarmonics;
   bool json = false;
   ConventionFlags conventions;
 };

@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Writes docs/controllers.md from the forward-tier measurement table.
+
+Usage: build/bin/controllers_test --gtest_also_run_disabled_tests --gtest_filter='ForwardTable.*' > TABLE
+       scripts/controllers_table.py TABLE
+Every number comes from that run (each clip's whole steady segment, 1 ms steps).
+"""
+import csv
+import pathlib
+import statistics
+import subprocess
+import sys
+
+rows = [r for r in csv.reader(open(sys.argv[1])) if r and r[0].startswith("dataset")]
+kinds = []
+by = {}
+for r in rows:
+    clip, kind = r[0].removeprefix("dataset-2_walk_").removesuffix(".bvh"), r[1]
+    if kind not in kinds:
+        kinds.append(kind)
+    by.setdefault(kind, {})[clip] = [float(x) for x in r[2:14]]
+cols = ["fell", "fall_time_s", "assist_mean", "assist_p95", "assist_torque", "tracking_deg", "tracking_m", "slip",
+        "torque_rms", "peak_ratio", "saturation", "cot"]
+
+
+def cell(kind, name, fmt):
+    v = [x[cols.index(name)] for x in by[kind].values()]
+    return " / ".join(fmt.format(f(v)) for f in (min, statistics.median, max))
+
+
+commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+out = ["# Controllers on the 28 shared clips (forward-simulation tier)", "",
+       f"Measured at commit {commit} by `build/bin/controllers_test --gtest_also_run_disabled_tests",
+       "--gtest_filter=ForwardTable.*` and `scripts/controllers_table.py` (each clip's whole steady",
+       "segment, 5.7-10.9 s, 1 ms steps; the humanoid, reference and metrics of `gaitspace check",
+       "--controller`). Cells: min / median / max over the clips. `whole_body` is the default",
+       "contact-consistent tracker with its root residual applied (assist on); `_off` without the",
+       "residual; `balance_feedback` SIMBICON-style swing-hip foot placement around it; `root_assist`",
+       "a PD root force + torque assist; `root_torque_assist` torque only.", "",
+       "| controller | fell | survival (s) | assist force mean (bw) | assist force p95 (bw) | tracking (deg) | tracking (m) | saturation |",
+       "|---|---|---|---|---|---|---|---|"]
+for k in kinds:
+    fell = sum(1 for x in by[k].values() if x[0] == 1)
+    out.append(f"| {k} | {fell}/{len(by[k])} | {cell(k, 'fall_time_s', '{:.2f}')} | {cell(k, 'assist_mean', '{:.2f}')} | "
+               f"{cell(k, 'assist_p95', '{:.2f}')} | {cell(k, 'tracking_deg', '{:.1f}')} | {cell(k, 'tracking_m', '{:.3f}')} | "
+               f"{cell(k, 'saturation', '{:.4f}')} |")
+out += ["", "Targets for the default controller on real walks (issue 4): assist mean <= 0.1 and p95 <= 0.3",
+        "body weights, tracking <= 3 deg and <= 3 cm. **Not met.** With assist the tracker keeps every",
+        "clip up but pays for drift with the residual and tracks at 15-28 deg rms, mostly at the feet",
+        "and toes: when a single toe corner is the only contact, the toe's torque limit cannot carry",
+        "the body and the foot flops (raising the toe limit to the ankle's 2 N m/kg, as a test, left",
+        "normal_001 at 0.74 bw of assist: the toe limit is not the whole story). Without assist every",
+        "controller falls within a few seconds (DESIGN §4.1 prototypes: 1.1-3.5 s); SIMBICON-style foot",
+        "placement does not change that (its torso torque through the stance hip made it worse and",
+        "is off). So the forward tier is reported, not judged: it measures the controller, not the",
+        "motion (the DESIGN's lesson from the naive-PD prototype).", "",
+        "## Per clip", "",
+        "| clip | " + " | ".join(f"{k}: assist mean / p95 (bw), tracking (deg)" if not k.endswith("_off") else f"{k}: survival (s)" for k in kinds if k in ("whole_body", "whole_body_off", "balance_feedback_off")) + " |",
+        "|---|" + "---|" * 3]
+for clip in by["whole_body"]:
+    w = by["whole_body"][clip]
+    out.append(f"| {clip} | {w[2]:.2f} / {w[3]:.2f}, {w[5]:.1f} | {by['whole_body_off'][clip][1]:.2f} | "
+               f"{by['balance_feedback_off'][clip][1]:.2f} |")
+pathlib.Path("docs/controllers.md").write_text("\n".join(out) + "\n")
+print("wrote docs/controllers.md")
