@@ -12,13 +12,24 @@
 //                         controllers (1-4).
 //  BM_RolloutZero         Rollout with a controller that applies nothing (no fall stop): the
 //                         rollout's own overhead on exactly BM_BareStep's physics.
+//  BM_ReplayStep/kind     The fair baseline of BM_Rollout/kind: bare mj_step from each state the
+//                         rollout of that controller passed through, with the forces it applied
+//                         (recorded once, clamped as the rollout clamps): the same contacts and
+//                         constraint work step for step, without controller, reference sampling
+//                         or metrics. BM_Rollout / BM_ReplayStep is the tracking overhead
+//                         (target >= 0.9: issue 4). BM_BareStep's collapsing body has other
+//                         contacts, so it is not that baseline.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 #include <memory>
 #include <string>
 
 #include "controllers/forward_metrics.h"
+#include "controllers/pd_controller.h"
+#include "controllers/whole_body_controller.h"
 #include "gaitspace/physics/check.h"
 
 namespace {
@@ -128,6 +139,72 @@ void BM_RolloutZero(benchmark::State& state) {
   state.SetItemsProcessed(steps);
 }
 BENCHMARK(BM_RolloutZero)->Unit(benchmark::kMillisecond);
+
+// Wraps a controller and records, per control step, the state it saw and the forces the
+// rollout then applied (joint torques clamped to their limits, the root wrench as is).
+class RecordingController : public controllers::Controller {
+ public:
+  RecordingController(controllers::Controller* inner, const physics::Humanoid* h) : inner_(inner), h_(h) {}
+  std::string_view name() const override { return inner_->name(); }
+  Status Reset(const physics::Humanoid& humanoid, mjModel* m, const mjData* d) override {
+    return inner_->Reset(humanoid, m, d);
+  }
+  Status Compute(const mjModel* m, const mjData* d, const controllers::ReferenceSample& r,
+                 controllers::ControlOutput* out) override {
+    if (Status st = inner_->Compute(m, d, r, out); !st) return st;
+    qpos.emplace_back(Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq));
+    qvel.emplace_back(Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv));
+    Eigen::VectorXd f = out->joint_torque;
+    for (int i = 0; i < m->nv; ++i) {
+      const double L = h_->dofs[static_cast<size_t>(i)].torque_limit_nm;
+      f[i] = i < 6 ? out->root_wrench[i] : std::clamp(f[i], -L, L);
+    }
+    force.push_back(std::move(f));
+    return {};
+  }
+  std::vector<Eigen::VectorXd> qpos, qvel, force;
+
+ private:
+  controllers::Controller* inner_;
+  const physics::Humanoid* h_;
+};
+
+void BM_ReplayStep(benchmark::State& state) {
+  const Scene* s = GetScene();
+  if (s == nullptr) {
+    state.SkipWithError("cannot load the shared clip");
+    return;
+  }
+  const auto kind = static_cast<controllers::ControllerKind>(state.range(0));
+  controllers::WholeBodyController whole_body;
+  controllers::PdController pd;
+  controllers::Controller* inner = kind == controllers::ControllerKind::kWholeBody
+                                       ? static_cast<controllers::Controller*>(&whole_body)
+                                       : static_cast<controllers::Controller*>(&pd);
+  RecordingController rec(inner, &s->humanoid);
+  Expected<controllers::RolloutResult> r = controllers::Rollout(s->humanoid, s->model.get(), s->reference, rec, {});
+  if (!r) {
+    state.SkipWithError(r.error().c_str());
+    return;
+  }
+  const mjModel* m = s->model.get();
+  physics::MjDataPtr d(mj_makeData(m));
+  long steps = 0;
+  for (auto _ : state) {
+    for (size_t i = 0; i < rec.qpos.size(); ++i) {
+      mju_copy(d->qpos, rec.qpos[i].data(), m->nq);
+      mju_copy(d->qvel, rec.qvel[i].data(), m->nv);
+      mju_copy(d->qfrc_applied, rec.force[i].data(), m->nv);
+      mj_step(m, d.get());
+    }
+    benchmark::DoNotOptimize(d->qpos[2]);
+    steps += static_cast<long>(rec.qpos.size());
+  }
+  state.SetItemsProcessed(steps);
+  state.SetLabel(std::string(inner->name()));
+}
+// 0 whole_body, 1 pd (ControllerKind order), the two BM_Rollout rows they are the baseline of.
+BENCHMARK(BM_ReplayStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

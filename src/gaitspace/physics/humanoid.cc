@@ -363,7 +363,11 @@ Expected<Humanoid> BuildHumanoid(const motion::Motion& samples, const std::vecto
   x << "<mujoco model=\"gaitspace_humanoid\">\n"
     << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
     << "  <option timestep=\"" << options.timestep_s << "\" gravity=\"0 0 " << -options.gravity << "\"/>\n"
-    << "  <size nconmax=\"100\" njmax=\"1000\"/>\n"
+    // Only the 4 sole boxes touch the floor: at most 16 box-plane contacts, 64 pyramid rows.
+    // nconmax / njmax with room to spare (a full buffer is a MuJoCo warning, reported as
+    // unstable); MuJoCo sizes its stack from them (njmax 1000 made every mjData 45 MB, 4.5 ms
+    // to allocate and zero: most of a short rollout's cost).
+    << "  <size nconmax=\"64\" njmax=\"400\"/>\n"
     << "  <default>\n"
     << "    <joint armature=\"" << options.armature << "\" damping=\"" << options.damping << "\"/>\n"
     << "    <geom contype=\"0\" conaffinity=\"0\" condim=\"3\" friction=\"" << options.friction
