@@ -10,6 +10,9 @@ packages=(
   libmujoco-dev libqhull-dev libeigen3-dev libceres-dev libglfw3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtomlplusplus-dev libfmt-dev libtbb-dev
+  # rendering and the viewer (issue 6): headless EGL, PNG, Dear ImGui; Xvfb for the viewer
+  # tests; ffmpeg (the program) for video output, ~160 MB installed.
+  libegl-dev libgl1-mesa-dev libgl1-mesa-dri liblodepng-dev libimgui-dev xvfb xauth ffmpeg
 )
 
 if [[ "${GAITSPACE_SKIP_APT:-0}" != 1 ]]; then

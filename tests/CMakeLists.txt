@@ -77,3 +77,28 @@ target_link_libraries(gait_test PRIVATE gaitspace_gait)
 add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gaitspace> ${GAITSPACE_SHARED_CLIPS}
           $<TARGET_FILE:make_test_rigs> $<TARGET_FILE:make_edits>)
+
+# Rendering and the viewer (issue 6). One gait set of the shipped walker's walks, fitted once.
+gaitspace_add_test(render_test render/support_polygon_test.cc)
+target_link_libraries(render_test PRIVATE gaitspace_render)
+add_executable(png_probe render/png_probe.cc)
+target_link_libraries(png_probe PRIVATE gaitspace_render)
+gaitspace_target_defaults(png_probe)
+set(GAITSPACE_RENDER_SET "${CMAKE_CURRENT_BINARY_DIR}/render_data/walks.json")
+add_test(NAME render.walker_set
+  COMMAND ${CMAKE_COMMAND} -E env bash -c
+    "mkdir -p render_data && cp '${PROJECT_SOURCE_DIR}/data/walk_normal.bvh' render_data/ && \
+     '$<TARGET_FILE:gaitspace>' fit '${PROJECT_SOURCE_DIR}/data/walk_normal.bvh' '${PROJECT_SOURCE_DIR}/data/walk_tired.bvh' \
+       '${PROJECT_SOURCE_DIR}/data/walk_brisk.bvh' --name normal tired brisk -o '${GAITSPACE_RENDER_SET}' >/dev/null"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(render.walker_set PROPERTIES FIXTURES_SETUP render_set)
+add_test(NAME render.headless
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render/render_test.sh $<TARGET_FILE:gaitspace> $<TARGET_FILE:png_probe>
+          ${GAITSPACE_RENDER_SET})
+set_tests_properties(render.headless PROPERTIES FIXTURES_REQUIRED render_set)
+if(GAITSPACE_BUILD_VIEWER)
+  add_test(NAME viewer.xvfb
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:gaitspace> $<TARGET_FILE:png_probe>
+            ${GAITSPACE_RENDER_SET})
+  set_tests_properties(viewer.xvfb PROPERTIES FIXTURES_REQUIRED render_set SKIP_RETURN_CODE 77)
+endif()

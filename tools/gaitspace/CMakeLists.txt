@@ -8,7 +8,9 @@ add_executable(gaitspace
   fit.cc
   info.cc
   synth.cc
+  render.cc
+  view.cc
 )
 set_target_properties(gaitspace PROPERTIES OUTPUT_NAME gaitspace)
-target_link_libraries(gaitspace PRIVATE gaitspace_physics gaitspace_gait CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gaitspace PRIVATE gaitspace_render gaitspace_physics gaitspace_gait CLI11::CLI11 nlohmann_json::nlohmann_json)
 gaitspace_target_defaults(gaitspace)

@@ -18,5 +18,7 @@ void RegisterDemo(CLI::App& app, Runner* run);
 void RegisterFit(CLI::App& app, Runner* run);
 void RegisterBlend(CLI::App& app, Runner* run);
 void RegisterCheck(CLI::App& app, Runner* run);
+void RegisterRender(CLI::App& app, Runner* run);
+void RegisterView(CLI::App& app, Runner* run);
 
 }  // namespace gaitspace::cli

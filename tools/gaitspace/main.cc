@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   gaitspace::cli::RegisterBlend(app, &run);
   gaitspace::cli::RegisterCheck(app, &run);
   gaitspace::cli::RegisterDemo(app, &run);
+  gaitspace::cli::RegisterRender(app, &run);
+  gaitspace::cli::RegisterView(app, &run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

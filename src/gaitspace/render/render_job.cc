@@ -1,0 +1,199 @@
+#include "gaitspace/render/render_job.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <regex>
+#include <vector>
+
+#include "gaitspace/render/image_output.h"
+#include "gaitspace/render/offscreen_context.h"
+#include "gaitspace/render/playback.h"
+#include "gaitspace/render/scene_renderer.h"
+#include "gaitspace/render/walk_input.h"
+
+namespace gaitspace::render {
+
+namespace {
+
+constexpr double kBothOffsetM = 0.5;  // each figure's sideways shift in "both" mode
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+std::string FramePath(const std::string& pattern, int i) {
+  std::vector<char> buf(pattern.size() + 32);
+  std::snprintf(buf.data(), buf.size(), pattern.c_str(), i);  // NOLINT: pattern checked by ClassifyOutput
+  return buf.data();
+}
+
+const char* ModeName(RenderMode mode) {
+  switch (mode) {
+    case RenderMode::kKinematic: return "kinematic";
+    case RenderMode::kPhysics: return "physics";
+    case RenderMode::kBoth: return "kinematic | physics (blue)";
+  }
+  return "";
+}
+
+// Draws frames and hands them to an output.
+class FrameDrawer {
+ public:
+  FrameDrawer(const WalkInput& input, const mjModel* display, const physics::Reference& reference,
+              const std::vector<SimFrame>& sim, const RenderOptions& o)
+      : input_(input), m_(display), reference_(reference), sim_(sim), o_(o), scene_(display),
+        renderer_(display, true), kin_(mj_makeData(display)), phys_(mj_makeData(display)) {}
+
+  bool ok() const { return renderer_.offscreen_width() >= o_.width && renderer_.offscreen_height() >= o_.height; }
+
+  const std::vector<unsigned char>& Draw(double t) {
+    std::vector<Figure> figures;
+    const bool both = o_.mode == RenderMode::kBoth;
+    if (o_.mode != RenderMode::kPhysics) {
+      ShowReference(m_, reference_, t, both ? kBothOffsetM : 0.0, kin_.get());
+      figures.push_back({kin_.get(), false});
+    }
+    if (o_.mode != RenderMode::kKinematic) {
+      if (const SimFrame* f = FrameAt(sim_, t)) {
+        ShowSimFrame(m_, *f, both ? -kBothOffsetM : 0.0, phys_.get());
+        figures.push_back({phys_.get(), true});
+      }
+    }
+    const mjrRect viewport{0, 0, o_.width, o_.height};
+    scene_.Update(m_, input_.humanoid, figures, o_.overlays, FollowPoint(input_.humanoid, figures));
+    renderer_.Render(viewport, scene_);
+    if (o_.text) {
+      char time[64];
+      std::snprintf(time, sizeof time, "%.2f s", t);
+      renderer_.Text(viewport, "mode\nweights\ntime",
+                     std::string(ModeName(o_.mode)) + "\n" + (o_.weights.empty() ? "average" : o_.weights) + "\n" +
+                         time);
+    }
+    renderer_.ReadPixels(viewport, &rgb_);
+    return rgb_;
+  }
+
+ private:
+  const WalkInput& input_;
+  const mjModel* m_;
+  const physics::Reference& reference_;
+  const std::vector<SimFrame>& sim_;
+  const RenderOptions& o_;
+  WalkScene scene_;
+  SceneRenderer renderer_;
+  physics::MjDataPtr kin_, phys_;
+  std::vector<unsigned char> rgb_;
+};
+
+}  // namespace
+
+std::optional<RenderMode> ParseRenderMode(const std::string& name) {
+  if (name == "kinematic") return RenderMode::kKinematic;
+  if (name == "physics") return RenderMode::kPhysics;
+  if (name == "both") return RenderMode::kBoth;
+  return std::nullopt;
+}
+
+std::optional<OutputKind> ClassifyOutput(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".png") {
+    const std::string name = std::filesystem::path(path).filename().string();
+    static const std::regex kOneCounter(R"([^%]*%0?[0-9]?d[^%]*)");
+    const size_t percent = path.find('%');
+    if (percent == std::string::npos) return OutputKind::kPng;
+    // One counter, in the file name (snprintf formats the whole path).
+    if (percent >= path.size() - name.size() && std::regex_match(name, kOneCounter)) return OutputKind::kPngSequence;
+    return std::nullopt;
+  }
+  if (ext == ".mp4" || ext == ".mkv" || ext == ".webm" || ext == ".gif") return OutputKind::kVideo;
+  return std::nullopt;
+}
+
+bool RenderOptions::IsValid(std::string* error) const {
+  if (input.empty()) {
+    *error = "render: give SET.json or CLIP.bvh";
+  } else if (output.empty()) {
+    *error = "render: give -o OUT.png or OUT.mp4";
+  } else if (!ClassifyOutput(output)) {
+    *error = output + ": unknown output kind (use .png, NAME_%04d.png for a sequence, or .mp4)";
+  } else if (!(seconds > 0 && seconds <= 600)) {
+    *error = "render: --seconds must be in (0, 600]";
+  } else if (!(at_s >= 0 && at_s <= 600)) {
+    *error = "render: --at must be in [0, 600]";
+  } else if (width < 16 || width > 4096 || height < 16 || height > 4096) {
+    *error = "render: --size must be WxH with each side in [16, 4096]";
+  } else if (!(fps > 0 && fps <= 240)) {
+    *error = "render: --fps must be in (0, 240]";
+  } else {
+    return true;
+  }
+  return false;
+}
+
+Expected<RenderSummary> RunRender(const RenderOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) return Error{why};
+  const OutputKind kind = *ClassifyOutput(o.output);
+  const Clock::time_point t0 = Clock::now();
+  if (kind == OutputKind::kVideo && !FindFfmpeg()) {
+    return Error{o.output + ": video output needs the ffmpeg program, which is not on PATH (install ffmpeg, or "
+                            "write a .png)"};
+  }
+  Expected<WalkInput> input = LoadWalkInput(o.input);
+  if (!input) return std::move(input).take_error();
+  Expected<std::vector<double>> weights = ParseInputWeights(*input, o.weights);
+  if (!weights) return std::move(weights).take_error();
+  const double span_s = kind == OutputKind::kPng ? o.at_s : o.seconds;
+  Expected<WalkReference> ref = BuildWalkReference(*input, *weights, span_s + 0.1);
+  if (!ref) return std::move(ref).take_error();
+
+  RenderSummary summary;
+  summary.note = ref->note;
+  std::vector<SimFrame> sim;
+  if (o.mode != RenderMode::kKinematic) {
+    TrackOptions to;
+    to.record_every_s = 1.0 / o.fps;
+    to.max_seconds = span_s + 0.1;
+    Expected<TrackSummary> track = TrackReference(input->humanoid, input->model.get(), ref->reference, to,
+                                                  [&sim](SimFrame&& f) { sim.push_back(std::move(f)); });
+    if (!track) return Error{o.input + ": physics: " + track.error()};
+    summary.track = std::move(track).value();
+  }
+
+  Expected<std::unique_ptr<OffscreenContext>> gl = OffscreenContext::Create();
+  if (!gl) return std::move(gl).take_error();
+  summary.gl_renderer = (*gl)->renderer();
+  physics::MjModelPtr display = MakeDisplayModel(input->model.get(), o.width, o.height);
+  if (!display) return Error{"render: cannot copy the MuJoCo model"};
+  FrameDrawer drawer(*input, display.get(), ref->reference, sim, o);
+  if (!drawer.ok()) return Error{"render: MuJoCo could not make a " + std::to_string(o.width) + "x" +
+                                 std::to_string(o.height) + " offscreen framebuffer"};
+  summary.prepare_wall_s = Since(t0);
+
+  const Clock::time_point t1 = Clock::now();
+  const int n = kind == OutputKind::kPng ? 1 : std::max(1, static_cast<int>(std::floor(o.seconds * o.fps + 1e-9)));
+  std::optional<VideoWriter> video;
+  if (kind == OutputKind::kVideo) {
+    Expected<VideoWriter> v = VideoWriter::Open(o.output, o.width, o.height, o.fps);
+    if (!v) return std::move(v).take_error();
+    video.emplace(std::move(v).value());
+  }
+  for (int i = 0; i < n; ++i) {
+    const double t = kind == OutputKind::kPng ? o.at_s : i / o.fps;
+    const std::vector<unsigned char>& rgb = drawer.Draw(t);
+    Status st = kind == OutputKind::kVideo ? video->AddFrame(rgb)
+                : kind == OutputKind::kPng ? WritePng(o.output, rgb, o.width, o.height)
+                                           : WritePng(FramePath(o.output, i), rgb, o.width, o.height);
+    if (!st) return Error{st.error()};
+    ++summary.frames;
+  }
+  if (video) {
+    if (Status st = video->Close(); !st) return Error{st.error()};
+  }
+  summary.render_wall_s = Since(t1);
+  return summary;
+}
+
+}  // namespace gaitspace::render

@@ -1,0 +1,155 @@
+#include "app.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include <GLFW/glfw3.h>
+
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_sampling.h"
+#include "gaitspace/render/image_output.h"
+#include "gaitspace/render/playback.h"
+#include "panel.h"
+
+namespace gaitspace::viewer {
+
+namespace {
+
+constexpr double kBothOffsetM = 0.5;      // each figure's sideways shift, side by side
+constexpr double kScreenshotDtS = 1.0 / 60.0;
+constexpr double kVerdictWaitS = 300.0;   // a screenshot waits this long at most for the verdict
+
+bool PhysicsMode(ViewMode m) { return m != ViewMode::kKinematic; }
+
+}  // namespace
+
+Expected<std::unique_ptr<App>> App::Create(const AppOptions& options) {
+  Expected<render::WalkInput> input = render::LoadWalkInput(options.input);
+  if (!input) return std::move(input).take_error();
+  Expected<std::vector<double>> weights = render::ParseInputWeights(*input, options.weights);
+  if (!weights) return std::move(weights).take_error();
+  std::unique_ptr<App> app(new App(options, std::move(input).value()));
+  app->state_.gait_names = app->input_.GaitNames();
+  app->state_.weights = *weights;
+  app->state_.mode = options.mode;
+  app->state_.playing = !options.paused;
+
+  Expected<std::unique_ptr<Window>> window = Window::Open(options.width, options.height, "gaitspace view " + options.input);
+  if (!window) return std::move(window).take_error();
+  app->window_ = std::move(window).value();
+  int w = 0, h = 0;
+  app->window_->FramebufferSize(&w, &h);
+  app->display_ = render::MakeDisplayModel(app->input_.model.get(), w, h);
+  if (!app->display_) return Error{"view: cannot copy the MuJoCo model"};
+  app->scene_ = std::make_unique<render::WalkScene>(app->display_.get());
+  app->renderer_ = std::make_unique<render::SceneRenderer>(app->display_.get(), false);
+  app->camera_input_ = std::make_unique<CameraInput>(app->window_->handle(), &app->state_, app->scene_->camera());
+  app->kin_.reset(mj_makeData(app->display_.get()));
+  app->phys_.reset(mj_makeData(app->display_.get()));
+  app->sim_ = std::make_unique<WalkSimulation>(app->input_);
+  app->verdict_ = std::make_unique<VerdictWorker>(app->input_);
+  app->state_.weights_changed = true;  // first build
+  if (Status st = app->ApplyChanges(); !st) return Error{st.error()};
+  return app;
+}
+
+App::~App() {
+  // The workers use the input: stop them before it goes.
+  verdict_.reset();
+  sim_.reset();
+}
+
+Status App::ApplyChanges() {
+  if (state_.weights_changed || state_.mode_changed) {
+    const bool new_weights = state_.weights_changed || shown_weights_ != state_.weights;
+    state_.weights_changed = state_.mode_changed = false;
+    if (Status st = sim_->Restart(state_.weights, PhysicsMode(state_.mode)); !st) return st;
+    shown_weights_ = state_.weights;
+    if (new_weights) verdict_->Request(state_.weights);
+  }
+  if (state_.export_requested) {
+    state_.export_requested = false;
+    Status st = ExportBlend();
+    state_.message = st ? "wrote " + state_.export_path : st.error();
+  }
+  return Status::Ok();
+}
+
+Status App::ExportBlend() const {
+  if (!input_.set) return Error{"export: a clip input has no blend"};
+  Expected<gait::PostureSeries> blend = gait::BlendGaits(*input_.set, shown_weights_);
+  if (!blend) return Error{blend.error()};
+  Expected<motion::Motion> m = gait::SampleGait(*blend, *input_.set->space, gait::GaitSamplingOptions{});
+  if (!m) return Error{m.error()};
+  return motion::WriteMotion(state_.export_path, *m);
+}
+
+void App::Draw(bool last_screenshot_frame, std::vector<unsigned char>* pixels) {
+  std::vector<render::Figure> figures;
+  const bool both = state_.mode == ViewMode::kBoth;
+  if (state_.mode != ViewMode::kPhysics) {
+    render::ShowReference(display_.get(), sim_->reference(), sim_->time_s(), both ? kBothOffsetM : 0.0, kin_.get());
+    figures.push_back({kin_.get(), false});
+  }
+  if (PhysicsMode(state_.mode)) {
+    if (std::optional<render::SimFrame> f = sim_->PhysicsFrame()) {
+      render::ShowSimFrame(display_.get(), *f, both ? -kBothOffsetM : 0.0, phys_.get());
+      figures.push_back({phys_.get(), true});
+    }
+  }
+  int w = 0, h = 0;
+  window_->FramebufferSize(&w, &h);
+  const mjrRect viewport{0, 0, w, h};
+  if (!figures.empty()) {
+    scene_->Update(display_.get(), input_.humanoid, figures, state_.overlays,
+                   render::FollowPoint(input_.humanoid, figures));
+  }
+  renderer_->Render(viewport, *scene_);
+
+  window_->BeginFrame();
+  PanelInfo info;
+  info.time_s = sim_->time_s();
+  info.fps = fps_;
+  info.physics_status = sim_->PhysicsStatus();
+  info.note = sim_->note();
+  if (last_screenshot_frame) verdict_->WaitIdle(kVerdictWaitS);
+  info.verdict = verdict_->Latest(&info.verdict_busy);
+  info.verdict_current = info.verdict && info.verdict->weights == state_.weights;
+  DrawPanel(state_, info);
+  window_->EndFrame(pixels);
+}
+
+int App::Run() {
+  using Clock = std::chrono::steady_clock;
+  const bool screenshot = !options_.screenshot.empty();
+  Clock::time_point last = Clock::now();
+  std::vector<unsigned char> pixels;
+  for (int frame = 0; !window_->ShouldClose(); ++frame) {
+    const Clock::time_point now = Clock::now();
+    const double wall_dt = std::chrono::duration<double>(now - last).count();
+    last = now;
+    fps_ = wall_dt > 0 ? 0.9 * fps_ + 0.1 / wall_dt : fps_;
+    if (Status st = ApplyChanges(); !st) state_.message = st.error();
+    const double dt = screenshot ? kScreenshotDtS : std::min(wall_dt, 0.1);
+    if (state_.playing) {
+      sim_->Advance(dt, state_.speed);
+    } else if (state_.step_once) {
+      sim_->Step();
+    }
+    state_.step_once = false;
+    const bool last_frame = screenshot && frame + 1 >= options_.frames;
+    Draw(last_frame, last_frame ? &pixels : nullptr);
+    if (last_frame) {
+      int w = 0, h = 0;
+      window_->FramebufferSize(&w, &h);
+      if (Status st = render::WritePng(options_.screenshot, pixels, w, h); !st) {
+        std::fprintf(stderr, "gaitspace: %s\n", st.error().c_str());
+        return 2;
+      }
+      return 0;
+    }
+  }
+  return 0;
+}
+
+}  // namespace gaitspace::viewer
