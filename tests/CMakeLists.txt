@@ -96,9 +96,17 @@ add_test(NAME render.headless
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render/render_test.sh $<TARGET_FILE:gaitspace> $<TARGET_FILE:png_probe>
           ${GAITSPACE_RENDER_SET})
 set_tests_properties(render.headless PROPERTIES FIXTURES_REQUIRED render_set)
+if(GAITSPACE_SANITIZE)
+  # Mesa (llvmpipe), EGL and X keep allocations to process exit that LeakSanitizer reports; they
+  # are not ours. ASan and UBSan still stop on any error.
+  set_tests_properties(render.headless PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
 if(GAITSPACE_BUILD_VIEWER)
   add_test(NAME viewer.xvfb
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:gaitspace> $<TARGET_FILE:png_probe>
             ${GAITSPACE_RENDER_SET})
   set_tests_properties(viewer.xvfb PROPERTIES FIXTURES_REQUIRED render_set SKIP_RETURN_CODE 77)
+  if(GAITSPACE_SANITIZE)
+    set_tests_properties(viewer.xvfb PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
 endif()

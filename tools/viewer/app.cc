@@ -15,7 +15,6 @@ namespace gaitspace::viewer {
 
 namespace {
 
-constexpr double kBothOffsetM = 0.5;      // each figure's sideways shift, side by side
 constexpr double kScreenshotDtS = 1.0 / 60.0;
 constexpr double kVerdictWaitS = 300.0;   // a screenshot waits this long at most for the verdict
 
@@ -62,7 +61,9 @@ App::~App() {
 Status App::ApplyChanges() {
   if (state_.weights_changed || state_.mode_changed) {
     const bool new_weights = state_.weights_changed || shown_weights_ != state_.weights;
+    if (state_.mode_changed || !sim_started_) scene_->SetSideView(state_.mode == ViewMode::kBoth);
     state_.weights_changed = state_.mode_changed = false;
+    sim_started_ = true;
     if (Status st = sim_->Restart(state_.weights, PhysicsMode(state_.mode)); !st) return st;
     shown_weights_ = state_.weights;
     if (new_weights) verdict_->Request(state_.weights);
@@ -88,12 +89,12 @@ void App::Draw(bool last_screenshot_frame, std::vector<unsigned char>* pixels) {
   std::vector<render::Figure> figures;
   const bool both = state_.mode == ViewMode::kBoth;
   if (state_.mode != ViewMode::kPhysics) {
-    render::ShowReference(display_.get(), sim_->reference(), sim_->time_s(), both ? kBothOffsetM : 0.0, kin_.get());
+    render::ShowReference(display_.get(), sim_->reference(), sim_->time_s(), both ? render::kBothOffsetM : 0.0, kin_.get());
     figures.push_back({kin_.get(), false});
   }
   if (PhysicsMode(state_.mode)) {
     if (std::optional<render::SimFrame> f = sim_->PhysicsFrame()) {
-      render::ShowSimFrame(display_.get(), *f, both ? -kBothOffsetM : 0.0, phys_.get());
+      render::ShowSimFrame(display_.get(), *f, both ? -render::kBothOffsetM : 0.0, phys_.get());
       figures.push_back({phys_.get(), true});
     }
   }

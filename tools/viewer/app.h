@@ -63,6 +63,7 @@ class App {
   physics::MjDataPtr kin_, phys_;
   std::vector<double> shown_weights_;  // the weights the simulation runs
   double fps_ = 0;
+  bool sim_started_ = false;
 };
 
 }  // namespace gaitspace::viewer

@@ -17,7 +17,6 @@ namespace gaitspace::render {
 
 namespace {
 
-constexpr double kBothOffsetM = 0.5;  // each figure's sideways shift in "both" mode
 
 using Clock = std::chrono::steady_clock;
 
@@ -44,7 +43,9 @@ class FrameDrawer {
   FrameDrawer(const WalkInput& input, const mjModel* display, const physics::Reference& reference,
               const std::vector<SimFrame>& sim, const RenderOptions& o)
       : input_(input), m_(display), reference_(reference), sim_(sim), o_(o), scene_(display),
-        renderer_(display, true), kin_(mj_makeData(display)), phys_(mj_makeData(display)) {}
+        renderer_(display, true), kin_(mj_makeData(display)), phys_(mj_makeData(display)) {
+    scene_.SetSideView(o.mode == RenderMode::kBoth);
+  }
 
   bool ok() const { return renderer_.offscreen_width() >= o_.width && renderer_.offscreen_height() >= o_.height; }
 

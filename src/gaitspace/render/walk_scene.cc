@@ -36,9 +36,13 @@ WalkScene::WalkScene(const mjModel* m, int max_geoms) {
   mjv_defaultCamera(&camera_);
   mjv_defaultPerturb(&perturb_);
   camera_.type = mjCAMERA_FREE;
-  camera_.azimuth = 90;  // looking along +Y: the walk (+X) goes left to right
-  camera_.elevation = -12;
-  camera_.distance = 4.0;
+  SetSideView(false);
+}
+
+void WalkScene::SetSideView(bool two_figures) {
+  camera_.azimuth = two_figures ? 125 : 90;  // 90: looking along +Y, the walk (+X) goes left to right
+  camera_.elevation = two_figures ? -18 : -12;
+  camera_.distance = two_figures ? 4.5 : 4.0;
 }
 
 WalkScene::~WalkScene() { mjv_freeScene(&scene_); }

@@ -26,6 +26,8 @@ struct OverlayOptions {
   bool contact_forces = true;
 };
 
+inline constexpr double kBothOffsetM = 0.5;  // each figure's sideways shift when two are shown
+
 struct Figure {
   mjData* d = nullptr;  // kinematics (and, for contacts, mj_forward) current
   bool tinted = false;  // draw in the physics colour
@@ -47,6 +49,10 @@ class WalkScene {
   // `look_at` (world; e.g. the root of the figures, at hip height).
   void Update(const mjModel* m, const physics::Humanoid& humanoid, std::span<const Figure> figures,
               const OverlayOptions& overlays, const Eigen::Vector3d& look_at);
+
+  // Side on (the walk goes left to right), or, for two figures side by side (kBothOffsetM
+  // apart in y), at an angle from ahead so that neither hides the other.
+  void SetSideView(bool two_figures);
 
   mjvScene* scene() { return &scene_; }
   mjvCamera* camera() { return &camera_; }
