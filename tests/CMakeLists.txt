@@ -91,3 +91,35 @@ target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_js
 add_test(NAME cli.sweep_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_resume_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.sweep_resume PROPERTIES TIMEOUT 600)
+# Rendering and the viewer (issue 6). One gait set of the shipped walker's walks, fitted once.
+gaitspace_add_test(render_test render/support_polygon_test.cc)
+target_link_libraries(render_test PRIVATE gaitspace_render)
+add_executable(png_probe render/png_probe.cc)
+target_link_libraries(png_probe PRIVATE gaitspace_render)
+gaitspace_target_defaults(png_probe)
+set(GAITSPACE_RENDER_SET "${CMAKE_CURRENT_BINARY_DIR}/render_data/walks.json")
+add_test(NAME render.walker_set
+  COMMAND ${CMAKE_COMMAND} -E env bash -c
+    "mkdir -p render_data && cp '${PROJECT_SOURCE_DIR}/data/walk_normal.bvh' render_data/ && \
+     '$<TARGET_FILE:gaitspace>' fit '${PROJECT_SOURCE_DIR}/data/walk_normal.bvh' '${PROJECT_SOURCE_DIR}/data/walk_tired.bvh' \
+       '${PROJECT_SOURCE_DIR}/data/walk_brisk.bvh' --name normal tired brisk -o '${GAITSPACE_RENDER_SET}' >/dev/null"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(render.walker_set PROPERTIES FIXTURES_SETUP render_set)
+add_test(NAME render.headless
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render/render_test.sh $<TARGET_FILE:gaitspace> $<TARGET_FILE:png_probe>
+          ${GAITSPACE_RENDER_SET})
+set_tests_properties(render.headless PROPERTIES FIXTURES_REQUIRED render_set)
+if(GAITSPACE_SANITIZE)
+  # Mesa (llvmpipe), EGL and X keep allocations to process exit that LeakSanitizer reports; they
+  # are not ours. ASan and UBSan still stop on any error.
+  set_tests_properties(render.headless PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+if(GAITSPACE_BUILD_VIEWER)
+  add_test(NAME viewer.xvfb
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:gaitspace> $<TARGET_FILE:png_probe>
+            ${GAITSPACE_RENDER_SET})
+  set_tests_properties(viewer.xvfb PROPERTIES FIXTURES_REQUIRED render_set SKIP_RETURN_CODE 77)
+  if(GAITSPACE_SANITIZE)
+    set_tests_properties(viewer.xvfb PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+endif()

@@ -9,8 +9,10 @@ add_executable(gaitspace
   info.cc
   sweep.cc
   synth.cc
+  render.cc
+  view.cc
 )
 set_target_properties(gaitspace PROPERTIES OUTPUT_NAME gaitspace)
-target_link_libraries(gaitspace PRIVATE gaitspace_experiments gaitspace_controllers gaitspace_physics gaitspace_gait
-                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(gaitspace PRIVATE gaitspace_experiments gaitspace_render gaitspace_controllers gaitspace_physics
+                      gaitspace_gait CLI11::CLI11 nlohmann_json::nlohmann_json)
 gaitspace_target_defaults(gaitspace)

@@ -19,5 +19,7 @@ void RegisterFit(CLI::App& app, Runner* run);
 void RegisterBlend(CLI::App& app, Runner* run);
 void RegisterCheck(CLI::App& app, Runner* run);
 void RegisterSweep(CLI::App& app, Runner* run);
+void RegisterRender(CLI::App& app, Runner* run);
+void RegisterView(CLI::App& app, Runner* run);
 
 }  // namespace gaitspace::cli
