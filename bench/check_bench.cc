@@ -85,7 +85,8 @@ void BM_InverseDynamicsTier(benchmark::State& state) {
 }
 BENCHMARK(BM_InverseDynamicsTier)->Unit(benchmark::kMillisecond);
 
-// Everything from a fitted gait set to a verdict: humanoid, model, 10 strides at 1 kHz, tiers.
+// Everything from a fitted gait set (normal's four takes, `fit`'s form: 8 PCs, harmonics 1..3)
+// to a verdict: humanoid, model, 10 strides at 1 kHz, foot clean-up, tiers.
 void BM_VerdictFor10Strides(benchmark::State& state) {
   static const gait::GaitSet set = [] {
     std::vector<motion::Motion> takes;
@@ -94,6 +95,8 @@ void BM_VerdictFor10Strides(benchmark::State& state) {
     for (const motion::Motion& t : takes) ptrs.push_back(&t);
     gait::GaitFitOptions o;
     o.name = "normal";
+    o.num_components = 8;
+    o.harmonics = 3;
     gait::GaitSet s;
     (void)s.Add(*gait::FitGait(ptrs, o));
     return s;
@@ -109,6 +112,33 @@ void BM_VerdictFor10Strides(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_VerdictFor10Strides)->Unit(benchmark::kMillisecond);
+
+// The foot clean-up alone on the same 10 strides (reference sampled once).
+void BM_ContactCleanup10Strides(benchmark::State& state) {
+  std::vector<motion::Motion> takes;
+  for (int i = 1; i <= 4; ++i) takes.push_back(*motion::ReadMotion(kClips + "/dataset-2_walk_normal_00" + std::to_string(i) + ".bvh"));
+  std::vector<const motion::Motion*> ptrs;
+  for (const motion::Motion& t : takes) ptrs.push_back(&t);
+  gait::GaitFitOptions o;
+  o.name = "normal";
+  o.num_components = 8;
+  o.harmonics = 3;
+  gait::GaitSet set;
+  (void)set.Add(*gait::FitGait(ptrs, o));
+  Expected<physics::Humanoid> h = physics::BuildSetHumanoid(set, {});
+  Expected<physics::MjModelPtr> m = physics::LoadModel(*h);
+  physics::ReferenceOptions ro;
+  ro.cycles = 10;
+  Expected<physics::Reference> r = physics::ReferenceFromGait(*h, m->get(), set.gaits[0].Series(), *set.space, ro);
+  for (auto _ : state) {
+    Expected<physics::Reference> c = physics::CleanFootContacts(*h, m->get(), *r, {});
+    benchmark::DoNotOptimize(c.ok());
+  }
+  state.counters["us_per_frame"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * r->num_frames,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ContactCleanup10Strides)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -22,7 +22,7 @@ constexpr double kMaxStep_rad = 0.1;
 constexpr double kContactSoftness_m = 0.005;  // soft-min length of the contact point's height
 constexpr double kReachMargin_m = 0.01;  // a corrected leg stays this much short of straight
 constexpr double kRootDropSigma_s = 0.04;  // smoothing of the root drop envelope
-constexpr double kSolveTolerance = 1e-11;  // rad: IK step norm at convergence
+constexpr double kSolveTolerance = 1e-8;  // rad: IK step norm at convergence (header)
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 using RowJac = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>;
@@ -452,7 +452,8 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
       Eigen::Matrix<double, 6, 1> e;
       Eigen::VectorXd d0(k);
       const double mu = options.ik_damping * options.ik_damping;
-      double pos_err = 0, rot_err = 0;
+      double pos_err = 0, rot_err = 0, last_err_norm = 0;
+      Eigen::LDLT<Eigen::MatrixXd> H_ldlt(k);
       for (int it = 0;; ++it) {
         mju_copy(d->qpos, q.data(), nq);
         mj_kinematics(m, d.get());
@@ -461,12 +462,21 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
         pos_err = e_p.norm();
         rot_err = e_r.norm();
         if (it == options.ik_iterations) break;
-        mj_comPos(m, d.get());
-        mj_jacBody(m, d.get(), jacp.data(), jacr.data(), f.body);
-        for (int c = 0; c < k; ++c) {
-          J.block<3, 1>(0, c) = jacp.col(f.leg_dofs[static_cast<size_t>(c)]);
-          J.block<3, 1>(3, c) = kRotationScale_m * jacr.col(f.leg_dofs[static_cast<size_t>(c)]);
+        // The Jacobian and the factorization once per frame (a chord iteration): within one
+        // frame's correction (< 1 mm, warm-started) the leg's Jacobian barely changes, and
+        // mj_comPos + mj_jacBody were most of an iteration's cost. Refreshed if a step fails
+        // to reduce the error.
+        const double err_norm = std::hypot(pos_err, kRotationScale_m * rot_err);
+        if (it == 0 || err_norm > last_err_norm) {
+          mj_comPos(m, d.get());
+          mj_jacBody(m, d.get(), jacp.data(), jacr.data(), f.body);
+          for (int c = 0; c < k; ++c) {
+            J.block<3, 1>(0, c) = jacp.col(f.leg_dofs[static_cast<size_t>(c)]);
+            J.block<3, 1>(3, c) = kRotationScale_m * jacr.col(f.leg_dofs[static_cast<size_t>(c)]);
+          }
+          H_ldlt.compute(J.transpose() * J + mu * Eigen::MatrixXd::Identity(k, k));
         }
+        last_err_norm = err_norm;
         // Clamped errors (Buss & Kim 2005) for the first, large steps.
         e.head<3>() = e_p.norm() > kMaxStep_m ? Eigen::Vector3d(e_p * (kMaxStep_m / e_p.norm())) : e_p;
         e.tail<3>() = kRotationScale_m * (e_r.norm() > kMaxStep_rad ? Eigen::Vector3d(e_r * (kMaxStep_rad / e_r.norm())) : e_r);
@@ -477,8 +487,7 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
         // solution, so the solution is a smooth function of the goal and of the input pose even
         // where the stretched leg is nearly singular (there it gives up a little of the goal
         // instead of swinging the knee), and does not depend on the warm start.
-        const Eigen::MatrixXd H = J.transpose() * J + mu * Eigen::MatrixXd::Identity(k, k);
-        const Eigen::VectorXd dq = H.ldlt().solve(J.transpose() * e + mu * d0);
+        const Eigen::VectorXd dq = H_ldlt.solve(J.transpose() * e + mu * d0);
         stepv.setZero();
         for (int c = 0; c < k; ++c) stepv[f.leg_dofs[static_cast<size_t>(c)]] = dq[c];
         q_before = q;

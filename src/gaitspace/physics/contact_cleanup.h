@@ -46,9 +46,11 @@
 //     input pose (the redundant knee and hip twist do not wander), reached from a warm start:
 //     the previous frame's solution moved by the input's own change of the leg. Errors are
 //     clamped per iteration (2 cm, 0.1 rad), steps applied with mj_integratePos (ball joints
-//     stay unit quaternions), iterated until the step is below 1e-11 (IK noise would be
-//     amplified by the 1 ms second differences). Nothing else moves: the root, trunk, arms,
-//     toes and the other leg are bit-identical.
+//     stay unit quaternions), iterated until the step is below 1e-8 rad (IK noise is amplified
+//     by the 1 ms second differences: 1e-8 rad / (1 ms)^2 = 0.01 rad/s^2, against leg
+//     accelerations of 10-50; 1e-11 gave the same residuals to 7 digits with 2.8x the
+//     iterations). Nothing else moves but the root's height (step 3b): the trunk, arms, toes
+//     and the root's other coordinates are bit-identical.
 //  6. qvel and qacc of the leg dofs of a corrected foot are recomputed from the cleaned qpos on
 //     the configuration manifold (mj_differentiatePos) over neighbouring frames (the reference
 //     is sampled every dt): v_t = (d(q_{t-1}, q_t) + d(q_t, q_{t+1})) / 2dt, a_t = (d(q_t,
