@@ -87,7 +87,7 @@ BENCHMARK(BM_InverseDynamicsTier)->Unit(benchmark::kMillisecond);
 
 // Everything from a fitted gait set (normal's four takes, `fit`'s form: 8 PCs, harmonics 1..3)
 // to a verdict: humanoid, model, 10 strides at 1 kHz, foot clean-up, tiers.
-void BM_VerdictFor10Strides(benchmark::State& state) {
+const gait::GaitSet& NormalSet() {
   static const gait::GaitSet set = [] {
     std::vector<motion::Motion> takes;
     for (int i = 1; i <= 4; ++i) takes.push_back(*motion::ReadMotion(kClips + "/dataset-2_walk_normal_00" + std::to_string(i) + ".bvh"));
@@ -101,6 +101,11 @@ void BM_VerdictFor10Strides(benchmark::State& state) {
     (void)s.Add(*gait::FitGait(ptrs, o));
     return s;
   }();
+  return set;
+}
+
+void BM_VerdictFor10Strides(benchmark::State& state) {
+  const gait::GaitSet& set = NormalSet();
   const gait::PostureSeries series = set.gaits[0].Series();
   physics::CheckOptions options;
   options.reference.cycles = 10;
@@ -115,16 +120,7 @@ BENCHMARK(BM_VerdictFor10Strides)->Unit(benchmark::kMillisecond);
 
 // The foot clean-up alone on the same 10 strides (reference sampled once).
 void BM_ContactCleanup10Strides(benchmark::State& state) {
-  std::vector<motion::Motion> takes;
-  for (int i = 1; i <= 4; ++i) takes.push_back(*motion::ReadMotion(kClips + "/dataset-2_walk_normal_00" + std::to_string(i) + ".bvh"));
-  std::vector<const motion::Motion*> ptrs;
-  for (const motion::Motion& t : takes) ptrs.push_back(&t);
-  gait::GaitFitOptions o;
-  o.name = "normal";
-  o.num_components = 8;
-  o.harmonics = 3;
-  gait::GaitSet set;
-  (void)set.Add(*gait::FitGait(ptrs, o));
+  const gait::GaitSet& set = NormalSet();
   Expected<physics::Humanoid> h = physics::BuildSetHumanoid(set, {});
   Expected<physics::MjModelPtr> m = physics::LoadModel(*h);
   physics::ReferenceOptions ro;
