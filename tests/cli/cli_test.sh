@@ -40,7 +40,7 @@ one_line_error() {  # one_line_error NAME PATTERN: stderr is one line matching P
 [[ -d $clips ]] || { echo "shared clips missing: $clips"; exit 1; }
 
 check "top help" 0 "$bin" --help
-for sub in info convert synth demo fit blend check; do check "$sub --help" 0 "$bin" "$sub" --help; done
+for sub in info convert synth demo fit blend check sweep render view; do check "$sub --help" 0 "$bin" "$sub" --help; done
 check "no subcommand" 2 "$bin"
 check "unknown subcommand" 2 "$bin" frobnicate
 check "info without clip" 2 "$bin" info
