@@ -5,6 +5,7 @@
 
 #include <cassert>
 #include <cerrno>
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -143,16 +144,30 @@ Expected<PointResult> ParseResultRow(std::string_view line, size_t num_gaits) {
   return r;
 }
 
-Expected<ResultsCsvContents> ReadResultsCsv(const std::string& path, std::span<const std::string> gait_names) {
+Expected<std::vector<std::string>> GaitNamesFromHeader(std::string_view header) {
+  std::vector<std::string> f;
+  if (!SplitFields(header, &f) || f.size() < kLeadingColumns || f[0] != "id" || f[1] != "key") {
+    return Error{"not a sweep's results header (expected 'id,key,w_...')"};
+  }
+  std::vector<std::string> names;
+  for (size_t i = kLeadingColumns; i < f.size() && f[i].rfind("w_", 0) == 0; ++i) names.push_back(f[i].substr(2));
+  return names;
+}
+
+namespace {
+
+// Reads the file; with `names` null the gait names come from its header.
+Expected<ResultsCsvContents> ReadCsv(const std::string& path, const std::vector<std::string>* names) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return Error{path + ": cannot read"};
   std::stringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
   ResultsCsvContents out;
-  const std::string header = ResultsCsvHeader(gait_names);
+  std::string header;
   size_t pos = 0;
   int line_no = 0;
+  bool have_header = false;
   while (pos < text.size()) {
     const size_t nl = text.find('\n', pos);
     ++line_no;
@@ -161,27 +176,52 @@ Expected<ResultsCsvContents> ReadResultsCsv(const std::string& path, std::span<c
       break;
     }
     const std::string_view line(text.data() + pos, nl - pos);
-    if (line_no == 1) {
-      if (line != header) {
-        return Error{path + ":1: the header does not match this sweep's gait set (expected '" + header + "')"};
+    if (line_no == 1 && line.rfind(kMetadataPrefix, 0) == 0) {
+      Expected<SweepMetadata> m = ParseMetadataLine(line);
+      if (!m) return Error{path + ":1: " + m.error()};
+      out.metadata = std::move(m).value();
+    } else if (!have_header) {
+      if (names) {
+        out.gait_names = *names;
+      } else {
+        Expected<std::vector<std::string>> n = GaitNamesFromHeader(line);
+        if (!n) return Error{path + ":" + std::to_string(line_no) + ": " + n.error()};
+        out.gait_names = std::move(n).value();
       }
+      header = ResultsCsvHeader(out.gait_names);
+      if (line != header) {
+        return Error{path + ":" + std::to_string(line_no) +
+                     ": the header does not match this sweep's gait set (expected '" + header + "')"};
+      }
+      have_header = true;
     } else {
-      Expected<PointResult> row = ParseResultRow(line, gait_names.size());
+      Expected<PointResult> row = ParseResultRow(line, out.gait_names.size());
       if (!row) return Error{path + ":" + std::to_string(line_no) + ": " + row.error()};
       out.rows.push_back(std::move(row).value());
     }
     pos = nl + 1;
     out.valid_bytes = pos;
   }
-  if (line_no == 0 || (line_no == 1 && out.valid_bytes == 0)) return Error{path + ":1: no header (not a sweep's CSV)"};
+  if (!have_header) return Error{path + ":" + std::to_string(std::max(line_no, 1)) + ": no header (not a sweep's CSV)"};
   return out;
 }
 
-Expected<ResultsCsvWriter> ResultsCsvWriter::Create(const std::string& path, std::span<const std::string> gait_names) {
+}  // namespace
+
+Expected<ResultsCsvContents> ReadResultsCsv(const std::string& path, std::span<const std::string> gait_names) {
+  const std::vector<std::string> names(gait_names.begin(), gait_names.end());
+  return ReadCsv(path, &names);
+}
+
+Expected<ResultsCsvContents> ReadResultsCsv(const std::string& path) { return ReadCsv(path, nullptr); }
+
+Expected<ResultsCsvWriter> ResultsCsvWriter::Create(const std::string& path, std::span<const std::string> gait_names,
+                                                    const SweepMetadata& metadata) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) return Error{path + ": cannot create: " + ErrnoText()};
   ResultsCsvWriter w(path, fd);
-  if (Status st = w.WriteLine(ResultsCsvHeader(gait_names)); !st) return Error{st.error()};
+  const std::string head = (metadata.empty() ? "" : metadata.Line() + "\n") + ResultsCsvHeader(gait_names);
+  if (Status st = w.WriteLine(head); !st) return Error{st.error()};
   return w;
 }
 

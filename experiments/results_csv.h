@@ -1,7 +1,8 @@
 // The results of a sweep as CSV, one row per finished point, written so that nothing finished
 // is lost (issue 5, "nothing lost").
 //
-// Columns: id, key, w_<gait> for every gait of the set (the set's order), every metric of
+// An optional first line holds the sweep's metadata (sweep_metadata.h: the options that change
+// results), then the header. Columns: id, key, w_<gait> for every gait of the set (the set's order), every metric of
 // physics::AllMetrics() in that order (empty when not measured), verdict, reasons (joined with
 // "; "). Numbers are exact (exact_number.h), so a row read back and written again is the same
 // bytes. Fields holding a comma or a quote are quoted (RFC 4180); newlines inside a field
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "experiments/point_result.h"
+#include "experiments/sweep_metadata.h"
 #include "gaitspace/expected.h"
 
 namespace gaitspace::experiments {
@@ -31,7 +33,12 @@ std::string FormatResultRow(const PointResult& result);
 // Parses one row (no newline) of a file with `num_gaits` weight columns.
 Expected<PointResult> ParseResultRow(std::string_view line, size_t num_gaits);
 
+// The gait names of a header line (its w_<gait> columns). Errors: not a results header.
+Expected<std::vector<std::string>> GaitNamesFromHeader(std::string_view header);
+
 struct ResultsCsvContents {
+  SweepMetadata metadata;          // empty if the file has no metadata line
+  std::vector<std::string> gait_names;
   std::vector<PointResult> rows;   // every complete row, in file order
   uint64_t valid_bytes = 0;        // the header and every complete row end here
   bool dropped_partial_line = false;  // an unterminated last line was dropped
@@ -40,12 +47,15 @@ struct ResultsCsvContents {
 // Reads a results CSV written for these gait names. Errors (naming the file and line): the
 // header differs from ResultsCsvHeader(gait_names), a complete row does not parse.
 Expected<ResultsCsvContents> ReadResultsCsv(const std::string& path, std::span<const std::string> gait_names);
+// The same for any gait set: the names are taken from the header.
+Expected<ResultsCsvContents> ReadResultsCsv(const std::string& path);
 
 // Appends rows to a results CSV; each Write is flushed to the disk before it returns.
 class ResultsCsvWriter {
  public:
-  // A new file with the header; fails if the file exists.
-  static Expected<ResultsCsvWriter> Create(const std::string& path, std::span<const std::string> gait_names);
+  // A new file with the metadata line (if any) and the header; fails if the file exists.
+  static Expected<ResultsCsvWriter> Create(const std::string& path, std::span<const std::string> gait_names,
+                                           const SweepMetadata& metadata = {});
   // An existing file cut to `valid_bytes` (ResultsCsvContents::valid_bytes), to append to.
   static Expected<ResultsCsvWriter> Continue(const std::string& path, uint64_t valid_bytes);
 

@@ -63,6 +63,9 @@ bool SweepOptions::IsValid(std::string* error) const {
   };
   if (csv_path.empty()) return fail("sweep: no output CSV given");
   if (jobs < 1) return fail("--jobs must be >= 1");
+  if (shard_count < 1 || shard_index < 0 || shard_index >= shard_count) {
+    return fail("--shard i/N needs 0 <= i < N");
+  }
   return true;
 }
 
@@ -83,18 +86,23 @@ Expected<Sweep> Sweep::Open(std::vector<std::string> gait_names, PointEvaluator 
   // Killed between creating the file and writing its header: nothing to resume.
   if (exists && std::filesystem::file_size(path, ec) == 0 && !ec) exists = !std::filesystem::remove(path, ec);
   if (!exists) {
-    Expected<ResultsCsvWriter> w = ResultsCsvWriter::Create(path, gait_names);
+    Expected<ResultsCsvWriter> w = ResultsCsvWriter::Create(path, gait_names, options.metadata);
     if (!w) return std::move(w).take_error();
     return Sweep(std::move(gait_names), std::move(evaluate), std::move(options), std::move(w).value());
   }
   Expected<ResultsCsvContents> contents = ReadResultsCsv(path, gait_names);
   if (!contents) return std::move(contents).take_error();
+  if (const std::optional<std::string> field = FirstMetadataDifference(contents->metadata, options.metadata)) {
+    return Error{MetadataMismatch(path, contents->metadata, options.metadata, *field,
+                                  "; --resume needs the options the sweep was started with")};
+  }
   std::map<int, PointResult> resumed;
   for (PointResult& r : contents->rows) {
     const int id = r.id;
-    if (id != static_cast<int>(resumed.size())) {
+    const int want = options.shard_index + static_cast<int>(resumed.size()) * options.shard_count;
+    if (id != want) {
       return Error{path + ": row " + std::to_string(resumed.size() + 1) + " has id " + std::to_string(id) +
-                   ", expected " + std::to_string(resumed.size()) + " (not a sweep's file, or edited)"};
+                   ", expected " + std::to_string(want) + " (not a sweep's file, or edited)"};
     }
     resumed.emplace(id, std::move(r));
   }
@@ -123,10 +131,13 @@ double Sweep::elapsed_s() const {
 }
 
 Expected<Sweep::Outcome> Sweep::Run(const std::vector<std::vector<double>>& weights) {
-  std::vector<WeightPoint> points;
-  for (const std::vector<double>& w : weights) {
+  std::vector<WeightPoint> points;  // this shard's
+  for (size_t k = 0; k < weights.size(); ++k) {
+    const std::vector<double>& w = weights[k];
     assert(w.size() == names_.size());
-    points.push_back(MakePoint(next_id_ + static_cast<int>(points.size()), names_, w));
+    const int id = next_id_ + static_cast<int>(k);
+    if (!IsOwn(id)) continue;
+    points.push_back(MakePoint(id, names_, w));
     const auto it = resumed_.find(points.back().id);
     if (it != resumed_.end() && it->second.key != points.back().key) {
       return Error{options_.csv_path + ": row of point " + std::to_string(it->first) + " is '" + it->second.key +
@@ -170,9 +181,9 @@ Expected<Sweep::Outcome> Sweep::Run(const std::vector<std::vector<double>>& weig
     }
   };
   const int delivered = RunInOrder(run);
-  next_id_ += delivered;
-  if (!write_status.ok()) return Error{write_status.error()};
   out.stopped = delivered < run.count;
+  next_id_ = out.stopped ? points[static_cast<size_t>(delivered)].id : next_id_ + static_cast<int>(weights.size());
+  if (!write_status.ok()) return Error{write_status.error()};
   return out;
 }
 

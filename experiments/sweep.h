@@ -12,7 +12,11 @@
 // are given, evaluates them with RunInOrder (parallel_runner.h) so rows are written in id
 // order for any number of jobs, and on --resume takes the finished rows of an earlier run
 // instead of evaluating them again (a row's key must be the key of the point of its id, else
-// the file belongs to another sweep and is refused).
+// the file belongs to another sweep and is refused; so is a file whose metadata line, the
+// options that change results, differs from this run's).
+//
+// Sharding: with shard i/N only points whose id % N == i are evaluated and written; the ids are
+// those of the whole sweep, so `gaitspace merge` of the N files gives the unsharded file.
 #pragma once
 
 #include <atomic>
@@ -26,6 +30,7 @@
 
 #include "experiments/point_result.h"
 #include "experiments/results_csv.h"
+#include "experiments/sweep_metadata.h"
 #include "experiments/weight_sampler.h"
 #include "gaitspace/expected.h"
 #include "gaitspace/gait/gait_set.h"
@@ -72,6 +77,9 @@ struct SweepOptions {
   std::string csv_path;
   bool resume = false;  // continue csv_path if it exists (else it must not exist)
   int jobs = 1;         // worker threads, >= 1
+  SweepMetadata metadata;  // the file's first line; --resume refuses a file with other metadata
+  int shard_index = 0;     // evaluate only ids with id % shard_count == shard_index
+  int shard_count = 1;     // >= 1
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT) to stop taking new points
   std::function<void(const SweepProgress&)> progress;  // after each finished point (one at a time)
   bool IsValid(std::string* error) const;
@@ -95,7 +103,7 @@ class Sweep {
   static Expected<Sweep> Open(std::vector<std::string> gait_names, PointEvaluator evaluate, SweepOptions options);
 
   struct Outcome {
-    std::vector<PointResult> results;  // one per point given, in order (fewer when stopped)
+    std::vector<PointResult> results;  // one per point of this shard given, in order (fewer when stopped)
     bool stopped = false;
   };
   // Judges points (weights (num_gaits) each), the next ids in order; every finished point is a
@@ -113,6 +121,7 @@ class Sweep {
  private:
   Sweep(std::vector<std::string> names, PointEvaluator evaluate, SweepOptions options, ResultsCsvWriter writer);
   void Count(const PointResult& r);
+  bool IsOwn(int id) const { return id % options_.shard_count == options_.shard_index; }
 
   std::vector<std::string> names_;
   PointEvaluator evaluate_;

@@ -79,13 +79,20 @@ add_test(NAME cli.contract
           $<TARGET_FILE:make_test_rigs> $<TARGET_FILE:make_edits>)
 
 gaitspace_add_test(experiments_test
+  experiments/experiment_config_test.cc
+  experiments/filtered_export_test.cc
   experiments/limit_search_test.cc
+  experiments/plausible_region_test.cc
+  experiments/plot_test.cc
+  experiments/presets_test.cc
   experiments/results_csv_test.cc
+  experiments/results_merge_test.cc
+  experiments/sweep_metadata_test.cc
   experiments/sweep_summary_test.cc
   experiments/sweep_test.cc
   experiments/weight_sampler_test.cc
 )
-target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_json::nlohmann_json)
+target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_json::nlohmann_json lodepng)
 
 # Kill -9 / SIGINT and --resume on the real binary; the sweep's errors and exit codes.
 add_test(NAME cli.sweep_resume

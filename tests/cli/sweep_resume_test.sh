@@ -93,7 +93,15 @@ python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); l=d["limits"]; asse
 expect_exit "existing OUT.csv" 2 "${sweep[@]}" -o "$tmp/full.csv"
 one_line_error "existing OUT.csv" "full.csv: exists.*--resume"
 expect_exit "header mismatch on --resume" 2 "$bin" sweep "$tmp/other.json" --line normal:proud --range 0:1 --step 0.5 --cycles 1 -o "$tmp/full.csv" --resume --quiet
-one_line_error "header mismatch" "full.csv:1: the header"
+one_line_error "header mismatch" "full.csv:2: the header"
+# --resume with options that change results: refused, naming the option.
+line_args=("$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --quiet)
+expect_exit "--cycles differs on --resume" 2 "${line_args[@]}" --cycles 3 -o "$tmp/full.csv" --resume
+one_line_error "--cycles differs" "full.csv: --cycles differs from the run that wrote it \\(file 2, this run 3\\)"
+printf '[skate_m_per_m]\nmax = 0.5\n' >"$tmp/thr.toml"
+expect_exit "--thresholds differs on --resume" 2 "${sweep[@]}" -o "$tmp/full.csv" --resume --thresholds "$tmp/thr.toml"
+one_line_error "--thresholds differs" "full.csv: --thresholds \\(the threshold table\\) differs"
+head -1 "$tmp/full.csv" | grep -q '^# gaitspace-sweep cycles=2 set=fnv1a64:[0-9a-f]\{16\} thresholds=penetration_m:~:0.05|' && ok || bad "metadata line: $(head -1 "$tmp/full.csv")"
 expect_exit "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 1 -o "$tmp/full.csv" --resume --quiet
 one_line_error "other points" "another sweep"
 expect_exit "unknown gait in --line" 2 "$bin" sweep "$tmp/set.json" --line normal:sleepy --range 0:1 --step 0.5 -o "$tmp/x.csv"

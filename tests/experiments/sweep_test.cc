@@ -13,6 +13,7 @@
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/motion/procedural_walker.h"
 #include "gaitspace/physics/metrics.h"
+#include "sweep_fixtures.h"
 #include "temp_files.h"
 #include "walks.h"
 
@@ -21,19 +22,7 @@ namespace {
 
 const std::vector<std::string> kNames = {"a", "b"};
 
-// Plausible iff w_b < 0.6; later points finish sooner, so completion order differs from
-// point order whenever there is more than one job.
-PointResult Fake(const WeightPoint& p) {
-  std::this_thread::sleep_for(std::chrono::microseconds(200 * (20 - p.id % 20)));
-  Expected<physics::CheckResult> check = physics::CheckResult{};
-  physics::CheckResult& c = *check;
-  c.metrics.Set("skate_m_per_m", p.weights[1] / 3.0);
-  if (p.weights[1] >= 0.6) {
-    c.verdict.kind = physics::VerdictKind::kImplausible;
-    c.verdict.reasons = {"skate_m_per_m " + std::to_string(p.weights[1] / 3.0) + " > max 0.2"};
-  }
-  return ToPointResult(p, check);
-}
+PointResult Fake(const WeightPoint& p) { return testing::FakeEvaluate(p); }
 
 std::vector<std::vector<double>> LineWeights(int n) {
   std::vector<std::vector<double>> w;
@@ -151,23 +140,58 @@ TEST(SweepTest, AnotherSweepsFileIsRefusedOnResume) {
   EXPECT_FALSE(shorter->Finish().ok());  // row 2 is no point of this sweep
 }
 
-// Real checks: two of the walker's gaits, 2 strides per blend, a few points.
-gait::GaitSet WalkerSet() {
-  gait::GaitSet set;
-  for (const char* style : {"normal", "tired"}) {
-    Expected<motion::WalkStyle> ws = motion::WalkStyleByName(style);
-    EXPECT_TRUE(ws.ok());
-    gait::GaitFitOptions o;
-    o.name = style;
-    o.space = set.space;
-    Expected<gait::GaitModel> g = gait::FitGait(gaitspace::testing::Walk(*ws, 4, 30), o);
-    EXPECT_TRUE(g.ok()) << g.error();
-    if (g.ok()) {
-      EXPECT_TRUE(set.Add(std::move(g).value()).ok());
-    }
+TEST(SweepTest, ResumeRefusesAFileWrittenWithOtherOptions) {
+  const std::string path = testing::FreshPath("meta.csv");
+  SweepOptions o = Options(path, 1);
+  o.metadata = MakeSweepMetadata(10, "set", physics::DefaultThresholds());
+  {
+    Expected<Sweep> s = Sweep::Open(kNames, Fake, o);
+    ASSERT_TRUE(s.ok()) << s.error();
+    ASSERT_TRUE(s->Run(LineWeights(2)).ok());
   }
-  return set;
+  EXPECT_EQ(testing::FileBytes(path).rfind(o.metadata.Line() + "\nid,key,", 0), 0u);
+  o.resume = true;
+  o.metadata = MakeSweepMetadata(2, "set", physics::DefaultThresholds());
+  Expected<Sweep> cycles = Sweep::Open(kNames, Fake, o);
+  ASSERT_FALSE(cycles.ok());
+  EXPECT_NE(cycles.error().find("--cycles differs"), std::string::npos) << cycles.error();
+  o.metadata = MakeSweepMetadata(10, "another set", physics::DefaultThresholds());
+  Expected<Sweep> set = Sweep::Open(kNames, Fake, o);
+  ASSERT_FALSE(set.ok());
+  EXPECT_NE(set.error().find("gait set file"), std::string::npos) << set.error();
+  o.metadata = MakeSweepMetadata(10, "set", physics::DefaultThresholds());
+  EXPECT_TRUE(Sweep::Open(kNames, Fake, o).ok());
 }
+
+TEST(SweepTest, AShardEvaluatesOnlyItsIdsAndResumes) {
+  const std::string path = testing::FreshPath("shard.csv");
+  SweepOptions o = Options(path, 2);
+  o.shard_index = 1;
+  o.shard_count = 3;
+  {
+    Expected<Sweep> s = Sweep::Open(kNames, Fake, o);
+    ASSERT_TRUE(s.ok()) << s.error();
+    Expected<Sweep::Outcome> out = s->Run(LineWeights(10));
+    ASSERT_TRUE(out.ok()) << out.error();
+    std::vector<int> ids;
+    for (const PointResult& r : out->results) ids.push_back(r.id);
+    EXPECT_EQ(ids, (std::vector<int>{1, 4, 7}));
+    EXPECT_EQ(s->next_id(), 10);
+  }
+  o.resume = true;
+  Expected<Sweep> s = Sweep::Open(kNames, Fake, o);
+  ASSERT_TRUE(s.ok()) << s.error();
+  ASSERT_TRUE(s->Run(LineWeights(10)).ok());
+  EXPECT_EQ(s->counts().resumed, 3);
+  EXPECT_EQ(s->counts().rollouts, 0);
+  SweepOptions bad = o;
+  bad.shard_index = 3;
+  std::string e;
+  EXPECT_FALSE(bad.IsValid(&e));
+  EXPECT_NE(e.find("--shard"), std::string::npos) << e;
+}
+
+gait::GaitSet WalkerSet() { return testing::WalkerSet(); }
 
 TEST(SweepTest, RealChecksAreBitIdenticalForOneAndTwoJobs) {
   physics::CheckOptions check;

@@ -1,5 +1,9 @@
 add_executable(gaitspace
   main.cc
+  export.cc
+  merge.cc
+  plot.cc
+  experiment.cc
   blend.cc
   check.cc
   cli_util.cc

@@ -4,12 +4,17 @@
 #pragma once
 
 #include <functional>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 namespace gaitspace::cli {
 
 using Runner = std::function<int()>;
+
+// Parses and runs one command line (arguments without the program name); the exit code.
+int RunCommandLine(const std::vector<std::string>& args);
 
 void RegisterInfo(CLI::App& app, Runner* run);
 void RegisterConvert(CLI::App& app, Runner* run);
@@ -19,5 +24,9 @@ void RegisterFit(CLI::App& app, Runner* run);
 void RegisterBlend(CLI::App& app, Runner* run);
 void RegisterCheck(CLI::App& app, Runner* run);
 void RegisterSweep(CLI::App& app, Runner* run);
+void RegisterPlot(CLI::App& app, Runner* run);
+void RegisterExport(CLI::App& app, Runner* run);
+void RegisterMerge(CLI::App& app, Runner* run);
+void RegisterExperiment(CLI::App& app, Runner* run);
 
 }  // namespace gaitspace::cli

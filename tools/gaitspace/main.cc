@@ -1,5 +1,7 @@
 // gaitspace: command-line entry point. Parsing only; every subcommand lives in its own file.
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -14,22 +16,28 @@ void MuJoCoWarning(const char* message) { std::cerr << "gaitspace: MuJoCo warnin
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  mju_user_warning = MuJoCoWarning;
+namespace gaitspace::cli {
+
+int RunCommandLine(const std::vector<std::string>& args) {
   CLI::App app{"gaitspace: fit, blend and physically check walk animations"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "gaitspace 0.1.0");
-  gaitspace::cli::Runner run;
-  gaitspace::cli::RegisterInfo(app, &run);
-  gaitspace::cli::RegisterConvert(app, &run);
-  gaitspace::cli::RegisterSynth(app, &run);
-  gaitspace::cli::RegisterFit(app, &run);
-  gaitspace::cli::RegisterBlend(app, &run);
-  gaitspace::cli::RegisterCheck(app, &run);
-  gaitspace::cli::RegisterSweep(app, &run);
-  gaitspace::cli::RegisterDemo(app, &run);
+  Runner run;
+  RegisterInfo(app, &run);
+  RegisterConvert(app, &run);
+  RegisterSynth(app, &run);
+  RegisterFit(app, &run);
+  RegisterBlend(app, &run);
+  RegisterCheck(app, &run);
+  RegisterSweep(app, &run);
+  RegisterPlot(app, &run);
+  RegisterExport(app, &run);
+  RegisterMerge(app, &run);
+  RegisterExperiment(app, &run);
+  RegisterDemo(app, &run);
   try {
-    app.parse(argc, argv);
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 takes them last first
+    app.parse(reversed);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
@@ -38,7 +46,14 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "gaitspace: " << e.what() << " (see --help)\n";
-    return gaitspace::cli::kExitBadInput;
+    return kExitBadInput;
   }
-  return run ? run() : gaitspace::cli::kExitBadInput;
+  return run ? run() : kExitBadInput;
+}
+
+}  // namespace gaitspace::cli
+
+int main(int argc, char** argv) {
+  mju_user_warning = MuJoCoWarning;
+  return gaitspace::cli::RunCommandLine(std::vector<std::string>(argv + 1, argv + argc));
 }

@@ -1,5 +1,5 @@
-// gaitspace sweep SET.json (--line A:B | --direction G | --grid A,B | --samples N | --limits)
-// -o OUT.csv: judge many blends of a gait set in parallel (experiments/sweep.h), one CSV row per
+// gaitspace sweep SET.json (--line A:B | --direction G | --grid A,B | --samples N | --limits |
+// --presets P.toml [--junit OUT.xml]) -o OUT.csv [--shard i/N]: judge many blends of a gait set in parallel (experiments/sweep.h), one CSV row per
 // finished point, flushed; --resume continues a killed run; Ctrl-C stops cleanly (exit 130).
 // Exit 0 every point plausible (--limits: every ray found its limit or stayed plausible),
 // 1 some implausible or failed, 2 bad input.
@@ -9,16 +9,21 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <thread>
 
 #include "cli_util.h"
 #include "commands.h"
 #include "experiments/limit_search.h"
+#include "experiments/presets.h"
 #include "experiments/sweep.h"
 #include "experiments/sweep_summary.h"
 #include "experiments/weight_sampler.h"
 #include "gaitspace/gait/gait_set.h"
+#include "gaitspace/motion/bvh_reader.h"
+#include "gaitspace/motion/bvh_writer.h"
 
 namespace gaitspace::cli {
 
@@ -60,6 +65,8 @@ struct SweepArgs {
   double max_weight = 3.0;
   double tolerance = 0.05;
   std::string out_csv, summary, thresholds;
+  std::string presets, junit;
+  std::string shard;  // "i/N"
   int jobs = 0;
   int cycles = 10;
   bool resume = false, quiet = false;
@@ -95,6 +102,24 @@ class ProgressBar {
   bool shown_ = false;
 };
 
+constexpr long long kMaxSetBytes = 1LL << 30;
+
+// "i/N" with 0 <= i < N.
+Status ParseShard(const std::string& text, int* index, int* count) {
+  const size_t slash = text.find('/');
+  try {
+    size_t used_i = 0, used_n = 0;
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    *index = std::stoi(text.substr(0, slash), &used_i);
+    *count = std::stoi(text.substr(slash + 1), &used_n);
+    if (used_i != slash || used_n != text.size() - slash - 1) throw std::invalid_argument("trailing text");
+  } catch (const std::exception&) {
+    return Error{"--shard: '" + text + "' is not i/N"};
+  }
+  if (*count < 1 || *index < 0 || *index >= *count) return Error{"--shard: '" + text + "' needs 0 <= i < N"};
+  return Status::Ok();
+}
+
 // The sampler options of the mode given, or an error naming the option.
 Expected<experiments::SamplerOptions> SamplerFromArgs(const SweepArgs& a) {
   experiments::SamplerOptions o;
@@ -128,8 +153,12 @@ Expected<experiments::SamplerOptions> SamplerFromArgs(const SweepArgs& a) {
 }
 
 int RunSweep(const SweepArgs& a) {
-  const int modes = !a.line.empty() + !a.direction.empty() + !a.grid.empty() + (a.samples > 0) + a.limits;
-  if (modes != 1) return Fail("sweep: give exactly one of --line, --direction, --grid, --samples, --limits");
+  const int modes = !a.line.empty() + !a.direction.empty() + !a.grid.empty() + (a.samples > 0) + a.limits + !a.presets.empty();
+  if (modes != 1) return Fail("sweep: give exactly one of --line, --direction, --grid, --samples, --limits, --presets");
+  if (!a.junit.empty() && a.presets.empty()) return Fail("--junit needs --presets (one test case per preset)");
+  if (a.out_csv.empty() && a.presets.empty()) return Fail("sweep: -o OUT.csv is required");
+  // Presets for CI: the CSV goes next to the JUnit file unless -o names one.
+  const std::string out_csv = !a.out_csv.empty() ? a.out_csv : (a.junit.empty() ? a.presets : a.junit) + ".csv";
   physics::CheckOptions check;
   check.reference.cycles = a.cycles;
   if (!a.thresholds.empty()) {
@@ -139,10 +168,18 @@ int RunSweep(const SweepArgs& a) {
   }
   Expected<gait::GaitSet> set = gait::ReadGaitSet(a.set);
   if (!set) return Fail(set.error());
+  int shard_index = 0, shard_count = 1;
+  if (!a.shard.empty()) {
+    if (Status st = ParseShard(a.shard, &shard_index, &shard_count); !st) return Fail(st.error());
+    if (a.limits) return Fail("--shard does not apply to --limits (each round depends on the one before)");
+  }
+  Expected<std::string> set_bytes = motion::ReadTextFile(a.set, kMaxSetBytes);
+  if (!set_bytes) return Fail(set_bytes.error());
   const std::vector<std::string> names = experiments::GaitNames(*set);
 
   // Everything the user typed is checked before the (slow) humanoid is built.
   std::vector<experiments::WeightPoint> points;
+  std::vector<experiments::WeightPreset> presets;
   std::vector<experiments::Ray> rays;
   experiments::LimitSearchOptions lo;
   std::string mode;
@@ -164,6 +201,14 @@ int RunSweep(const SweepArgs& a) {
     if (a.step > 0) lo.bracket_step = a.step;
     if (std::string why; !lo.IsValid(&why)) return Fail(why);
     rays = experiments::LimitRays(names, origin);
+  } else if (!a.presets.empty()) {
+    mode = "presets";
+    Expected<std::vector<experiments::WeightPreset>> p = experiments::ReadPresets(a.presets, names);
+    if (!p) return Fail(p.error());
+    presets = std::move(p).value();
+    for (const experiments::WeightPreset& preset : presets) {
+      points.push_back(experiments::MakePoint(static_cast<int>(points.size()), names, preset.weights));
+    }
   } else {
     Expected<experiments::SamplerOptions> so = SamplerFromArgs(a);
     if (!so) return Fail(so.error());
@@ -177,9 +222,14 @@ int RunSweep(const SweepArgs& a) {
   ProgressBar bar(!a.quiet && ::isatty(STDERR_FILENO));
   std::string stage = "sweep";
   experiments::SweepOptions options;
-  options.csv_path = a.out_csv;
+  options.csv_path = out_csv;
+  // The presets' default CSV is a by-product of the JUnit report: each CI run starts it anew.
+  if (std::error_code ec; a.out_csv.empty() && !a.resume) std::filesystem::remove(out_csv, ec);
   options.resume = a.resume;
   options.jobs = jobs;
+  options.metadata = experiments::MakeSweepMetadata(a.cycles, *set_bytes, check.thresholds, shard_index, shard_count);
+  options.shard_index = shard_index;
+  options.shard_count = shard_count;
   options.stop = &g_stop;
   options.progress = [&](const experiments::SweepProgress& p) { bar.Show(stage, p); };
   // The CSV is opened (and a resumed one checked) before the humanoid is built: a refused file
@@ -195,7 +245,7 @@ int RunSweep(const SweepArgs& a) {
 
   experiments::SweepSummary summary;
   summary.set_path = a.set;
-  summary.csv_path = a.out_csv;
+  summary.csv_path = out_csv;
   summary.mode = mode;
   summary.gaits = names;
   summary.jobs = jobs;
@@ -221,6 +271,12 @@ int RunSweep(const SweepArgs& a) {
     Expected<experiments::Sweep::Outcome> out = sweep->Run(weights);
     if (!out) run_error = out.error();
     summary.stopped = out && out->stopped;
+    if (out && !out->stopped && !a.junit.empty()) {
+      const std::string suite = "gaitspace.presets." + std::filesystem::path(a.set).stem().string();
+      if (Status st = motion::WriteTextFile(a.junit, experiments::JunitXml(suite, presets, out->results)); !st) {
+        run_error = st.error();
+      }
+    }
   }
   bar.Done();
   if (!run_error.empty()) return Fail(run_error);
@@ -235,13 +291,13 @@ int RunSweep(const SweepArgs& a) {
   const experiments::SweepCounts& c = summary.counts;
   if (summary.stopped) {
     std::fprintf(stderr, "gaitspace: sweep stopped by signal: %d points in %s; run again with --resume to continue\n",
-                 c.points, a.out_csv.c_str());
+                 c.points, out_csv.c_str());
     return kExitInterrupted;
   }
   bool failed = c.errors > 0 || c.unstable > 0;
   if (!a.quiet) {
     std::printf("%s: %d points (%d rollouts, %d resumed): %d plausible, %d implausible, %d unstable, %d errors; %.1f s on %d jobs\n",
-                a.out_csv.c_str(), c.points, c.rollouts, c.resumed, c.plausible, c.implausible, c.unstable, c.errors,
+                out_csv.c_str(), c.points, c.rollouts, c.resumed, c.plausible, c.implausible, c.unstable, c.errors,
                 summary.wall_time_s, jobs);
   }
   for (size_t r = 0; r < summary.limits.rays.size(); ++r) {
@@ -276,8 +332,11 @@ void RegisterSweep(CLI::App& app, Runner* run) {
   sub->add_option("--step", a->step, "Step of t over --range; with --limits the bracketing step (default 0.5)");
   sub->add_option("--max-weight", a->max_weight, "--limits: search t in [0, max]")->capture_default_str();
   sub->add_option("--tolerance", a->tolerance, "--limits: width of the final bracket")->capture_default_str();
-  sub->add_option("-o,--output", a->out_csv, "Results CSV (one row per point, flushed as it finishes)")->required();
+  sub->add_option("--presets", a->presets, "PRESETS.toml: judge named weight presets ([presets] name = \"tired=1.5\")");
+  sub->add_option("--junit", a->junit, "With --presets: write JUnit XML, one test case per preset (CSV: OUT.xml.csv)");
+  sub->add_option("-o,--output", a->out_csv, "Results CSV (one row per point, flushed as it finishes)");
   sub->add_option("--summary", a->summary, "Write a JSON summary (counts, limits, wall time)");
+  sub->add_option("--shard", a->shard, "i/N: evaluate only the points whose id % N == i (merge the N CSVs with `merge`)");
   sub->add_option("--jobs", a->jobs, "Worker threads (default: hardware threads)")->check(CLI::Range(1, 1024));
   sub->add_flag("--resume", a->resume, "Continue OUT.csv: skip its finished points");
   sub->add_option("--cycles", a->cycles, "Strides of each blend's reference")->capture_default_str()->check(CLI::Range(1, 100000));

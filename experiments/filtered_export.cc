@@ -1,0 +1,107 @@
+#include "experiments/filtered_export.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "experiments/sweep.h"
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_sampling.h"
+#include "gaitspace/motion/bvh_writer.h"
+#include "gaitspace/motion/motion.h"
+#include "gaitspace/physics/metrics.h"
+
+namespace gaitspace::experiments {
+
+namespace {
+
+double Relative(double room, double bound) { return bound != 0 ? room / std::abs(bound) : room; }
+
+}  // namespace
+
+std::optional<double> PlausibleMargin(const PointResult& row, const physics::ThresholdTable& thresholds) {
+  const std::span<const physics::MetricInfo> all = physics::AllMetrics();
+  std::optional<double> margin;
+  for (size_t i = 0; i < all.size() && i < row.metrics.size(); ++i) {
+    const physics::Threshold* t = thresholds.Find(all[i].name);
+    if (!t || !row.metrics[i]) continue;
+    const double v = *row.metrics[i];
+    for (const std::optional<double>& m : {t->max ? std::optional<double>(Relative(*t->max - v, *t->max)) : std::nullopt,
+                                           t->min ? std::optional<double>(Relative(v - *t->min, *t->min)) : std::nullopt}) {
+      if (m) margin = margin ? std::min(*margin, *m) : *m;
+    }
+  }
+  return margin;
+}
+
+bool ExportOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (out_dir.empty()) return fail("export: no output folder given (-o DIR/)");
+  if (!std::isfinite(min_margin)) return fail("--min-margin must be a finite number");
+  gait::GaitSamplingOptions so;
+  so.cycles = cycles;
+  so.fps = fps;
+  return so.IsValid(error);
+}
+
+Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& csv, const gait::GaitSet& set,
+                                                     std::string_view set_bytes, const ExportOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) return Error{why};
+  if (GaitNames(set) != csv.gait_names) return Error{o.set_path + ": its gaits are not the sweep's (" + o.csv_path + ")"};
+  if (const std::string* fp = csv.metadata.Get("set"); fp && *fp != Fingerprint(set_bytes)) {
+    return Error{o.set_path + ": not the gait set " + o.csv_path + " was swept with (fingerprint " +
+                 Fingerprint(set_bytes) + ", the sweep's " + *fp + ")"};
+  }
+  Expected<physics::ThresholdTable> thresholds = MetadataThresholds(csv.metadata);
+  if (!thresholds) return Error{o.csv_path + ":1: " + thresholds.error()};
+  std::error_code ec;
+  std::filesystem::create_directories(o.out_dir, ec);
+  if (ec) return Error{o.out_dir + ": cannot create: " + ec.message()};
+
+  std::vector<ExportedBlend> chosen;
+  gait::GaitSet out_set;
+  nlohmann::json blends = nlohmann::json::array();
+  const std::span<const physics::MetricInfo> all = physics::AllMetrics();
+  for (const PointResult& row : csv.rows) {
+    if (!row.plausible()) continue;
+    const std::optional<double> margin = PlausibleMargin(row, *thresholds);
+    if (!margin || *margin < o.min_margin) continue;
+    ExportedBlend e{"blend_" + std::to_string(row.id), &row, *margin};
+    Expected<gait::PostureSeries> blend = gait::BlendGaits(set, row.weights);
+    if (!blend) return Error{o.csv_path + ": row " + std::to_string(row.id) + " (" + row.key + "): " + blend.error()};
+    gait::GaitSamplingOptions so;
+    so.cycles = o.cycles;
+    so.fps = o.fps;
+    Expected<motion::Motion> m = gait::SampleGait(*blend, *set.space, so);
+    if (!m) return Error{o.csv_path + ": row " + std::to_string(row.id) + ": " + m.error()};
+    const std::string bvh = e.name + ".bvh";
+    if (Status st = motion::WriteMotion((std::filesystem::path(o.out_dir) / bvh).string(), *m); !st) return Error{st.error()};
+    if (Status st = out_set.Add(gait::GaitModel::FromSeries(e.name, set.space, *blend)); !st) return Error{st.error()};
+    nlohmann::json weights = nlohmann::json::object(), metrics = nlohmann::json::object();
+    for (size_t g = 0; g < csv.gait_names.size(); ++g) weights[csv.gait_names[g]] = row.weights[g];
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (row.metrics[i]) metrics[std::string(all[i].name)] = *row.metrics[i];
+    }
+    blends.push_back({{"name", e.name}, {"id", row.id}, {"key", row.key}, {"weights", weights}, {"margin", *margin},
+                      {"verdict", row.verdict}, {"metrics", metrics}, {"bvh", bvh}});
+    chosen.push_back(e);
+  }
+  nlohmann::json meta = nlohmann::json::object();
+  for (const auto& [n, v] : csv.metadata.fields) meta[n] = v;
+  const nlohmann::json selection = {{"source_csv", o.csv_path}, {"set", o.set_path},     {"sweep_metadata", meta},
+                                    {"min_margin", o.min_margin}, {"cycles", o.cycles}, {"fps", o.fps},
+                                    {"rows", csv.rows.size()},    {"exported", chosen.size()}, {"blends", blends}};
+  const std::filesystem::path dir(o.out_dir);
+  if (Status st = motion::WriteTextFile((dir / "selection.json").string(), selection.dump(2) + "\n"); !st) return Error{st.error()};
+  if (!chosen.empty()) {
+    if (Status st = gait::WriteGaitSet((dir / "set.json").string(), out_set); !st) return Error{st.error()};
+  }
+  return chosen;
+}
+
+}  // namespace gaitspace::experiments

@@ -1,0 +1,77 @@
+// experiment_config.h: bad configs named by file, line and key; the shipped configs parse; the
+// commands an experiment runs.
+#include "experiments/experiment_config.h"
+
+#include <gtest/gtest.h>
+
+#include "test_paths.h"
+
+namespace gaitspace::experiments {
+namespace {
+
+Expected<ExperimentConfig> Parse(std::string_view text) { return ParseExperimentConfig(text, "e.toml", "/cfg", "/shared"); }
+
+std::string ErrorOf(std::string_view text) {
+  Expected<ExperimentConfig> c = Parse(text);
+  return c.ok() ? "ok" : c.error();
+}
+
+constexpr char kMinimal[] = "name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"limits\"\n";
+
+TEST(ExperimentConfigTest, BadConfigsAreRefusedNamingFileLineAndKey) {
+  EXPECT_NE(ErrorOf("[set]\nfile = \"s.json\"\n[sweep]\nmode = \"limits\"\n").find("e.toml:1: name"), std::string::npos);
+  EXPECT_NE(ErrorOf("name = \"x\"\n[sweep]\nmode = \"limits\"\n").find("[set]: missing"), std::string::npos);
+  EXPECT_NE(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\nclips = [\"a\"]\n[sweep]\nmode = \"limits\"\n").find("exactly one of clips and file"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "cycle = 3\n").find("e.toml:6: unknown key 'sweep.cycle'"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "cycles = \"3\"\n").find("e.toml:6: sweep.cycles: expected a whole number"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"grid\"\ngaits = [\"a\"]\n").find("needs 2 gaits"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"spiral\"\n").find("sweep.mode"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "[plots]\nmetrics = [\"speed\"]\n").find("unknown metric 'speed'"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "[plots]\nformats = [\"gif\"]\n").find("expected svg or png"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "[export]\nmargin = 1\n").find("unknown key 'export.margin'"), std::string::npos);
+  EXPECT_NE(ErrorOf("name = \n").find("e.toml:1"), std::string::npos);
+}
+
+TEST(ExperimentConfigTest, TheShippedConfigsParse) {
+  for (const char* name : {"extrapolation_limits", "filtered_set"}) {
+    Expected<ExperimentConfig> c =
+        ReadExperimentConfig(gaitspace::testing::SourceDir() + "/experiments/" + name + ".toml");
+    ASSERT_TRUE(c.ok()) << c.error();
+    EXPECT_EQ(c->name, name);
+    ASSERT_EQ(c->clip_globs.size(), 1u);
+    EXPECT_NE(c->clip_globs[0].find("bandai-namco-walk/*.bvh"), std::string::npos);
+  }
+}
+
+TEST(ExperimentConfigTest, StepsAreTheCommandsAUserWouldType) {
+  Expected<ExperimentConfig> c = Parse(
+      "name = \"g\"\n[set]\nclips = [\"{shared}/w/*.bvh\"]\n[sweep]\nmode = \"grid\"\ngaits = [\"a\", \"b\"]\n"
+      "range = [-1, 2.5]\nstep = 0.25\ncycles = 4\n[plots]\nmetrics = [\"skate_m_per_m\"]\n[export]\nmin_margin = 0.1\n");
+  ASSERT_TRUE(c.ok()) << c.error();
+  EXPECT_EQ(c->clip_globs[0], "/shared/w/*.bvh");
+  const std::vector<ExperimentStep> fit = SetUpSteps(*c, {"/shared/w/a.bvh"}, "/out");
+  ASSERT_EQ(fit.size(), 1u);
+  EXPECT_EQ(fit[0].args, (std::vector<std::string>{"fit", "/shared/w/a.bvh", "-o", "/out/set.json"}));
+  const std::vector<ExperimentStep> steps = SweepSteps(*c, {"a", "b"}, "/out", true);
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[0].args, (std::vector<std::string>{"sweep", "/out/set.json", "--grid", "a,b", "--range", "-1:2.5", "--step",
+                                                     "0.25", "--cycles", "4", "-o", "/out/results.csv", "--summary",
+                                                     "/out/summary.json", "--resume"}));
+  EXPECT_EQ(steps[1].args, (std::vector<std::string>{"plot", "/out/results.csv", "--metric", "skate_m_per_m", "-o",
+                                                     "/out/skate_m_per_m.svg"}));
+  EXPECT_EQ(steps[2].args, (std::vector<std::string>{"export", "/out/results.csv", "--plausible", "-o", "/out/export",
+                                                     "--set", "/out/set.json", "--min-margin", "0.1"}));
+  Expected<ExperimentConfig> lim = Parse(std::string(kMinimal) + "origin = \"n\"\n[plots]\nmetrics = [\"skate_m_per_m\"]\n");
+  ASSERT_TRUE(lim.ok()) << lim.error();
+  const std::vector<ExperimentStep> ls = SweepSteps(*lim, {"n", "t", "u"}, "/o", false);
+  ASSERT_EQ(ls.size(), 3u);  // the sweep and one line plot per other gait
+  EXPECT_EQ(ls[1].args.back(), "n:t");
+  EXPECT_EQ(ls[2].args[5], "/o/line_n_u_skate_m_per_m.svg");
+  EXPECT_EQ(lim->set_file, "/cfg/s.json");
+}
+
+}  // namespace
+}  // namespace gaitspace::experiments

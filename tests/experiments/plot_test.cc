@@ -1,0 +1,111 @@
+// plot_canvas.h, plot_charts.h, plot_results.h: SVG and PNG of the same primitives, the limit
+// and boundary placement, and which chart a sweep's rows give (1-D vs 2-D detection, errors).
+#include "experiments/plot_results.h"
+
+#include <lodepng.h>
+
+#include <gtest/gtest.h>
+
+#include "experiments/plot_charts.h"
+#include "experiments/weight_sampler.h"
+#include "gaitspace/physics/metrics.h"
+#include "temp_files.h"
+
+namespace gaitspace::experiments {
+namespace {
+
+const std::vector<std::string> kNames = {"a", "b", "c"};
+
+PointResult Row(int id, std::vector<double> w, bool plausible) {
+  PointResult r;
+  r.id = id;
+  r.weights = w;
+  r.key = PointKey(kNames, w);
+  r.metrics.resize(physics::AllMetrics().size());
+  r.metrics[3] = 0.1 + w[1];  // skate_m_per_m
+  r.verdict = plausible ? "plausible" : "implausible";
+  return r;
+}
+
+PlotRequest Req(std::string metric, std::string line = "", std::string grid = "") {
+  PlotRequest r;
+  r.metric = std::move(metric);
+  r.line = std::move(line);
+  r.grid = std::move(grid);
+  r.source = "x.csv";
+  return r;
+}
+
+ResultsCsvContents Csv(std::vector<PointResult> rows) {
+  ResultsCsvContents c;
+  c.gait_names = kNames;
+  c.rows = std::move(rows);
+  return c;
+}
+
+TEST(PlotTest, BadRequestsAreRefused) {
+  const ResultsCsvContents line = Csv({Row(0, {1, 0, 0}, true), Row(1, {0.5, 0.5, 0}, false)});
+  EXPECT_FALSE(PlotResults(line, Req("no_metric")).ok());
+  Expected<PlotOutcome> unknown = PlotResults(line, Req("skate_m_per_m", "a:zz"));
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().find("x.csv: --line: unknown gait 'zz'"), std::string::npos) << unknown.error();
+  EXPECT_FALSE(PlotResults(Csv({}), Req("skate_m_per_m")).ok());
+  const ResultsCsvContents halton = Csv({Row(0, {0.1, 0.2, 0.3}, true), Row(1, {0.4, 0.5, 0.6}, true)});
+  Expected<PlotOutcome> three = PlotResults(halton, Req("skate_m_per_m"));
+  ASSERT_FALSE(three.ok());
+  EXPECT_NE(three.error().find("3 weight columns vary"), std::string::npos) << three.error();
+  EXPECT_FALSE(PlotResults(halton, Req("skate_m_per_m", "", "a,b")).ok());  // no row has c = 0
+  EXPECT_FALSE(PlotCanvas(10, 10).Write(testing::FreshPath("plot.jpg")).ok());
+}
+
+TEST(PlotTest, OneOrTwoVaryingWeightsGiveACurveOrAHeatMap) {
+  std::vector<PointResult> line, grid;
+  for (int i = 0; i <= 4; ++i) line.push_back(Row(i, {1 - 0.25 * i, 0.25 * i, 0}, i < 3));
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) grid.push_back(Row(3 * i + j, {0.5 * i, 0.5 * j, 0}, i + j < 3));
+  }
+  Expected<PlotOutcome> curve = PlotResults(Csv(line), Req("skate_m_per_m"));
+  ASSERT_TRUE(curve.ok()) << curve.error();
+  EXPECT_EQ(curve->description, "curve along w_b, 5 points");
+  const std::string svg = curve->canvas.ToSvg();
+  EXPECT_NE(svg.find("skate_m_per_m (m/m)"), std::string::npos);  // the metric's unit
+  EXPECT_NE(svg.find("max 0.45"), std::string::npos);             // the default threshold
+  EXPECT_NE(svg.find("limit ~0.625"), std::string::npos);         // between t = 0.5 and 0.75
+  Expected<PlotOutcome> chosen = PlotResults(Csv(line), Req("skate_m_per_m", "a:b"));
+  ASSERT_TRUE(chosen.ok()) << chosen.error();
+  EXPECT_EQ(chosen->description, "curve along line a:b, 5 points");
+  Expected<PlotOutcome> map = PlotResults(Csv(grid), Req("skate_m_per_m"));
+  ASSERT_TRUE(map.ok()) << map.error();
+  EXPECT_EQ(map->description, "heat map over grid a,b, 9 points");
+  EXPECT_NE(map->canvas.ToSvg().find("6 of 9 plausible"), std::string::npos);
+}
+
+TEST(PlotTest, PlausibilityChangesSitBetweenNeighbours) {
+  EXPECT_EQ(PlausibilityChanges({-1, 0, 1, 2}, {false, true, true, false}), (std::vector<double>{-0.5, 1.5}));
+  EXPECT_TRUE(PlausibilityChanges({0, 1}, {true, true}).empty());
+}
+
+TEST(PlotTest, PngAndSvgAreWrittenAndDeterministic) {
+  PlotCanvas c(40, 30);
+  c.Rect(0, 0, 20, 30, {255, 0, 0});
+  c.Line(0, 29, 39, 29, 2, {0, 0, 255});
+  c.Text(2, 20, "A1", 10);
+  const std::string png = testing::FreshPath("c.png"), svg = testing::FreshPath("c.svg");
+  ASSERT_TRUE(c.Write(png).ok());
+  ASSERT_TRUE(c.Write(svg).ok());
+  std::vector<unsigned char> pixels;
+  unsigned w = 0, h = 0;
+  ASSERT_EQ(lodepng::decode(pixels, w, h, png, LCT_RGB, 8), 0u);
+  EXPECT_EQ(w, 40u);
+  EXPECT_EQ(h, 30u);
+  EXPECT_EQ(pixels[(5 * 40 + 30) * 3], 255);  // white where nothing was drawn
+  EXPECT_EQ(pixels[(5 * 40 + 19) * 3 + 1], 0);  // red rectangle: no green
+  EXPECT_EQ(pixels[(29 * 40 + 30) * 3 + 2], 255);  // blue line
+  EXPECT_EQ(pixels[(29 * 40 + 30) * 3], 0);
+  EXPECT_EQ(c.Rasterize(), c.Rasterize());
+  EXPECT_EQ(testing::FileBytes(svg).rfind("<svg xmlns=", 0), 0u);
+  EXPECT_NE(testing::FileBytes(svg).find(">A1</text>"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gaitspace::experiments
