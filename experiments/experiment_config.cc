@@ -256,13 +256,15 @@ std::vector<ExperimentStep> SweepSteps(const ExperimentConfig& c, const std::vec
       selections.push_back(c.origin == "average" ? std::vector<std::string>{"--direction", g}
                                                  : std::vector<std::string>{"--line", c.origin + ":" + g});
     }
+  } else if (c.mode == "grid") {
+    selections.push_back({"--grid", c.gaits[0] + "," + c.gaits[1]});  // x and y as the config orders them
   } else {
     selections.push_back({});
   }
   for (const std::string& m : c.plot_metrics) {
     for (const std::vector<std::string>& s : selections) {
       std::string stem = m;
-      if (!s.empty()) stem = (c.origin == "average" ? "dir_" : "line_") + (c.origin == "average" ? "" : c.origin + "_") +
+      if (!s.empty() && c.mode == "limits") stem = (c.origin == "average" ? "dir_" : "line_") + (c.origin == "average" ? "" : c.origin + "_") +
                              s[1].substr(s[1].find(':') + 1) + "_" + m;
       for (const std::string& f : c.plot_formats) {
         ExperimentStep plot{"plot", {"plot", csv, "--metric", m, "-o", (fs::path(out_dir) / (stem + "." + f)).string()}, false};

@@ -100,6 +100,11 @@ PlotCanvas DrawHeatMap(const HeatMapChart& ch) {
     if (v && std::isfinite(*v)) vlo = std::min(vlo, *v), vhi = std::max(vhi, *v);
   }
   if (!(vlo <= vhi)) vlo = 0, vhi = 1;
+  // Far-off blends would flatten the colours near the threshold, where the boundary is: the
+  // scale ends at kClipTimes the threshold and anything above takes the top colour.
+  constexpr double kClipTimes = 3;
+  const bool clipped = ch.threshold && *ch.threshold > 0 && vhi > kClipTimes * *ch.threshold;
+  if (clipped) vhi = kClipTimes * *ch.threshold;
   auto px = [&](double x) { return Map(x, xlo, xhi, f.left, f.right); };
   auto py = [&](double y) { return Map(y, ylo, yhi, f.bottom, f.top); };
   for (size_t iy = 0; iy < ny; ++iy) {
@@ -148,7 +153,8 @@ PlotCanvas DrawHeatMap(const HeatMapChart& ch) {
     const double y = Map(*ch.threshold, vlo, vhi, bar.bottom, bar.top);
     c.Line(bar.left - 4, y, bar.right + 4, y, 2, kRed);
   }
-  c.Text(bar.left - 8, (bar.top + bar.bottom) / 2, ch.value_label, kLabelSize, TextAnchor::kMiddle, true);
+  c.Text(bar.left - 8, (bar.top + bar.bottom) / 2, ch.value_label + (clipped ? " (top colour: >= 3x threshold)" : ""),
+         kLabelSize, TextAnchor::kMiddle, true);
   c.Text(f.left, f.bottom + 62, "white line: plausible boundary; grey: not measured; red line on the bar: threshold",
          kTickSize);
   return c;

@@ -98,3 +98,8 @@ target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_js
 add_test(NAME cli.sweep_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_resume_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.sweep_resume PROPERTIES TIMEOUT 600)
+
+# Shard + merge, plot, export, presets (JUnit) and experiment configs on the real binary.
+add_test(NAME cli.sweep_outputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_outputs_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(cli.sweep_outputs PROPERTIES TIMEOUT 600)

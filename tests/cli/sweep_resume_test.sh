@@ -4,27 +4,9 @@
 # resumed, both end with the same bytes as an uninterrupted run; with other --jobs too. Plus
 # the sweep's one-line errors and exit codes (DESIGN §5).
 # Usage: sweep_resume_test.sh PATH/TO/gaitspace REPO_DATA_DIR
-set -uo pipefail
-bin=$1
-data=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-ok() { passed=$((passed + 1)); }
-bad() { failed=$((failed + 1)); echo "FAIL $*"; }
-
-expect_exit() {  # expect_exit NAME WANT COMMAND...: WANT may be "0|1"
-  local name=$1 want=$2
-  shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  if [[ $got =~ ^($want)$ ]]; then ok; else bad "$name: exit $got, expected $want"; head -5 "$tmp/err"; fi
-}
-one_line_error() {  # one_line_error NAME PATTERN
-  if [[ $(wc -l <"$tmp/err") == 1 ]] && grep -qE -- "$2" "$tmp/err"; then ok; else bad "$1: stderr is not one line matching '$2':"; cat "$tmp/err"; fi
-}
-rows() { [[ -f $1 ]] && echo $(($(wc -l <"$1") - 1)) || echo 0; }
+# shellcheck source=sweep_test_lib.sh
+source "$(dirname "$0")/sweep_test_lib.sh"
+rows() { [[ -f $1 ]] && echo $(($(grep -vc '^#' "$1") - 1)) || echo 0; }  # not the metadata line or header
 wait_rows() {  # wait_rows FILE N PID: until FILE has N complete rows or PID is gone
   for _ in $(seq 1 1200); do
     (($(rows "$1") >= $2)) && return 0
@@ -102,7 +84,7 @@ printf '[skate_m_per_m]\nmax = 0.5\n' >"$tmp/thr.toml"
 expect_exit "--thresholds differs on --resume" 2 "${sweep[@]}" -o "$tmp/full.csv" --resume --thresholds "$tmp/thr.toml"
 one_line_error "--thresholds differs" "full.csv: --thresholds \\(the threshold table\\) differs"
 head -1 "$tmp/full.csv" | grep -q '^# gaitspace-sweep cycles=2 set=fnv1a64:[0-9a-f]\{16\} thresholds=penetration_m:~:0.05|' && ok || bad "metadata line: $(head -1 "$tmp/full.csv")"
-expect_exit "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 1 -o "$tmp/full.csv" --resume --quiet
+expect_exit "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 2 -o "$tmp/full.csv" --resume --quiet
 one_line_error "other points" "another sweep"
 expect_exit "unknown gait in --line" 2 "$bin" sweep "$tmp/set.json" --line normal:sleepy --range 0:1 --step 0.5 -o "$tmp/x.csv"
 one_line_error "unknown gait" "set.json: --line: unknown gait 'sleepy'"

@@ -61,7 +61,7 @@ TEST(ExperimentConfigTest, StepsAreTheCommandsAUserWouldType) {
                                                      "0.25", "--cycles", "4", "-o", "/out/results.csv", "--summary",
                                                      "/out/summary.json", "--resume"}));
   EXPECT_EQ(steps[1].args, (std::vector<std::string>{"plot", "/out/results.csv", "--metric", "skate_m_per_m", "-o",
-                                                     "/out/skate_m_per_m.svg"}));
+                                                     "/out/skate_m_per_m.svg", "--grid", "a,b"}));
   EXPECT_EQ(steps[2].args, (std::vector<std::string>{"export", "/out/results.csv", "--plausible", "-o", "/out/export",
                                                      "--set", "/out/set.json", "--min-margin", "0.1"}));
   Expected<ExperimentConfig> lim = Parse(std::string(kMinimal) + "origin = \"n\"\n[plots]\nmetrics = [\"skate_m_per_m\"]\n");
