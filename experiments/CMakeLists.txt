@@ -3,6 +3,12 @@
 # as "experiments/<file>.h".
 find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
+# Plots as PNG: lodepng (Debian liblodepng-dev) encodes, stb_easy_font (libstb-dev) draws text.
+find_library(GAITSPACE_LODEPNG lodepng)
+find_path(GAITSPACE_STB_INCLUDE stb/stb_easy_font.h)
+if(NOT GAITSPACE_LODEPNG OR NOT GAITSPACE_STB_INCLUDE)
+  message(FATAL_ERROR "experiments: plots need lodepng and stb_easy_font: apt-get install liblodepng-dev libstb-dev")
+endif()
 
 add_library(gaitspace_experiments
   exact_number.cc
@@ -24,6 +30,7 @@ add_library(gaitspace_experiments
   xml_escape.cc
 )
 target_link_libraries(gaitspace_experiments PUBLIC gaitspace_physics Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus lodepng)
+  PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus ${GAITSPACE_LODEPNG})
+target_include_directories(gaitspace_experiments SYSTEM PRIVATE ${GAITSPACE_STB_INCLUDE})
 target_include_directories(gaitspace_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 gaitspace_target_defaults(gaitspace_experiments)

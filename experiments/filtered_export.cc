@@ -8,6 +8,7 @@
 #include "experiments/sweep.h"
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
+#include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/bvh_writer.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/physics/metrics.h"
@@ -17,6 +18,28 @@ namespace gaitspace::experiments {
 namespace {
 
 double Relative(double room, double bound) { return bound != 0 ? room / std::abs(bound) : room; }
+
+// An export into a folder that holds an earlier one replaces it: the earlier selection's BVH
+// files and set.json go first, so no blend of another selection is left behind.
+Status RemovePreviousExport(const std::string& dir) {
+  const std::filesystem::path sel = std::filesystem::path(dir) / "selection.json";
+  std::error_code ec;
+  if (!std::filesystem::exists(sel, ec)) return Status::Ok();
+  Expected<std::string> text = motion::ReadTextFile(sel.string(), 1 << 28);
+  if (!text) return Error{text.error()};
+  try {
+    const nlohmann::json previous = nlohmann::json::parse(*text);  // kept alive over the loop
+    for (const nlohmann::json& b : previous.at("blends")) {
+      const std::string bvh = b.at("bvh").get<std::string>();
+      if (bvh.find('/') != std::string::npos) return Error{sel.string() + ": bvh '" + bvh + "' is not a file name"};
+      std::filesystem::remove(std::filesystem::path(dir) / bvh, ec);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    return Error{sel.string() + ": not an export's selection (" + std::string(e.what()) + ")"};
+  }
+  std::filesystem::remove(std::filesystem::path(dir) / "set.json", ec);
+  return Status::Ok();
+}
 
 }  // namespace
 
@@ -62,6 +85,7 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
   std::error_code ec;
   std::filesystem::create_directories(o.out_dir, ec);
   if (ec) return Error{o.out_dir + ": cannot create: " + ec.message()};
+  if (Status st = RemovePreviousExport(o.out_dir); !st) return Error{st.error()};
 
   std::vector<ExportedBlend> chosen;
   gait::GaitSet out_set;

@@ -2,7 +2,8 @@
 // least a given margin, written as BVH (N strides) for an engine or a crowd system, plus
 // `set.json` (the selected blends as a gait set, one gait per blend) and `selection.json` (for
 // each: name, id, key, weights, margin, verdict and every metric it was chosen on, with the
-// sweep's metadata and the export's options).
+// sweep's metadata and the export's options). An earlier export in the same folder (its
+// selection.json) is replaced: its files are removed first.
 //
 // Margin of a row = min over the thresholds on metrics it measured of the relative distance to
 // the bound: (max - value) / |max| or (value - min) / |min| (the plain difference when the bound

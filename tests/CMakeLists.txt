@@ -92,7 +92,7 @@ gaitspace_add_test(experiments_test
   experiments/sweep_test.cc
   experiments/weight_sampler_test.cc
 )
-target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_json::nlohmann_json lodepng)
+target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_json::nlohmann_json ${GAITSPACE_LODEPNG})
 
 # Kill -9 / SIGINT and --resume on the real binary; the sweep's errors and exit codes.
 add_test(NAME cli.sweep_resume

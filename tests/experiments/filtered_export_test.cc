@@ -98,6 +98,12 @@ TEST(FilteredExportTest, PlausibleRowsBecomeBvhAndASetWithTheirWeightsAndMetrics
   Expected<std::vector<ExportedBlend>> both = ExportPlausible(csv, set, bytes, o);
   ASSERT_TRUE(both.ok()) << both.error();
   EXPECT_EQ(both->size(), 2u);
+  // A narrower export into the same folder leaves none of the wider one's files behind.
+  o.min_margin = 0.5;
+  ASSERT_TRUE(ExportPlausible(csv, set, bytes, o).ok());
+  EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/blend_0.bvh"));
+  EXPECT_FALSE(std::filesystem::exists(o.out_dir + "/blend_1.bvh"));
+  o.min_margin = 0;
   // Another set's bytes: refused, naming the set file.
   Expected<std::vector<ExportedBlend>> other = ExportPlausible(csv, set, bytes + " ", o);
   ASSERT_FALSE(other.ok());
