@@ -92,6 +92,9 @@ Expected<Sweep> Sweep::Open(std::vector<std::string> gait_names, PointEvaluator 
   }
   Expected<ResultsCsvContents> contents = ReadResultsCsv(path, gait_names);
   if (!contents) return std::move(contents).take_error();
+  if (contents->metadata.empty() && !options.metadata.empty()) {
+    return Error{path + ":1: no metadata line (written before sweeps recorded their options): start a new sweep"};
+  }
   if (const std::optional<std::string> field = FirstMetadataDifference(contents->metadata, options.metadata)) {
     return Error{MetadataMismatch(path, contents->metadata, options.metadata, *field,
                                   "; --resume needs the options the sweep was started with")};

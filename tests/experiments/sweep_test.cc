@@ -161,6 +161,16 @@ TEST(SweepTest, ResumeRefusesAFileWrittenWithOtherOptions) {
   EXPECT_NE(set.error().find("gait set file"), std::string::npos) << set.error();
   o.metadata = MakeSweepMetadata(10, "set", physics::DefaultThresholds());
   EXPECT_TRUE(Sweep::Open(kNames, Fake, o).ok());
+  // A file from before the metadata line: refused, saying so.
+  const std::string old_path = testing::FreshPath("old.csv");
+  {
+    Expected<Sweep> s = Sweep::Open(kNames, Fake, Options(old_path, 1));
+    ASSERT_TRUE(s.ok()) << s.error();
+  }
+  o.csv_path = old_path;
+  Expected<Sweep> old = Sweep::Open(kNames, Fake, o);
+  ASSERT_FALSE(old.ok());
+  EXPECT_NE(old.error().find("old.csv:1: no metadata line"), std::string::npos) << old.error();
 }
 
 TEST(SweepTest, AShardEvaluatesOnlyItsIdsAndResumes) {
