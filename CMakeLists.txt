@@ -11,6 +11,7 @@ option(GAITSPACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GAITSPACE_BUILD_VIEWER "Build the GLFW viewer" OFF)
 option(GAITSPACE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GAITSPACE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(GAITSPACE_MPI "Run sweeps under mpirun, one shard per rank (needs OpenMPI: libopenmpi-dev openmpi-bin)" OFF)
 option(GAITSPACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 set(GAITSPACE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding the shared real motion-capture clips (read by tests and benchmarks)")
@@ -27,6 +28,9 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+if(GAITSPACE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)  # here, so that tests/ sees MPIEXEC_EXECUTABLE
+endif()
 
 # Warnings are errors on our own targets only (not on system headers).
 function(gaitspace_target_defaults target)

@@ -103,3 +103,11 @@ set_tests_properties(cli.sweep_resume PROPERTIES TIMEOUT 600)
 add_test(NAME cli.sweep_outputs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_outputs_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.sweep_outputs PROPERTIES TIMEOUT 600)
+
+if(GAITSPACE_MPI)
+  # Two ranks on localhost: one shard each, rank 0 merges; equals a one-process run.
+  add_test(NAME cli.sweep_mpi
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_mpi_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data
+            ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(cli.sweep_mpi PROPERTIES TIMEOUT 600)
+endif()

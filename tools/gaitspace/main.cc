@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "cli_util.h"
+#include "mpi_ranks.h"
 
 namespace {
 
@@ -55,5 +56,8 @@ int RunCommandLine(const std::vector<std::string>& args) {
 
 int main(int argc, char** argv) {
   mju_user_warning = MuJoCoWarning;
-  return gaitspace::cli::RunCommandLine(std::vector<std::string>(argv + 1, argv + argc));
+  gaitspace::cli::InitRanks(&argc, &argv);
+  const int rc = gaitspace::cli::RunCommandLine(std::vector<std::string>(argv + 1, argv + argc));
+  gaitspace::cli::FinalizeRanks();
+  return rc;
 }

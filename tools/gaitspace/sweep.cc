@@ -16,8 +16,10 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "mpi_ranks.h"
 #include "experiments/limit_search.h"
 #include "experiments/presets.h"
+#include "experiments/results_merge.h"
 #include "experiments/sweep.h"
 #include "experiments/sweep_summary.h"
 #include "experiments/weight_sampler.h"
@@ -120,6 +122,26 @@ Status ParseShard(const std::string& text, int* index, int* count) {
   return Status::Ok();
 }
 
+// After every rank finished its shard: the counts summed over ranks, and rank 0 merges the
+// ranks' CSVs into OUT.csv (the unsharded file) and removes them.
+Status MergeRanks(const std::string& out_csv, const Ranks& ranks, experiments::SweepCounts* counts) {
+  BarrierRanks();
+  int v[] = {counts->points, counts->rollouts, counts->resumed, counts->plausible, counts->implausible, counts->unstable,
+             counts->errors};
+  SumOverRanks(v, 7);
+  *counts = {v[0], v[1], v[2], v[3], v[4], v[5], v[6]};
+  if (ranks.rank != 0) return Status::Ok();
+  std::vector<std::string> parts;
+  for (int r = 0; r < ranks.size; ++r) parts.push_back(out_csv + ".rank" + std::to_string(r));
+  Expected<experiments::ResultsCsvContents> merged = experiments::MergeResults(parts);
+  if (!merged) return Error{merged.error()};
+  std::error_code ec;
+  std::filesystem::remove(out_csv, ec);  // a resumed run's earlier merge
+  if (Status st = experiments::WriteResults(out_csv, *merged); !st) return st;
+  for (const std::string& p : parts) std::filesystem::remove(p, ec);
+  return Status::Ok();
+}
+
 // The sampler options of the mode given, or an error naming the option.
 Expected<experiments::SamplerOptions> SamplerFromArgs(const SweepArgs& a) {
   experiments::SamplerOptions o;
@@ -173,6 +195,16 @@ int RunSweep(const SweepArgs& a) {
     if (Status st = ParseShard(a.shard, &shard_index, &shard_count); !st) return Fail(st.error());
     if (a.limits) return Fail("--shard does not apply to --limits (each round depends on the one before)");
   }
+  // Under mpirun each rank is one shard with a CSV of its own; rank 0 merges them at the end.
+  const Ranks ranks = CurrentRanks();
+  if (ranks.size > 1) {
+    if (!a.shard.empty()) return Fail("--shard does not apply under mpirun (each rank is a shard)");
+    if (a.limits) return Fail("--limits does not run under mpirun (each round depends on the one before)");
+    if (!a.resume && std::filesystem::exists(out_csv)) return Fail(out_csv + ": exists (give --resume to continue it, or remove it)");
+    shard_index = ranks.rank;
+    shard_count = ranks.size;
+  }
+  const std::string rank_csv = ranks.size > 1 ? out_csv + ".rank" + std::to_string(ranks.rank) : out_csv;
   Expected<std::string> set_bytes = motion::ReadTextFile(a.set, kMaxSetBytes);
   if (!set_bytes) return Fail(set_bytes.error());
   const std::vector<std::string> names = experiments::GaitNames(*set);
@@ -222,7 +254,7 @@ int RunSweep(const SweepArgs& a) {
   ProgressBar bar(!a.quiet && ::isatty(STDERR_FILENO));
   std::string stage = "sweep";
   experiments::SweepOptions options;
-  options.csv_path = out_csv;
+  options.csv_path = rank_csv;
   // The presets' default CSV is a by-product of the JUnit report: each CI run starts it anew.
   if (std::error_code ec; a.out_csv.empty() && !a.resume) std::filesystem::remove(out_csv, ec);
   options.resume = a.resume;
@@ -285,17 +317,21 @@ int RunSweep(const SweepArgs& a) {
   if (!summary.stopped) {
     if (Status st = sweep->Finish(); !st) return Fail(st.error());
   }
-  if (!a.summary.empty()) {
+  if (ranks.size > 1 && !summary.stopped) {
+    if (Status st = MergeRanks(out_csv, ranks, &summary.counts); !st) return Fail(st.error());
+  }
+  if (!a.summary.empty() && ranks.rank == 0) {
     if (Status st = experiments::WriteSummary(a.summary, summary); !st) return Fail(st.error());
   }
   const experiments::SweepCounts& c = summary.counts;
+  const bool quiet = a.quiet || ranks.rank != 0;
   if (summary.stopped) {
     std::fprintf(stderr, "gaitspace: sweep stopped by signal: %d points in %s; run again with --resume to continue\n",
                  c.points, out_csv.c_str());
     return kExitInterrupted;
   }
   bool failed = c.errors > 0 || c.unstable > 0;
-  if (!a.quiet) {
+  if (!quiet) {
     std::printf("%s: %d points (%d rollouts, %d resumed): %d plausible, %d implausible, %d unstable, %d errors; %.1f s on %d jobs\n",
                 out_csv.c_str(), c.points, c.rollouts, c.resumed, c.plausible, c.implausible, c.unstable, c.errors,
                 summary.wall_time_s, jobs);
@@ -303,7 +339,7 @@ int RunSweep(const SweepArgs& a) {
   for (size_t r = 0; r < summary.limits.rays.size(); ++r) {
     const experiments::RayLimit& l = summary.limits.rays[r];
     if (l.kind == experiments::LimitKind::kImplausibleAtOrigin) failed = true;
-    if (a.quiet) continue;
+    if (quiet) continue;
     if (l.kind == experiments::LimitKind::kFound) {
       std::printf("  %-16s limit %.4g (plausible to %.4g, not at %.4g; %zu points)\n", rays[r].name.c_str(),
                   l.last_plausible_t, l.last_plausible_t, l.first_implausible_t, l.t.size());

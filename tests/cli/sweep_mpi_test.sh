@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# mpirun -n 2 gaitspace sweep (built with -DGAITSPACE_MPI=ON): two ranks on localhost, one
+# shard each, rank 0 merges; the CSV equals a one-process run byte for byte, and the
+# modes that cannot be split are refused.
+# Usage: sweep_mpi_test.sh PATH/TO/gaitspace REPO_DATA_DIR PATH/TO/mpirun
+# shellcheck source=sweep_test_lib.sh
+source "$(dirname "$0")/sweep_test_lib.sh"
+mpirun=$3
+# Root in containers and CI: OpenMPI refuses root unless told; two ranks on a machine of any size.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+mpi=("$mpirun" -n 2 --oversubscribe)
+
+expect_exit "fit" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired -o "$tmp/set.json"
+line=(sweep "$tmp/set.json" --line normal:tired --range -0.5:2.5 --step 0.375 --cycles 1 --quiet --jobs 1)
+expect_exit "one process" "0|1" "$bin" "${line[@]}" -o "$tmp/one.csv" --summary "$tmp/one.json"
+expect_exit "two ranks" "0|1" "${mpi[@]}" "$bin" "${line[@]}" -o "$tmp/mpi.csv" --summary "$tmp/mpi.json"
+cmp -s "$tmp/one.csv" "$tmp/mpi.csv" && ok || { bad "2 ranks differ from one process"; diff "$tmp/one.csv" "$tmp/mpi.csv" | head; }
+[[ -z $(ls "$tmp"/mpi.csv.rank* 2>/dev/null) ]] && ok || bad "rank CSVs left behind"
+python3 -c 'import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); assert (a["points"],a["plausible"],a["rollouts"])==(b["points"],b["plausible"],b["rollouts"]), (a,b)' "$tmp/one.json" "$tmp/mpi.json" && ok || bad "summary counts differ"
+expect_exit "limits under mpirun" 2 "${mpi[@]}" "$bin" sweep "$tmp/set.json" --limits -o "$tmp/lim.csv"
+expect_exit "existing OUT.csv under mpirun" 2 "${mpi[@]}" "$bin" "${line[@]}" -o "$tmp/mpi.csv"
+
+echo "sweep mpi cli: $passed passed, $failed failed"
+((failed == 0))
