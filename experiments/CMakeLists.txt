@@ -2,16 +2,35 @@
 # results CSV and summary. Links physics one way: physics <- experiments. Headers are included
 # as "experiments/<file>.h".
 find_package(Threads REQUIRED)
+find_package(tomlplusplus REQUIRED)
+# Plots as PNG: lodepng (Debian liblodepng-dev) encodes, stb_easy_font (libstb-dev) draws text.
+find_library(GAITSPACE_LODEPNG lodepng)
+find_path(GAITSPACE_STB_INCLUDE stb/stb_easy_font.h)
+if(NOT GAITSPACE_LODEPNG OR NOT GAITSPACE_STB_INCLUDE)
+  message(FATAL_ERROR "experiments: plots need lodepng and stb_easy_font: apt-get install liblodepng-dev libstb-dev")
+endif()
 
 add_library(gaitspace_experiments
   exact_number.cc
+  experiment_config.cc
+  experiment_report.cc
+  filtered_export.cc
   limit_search.cc
+  plot_canvas.cc
+  plot_charts.cc
+  plot_results.cc
+  plausible_region.cc
+  presets.cc
   results_csv.cc
+  results_merge.cc
   sweep.cc
+  sweep_metadata.cc
   sweep_summary.cc
   weight_sampler.cc
+  xml_escape.cc
 )
 target_link_libraries(gaitspace_experiments PUBLIC gaitspace_physics Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus ${GAITSPACE_LODEPNG})
+target_include_directories(gaitspace_experiments SYSTEM PRIVATE ${GAITSPACE_STB_INCLUDE})
 target_include_directories(gaitspace_experiments PUBLIC ${PROJECT_SOURCE_DIR})
 gaitspace_target_defaults(gaitspace_experiments)

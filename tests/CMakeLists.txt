@@ -79,13 +79,20 @@ add_test(NAME cli.contract
           $<TARGET_FILE:make_test_rigs> $<TARGET_FILE:make_edits>)
 
 gaitspace_add_test(experiments_test
+  experiments/experiment_config_test.cc
+  experiments/filtered_export_test.cc
   experiments/limit_search_test.cc
+  experiments/plausible_region_test.cc
+  experiments/plot_test.cc
+  experiments/presets_test.cc
   experiments/results_csv_test.cc
+  experiments/results_merge_test.cc
+  experiments/sweep_metadata_test.cc
   experiments/sweep_summary_test.cc
   experiments/sweep_test.cc
   experiments/weight_sampler_test.cc
 )
-target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_json::nlohmann_json)
+target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_json::nlohmann_json ${GAITSPACE_LODEPNG})
 
 # Kill -9 / SIGINT and --resume on the real binary; the sweep's errors and exit codes.
 add_test(NAME cli.sweep_resume
@@ -122,4 +129,17 @@ if(GAITSPACE_BUILD_VIEWER)
   if(GAITSPACE_SANITIZE)
     set_tests_properties(viewer.xvfb PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   endif()
+endif()
+
+# Shard + merge, plot, export, presets (JUnit) and experiment configs on the real binary.
+add_test(NAME cli.sweep_outputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_outputs_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(cli.sweep_outputs PROPERTIES TIMEOUT 600)
+
+if(GAITSPACE_MPI)
+  # Two ranks on localhost: one shard each, rank 0 merges; equals a one-process run.
+  add_test(NAME cli.sweep_mpi
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_mpi_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data
+            ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(cli.sweep_mpi PROPERTIES TIMEOUT 600)
 endif()
