@@ -176,6 +176,11 @@ python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "forward sim
 check "check unassisted" 0 "$bin" check "$good" --cycles 2 --controller balance_feedback --assist off --json
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["metrics"]["assist_force_mean_bw"]==0 and d["metrics"]["fall_time_s"]>0, d' "$tmp/out" \
   && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL unassisted json"; cat "$tmp/out"; }
+printf '[presets]\nhalf = "normal=0.5,elderly=0.5"\nfar = "normal=-1.5,elderly=2.5"\n' >"$tmp/presets.toml"
+check "check presets as JUnit" 1 "$bin" check "$tmp/set.json" --presets "$tmp/presets.toml" --junit "$tmp/junit.xml" --cycles 2
+python3 -c 'import sys, xml.dom.minidom as m; d=m.parse(sys.argv[1]); c=d.getElementsByTagName("testcase"); f=d.getElementsByTagName("failure"); assert len(c)==2 and len(f)==1 and f[0].parentNode.getAttribute("name")=="far", d.toxml()' "$tmp/junit.xml" \
+  && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL check presets junit"; cat "$tmp/junit.xml"; }
+check "check --junit without presets" 2 "$bin" check "$tmp/set.json" --junit "$tmp/j2.xml"
 check "check unknown controller" 2 "$bin" check "$good" --controller mpc
 one_line_error "unknown controller message" "controller"
 

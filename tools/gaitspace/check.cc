@@ -36,6 +36,7 @@ struct CheckArgs {
   bool print_thresholds = false;
   std::string feet = "clean";
   std::string controller = "none";
+  std::string presets, junit;
   std::string assist = "on";
   ConventionFlags conventions;
 };
@@ -99,6 +100,17 @@ void PrintText(const std::string& what, const physics::CheckResult& r, const phy
 }
 
 int RunCheck(const CheckArgs& args) {
+  // Named presets (users' CI) are a sweep over the presets: the same command, spelled as check.
+  if (!args.presets.empty() || !args.junit.empty()) {
+    if (args.presets.empty()) return Fail("--junit needs --presets (one test case per preset)");
+    if (!args.weights.empty()) return Fail("--presets and --weights exclude each other");
+    if (args.controller != "none") return Fail("--presets judges the default tiers only (no --controller)");
+    std::vector<std::string> sweep = {"sweep", args.input, "--presets", args.presets, "--cycles",
+                                      std::to_string(args.cycles), "--quiet"};
+    if (!args.junit.empty()) sweep.insert(sweep.end(), {"--junit", args.junit});
+    if (!args.thresholds.empty()) sweep.insert(sweep.end(), {"--thresholds", args.thresholds});
+    return RunCommandLine(sweep);
+  }
   physics::CheckOptions options;
   options.humanoid.total_mass_kg = args.mass;
   options.reference.cycles = args.cycles;
@@ -213,6 +225,9 @@ void RegisterCheck(CLI::App& app, Runner* run) {
                   "whole_body, balance_feedback: apply the root residual (on) or not (off: survival is the metric)")
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--presets", a->presets,
+                  "SET.json only: judge the named weight presets of PRESETS.toml (as `sweep --presets`)");
+  sub->add_option("--junit", a->junit, "With --presets: write JUnit XML, one test case per preset");
   sub->add_flag("--json", a->json, "Print the verdict and metrics as JSON");
   sub->add_flag("--print-thresholds", a->print_thresholds, "Print the thresholds in force (TOML) and exit");
   a->conventions.Add(sub);
