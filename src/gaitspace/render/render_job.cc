@@ -1,10 +1,10 @@
 #include "gaitspace/render/render_job.h"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <regex>
 #include <vector>
 
 #include "gaitspace/render/image_output.h"
@@ -97,15 +97,29 @@ std::optional<RenderMode> ParseRenderMode(const std::string& name) {
   return std::nullopt;
 }
 
+namespace {
+
+// A file name with exactly one printf counter, "%d", "%4d" or "%04d" (by hand, not std::regex:
+// GCC 12's regex headers trip -Wmaybe-uninitialized in the sanitizer build).
+bool HasOneCounter(const std::string& name) {
+  const size_t p = name.find('%');
+  if (p == std::string::npos || name.find('%', p + 1) != std::string::npos) return false;
+  size_t i = p + 1;
+  if (i < name.size() && name[i] == '0') ++i;
+  if (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i]))) ++i;
+  return i < name.size() && name[i] == 'd';
+}
+
+}  // namespace
+
 std::optional<OutputKind> ClassifyOutput(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".png") {
     const std::string name = std::filesystem::path(path).filename().string();
-    static const std::regex kOneCounter(R"([^%]*%0?[0-9]?d[^%]*)");
     const size_t percent = path.find('%');
     if (percent == std::string::npos) return OutputKind::kPng;
     // One counter, in the file name (snprintf formats the whole path).
-    if (percent >= path.size() - name.size() && std::regex_match(name, kOneCounter)) return OutputKind::kPngSequence;
+    if (percent >= path.size() - name.size() && HasOneCounter(name)) return OutputKind::kPngSequence;
     return std::nullopt;
   }
   if (ext == ".mp4" || ext == ".mkv" || ext == ".webm" || ext == ".gif") return OutputKind::kVideo;
