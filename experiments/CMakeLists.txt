@@ -11,10 +11,12 @@ if(NOT GAITSPACE_LODEPNG OR NOT GAITSPACE_STB_INCLUDE)
 endif()
 
 add_library(gaitspace_experiments
+  base64.cc
   exact_number.cc
   experiment_config.cc
   experiment_report.cc
   filtered_export.cc
+  html_report.cc
   limit_search.cc
   plot_canvas.cc
   plot_charts.cc
@@ -25,6 +27,7 @@ add_library(gaitspace_experiments
   results_merge.cc
   sweep.cc
   sweep_metadata.cc
+  sweep_shapes.cc
   sweep_summary.cc
   weight_sampler.cc
   xml_escape.cc

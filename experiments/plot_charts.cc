@@ -177,7 +177,9 @@ PlotCanvas DrawCurve(const CurveChart& ch) {
   auto py = [&](double v) { return Map(v, vlo, vhi, f.bottom, f.top); };
   for (double x : PlausibilityChanges(ch.t, ch.plausible)) {
     c.Line(px(x), f.top, px(x), f.bottom, 1.5, kBlack, 5);
-    c.Text(px(x) + 4, f.top + 14, "limit ~" + Short(x), kTickSize);
+    const bool right = px(x) > f.left + 0.8 * (f.right - f.left);  // label on the side with room
+    c.Text(px(x) + (right ? -4 : 4), f.top + 14, "limit ~" + Short(x), kTickSize,
+           right ? TextAnchor::kEnd : TextAnchor::kStart);
   }
   for (const CurveLevel& l : ch.thresholds) {
     c.Line(f.left, py(l.y), f.right, py(l.y), 1.5, kRed, 8);
@@ -196,6 +198,49 @@ PlotCanvas DrawCurve(const CurveChart& ch) {
   }
   DrawAxes(c, f, tlo, thi, vlo, vhi, ch.x_label, ch.y_label, ch.title);
   c.Text(f.left, f.bottom + 62, "green: plausible, red: not; dashed red: threshold; dashed black: limit", kTickSize);
+  return c;
+}
+
+PlotCanvas DrawBars(const BarChart& ch) {
+  static constexpr Rgb kSeries[] = {{59, 82, 139}, {94, 201, 98}, {210, 120, 40}, {150, 60, 150}};
+  constexpr size_t kMaxSeries = sizeof kSeries / sizeof kSeries[0];
+  const size_t ns = std::min(ch.series.size(), kMaxSeries), nc = ch.categories.size();
+  PlotCanvas c(std::max(420, static_cast<int>(120 + 70 * nc)), 400);
+  const Frame f{80, 40, c.width() - 20.0, 320};
+  double vhi = 0;
+  for (size_t s = 0; s < ns; ++s) {
+    for (const std::optional<double>& v : ch.series[s].values) {
+      if (v && std::isfinite(*v)) vhi = std::max(vhi, *v);
+    }
+  }
+  if (!(vhi > 0)) vhi = 1;
+  vhi *= 1.08;
+  const double slot = nc ? (f.right - f.left) / static_cast<double>(nc) : 1, bar = 0.8 * slot / std::max<size_t>(ns, 1);
+  for (size_t k = 0; k < nc; ++k) {
+    const double x0 = f.left + k * slot + 0.1 * slot;
+    for (size_t s = 0; s < ns; ++s) {
+      const std::vector<std::optional<double>>& vals = ch.series[s].values;
+      if (k >= vals.size() || !vals[k] || !std::isfinite(*vals[k])) continue;
+      const double v = std::max(0.0, *vals[k]);
+      c.Rect(x0 + s * bar, Map(v, 0, vhi, f.bottom, f.top), x0 + (s + 1) * bar - 1, f.bottom, kSeries[s]);
+    }
+    c.Text(f.left + (k + 0.5) * slot, f.bottom + 16, ch.categories[k], kTickSize, TextAnchor::kMiddle);
+  }
+  c.Line(f.left, f.bottom, f.right, f.bottom, 1, kBlack);
+  c.Line(f.left, f.top, f.left, f.bottom, 1, kBlack);
+  for (double t : NiceTicks(0, vhi, 5)) {
+    const double y = Map(t, 0, vhi, f.bottom, f.top);
+    c.Line(f.left - 5, y, f.left, y, 1, kBlack);
+    c.Text(f.left - 8, y + 4, Short(t), kTickSize, TextAnchor::kEnd);
+  }
+  c.Text(f.left - 52, (f.top + f.bottom) / 2, ch.y_label, kLabelSize, TextAnchor::kMiddle, true);
+  c.Text((f.left + f.right) / 2, f.top - 14, ch.title, kTitleSize, TextAnchor::kMiddle);
+  double lx = f.left;
+  for (size_t s = 0; s < ns; ++s) {  // legend below the axis
+    c.Rect(lx, f.bottom + 40, lx + 12, f.bottom + 52, kSeries[s]);
+    c.Text(lx + 16, f.bottom + 51, ch.series[s].label, kTickSize);
+    lx += 30 + 7.0 * ch.series[s].label.size();
+  }
   return c;
 }
 

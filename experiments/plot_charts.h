@@ -4,7 +4,8 @@
 //     measured), the plausible boundary drawn as the cell edges between a plausible and an
 //     implausible cell, markers (the input gaits) and dashed segments (their hull);
 //   curve (1-D line or ray): the metric against t, each point green (plausible) or red, dashed
-//     threshold lines, and the limits marked where plausibility changes between neighbours.
+//     threshold lines, and the limits marked where plausibility changes between neighbours;
+//   bars (the report's fit fidelity per gait): grouped bars with a legend.
 //
 // Both have labelled axes with units and ticks at 1, 2 or 5 times a power of ten.
 #pragma once
@@ -48,8 +49,22 @@ struct CurveChart {
   std::vector<PlotMarker> markers;           // x only: labelled ticks (e.g. the input gaits)
 };
 
+struct BarSeries {
+  std::string label;
+  std::vector<std::optional<double>> values;  // (categories.size()); empty: not known
+};
+
+// Grouped bars: per category one bar per series, side by side, from 0 (values >= 0).
+struct BarChart {
+  std::string title;
+  std::string y_label;
+  std::vector<std::string> categories;  // e.g. the gaits
+  std::vector<BarSeries> series;        // at most 4 (colours)
+};
+
 PlotCanvas DrawHeatMap(const HeatMapChart& chart);
 PlotCanvas DrawCurve(const CurveChart& chart);
+PlotCanvas DrawBars(const BarChart& chart);
 
 // The t half-way between neighbours whose plausibility differs (the limits a curve marks).
 std::vector<double> PlausibilityChanges(const std::vector<double>& t, const std::vector<bool>& plausible);

@@ -79,8 +79,10 @@ add_test(NAME cli.contract
           $<TARGET_FILE:make_test_rigs> $<TARGET_FILE:make_edits>)
 
 gaitspace_add_test(experiments_test
+  experiments/base64_test.cc
   experiments/experiment_config_test.cc
   experiments/filtered_export_test.cc
+  experiments/html_report_test.cc
   experiments/limit_search_test.cc
   experiments/plausible_region_test.cc
   experiments/plot_test.cc
@@ -88,6 +90,7 @@ gaitspace_add_test(experiments_test
   experiments/results_csv_test.cc
   experiments/results_merge_test.cc
   experiments/sweep_metadata_test.cc
+  experiments/sweep_shapes_test.cc
   experiments/sweep_summary_test.cc
   experiments/sweep_test.cc
   experiments/weight_sampler_test.cc

@@ -4,6 +4,7 @@ add_executable(gaitspace
   merge.cc
   mpi_ranks.cc
   plot.cc
+  report.cc
   experiment.cc
   blend.cc
   check.cc

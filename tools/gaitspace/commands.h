@@ -27,6 +27,7 @@ void RegisterSweep(CLI::App& app, Runner* run);
 void RegisterRender(CLI::App& app, Runner* run);
 void RegisterView(CLI::App& app, Runner* run);
 void RegisterPlot(CLI::App& app, Runner* run);
+void RegisterReport(CLI::App& app, Runner* run);
 void RegisterExport(CLI::App& app, Runner* run);
 void RegisterMerge(CLI::App& app, Runner* run);
 void RegisterExperiment(CLI::App& app, Runner* run);

@@ -32,6 +32,7 @@ int RunCommandLine(const std::vector<std::string>& args) {
   RegisterCheck(app, &run);
   RegisterSweep(app, &run);
   RegisterPlot(app, &run);
+  RegisterReport(app, &run);
   RegisterExport(app, &run);
   RegisterMerge(app, &run);
   RegisterExperiment(app, &run);

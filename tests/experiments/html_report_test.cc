@@ -1,0 +1,152 @@
+// html_report.h: the page's sections and figures, that it is self-contained (no script, no
+// address but SVG's namespace), escaping, errors, and which rows get a thumbnail.
+#include "experiments/html_report.h"
+
+#include <gtest/gtest.h>
+
+#include "experiments/weight_sampler.h"
+#include "gaitspace/gait/gait_fit.h"
+#include "gaitspace/motion/procedural_walker.h"
+#include "gaitspace/physics/metrics.h"
+#include "walks.h"
+
+namespace gaitspace::experiments {
+namespace {
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+PointResult Row(const std::vector<std::string>& names, int id, std::vector<double> w, bool plausible) {
+  PointResult r;
+  r.id = id;
+  r.weights = w;
+  r.key = PointKey(names, w);
+  r.metrics.resize(physics::AllMetrics().size());
+  r.metrics[3] = 0.1 * (1 + w[1] * w[1]);  // skate_m_per_m
+  r.verdict = plausible ? "plausible" : "implausible";
+  if (!plausible) r.reasons = {"skate_m_per_m 0.5 > max 0.45"};
+  return r;
+}
+
+// Rows of a limit search along w_<names[1]> from the average: plausible for |t| <= 1.
+ResultsCsvContents Csv(const std::vector<std::string>& names) {
+  ResultsCsvContents c;
+  c.gait_names = names;
+  int id = 0;
+  for (double t : {0.0, 0.5, 1.0, 1.5, -0.5, -1.0, -1.5}) c.rows.push_back(Row(names, id++, {0, t}, std::abs(t) <= 1));
+  return c;
+}
+
+gait::GaitSet FittedSet() {
+  gait::GaitSet set;
+  for (const char* style : {"normal", "tired"}) {
+    Expected<motion::WalkStyle> ws = motion::WalkStyleByName(style);
+    EXPECT_TRUE(ws.ok());
+    gait::GaitFitOptions o;
+    o.name = style;
+    o.space = set.space;
+    gait::GaitFitSummary summary;
+    Expected<gait::GaitModel> g = gait::FitGait(gaitspace::testing::Walk(*ws, 4, 30), o, &summary);
+    EXPECT_TRUE(g.ok()) << g.error();
+    if (!g.ok()) continue;
+    // The second gait's fit is not recorded: the report says so instead of showing numbers.
+    EXPECT_TRUE(set.Add(std::move(g).value(), set.gaits.empty() ? std::optional(summary) : std::nullopt).ok());
+  }
+  return set;
+}
+
+TEST(HtmlReportTest, SectionsFiguresAndLimits) {
+  const ResultsCsvContents csv = Csv({"normal", "tired"});
+  const gait::GaitSet set = FittedSet();
+  ASSERT_EQ(set.gaits.size(), 2u);
+  HtmlReportInput in;
+  in.csv_path = "out.csv";
+  in.csv = &csv;
+  in.set_path = "set.json";
+  in.set = &set;
+  ReportThumbnail drawn{&csv.rows[0], {'P', 'N', 'G'}, ""};
+  ReportThumbnail failed{&csv.rows[3], {}, "no offscreen OpenGL"};
+  in.thumbnails = {drawn, failed};
+  Expected<std::string> html = HtmlReport(in);
+  ASSERT_TRUE(html.ok()) << html.error();
+  const std::string& h = *html;
+  EXPECT_EQ(h.rfind("<!DOCTYPE html>", 0), 0u);
+  for (const char* id : {"sweep", "fit", "map", "limits", "blends"}) EXPECT_EQ(Count(h, "id=\"" + std::string(id) + "\""), 1) << id;
+  EXPECT_EQ(Count(h, "<svg "), 3);  // two fit bar charts and the curve along w_tired
+  EXPECT_EQ(Count(h, "</svg>"), 3);
+  EXPECT_NE(h.find("7 points over the weights of normal, tired: 2 <span class=\"implausible\">implausible</span>; "
+                   "5 <span class=\"plausible\">plausible</span>;"),
+            std::string::npos);
+  EXPECT_NE(h.find("not known (the set does not record this gait"), std::string::npos);
+  // The limit each way: last plausible 1 (-1), first implausible 1.5 (-1.5), with the reason.
+  EXPECT_NE(h.find("<td class=\"l\">w_tired</td><td class=\"l\">t &gt; 0</td><td class=\"l\">limit</td><td>1</td><td>1.5</td>"),
+            std::string::npos);
+  EXPECT_NE(h.find("<td>-1</td><td>-1.5</td><td>3</td><td class=\"l why\">skate_m_per_m 0.5 &gt; max 0.45"), std::string::npos);
+  EXPECT_NE(h.find("src=\"data:image/png;base64,UE5H\""), std::string::npos);  // "PNG"
+  EXPECT_NE(h.find("no offscreen OpenGL"), std::string::npos);
+  EXPECT_NE(h.find("<code>average</code>"), std::string::npos);
+  EXPECT_NE(h.find("<code>tired=1.5</code>"), std::string::npos);
+  // Self-contained: no script, no address but the SVG namespace.
+  EXPECT_EQ(Count(h, "<script"), 0);
+  EXPECT_EQ(Count(h, "http"), Count(h, "http://www.w3.org/2000/svg"));
+  // The same inputs give the same page.
+  EXPECT_EQ(*HtmlReport(in), h);
+}
+
+TEST(HtmlReportTest, WithoutSetEscapesAndErrors) {
+  const ResultsCsvContents csv = Csv({"a&b", "<c>"});
+  HtmlReportInput in;
+  in.csv_path = "x<y>.csv";
+  in.csv = &csv;
+  in.thumbnails_note = "No thumbnails: they need the gait set.";
+  Expected<std::string> html = HtmlReport(in);
+  ASSERT_TRUE(html.ok()) << html.error();
+  EXPECT_EQ(html->find("<c>"), std::string::npos);
+  EXPECT_NE(html->find("a&amp;b, &lt;c&gt;"), std::string::npos);
+  EXPECT_NE(html->find("x&lt;y&gt;.csv"), std::string::npos);
+  EXPECT_NE(html->find("No gait set given"), std::string::npos);
+  EXPECT_NE(html->find("No thumbnails: they need the gait set."), std::string::npos);
+  EXPECT_EQ(Count(*html, "<svg "), 1);
+
+  in.metric = "no_such_metric";
+  EXPECT_FALSE(HtmlReport(in).ok());
+  in.metric = "id_residual_mean_bw";  // forced: every figure shows it
+  Expected<std::string> forced = HtmlReport(in);
+  ASSERT_TRUE(forced.ok());
+  EXPECT_NE(forced->find("id_residual_mean_bw along"), std::string::npos);
+  in.metric.clear();
+  in.csv = nullptr;
+  EXPECT_FALSE(HtmlReport(in).ok());
+}
+
+TEST(HtmlReportTest, ScatteredSamplesHaveNoMap) {
+  ResultsCsvContents csv;
+  csv.gait_names = {"a", "b"};
+  csv.rows = {Row(csv.gait_names, 0, {0.3, 0.7}, true), Row(csv.gait_names, 1, {0.9, 0.2}, false)};
+  HtmlReportInput in;
+  in.csv_path = "s.csv";
+  in.csv = &csv;
+  Expected<std::string> html = HtmlReport(in);
+  ASSERT_TRUE(html.ok()) << html.error();
+  EXPECT_NE(html->find("lie on no line or grid"), std::string::npos);
+  EXPECT_EQ(Count(*html, "<svg "), 0);
+}
+
+TEST(HtmlReportTest, SelectedBlends) {
+  const ResultsCsvContents csv = Csv({"normal", "tired"});
+  // The average, then the limits' ends (up: t = 1, 1.5; down: -1, -1.5), then the farthest
+  // plausible / nearest implausible not yet taken (0.5 and -0.5 are nearer than the limits).
+  std::vector<int> ids;
+  for (const PointResult* r : SelectReportBlends(csv, 10)) ids.push_back(r->id);
+  EXPECT_EQ(ids, (std::vector<int>{0, 2, 3, 5, 6, 1, 4}));
+  ids.clear();
+  for (const PointResult* r : SelectReportBlends(csv, 3)) ids.push_back(r->id);
+  EXPECT_EQ(ids, (std::vector<int>{0, 2, 3}));
+  EXPECT_TRUE(SelectReportBlends(csv, 0).empty());
+}
+
+}  // namespace
+}  // namespace gaitspace::experiments
