@@ -15,6 +15,8 @@ packages=(
   libegl-dev libgl1-mesa-dev libgl1-mesa-dri liblodepng-dev libimgui-dev xvfb xauth ffmpeg
   # sweep plots: PNG (lodepng, above) and their text (stb_easy_font)
   libstb-dev
+  # the HTML report's test loads it in headless Chromium
+  chromium
 )
 
 if [[ "${GAITSPACE_SKIP_APT:-0}" != 1 ]]; then

@@ -134,6 +134,15 @@ if(GAITSPACE_BUILD_VIEWER)
   endif()
 endif()
 
+# The HTML report in headless Chromium (Debian's chromium; skipped only where it is missing).
+add_test(NAME report.chromium
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/report_test.sh $<TARGET_FILE:gaitspace> $<TARGET_FILE:png_probe>
+          ${GAITSPACE_RENDER_SET})
+set_tests_properties(report.chromium PROPERTIES FIXTURES_REQUIRED render_set SKIP_RETURN_CODE 77 TIMEOUT 600)
+if(GAITSPACE_SANITIZE)
+  set_tests_properties(report.chromium PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 # Shard + merge, plot, export, presets (JUnit) and experiment configs on the real binary.
 add_test(NAME cli.sweep_outputs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_outputs_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
