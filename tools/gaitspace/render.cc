@@ -26,7 +26,7 @@ int RunRenderCommand(RenderArgs& a) {
   if (!mode) return Fail("render: --mode must be kinematic, physics or both");
   o.mode = *mode;
   if (std::sscanf(a.size.c_str(), "%dx%d", &o.width, &o.height) != 2) return Fail("render: --size must be WxH, e.g. 640x480");
-  if (a.no_overlays) o.overlays = render::OverlayOptions{false, false, false};
+  if (a.no_overlays) o.overlays = render::OverlayOptions{false, false, false, false};
   std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg is reported by VideoWriter, not by a signal
   Expected<render::RenderSummary> r = render::RunRender(o);
   if (!r) return Fail(r.error());
@@ -56,7 +56,7 @@ void RegisterRender(CLI::App& app, Runner* run) {
   sub->add_option("--at", o.at_s, "Time of a single PNG frame, s")->capture_default_str();
   sub->add_option("--size", a->size, "Image size WxH")->capture_default_str();
   sub->add_option("--fps", o.fps, "Frames per second")->capture_default_str();
-  sub->add_flag("--no-overlays", a->no_overlays, "Hide the CoM, support polygon and contact forces");
+  sub->add_flag("--no-overlays", a->no_overlays, "Hide the CoM, support polygon, ZMP and contact forces");
   sub->add_flag("--no-text", [o = &o](std::int64_t) { o->text = false; }, "Hide the mode / weights / time text");
   sub->add_flag("--quiet", a->quiet, "Print nothing on success");
   sub->callback([a, run] { *run = [a] { return RunRenderCommand(*a); }; });

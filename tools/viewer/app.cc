@@ -90,12 +90,12 @@ void App::Draw(bool last_screenshot_frame, std::vector<unsigned char>* pixels) {
   const bool both = state_.mode == ViewMode::kBoth;
   if (state_.mode != ViewMode::kPhysics) {
     render::ShowReference(display_.get(), sim_->reference(), sim_->time_s(), both ? render::kBothOffsetM : 0.0, kin_.get());
-    figures.push_back({kin_.get(), false});
+    figures.push_back({kin_.get(), false, false});
   }
   if (PhysicsMode(state_.mode)) {
     if (std::optional<render::SimFrame> f = sim_->PhysicsFrame()) {
       render::ShowSimFrame(display_.get(), *f, both ? -render::kBothOffsetM : 0.0, phys_.get());
-      figures.push_back({phys_.get(), true});
+      figures.push_back({phys_.get(), true, true});
     }
   }
   int w = 0, h = 0;

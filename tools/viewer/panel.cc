@@ -118,6 +118,8 @@ void DrawPanel(ViewerState& s, const PanelInfo& info) {
   ImGui::Checkbox("support polygon", &s.overlays.support_polygon);
   ImGui::SameLine();
   ImGui::Checkbox("contact forces", &s.overlays.contact_forces);
+  ImGui::SameLine();
+  ImGui::Checkbox("ZMP", &s.overlays.zmp);
 
   Section("verdict (gaitspace check)");
   Verdict(info);

@@ -16,6 +16,7 @@ add_library(gaitspace_render
   tracked_motion.cc
   walk_input.cc
   walk_scene.cc
+  zero_moment_point.cc
 )
 target_link_libraries(gaitspace_render PUBLIC gaitspace_controllers gaitspace_physics
   PRIVATE ${EGL_LIBRARY} ${OPENGL_LIBRARY} ${LODEPNG_LIBRARY})

@@ -10,6 +10,8 @@ void ShowReference(const mjModel* m, const physics::Reference& reference, double
   if (duration > 0) t = std::fmod(std::max(t, 0.0), duration);
   const int frame = std::clamp(static_cast<int>(std::lround(t / reference.dt_s)), 0, reference.num_frames - 1);
   mju_copy(d->qpos, reference.qpos.col(frame).data(), m->nq);
+  mju_copy(d->qvel, reference.qvel.col(frame).data(), m->nv);
+  mju_copy(d->qacc, reference.qacc.col(frame).data(), m->nv);
   d->qpos[1] += offset_y_m;  // the free root's world y
   mj_kinematics(m, d);
   mj_comPos(m, d);

@@ -12,8 +12,8 @@
 namespace gaitspace::render {
 
 // The reference pose at time t (the nearest sample; t wraps around the reference's duration, so
-// a walk repeats), moved sideways by offset_y_m; runs mj_kinematics and mj_comPos (subtree
-// centres of mass), no contacts.
+// a walk repeats), moved sideways by offset_y_m; qvel and qacc set from the reference too (for
+// the dynamic ZMP); runs mj_kinematics and mj_comPos (subtree centres of mass), no contacts.
 void ShowReference(const mjModel* m, const physics::Reference& reference, double t, double offset_y_m, mjData* d);
 
 // The last frame at or before t (the first if t precedes it, the last past the end); null if

@@ -54,12 +54,12 @@ class FrameDrawer {
     const bool both = o_.mode == RenderMode::kBoth;
     if (o_.mode != RenderMode::kPhysics) {
       ShowReference(m_, reference_, t, both ? kBothOffsetM : 0.0, kin_.get());
-      figures.push_back({kin_.get(), false});
+      figures.push_back({kin_.get(), false, false});
     }
     if (o_.mode != RenderMode::kKinematic) {
       if (const SimFrame* f = FrameAt(sim_, t)) {
         ShowSimFrame(m_, *f, both ? -kBothOffsetM : 0.0, phys_.get());
-        figures.push_back({phys_.get(), true});
+        figures.push_back({phys_.get(), true, true});
       }
     }
     const mjrRect viewport{0, 0, o_.width, o_.height};

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "gaitspace/render/support_polygon.h"
+#include "gaitspace/render/zero_moment_point.h"
 
 namespace gaitspace::render {
 
@@ -11,6 +12,7 @@ namespace {
 constexpr float kPhysicsTint[4] = {0.35f, 0.55f, 0.85f, 1.0f};
 constexpr float kComColor[4] = {0.9f, 0.1f, 0.1f, 1.0f};
 constexpr float kSupportColor[4] = {0.1f, 0.75f, 0.2f, 1.0f};
+constexpr float kZmpColor[4] = {1.0f, 0.55f, 0.0f, 1.0f};
 constexpr double kOverlayLift = 0.003;  // m above the floor: no z-fighting with the plane
 
 int RootBody(const mjModel* m) { return m->njnt > 0 ? m->jnt_bodyid[0] : 1; }
@@ -68,12 +70,13 @@ void WalkScene::Update(const mjModel* m, const physics::Humanoid& humanoid, std:
         for (int c = 0; c < 3; ++c) geom.rgba[c] = kPhysicsTint[c];
       }
     }
-    AddOverlays(m, humanoid, figures[f].d, overlays);
+    AddOverlays(m, humanoid, figures[f], overlays);
   }
 }
 
-void WalkScene::AddOverlays(const mjModel* m, const physics::Humanoid& humanoid, const mjData* d,
+void WalkScene::AddOverlays(const mjModel* m, const physics::Humanoid& humanoid, const Figure& figure,
                             const OverlayOptions& o) {
+  const mjData* d = figure.d;
   const double floor_z = humanoid.floor_height_m + kOverlayLift;
   if (o.com) {
     const mjtNum* com = d->subtree_com + 3 * RootBody(m);
@@ -101,6 +104,19 @@ void WalkScene::AddOverlays(const mjModel* m, const physics::Humanoid& humanoid,
       mjv_initGeom(g, mjGEOM_CAPSULE, size, nullptr, nullptr, kSupportColor);
       mjv_makeConnector(g, mjGEOM_CAPSULE, 0.008, a.x(), a.y(), floor_z, b.x(), b.y(), floor_z);
       g->category = mjCAT_DECOR;
+    }
+  }
+  if (o.zmp) {
+    // Last: the dynamic ZMP runs mj_kinematics again on the reference state, which is unchanged.
+    const std::optional<Eigen::Vector2d> zmp = figure.simulated ? ContactCentreOfPressure(m, figure.d)
+                                                                : DynamicZmp(m, figure.d, humanoid.floor_height_m);
+    if (zmp && zmp->allFinite()) {
+      if (mjvGeom* g = NewGeom()) {
+        const mjtNum size[3] = {0.035, 0.035, 0.002};
+        const mjtNum pos[3] = {zmp->x(), zmp->y(), floor_z + 0.002};
+        mjv_initGeom(g, mjGEOM_CYLINDER, size, pos, nullptr, kZmpColor);
+        g->category = mjCAT_DECOR;
+      }
     }
   }
 }

@@ -6,7 +6,8 @@
 // and decorations only, tinted so the two can be told apart. Overlays are extra scene geoms:
 // the whole-body centre of mass (d->subtree_com of the root body) as a sphere with a line down
 // to the floor, the support polygon (support_polygon.h) as a loop of thin capsules just above
-// the floor, and MuJoCo's own contact-force arrows (mjVIS_CONTACTFORCE: only states from
+// the floor, the zero-moment point (zero_moment_point.h) as a flat orange disk on the floor
+// (none while nothing pushes), and MuJoCo's own contact-force arrows (mjVIS_CONTACTFORCE: only states from
 // mj_forward have contacts, i.e. physics frames). Building the scene needs no OpenGL context;
 // drawing it is SceneRenderer's job (scene_renderer.h).
 #pragma once
@@ -24,13 +25,16 @@ struct OverlayOptions {
   bool com = true;
   bool support_polygon = true;
   bool contact_forces = true;
+  bool zmp = true;
 };
 
 inline constexpr double kBothOffsetM = 0.5;  // each figure's sideways shift when two are shown
 
 struct Figure {
-  mjData* d = nullptr;  // kinematics (and, for contacts, mj_forward) current
-  bool tinted = false;  // draw in the physics colour
+  mjData* d = nullptr;     // kinematics (and, for contacts, mj_forward) current
+  bool tinted = false;     // draw in the physics colour
+  bool simulated = false;  // a simulated state (contacts current): its ZMP is the contacts' centre of
+                           // pressure; else a reference state (qvel, qacc set): the dynamic ZMP
 };
 
 // A copy of the humanoid's model with display settings: offscreen buffer of width x height
@@ -58,7 +62,8 @@ class WalkScene {
   mjvCamera* camera() { return &camera_; }
 
  private:
-  void AddOverlays(const mjModel* m, const physics::Humanoid& humanoid, const mjData* d, const OverlayOptions& o);
+  // Overwrites the kinematics of a reference figure's d (the dynamic ZMP recomputes them).
+  void AddOverlays(const mjModel* m, const physics::Humanoid& humanoid, const Figure& figure, const OverlayOptions& o);
   mjvGeom* NewGeom();  // null when the scene is full
 
   mjvScene scene_;
