@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The viewer under Xvfb: it opens, a --screenshot shows the humanoid (coloured pixels right of
 # the panel) and the panel (ImGui's blue sliders and title bar top-left), the --weights change
-# the walker (two screenshots differ where the humanoid is), physics mode runs, and bad input
-# gets one line and exit 2. Skipped (exit 77) only when xvfb-run is missing.
+# the walker (two screenshots differ where the humanoid is), physics mode runs, --export writes
+# what `blend --bvh` writes, and bad input gets one line and exit 2. Skipped (exit 77) only when
+# xvfb-run is missing.
 # Usage: viewer_test.sh PATH/TO/gaitspace PATH/TO/png_probe SET.json
 if ! command -v xvfb-run >/dev/null; then
   echo "SKIP: xvfb-run is not installed (apt-get install xvfb xauth; scripts/setup.sh does)"
@@ -39,6 +40,14 @@ differ=$("$probe" diff "$tmp/a.png" "$tmp/b.png" 420 0 1280 800)
 shot "physics" "$tmp/p.png" --weights normal=1 --mode both
 read -r _ _ chromatic _ _ < <("$probe" stats "$tmp/p.png" 420 0 1280 800)
 (( chromatic > 2000 )) && ok || bad "both: $chromatic coloured pixels"
+
+# Export: the panel's code path writes the blend `gaitspace blend --bvh` writes, byte for byte.
+xvfb "$bin" view "$set_json" --weights tired=1.5,brisk=-0.5 --frames 2 --screenshot "$tmp/e.png" --export "$tmp/view.bvh" >"$tmp/out" 2>"$tmp/err" &&
+  "$bin" blend "$set_json" --weights tired=1.5,brisk=-0.5 --bvh "$tmp/blend.bvh" >/dev/null 2>&1 &&
+  cmp -s "$tmp/view.bvh" "$tmp/blend.bvh" && ok || { bad "export: viewer's BVH differs from blend's"; cat "$tmp/err"; }
+xvfb "$bin" view "$set_json" --frames 1 --screenshot "$tmp/e.png" --export "$tmp/no/such/dir/x.bvh" >"$tmp/out" 2>"$tmp/err"
+code=$?
+[[ $code == 2 ]] && grep -q "export" "$tmp/err" && ok || { bad "export to a bad path: exit $code"; cat "$tmp/err"; }
 
 xvfb "$bin" view "$set_json" --weights nosuchgait=1 --screenshot "$tmp/x.png" >"$tmp/out" 2>"$tmp/err"
 code=$?

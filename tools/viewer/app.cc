@@ -49,6 +49,11 @@ Expected<std::unique_ptr<App>> App::Create(const AppOptions& options) {
   app->verdict_ = std::make_unique<VerdictWorker>(app->input_);
   app->state_.weights_changed = true;  // first build
   if (Status st = app->ApplyChanges(); !st) return Error{st.error()};
+  if (!options.export_bvh.empty()) {  // the export button's path, for scripts and the test
+    app->state_.export_path = options.export_bvh;
+    if (Status st = app->ExportBlend(); !st) return Error{"view: --export: " + st.error()};
+    std::printf("wrote %s\n", options.export_bvh.c_str());
+  }
   return app;
 }
 

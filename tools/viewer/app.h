@@ -33,6 +33,7 @@ struct AppOptions {
   std::string screenshot;  // write the last frame here and exit
   int frames = 0;          // with screenshot: frames to draw first, >= 1
   bool paused = false;
+  std::string export_bvh;  // write the initial blend here as the panel's "export BVH" does
 };
 
 class App {

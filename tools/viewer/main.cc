@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   cli.add_option("--screenshot", o.screenshot, "Draw --frames frames, write the window (scene and panel) as PNG, exit");
   cli.add_option("--frames", o.frames, "Frames before the screenshot (1/60 s of walk each)")->check(CLI::Range(1, 100000));
   cli.add_flag("--paused", o.paused, "Start paused");
+  cli.add_option("--export", o.export_bvh, "Write the initial blend as BVH (as the panel's export button: 4 strides, 30 fps)");
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
