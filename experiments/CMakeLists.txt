@@ -30,7 +30,6 @@ add_library(gaitspace_experiments
   sweep_shapes.cc
   sweep_summary.cc
   weight_sampler.cc
-  xml_escape.cc
 )
 target_link_libraries(gaitspace_experiments PUBLIC gaitspace_physics Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus ${GAITSPACE_LODEPNG})

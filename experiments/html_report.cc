@@ -15,7 +15,7 @@
 #include "experiments/plot_results.h"
 #include "experiments/sweep_metadata.h"
 #include "experiments/sweep_shapes.h"
-#include "experiments/xml_escape.h"
+#include "gaitspace/motion/xml_escape.h"
 #include "gaitspace/physics/metrics.h"
 
 namespace gaitspace::experiments {
@@ -24,7 +24,7 @@ namespace {
 
 constexpr const char* kFallbackMetric = "id_residual_mean_bw";
 
-std::string Esc(const std::string& s) { return XmlEscape(s); }
+std::string Esc(const std::string& s) { return motion::XmlEscape(s); }
 
 std::string Fmt(const char* format, double v) {
   char buf[64];

@@ -7,7 +7,7 @@
 #include <lodepng.h>
 #include <stb/stb_easy_font.h>
 
-#include "experiments/xml_escape.h"
+#include "gaitspace/motion/xml_escape.h"
 #include "gaitspace/motion/bvh_writer.h"
 
 namespace gaitspace::experiments {
@@ -114,7 +114,7 @@ std::string PlotCanvas::ToSvg() const {
         s += "<text x=\"" + Num(it.a) + "\" y=\"" + Num(it.b) + "\" font-size=\"" + Num(it.width) +
              "\" text-anchor=\"" + anchor + "\" fill=\"" + Hex(it.fill) + "\"" +
              (it.vertical ? " transform=\"rotate(-90 " + Num(it.a) + " " + Num(it.b) + ")\"" : std::string()) + ">" +
-             XmlEscape(it.text) + "</text>\n";
+             motion::XmlEscape(it.text) + "</text>\n";
         break;
       }
     }

@@ -4,7 +4,7 @@
 
 #include <toml++/toml.h>
 
-#include "experiments/xml_escape.h"
+#include "gaitspace/motion/xml_escape.h"
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/motion/bvh_reader.h"
 
@@ -97,18 +97,18 @@ std::string JunitXml(const std::string& suite, const std::vector<WeightPreset>& 
       ++failures;
     }
   }
-  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" + XmlEscape(suite) +
+  std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n  <testsuite name=\"" + motion::XmlEscape(suite) +
                   "\" tests=\"" + std::to_string(results.size()) + "\" failures=\"" + std::to_string(failures) +
                   "\" errors=\"" + std::to_string(errors) + "\">\n";
   for (size_t i = 0; i < results.size() && i < presets.size(); ++i) {
     const PointResult& r = results[i];
-    x += "    <testcase classname=\"" + XmlEscape(suite) + "\" name=\"" + XmlEscape(presets[i].name) + "\">\n";
-    x += "      <system-out>" + XmlEscape(r.key + ": " + r.verdict) + "</system-out>\n";
+    x += "    <testcase classname=\"" + motion::XmlEscape(suite) + "\" name=\"" + motion::XmlEscape(presets[i].name) + "\">\n";
+    x += "      <system-out>" + motion::XmlEscape(r.key + ": " + r.verdict) + "</system-out>\n";
     if (!r.plausible()) {
       std::string reasons;
       for (const std::string& why : r.reasons) reasons += why + "\n";
       const char* tag = r.verdict == kVerdictError ? "error" : "failure";
-      x += std::string("      <") + tag + " message=\"" + XmlEscape(r.verdict) + "\">" + XmlEscape(reasons) + "</" + tag + ">\n";
+      x += std::string("      <") + tag + " message=\"" + motion::XmlEscape(r.verdict) + "\">" + motion::XmlEscape(reasons) + "</" + tag + ">\n";
     }
     x += "    </testcase>\n";
   }

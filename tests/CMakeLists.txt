@@ -29,6 +29,7 @@ gaitspace_add_test(motion_test
   motion/shared_clips_test.cc
   motion/shipped_data_test.cc
   motion/skeleton_test.cc
+  motion/xml_escape_test.cc
 )
 gaitspace_add_test(gait_test
   gait/crowd_pose_test.cc

@@ -2,45 +2,17 @@
 # The CLI contract (DESIGN §5) on the real binary: exit codes, one-line errors naming the file
 # and line, --help everywhere, info on every shared clip, convert round trips.
 # Usage: cli_test.sh PATH/TO/gaitspace SHARED_CLIPS_DIR PATH/TO/make_test_rigs PATH/TO/make_edits
-set -uo pipefail
 bin=$1
 clips=$2
 make_rigs=$3
 make_edits=$4
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-passed=0
-failed=0
-
-check() {  # check NAME EXPECTED_EXIT COMMAND...
-  local name=$1 want=$2
-  shift 2
-  "$@" >"$tmp/out" 2>"$tmp/err"
-  local got=$?
-  if [[ $got == "$want" ]]; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL $name: exit $got, expected $want"
-    head -5 "$tmp/err"
-  fi
-}
-
-one_line_error() {  # one_line_error NAME PATTERN: stderr is one line matching PATTERN
-  local name=$1 pattern=$2
-  if [[ $(wc -l <"$tmp/err") == 1 ]] && grep -qE "$pattern" "$tmp/err"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL $name: stderr is not one line matching '$pattern':"
-    cat "$tmp/err"
-  fi
-}
+source "$(dirname "$0")/../support/script_checks.sh"
+check() { run "$@"; }  # check NAME EXPECTED_EXIT COMMAND...
 
 [[ -d $clips ]] || { echo "shared clips missing: $clips"; exit 1; }
 
 check "top help" 0 "$bin" --help
-for sub in info convert synth demo fit blend check sweep render view; do check "$sub --help" 0 "$bin" "$sub" --help; done
+for sub in info convert synth demo fit blend check sweep plot export merge experiment report render view; do check "$sub --help" 0 "$bin" "$sub" --help; done
 check "no subcommand" 2 "$bin"
 check "unknown subcommand" 2 "$bin" frobnicate
 check "info without clip" 2 "$bin" info

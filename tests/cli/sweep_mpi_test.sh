@@ -10,15 +10,15 @@ mpirun=$3
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpi=("$mpirun" -n 2 --oversubscribe)
 
-expect_exit "fit" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired -o "$tmp/set.json"
+run "fit" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired -o "$tmp/set.json"
 line=(sweep "$tmp/set.json" --line normal:tired --range -0.5:2.5 --step 0.375 --cycles 1 --quiet --jobs 1)
-expect_exit "one process" "0|1" "$bin" "${line[@]}" -o "$tmp/one.csv" --summary "$tmp/one.json"
-expect_exit "two ranks" "0|1" "${mpi[@]}" "$bin" "${line[@]}" -o "$tmp/mpi.csv" --summary "$tmp/mpi.json"
+run "one process" "0|1" "$bin" "${line[@]}" -o "$tmp/one.csv" --summary "$tmp/one.json"
+run "two ranks" "0|1" "${mpi[@]}" "$bin" "${line[@]}" -o "$tmp/mpi.csv" --summary "$tmp/mpi.json"
 cmp -s "$tmp/one.csv" "$tmp/mpi.csv" && ok || { bad "2 ranks differ from one process"; diff "$tmp/one.csv" "$tmp/mpi.csv" | head; }
 [[ -z $(ls "$tmp"/mpi.csv.rank* 2>/dev/null) ]] && ok || bad "rank CSVs left behind"
 python3 -c 'import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); assert (a["points"],a["plausible"],a["rollouts"])==(b["points"],b["plausible"],b["rollouts"]), (a,b)' "$tmp/one.json" "$tmp/mpi.json" && ok || bad "summary counts differ"
-expect_exit "limits under mpirun" 2 "${mpi[@]}" "$bin" sweep "$tmp/set.json" --limits -o "$tmp/lim.csv"
-expect_exit "existing OUT.csv under mpirun" 2 "${mpi[@]}" "$bin" "${line[@]}" -o "$tmp/mpi.csv"
+run "limits under mpirun" 2 "${mpi[@]}" "$bin" sweep "$tmp/set.json" --limits -o "$tmp/lim.csv"
+run "existing OUT.csv under mpirun" 2 "${mpi[@]}" "$bin" "${line[@]}" -o "$tmp/mpi.csv"
 
 echo "sweep mpi cli: $passed passed, $failed failed"
 ((failed == 0))

@@ -12,49 +12,49 @@ check() {  # check NAME PYTHON-EXPRESSION-SCRIPT ARGS...
   python3 -c "$script" "$@" && ok || bad "$name"
 }
 
-expect_exit "fit" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired -o "$tmp/set.json"
+run "fit" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired -o "$tmp/set.json"
 line=("$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2.5 --step 0.375 --cycles 1 --quiet)  # 9 points
 
 # Shards merged == unsharded, byte for byte.
-expect_exit "unsharded" "0|1" "${line[@]}" -o "$tmp/full.csv"
-expect_exit "shard 1/2" "0|1" "${line[@]}" --shard 1/2 -o "$tmp/s1.csv"
-expect_exit "shard 0/2" "0|1" "${line[@]}" --shard 0/2 --jobs 1 -o "$tmp/s0.csv"
+run "unsharded" "0|1" "${line[@]}" -o "$tmp/full.csv"
+run "shard 1/2" "0|1" "${line[@]}" --shard 1/2 -o "$tmp/s1.csv"
+run "shard 0/2" "0|1" "${line[@]}" --shard 0/2 --jobs 1 -o "$tmp/s0.csv"
 [[ $(grep -vc '^#' "$tmp/s1.csv") == 5 ]] && ok || bad "shard 1/2 should hold 4 rows + header"
-expect_exit "merge" 0 "$bin" merge "$tmp/s1.csv" "$tmp/s0.csv" -o "$tmp/merged.csv"
+run "merge" 0 "$bin" merge "$tmp/s1.csv" "$tmp/s0.csv" -o "$tmp/merged.csv"
 cmp -s "$tmp/full.csv" "$tmp/merged.csv" && ok || { bad "merged shards differ from the unsharded run"; diff "$tmp/full.csv" "$tmp/merged.csv" | head; }
-expect_exit "merge duplicate" 2 "$bin" merge "$tmp/s0.csv" "$tmp/s0.csv" -o "$tmp/dup.csv"
+run "merge duplicate" 2 "$bin" merge "$tmp/s0.csv" "$tmp/s0.csv" -o "$tmp/dup.csv"
 one_line_error "merge duplicate" "s0.csv: id 0 is also in .*s0.csv"
-expect_exit "merge missing shard" 2 "$bin" merge "$tmp/s1.csv" -o "$tmp/miss.csv"
+run "merge missing shard" 2 "$bin" merge "$tmp/s1.csv" -o "$tmp/miss.csv"
 one_line_error "merge missing shard" "id 0 is in none of the inputs"
-expect_exit "shard other cycles" "0|1" "$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2.5 --step 0.375 --cycles 2 --quiet --shard 1/2 -o "$tmp/c2.csv"
-expect_exit "merge other cycles" 2 "$bin" merge "$tmp/s0.csv" "$tmp/c2.csv" -o "$tmp/mix.csv"
+run "shard other cycles" "0|1" "$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2.5 --step 0.375 --cycles 2 --quiet --shard 1/2 -o "$tmp/c2.csv"
+run "merge other cycles" 2 "$bin" merge "$tmp/s0.csv" "$tmp/c2.csv" -o "$tmp/mix.csv"
 one_line_error "merge other cycles" "c2.csv: --cycles differs"
-expect_exit "merge onto existing" 2 "$bin" merge "$tmp/s1.csv" "$tmp/s0.csv" -o "$tmp/merged.csv"
-expect_exit "bad shard" 2 "${line[@]}" --shard 2/2 -o "$tmp/x.csv"
+run "merge onto existing" 2 "$bin" merge "$tmp/s1.csv" "$tmp/s0.csv" -o "$tmp/merged.csv"
+run "bad shard" 2 "${line[@]}" --shard 2/2 -o "$tmp/x.csv"
 one_line_error "bad shard" "--shard: '2/2' needs 0 <= i < N"
-expect_exit "shard with limits" 2 "$bin" sweep "$tmp/set.json" --limits --shard 0/2 -o "$tmp/x.csv"
+run "shard with limits" 2 "$bin" sweep "$tmp/set.json" --limits --shard 0/2 -o "$tmp/x.csv"
 one_line_error "shard with limits" "--shard does not apply to --limits"
 
 # Plots: a curve (1-D detected), SVG well-formed, PNG a PNG; a grid as a heat map.
-expect_exit "plot svg" 0 "$bin" plot "$tmp/full.csv" --metric id_residual_mean_bw -o "$tmp/line.svg"
+run "plot svg" 0 "$bin" plot "$tmp/full.csv" --metric id_residual_mean_bw -o "$tmp/line.svg"
 grep -q "curve along w_tired" "$tmp/out" && ok || bad "plot did not detect the line: $(cat "$tmp/out")"
 check "svg well-formed" 'import sys, xml.dom.minidom as m; d = m.parse(sys.argv[1]); assert d.documentElement.tagName == "svg"' "$tmp/line.svg"
 grep -q "id_residual_mean_bw (bw)" "$tmp/line.svg" && grep -q "max 0.1" "$tmp/line.svg" && ok || bad "curve lacks the metric's unit or its threshold"
-expect_exit "plot png" 0 "$bin" plot "$tmp/full.csv" --metric skate_m_per_m -o "$tmp/line.png"
+run "plot png" 0 "$bin" plot "$tmp/full.csv" --metric skate_m_per_m -o "$tmp/line.png"
 check "png signature" 'import sys; assert open(sys.argv[1], "rb").read(8) == b"\x89PNG\r\n\x1a\n"' "$tmp/line.png"
-expect_exit "grid sweep" "0|1" "$bin" sweep "$tmp/set.json" --grid normal,tired --range 0:1 --step 0.5 --cycles 1 --quiet -o "$tmp/grid.csv"
-expect_exit "plot grid" 0 "$bin" plot "$tmp/grid.csv" --metric skate_m_per_m -o "$tmp/grid.svg"
+run "grid sweep" "0|1" "$bin" sweep "$tmp/set.json" --grid normal,tired --range 0:1 --step 0.5 --cycles 1 --quiet -o "$tmp/grid.csv"
+run "plot grid" 0 "$bin" plot "$tmp/grid.csv" --metric skate_m_per_m -o "$tmp/grid.svg"
 grep -q "heat map over grid normal,tired, 9 points" "$tmp/out" && ok || bad "plot did not detect the grid: $(cat "$tmp/out")"
 check "heat map well-formed" 'import sys, xml.dom.minidom as m; m.parse(sys.argv[1])' "$tmp/grid.svg"
-expect_exit "plot unknown metric" 2 "$bin" plot "$tmp/full.csv" --metric speed -o "$tmp/x.svg"
+run "plot unknown metric" 2 "$bin" plot "$tmp/full.csv" --metric speed -o "$tmp/x.svg"
 one_line_error "plot unknown metric" "--metric: unknown metric 'speed'"
-expect_exit "plot bad extension" 2 "$bin" plot "$tmp/full.csv" --metric skate_m_per_m -o "$tmp/x.gif"
+run "plot bad extension" 2 "$bin" plot "$tmp/full.csv" --metric skate_m_per_m -o "$tmp/x.gif"
 one_line_error "plot bad extension" "x.gif: the plot's file must end in .svg or .png"
-expect_exit "plot missing csv" 2 "$bin" plot "$tmp/none.csv" --metric skate_m_per_m
+run "plot missing csv" 2 "$bin" plot "$tmp/none.csv" --metric skate_m_per_m
 one_line_error "plot missing csv" "none.csv: cannot read"
 
 # Export: every plausible row as BVH, recorded with its weights and metrics.
-expect_exit "export" 0 "$bin" export "$tmp/full.csv" --plausible -o "$tmp/exp" --set "$tmp/set.json" --cycles 1
+run "export" 0 "$bin" export "$tmp/full.csv" --plausible -o "$tmp/exp" --set "$tmp/set.json" --cycles 1
 check "export selection" '
 import csv, glob, json, os, sys
 sel = json.load(open(sys.argv[1] + "/selection.json"))
@@ -67,12 +67,12 @@ for b, r in zip(sel["blends"], plausible):
     assert b["metrics"]["skate_m_per_m"] == float(r["skate_m_per_m"])
 assert (len(plausible) == 0) or os.path.exists(sys.argv[1] + "/set.json")
 ' "$tmp/exp" "$tmp/full.csv"
-expect_exit "export huge margin" 0 "$bin" export "$tmp/full.csv" --plausible --min-margin 2 -o "$tmp/exp2" --set "$tmp/set.json" --cycles 1
+run "export huge margin" 0 "$bin" export "$tmp/full.csv" --plausible --min-margin 2 -o "$tmp/exp2" --set "$tmp/set.json" --cycles 1
 check "export none" 'import json, sys; assert json.load(open(sys.argv[1]))["exported"] == 0' "$tmp/exp2/selection.json"
 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired --pcs 3 -o "$tmp/set3.json" >/dev/null 2>&1
-expect_exit "export other set" 2 "$bin" export "$tmp/full.csv" --plausible -o "$tmp/exp3" --set "$tmp/set3.json"
+run "export other set" 2 "$bin" export "$tmp/full.csv" --plausible -o "$tmp/exp3" --set "$tmp/set3.json"
 one_line_error "export other set" "set3.json: not the gait set .*full.csv was swept with"
-expect_exit "export without --plausible" 2 "$bin" export "$tmp/full.csv" -o "$tmp/exp3" --set "$tmp/set.json"
+run "export without --plausible" 2 "$bin" export "$tmp/full.csv" -o "$tmp/exp3" --set "$tmp/set.json"
 one_line_error "export without --plausible" "give --plausible"
 
 # Presets for CI: JUnit XML, one test case per preset, exit 1 if any is implausible.
@@ -93,11 +93,11 @@ for c, r in zip(cases, rows):
     f = c.getElementsByTagName("failure")
     if f: assert f[0].firstChild.data.strip().split("\n")[0] == r["reasons"].split("; ")[0]
 ' "$tmp/ci.xml" "$rc"
-expect_exit "presets again (CI re-run)" "0|1" "$bin" sweep "$tmp/set.json" --presets "$tmp/presets.toml" --junit "$tmp/ci.xml" --cycles 1 --quiet
+run "presets again (CI re-run)" "0|1" "$bin" sweep "$tmp/set.json" --presets "$tmp/presets.toml" --junit "$tmp/ci.xml" --cycles 1 --quiet
 printf '[presets]\nx = "sleepy=1"\n' >"$tmp/bad.toml"
-expect_exit "bad preset" 2 "$bin" sweep "$tmp/set.json" --presets "$tmp/bad.toml" --junit "$tmp/bad.xml"
+run "bad preset" 2 "$bin" sweep "$tmp/set.json" --presets "$tmp/bad.toml" --junit "$tmp/bad.xml"
 one_line_error "bad preset" "bad.toml:2: preset 'x': unknown gait 'sleepy'"
-expect_exit "--junit without --presets" 2 "${line[@]}" --junit "$tmp/x.xml" -o "$tmp/x.csv"
+run "--junit without --presets" 2 "${line[@]}" --junit "$tmp/x.xml" -o "$tmp/x.csv"
 one_line_error "--junit without --presets" "--junit needs --presets"
 
 # An experiment config: set file, line sweep, plot, export, report.
@@ -117,13 +117,13 @@ formats = ["svg", "png"]
 [export]
 cycles = 1
 TOML
-expect_exit "experiment" 0 "$bin" experiment "$tmp/e.toml" -o "$tmp/eout"
+run "experiment" 0 "$bin" experiment "$tmp/e.toml" -o "$tmp/eout"
 [[ -f $tmp/eout/report.md && -f $tmp/eout/skate_m_per_m.svg && -f $tmp/eout/skate_m_per_m.png && -f $tmp/eout/export/selection.json ]] && ok || bad "experiment outputs missing: $(ls "$tmp/eout")"
 check "experiment log" 'import json, sys; d = json.load(open(sys.argv[1])); assert [s["step"] for s in d["steps"]] == ["sweep", "plot", "plot", "export"], d' "$tmp/eout/experiment.json"
-expect_exit "experiment again resumes" 0 "$bin" experiment "$tmp/e.toml" -o "$tmp/eout"
+run "experiment again resumes" 0 "$bin" experiment "$tmp/e.toml" -o "$tmp/eout"
 grep -q "0 rollouts in this run, 3 resumed" "$tmp/eout/report.md" && ok || bad "the re-run did not resume: $(grep Points "$tmp/eout/report.md")"
 printf 'name = "x"\n[set]\nfile = "set.json"\n[sweep]\nmode = "limits"\ncycle = 2\n' >"$tmp/bad_e.toml"
-expect_exit "bad experiment" 2 "$bin" experiment "$tmp/bad_e.toml" -o "$tmp/eout2"
+run "bad experiment" 2 "$bin" experiment "$tmp/bad_e.toml" -o "$tmp/eout2"
 one_line_error "bad experiment" "bad_e.toml:6: unknown key 'sweep.cycle'"
 
 echo "sweep outputs cli: $passed passed, $failed failed"

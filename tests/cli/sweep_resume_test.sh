@@ -16,12 +16,12 @@ wait_rows() {  # wait_rows FILE N PID: until FILE has N complete rows or PID is 
   return 1
 }
 
-expect_exit "fit walker set" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired -o "$tmp/set.json"
-expect_exit "fit other set" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_proud.bvh" --name normal --name proud -o "$tmp/other.json"
+run "fit walker set" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired -o "$tmp/set.json"
+run "fit other set" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_proud.bvh" --name normal --name proud -o "$tmp/other.json"
 sweep=("$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --cycles 2 --quiet)  # 21 points
 
-expect_exit "sweep --help" 0 "$bin" sweep --help
-expect_exit "uninterrupted" "0|1" "${sweep[@]}" --jobs 2 -o "$tmp/full.csv" --summary "$tmp/full.json"
+run "sweep --help" 0 "$bin" sweep --help
+run "uninterrupted" "0|1" "${sweep[@]}" --jobs 2 -o "$tmp/full.csv" --summary "$tmp/full.json"
 [[ $(rows "$tmp/full.csv") == 21 ]] && ok || bad "uninterrupted run has $(rows "$tmp/full.csv") rows, expected 21"
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["points"]==21 and d["rollouts"]==21 and d["mode"]=="line" and 0<=d["plausible_fraction"]<=1, d' "$tmp/full.json" && ok || bad "summary fields"
 
@@ -34,7 +34,7 @@ if wait_rows "$tmp/killed.csv" 2 $pid; then
   n=$(rows "$tmp/killed.csv")
   ((n < 21)) && ok || bad "the run finished before it was killed ($n rows)"
   printf '%s' "$(sed -n '$p' "$tmp/full.csv" | cut -c1-20)" >>"$tmp/killed.csv"
-  expect_exit "resume after kill -9" "0|1" "${sweep[@]}" --jobs 1 -o "$tmp/killed.csv" --resume
+  run "resume after kill -9" "0|1" "${sweep[@]}" --jobs 1 -o "$tmp/killed.csv" --resume
   cmp -s "$tmp/full.csv" "$tmp/killed.csv" && ok || { bad "kill -9 + --resume differs from the uninterrupted run"; diff "$tmp/full.csv" "$tmp/killed.csv" | head; }
 else
   wait $pid 2>/dev/null
@@ -54,7 +54,7 @@ if wait_rows "$tmp/int.csv" 1 $pid; then
   else
     (($(rows "$tmp/int.csv") == 21)) && echo "note: the run finished before SIGINT arrived" && ok || bad "SIGINT: exit $got, expected 130"
   fi
-  expect_exit "resume after SIGINT" "0|1" "${sweep[@]}" --jobs 2 -o "$tmp/int.csv" --resume
+  run "resume after SIGINT" "0|1" "${sweep[@]}" --jobs 2 -o "$tmp/int.csv" --resume
   cmp -s "$tmp/full.csv" "$tmp/int.csv" && ok || bad "SIGINT + --resume differs from the uninterrupted run"
 else
   wait $pid 2>/dev/null
@@ -63,44 +63,44 @@ fi
 
 # A finished file resumed again evaluates nothing and is unchanged.
 cp "$tmp/full.csv" "$tmp/again.csv"
-expect_exit "resume a finished sweep" "0|1" "${sweep[@]}" -o "$tmp/again.csv" --resume --summary "$tmp/again.json"
+run "resume a finished sweep" "0|1" "${sweep[@]}" -o "$tmp/again.csv" --resume --summary "$tmp/again.json"
 cmp -s "$tmp/full.csv" "$tmp/again.csv" && ok || bad "resuming a finished sweep changed it"
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["rollouts"]==0 and d["resumed"]==21, d' "$tmp/again.json" && ok || bad "finished resume did rollouts"
 
 # Limits: a small search, resumable too.
-expect_exit "limits" "0|1" "$bin" sweep "$tmp/set.json" --limits --max-weight 1 --step 0.5 --tolerance 0.25 --cycles 1 --quiet -o "$tmp/lim.csv" --summary "$tmp/lim.json"
+run "limits" "0|1" "$bin" sweep "$tmp/set.json" --limits --max-weight 1 --step 0.5 --tolerance 0.25 --cycles 1 --quiet -o "$tmp/lim.csv" --summary "$tmp/lim.json"
 python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); l=d["limits"]; assert [x["ray"] for x in l]==["+normal","-normal","+tired","-tired"] and all(x["status"] and x["samples"] for x in l), d' "$tmp/lim.json" && ok || bad "limits summary"
 
 # Errors: one line naming the file or option, exit 2.
-expect_exit "existing OUT.csv" 2 "${sweep[@]}" -o "$tmp/full.csv"
+run "existing OUT.csv" 2 "${sweep[@]}" -o "$tmp/full.csv"
 one_line_error "existing OUT.csv" "full.csv: exists.*--resume"
-expect_exit "header mismatch on --resume" 2 "$bin" sweep "$tmp/other.json" --line normal:proud --range 0:1 --step 0.5 --cycles 1 -o "$tmp/full.csv" --resume --quiet
+run "header mismatch on --resume" 2 "$bin" sweep "$tmp/other.json" --line normal:proud --range 0:1 --step 0.5 --cycles 1 -o "$tmp/full.csv" --resume --quiet
 one_line_error "header mismatch" "full.csv:2: the header"
 # --resume with options that change results: refused, naming the option.
 line_args=("$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --quiet)
-expect_exit "--cycles differs on --resume" 2 "${line_args[@]}" --cycles 3 -o "$tmp/full.csv" --resume
+run "--cycles differs on --resume" 2 "${line_args[@]}" --cycles 3 -o "$tmp/full.csv" --resume
 one_line_error "--cycles differs" "full.csv: --cycles differs from the run that wrote it \\(file 2, this run 3\\)"
 printf '[skate_m_per_m]\nmax = 0.5\n' >"$tmp/thr.toml"
-expect_exit "--thresholds differs on --resume" 2 "${sweep[@]}" -o "$tmp/full.csv" --resume --thresholds "$tmp/thr.toml"
+run "--thresholds differs on --resume" 2 "${sweep[@]}" -o "$tmp/full.csv" --resume --thresholds "$tmp/thr.toml"
 one_line_error "--thresholds differs" "full.csv: --thresholds \\(the threshold table\\) differs"
 head -1 "$tmp/full.csv" | grep -q '^# gaitspace-sweep cycles=2 set=fnv1a64:[0-9a-f]\{16\} thresholds=penetration_m:~:0.05|' && ok || bad "metadata line: $(head -1 "$tmp/full.csv")"
-expect_exit "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 2 -o "$tmp/full.csv" --resume --quiet
+run "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 2 -o "$tmp/full.csv" --resume --quiet
 one_line_error "other points" "another sweep"
-expect_exit "unknown gait in --line" 2 "$bin" sweep "$tmp/set.json" --line normal:sleepy --range 0:1 --step 0.5 -o "$tmp/x.csv"
+run "unknown gait in --line" 2 "$bin" sweep "$tmp/set.json" --line normal:sleepy --range 0:1 --step 0.5 -o "$tmp/x.csv"
 one_line_error "unknown gait" "set.json: --line: unknown gait 'sleepy'"
-expect_exit "bad range" 2 "$bin" sweep "$tmp/set.json" --line normal:tired --range 2:1 --step 0.5 -o "$tmp/x.csv"
+run "bad range" 2 "$bin" sweep "$tmp/set.json" --line normal:tired --range 2:1 --step 0.5 -o "$tmp/x.csv"
 one_line_error "bad range" "--range: .*empty"
-expect_exit "range not LO:HI" 2 "$bin" sweep "$tmp/set.json" --direction tired --range 2 --step 0.5 -o "$tmp/x.csv"
+run "range not LO:HI" 2 "$bin" sweep "$tmp/set.json" --direction tired --range 2 --step 0.5 -o "$tmp/x.csv"
 one_line_error "range not LO:HI" "--range: '2' is not LO:HI"
-expect_exit "no mode" 2 "$bin" sweep "$tmp/set.json" -o "$tmp/x.csv"
+run "no mode" 2 "$bin" sweep "$tmp/set.json" -o "$tmp/x.csv"
 one_line_error "no mode" "exactly one of"
-expect_exit "two modes" 2 "$bin" sweep "$tmp/set.json" --limits --direction tired --range 0:1 --step 1 -o "$tmp/x.csv"
-expect_exit "--range with --limits" 2 "$bin" sweep "$tmp/set.json" --limits --range 0:1 -o "$tmp/x.csv"
+run "two modes" 2 "$bin" sweep "$tmp/set.json" --limits --direction tired --range 0:1 --step 1 -o "$tmp/x.csv"
+run "--range with --limits" 2 "$bin" sweep "$tmp/set.json" --limits --range 0:1 -o "$tmp/x.csv"
 one_line_error "--range with --limits" "--range does not apply to --limits"
-expect_exit "unknown origin" 2 "$bin" sweep "$tmp/set.json" --limits --origin sleepy -o "$tmp/x.csv"
+run "unknown origin" 2 "$bin" sweep "$tmp/set.json" --limits --origin sleepy -o "$tmp/x.csv"
 one_line_error "unknown origin" "--origin: unknown gait 'sleepy'"
-expect_exit "missing set" 2 "$bin" sweep "$tmp/none.json" --direction tired --range 0:1 --step 1 -o "$tmp/x.csv"
-expect_exit "--jobs 0" 2 "${sweep[@]}" --jobs 0 -o "$tmp/x.csv"
+run "missing set" 2 "$bin" sweep "$tmp/none.json" --direction tired --range 0:1 --step 1 -o "$tmp/x.csv"
+run "--jobs 0" 2 "${sweep[@]}" --jobs 0 -o "$tmp/x.csv"
 [[ ! -e $tmp/x.csv ]] && ok || bad "a refused sweep left $tmp/x.csv"
 
 echo "sweep cli: $passed passed, $failed failed"

@@ -9,6 +9,7 @@
 
 #include "gaitspace/motion/euler.h"
 #include "gaitspace/motion/forward_kinematics.h"
+#include "gaitspace/motion/xml_escape.h"
 #include "gaitspace/physics/foot_fit.h"
 
 namespace gaitspace::physics {
@@ -43,21 +44,6 @@ double SegmentRadius(SegmentClass c) {
 }
 
 bool InRange(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
-
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 Eigen::Quaterniond Quat(const Eigen::Matrix3d& R) {
   Eigen::Quaterniond q(R);
@@ -384,7 +370,7 @@ Expected<Humanoid> BuildHumanoid(const motion::Motion& samples, const std::vecto
   auto emit = [&](auto&& self, int j, int depth) -> void {
     HumanoidJoint& hj = h.joints[U(j)];
     const std::string pad(U(2 * depth + 4), ' ');
-    const std::string name = Escape(hj.body_name);
+    const std::string name = motion::XmlEscape(hj.body_name);
     if (hj.kind == JointKind::kEndSite) {
       hj.body_id = body_of[U(sk.joint(j).parent)];
       hj.site_id = site_count++;

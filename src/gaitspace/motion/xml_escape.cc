@@ -1,6 +1,6 @@
-#include "experiments/xml_escape.h"
+#include "gaitspace/motion/xml_escape.h"
 
-namespace gaitspace::experiments {
+namespace gaitspace::motion {
 
 std::string XmlEscape(std::string_view text) {
   std::string out;
@@ -18,4 +18,4 @@ std::string XmlEscape(std::string_view text) {
   return out;
 }
 
-}  // namespace gaitspace::experiments
+}  // namespace gaitspace::motion
