@@ -57,10 +57,11 @@ const char* kStyle = R"(
 body{font-family:sans-serif;max-width:1180px;margin:1.5em auto;padding:0 1em;color:#222}
 h1{font-size:1.5em}h2{font-size:1.2em;border-bottom:1px solid #ccc;margin-top:1.8em}
 table{border-collapse:collapse;margin:.6em 0;font-size:.9em}
-th,td{border:1px solid #ccc;padding:.25em .5em;text-align:right;white-space:nowrap}td.why{white-space:normal}th{background:#f2f2f2}
+th,td{border:1px solid #ccc;padding:.25em .5em;text-align:right;white-space:nowrap}td.why,th{white-space:normal}th{background:#f2f2f2}
 td.l,th.l{text-align:left}.plausible{color:#096b2c}.implausible,.unstable,.error{color:#b42020}
 figure{display:inline-block;margin:.5em;vertical-align:top}figure svg{max-width:100%;height:auto}
-figcaption{font-size:.85em;max-width:380px}.thumbs figure{width:330px}.note{color:#666;font-size:.9em}
+figure.chart{width:500px}figure.chart svg{width:100%}
+figcaption{font-size:.85em;max-width:380px}.thumbs figure{width:240px;margin:.4em}.note{color:#666;font-size:.9em}
 code{background:#f4f4f4;padding:0 .2em}
 )";
 
@@ -156,7 +157,7 @@ Expected<std::string> Figure(const ResultsCsvContents& csv, const HtmlReportInpu
   request.source = in.csv_path;
   Expected<PlotOutcome> plot = PlotResults(csv, request);
   if (!plot) return std::move(plot).take_error();
-  return "<figure>" + plot->canvas.ToSvg() + "<figcaption>" + caption + " Metric: <code>" + Esc(request.metric) +
+  return "<figure class=\"chart\">" + plot->canvas.ToSvg() + "<figcaption>" + caption + " Metric: <code>" + Esc(request.metric) +
          "</code>" + (in.metric.empty() ? " (named most often in the reasons there)" : "") + ".</figcaption></figure>\n";
 }
 

@@ -169,12 +169,18 @@ PlotCanvas DrawCurve(const CurveChart& ch) {
   for (const std::optional<double>& v : ch.value) {
     if (v && std::isfinite(*v)) vlo = std::min(vlo, *v), vhi = std::max(vhi, *v);
   }
-  for (const CurveLevel& l : ch.thresholds) vlo = std::min(vlo, l.y), vhi = std::max(vhi, l.y);
+  double top_level = 0;
+  for (const CurveLevel& l : ch.thresholds) vlo = std::min(vlo, l.y), vhi = std::max(vhi, l.y), top_level = std::max(top_level, l.y);
   if (!(vlo <= vhi)) vlo = 0, vhi = 1;
+  // Far-off points (a blend pushed well past its limit) would flatten the curve where the limit
+  // is: the scale ends at kClipTimes the highest threshold and such points sit on the top edge.
+  constexpr double kClipTimes = 4;
+  const bool clipped = top_level > 0 && vhi > kClipTimes * top_level && vlo < top_level;
+  if (clipped) vhi = kClipTimes * top_level;
   const double pad = vhi > vlo ? 0.05 * (vhi - vlo) : 0.5;
   vlo -= pad, vhi += pad;
   auto px = [&](double t) { return Map(t, tlo, thi, f.left, f.right); };
-  auto py = [&](double v) { return Map(v, vlo, vhi, f.bottom, f.top); };
+  auto py = [&](double v) { return Map(std::min(v, vhi), vlo, vhi, f.bottom, f.top); };
   for (double x : PlausibilityChanges(ch.t, ch.plausible)) {
     c.Line(px(x), f.top, px(x), f.bottom, 1.5, kBlack, 5);
     const bool right = px(x) > f.left + 0.8 * (f.right - f.left);  // label on the side with room
@@ -197,7 +203,10 @@ PlotCanvas DrawCurve(const CurveChart& ch) {
     c.Text(px(m.x), f.bottom - 14, m.label, kTickSize, TextAnchor::kMiddle);
   }
   DrawAxes(c, f, tlo, thi, vlo, vhi, ch.x_label, ch.y_label, ch.title);
-  c.Text(f.left, f.bottom + 62, "green: plausible, red: not; dashed red: threshold; dashed black: limit", kTickSize);
+  c.Text(f.left, f.bottom + 62,
+         std::string("green: plausible, red: not; dashed red: threshold; dashed black: limit") +
+             (clipped ? "; points above the scale sit on its top edge" : ""),
+         kTickSize);
   return c;
 }
 

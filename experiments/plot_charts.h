@@ -4,7 +4,8 @@
 //     measured), the plausible boundary drawn as the cell edges between a plausible and an
 //     implausible cell, markers (the input gaits) and dashed segments (their hull);
 //   curve (1-D line or ray): the metric against t, each point green (plausible) or red, dashed
-//     threshold lines, and the limits marked where plausibility changes between neighbours;
+//     threshold lines, and the limits marked where plausibility changes between neighbours (the
+//     scale ends at 4x the highest threshold: points beyond sit on the top edge);
 //   bars (the report's fit fidelity per gait): grouped bars with a legend.
 //
 // Both have labelled axes with units and ticks at 1, 2 or 5 times a power of ten.

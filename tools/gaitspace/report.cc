@@ -26,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ReportArgs {
-  std::string csv, set, out, metric, size = "320x240";
+  std::string csv, set, out, metric, size = "240x320";
   int thumbnails = 8;
   double at_s = 1.0;
   bool quiet = false;
@@ -97,7 +97,7 @@ int RunReport(const ReportArgs& a) {
   int width = 0, height = 0;
   if (std::sscanf(a.size.c_str(), "%dx%d", &width, &height) != 2 || width < 16 || height < 16 || width > 4096 ||
       height > 4096) {
-    return Fail("report: --size must be WxH (16..4096 each), e.g. 320x240");
+    return Fail("report: --size must be WxH (16..4096 each), e.g. 240x320");
   }
   Expected<experiments::ResultsCsvContents> csv = experiments::ReadResultsCsv(a.csv);
   if (!csv) return Fail(csv.error());
