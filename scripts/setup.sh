@@ -13,6 +13,8 @@ packages=(
   # rendering and the viewer (issue 6): headless EGL, PNG, Dear ImGui; Xvfb for the viewer
   # tests; ffmpeg (the program) for video output, ~160 MB installed.
   libegl-dev libgl1-mesa-dev libgl1-mesa-dri liblodepng-dev libimgui-dev xvfb xauth ffmpeg
+  # the viewer test drags a slider with the mouse
+  xdotool
   # sweep plots: PNG (lodepng, above) and their text (stb_easy_font)
   libstb-dev
   # the HTML report's test loads it in headless Chromium

@@ -1,6 +1,7 @@
 // png_probe: pixel statistics of rendered PNGs for the render and viewer tests (shell scripts).
 //   png_probe stats FILE [X0 Y0 X1 Y1]   -> "W H chromatic distinct bluish" over the box
 //   png_probe diff A B [X0 Y0 X1 Y1]     -> pixels whose colour differs by more than 24 in a channel
+//   png_probe count FILE R G B TOL [X0 Y0 X1 Y1] -> pixels within TOL of (R, G B) in every channel
 // chromatic: pixels whose channels spread by more than kChromaSpread (the floor and the background are
 // grey, the humanoid's capsules and soles are coloured); bluish: blue above red by more than 40
 // (ImGui's sliders and title bar); distinct: distinct colours. The box is in pixels, top-left
@@ -47,7 +48,9 @@ int Fail(const std::string& what) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) return Fail("usage: png_probe stats FILE [X0 Y0 X1 Y1] | diff A B [X0 Y0 X1 Y1]");
+  if (argc < 3) {
+    return Fail("usage: png_probe stats FILE [X0 Y0 X1 Y1] | diff A B [X0 Y0 X1 Y1] | count FILE R G B TOL [X0 Y0 X1 Y1]");
+  }
   const std::string mode = argv[1];
   auto a = gaitspace::render::ReadPng(argv[2]);
   if (!a) return Fail(a.error());
@@ -81,6 +84,19 @@ int main(int argc, char** argv) {
       }
     }
     std::printf("%ld\n", differ);
+    return 0;
+  }
+  if (mode == "count" && argc >= 7) {
+    const int want[3] = {std::atoi(argv[3]), std::atoi(argv[4]), std::atoi(argv[5])}, tol = std::atoi(argv[6]);
+    const Box b = ReadBox(argc, argv, 7, *a);
+    long near = 0;
+    for (int y = b.y0; y < b.y1; ++y) {
+      for (int x = b.x0; x < b.x1; ++x) {
+        const unsigned char* p = Pixel(*a, x, y);
+        near += std::abs(p[0] - want[0]) <= tol && std::abs(p[1] - want[1]) <= tol && std::abs(p[2] - want[2]) <= tol;
+      }
+    }
+    std::printf("%ld\n", near);
     return 0;
   }
   return Fail("unknown mode " + mode);

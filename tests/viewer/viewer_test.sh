@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The viewer under Xvfb: it opens, a --screenshot shows the humanoid (coloured pixels right of
 # the panel) and the panel (ImGui's blue sliders and title bar top-left), the --weights change
-# the walker (two screenshots differ where the humanoid is), physics mode runs, --export writes
-# what `blend --bvh` writes, and bad input gets one line and exit 2. Skipped (exit 77) only when
-# xvfb-run is missing.
+# the walker (two screenshots differ where the humanoid is) and so does a slider dragged with the
+# mouse, physics mode runs, --export writes what `blend --bvh` writes, and bad input gets one
+# line and exit 2. Skipped (exit 77) only when xvfb-run is missing.
 # Usage: viewer_test.sh PATH/TO/gaitspace PATH/TO/png_probe SET.json
 if ! command -v xvfb-run >/dev/null; then
   echo "SKIP: xvfb-run is not installed (apt-get install xvfb xauth; scripts/setup.sh does)"
@@ -40,6 +40,43 @@ differ=$("$probe" diff "$tmp/a.png" "$tmp/b.png" 420 0 1280 800)
 shot "physics" "$tmp/p.png" --weights normal=1 --mode both
 read -r _ _ chromatic _ _ < <("$probe" stats "$tmp/p.png" 420 0 1280 800)
 (( chromatic > 2000 )) && ok || bad "both: $chromatic coloured pixels"
+
+# A slider dragged with the mouse (xdotool through XTEST; Xvfb has no window manager, so the
+# window is focused by hand: ImGui 1.86 reads the cursor of a focused window only): the tired
+# slider's grab moves to the right end of its row and the verdict of the new weights (tired near
+# +2.8, implausible) appears in red; the unclicked run shows neither.
+if command -v xdotool >/dev/null; then
+  cat >"$tmp/slide.sh" <<'SLIDE'
+bin=$1 set_json=$2 out=$3 click=$4
+"$bin" view "$set_json" --weights normal=1 --size 1280x800 --frames 240 --screenshot "$out" &
+pid=$!
+wid=$(xdotool search --sync --name "gaitspace view" | head -1)
+if [[ $click == yes ]]; then
+  # The window maps before the first frame (the walk is still being built), and a click before
+  # the panel is drawn is lost: click three times, a second apart (each sets the same value).
+  for _ in 1 2 3; do
+    sleep 1
+    { xdotool windowfocus --sync "$wid" mousemove --window "$wid" 260 90 &&  # tired row, near its right end
+      sleep 0.3 && xdotool mousedown 1 && sleep 0.3 && xdotool mouseup 1; } 2>/dev/null
+  done
+fi
+wait $pid
+SLIDE
+  for run in no yes; do
+    xvfb bash "$tmp/slide.sh" "$bin" "$set_json" "$tmp/slide_$run.png" "$run" >"$tmp/out" 2>"$tmp/err" && [[ -s $tmp/slide_$run.png ]] ||
+      { bad "slider run ($run click) failed"; cat "$tmp/err"; }
+  done
+  grab() { "$probe" count "$1" 61 133 224 30 200 80 280 100; }  # ImGui's slider grab colour, tired row's right end
+  red() { "$probe" count "$1" 255 102 77 40 0 0 410 610; }       # the panel's implausible colour
+  (( $(grab "$tmp/slide_no.png") == 0 && $(grab "$tmp/slide_yes.png") > 50 )) && ok ||
+    bad "slider grab: $(grab "$tmp/slide_no.png") -> $(grab "$tmp/slide_yes.png") pixels at the right end"
+  (( $(red "$tmp/slide_no.png") == 0 && $(red "$tmp/slide_yes.png") > 50 )) && ok ||
+    bad "verdict after the drag: $(red "$tmp/slide_no.png") -> $(red "$tmp/slide_yes.png") red pixels"
+  differ=$("$probe" diff "$tmp/slide_no.png" "$tmp/slide_yes.png" 420 0 1280 800)
+  (( differ > 500 )) && ok || bad "the drag changed only $differ pixels of the walker's view"
+else
+  bad "xdotool is not installed (apt-get install xdotool; scripts/setup.sh does): the slider is not tested"
+fi
 
 # Export: the panel's code path writes the blend `gaitspace blend --bvh` writes, byte for byte.
 xvfb "$bin" view "$set_json" --weights tired=1.5,brisk=-0.5 --frames 2 --screenshot "$tmp/e.png" --export "$tmp/view.bvh" >"$tmp/out" 2>"$tmp/err" &&
