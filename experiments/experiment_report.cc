@@ -8,23 +8,12 @@
 
 #include "experiments/limit_search.h"
 #include "experiments/plausible_region.h"
+#include "experiments/report_text.h"
 #include "experiments/weight_sampler.h"
 
 namespace gaitspace::experiments {
 
 namespace {
-
-std::string Fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-std::string Join(const std::vector<std::string>& parts, const std::string& sep) {
-  std::string s;
-  for (const std::string& p : parts) s += (s.empty() ? "" : sep) + p;
-  return s;
-}
 
 int Index(const std::vector<std::string>& names, const std::string& name) {
   const auto it = std::find(names.begin(), names.end(), name);
@@ -43,9 +32,9 @@ std::string LimitTable(const ExperimentConfig& c, const nlohmann::json& summary,
     const nlohmann::json& l = limits[r];
     std::string ended = "-", lo = "-", hi = "-";
     if (l.at("bracket").is_array()) {
-      lo = Fmt("%.4g", l["bracket"][0].get<double>());
+      lo = FormatNumber("%.4g", l["bracket"][0].get<double>());
       const double t_hi = l["bracket"][1].get<double>();
-      hi = Fmt("%.4g", t_hi);
+      hi = FormatNumber("%.4g", t_hi);
       const auto it = by_key.find(PointKey(csv.gait_names, rays[r].At(t_hi)));
       if (it != by_key.end()) ended = Join(FailingMetrics(*it->second), ", ");
     }
@@ -57,9 +46,9 @@ std::string LimitTable(const ExperimentConfig& c, const nlohmann::json& summary,
   const int grid_per_ray = static_cast<int>(max_t / tol + 1e-9) + 1;
   const int evaluations = ls.at("evaluations").get<int>();
   s += "\nRollouts: " + std::to_string(evaluations) + " distinct points for " + std::to_string(rays.size()) +
-       " rays; a " + Fmt("%g", tol) + "-step grid over 0.." + Fmt("%g", max_t) + " on every ray would need " +
+       " rays; a " + FormatNumber("%g", tol) + "-step grid over 0.." + FormatNumber("%g", max_t) + " on every ray would need " +
        std::to_string(grid_per_ray) + " per ray, " + std::to_string(static_cast<int>(rays.size()) * (grid_per_ray - 1) + 1) +
-       " in all (the origin shared): " + Fmt("%.1f", (static_cast<double>(rays.size()) * (grid_per_ray - 1) + 1) / evaluations) +
+       " in all (the origin shared): " + FormatNumber("%.1f", (static_cast<double>(rays.size()) * (grid_per_ray - 1) + 1) / evaluations) +
        "x more.\n";
   return s;
 }
@@ -101,10 +90,10 @@ Expected<std::string> ExperimentReport(const ExperimentConfig& c, const std::str
     md += "Commands:\n\n```sh\n" + Join(commands, "\n") + "\n```\n\n";
     md += "Points: " + std::to_string(s.at("points").get<int>()) + " (" + std::to_string(s.at("rollouts").get<int>()) +
           " rollouts in this run, " + std::to_string(s.at("resumed").get<int>()) + " resumed); plausible " +
-          std::to_string(s.at("plausible").get<int>()) + " (fraction " + Fmt("%.3f", s.at("plausible_fraction").get<double>()) +
+          std::to_string(s.at("plausible").get<int>()) + " (fraction " + FormatNumber("%.3f", s.at("plausible_fraction").get<double>()) +
           "), implausible " + std::to_string(s.at("implausible").get<int>()) + ", unstable " +
           std::to_string(s.at("unstable").get<int>()) + ", errors " + std::to_string(s.at("errors").get<int>()) + "; " +
-          Fmt("%.1f", s.at("wall_time_s").get<double>()) + " s on " + std::to_string(s.at("jobs").get<int>()) + " jobs.\n\n";
+          FormatNumber("%.1f", s.at("wall_time_s").get<double>()) + " s on " + std::to_string(s.at("jobs").get<int>()) + " jobs.\n\n";
     if (c.mode == "limits") md += LimitTable(c, s, csv);
     if (c.mode == "grid") md += RegionText(c, csv);
     return md;

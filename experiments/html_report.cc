@@ -11,6 +11,7 @@
 #include "experiments/experiment_report.h"
 #include "experiments/exact_number.h"
 #include "experiments/plot_charts.h"
+#include "experiments/report_text.h"
 #include "experiments/plausible_region.h"
 #include "experiments/plot_results.h"
 #include "experiments/sweep_metadata.h"
@@ -25,18 +26,6 @@ namespace {
 constexpr const char* kFallbackMetric = "id_residual_mean_bw";
 
 std::string Esc(const std::string& s) { return motion::XmlEscape(s); }
-
-std::string Fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-
-std::string Join(const std::vector<std::string>& parts, const std::string& sep) {
-  std::string out;
-  for (const std::string& p : parts) out += (out.empty() ? "" : sep) + p;
-  return out;
-}
 
 // The metric named most often in the rows' reasons (ties: report order), else the fallback.
 std::string MostFailing(const std::vector<const PointResult*>& rows) {
@@ -92,7 +81,7 @@ std::string SweepSection(const HtmlReportInput& in, const physics::ThresholdTabl
     s += ';';
   }
   if (!csv.rows.empty()) {
-    s += " plausible fraction " + Fmt("%.3f", static_cast<double>(verdicts["plausible"]) / csv.rows.size()) + ".";
+    s += " plausible fraction " + FormatNumber("%.3f", static_cast<double>(verdicts["plausible"]) / csv.rows.size()) + ".";
   }
   s += "</p>\n";
   if (csv.dropped_partial_line) s += "<p class=\"note\">The CSV ends in an unfinished line (a sweep stopped mid-write); it was left out.</p>\n";
@@ -134,11 +123,11 @@ std::string FitSection(const HtmlReportInput& in) {
       continue;
     }
     s += "<td>" + std::to_string(f->num_clips) + "</td><td>" + std::to_string(f->num_cycles) + "</td><td>" +
-         Fmt("%.3f", f->period_s) + "</td><td>" + Fmt("%.3f", f->speed_mps) + "</td><td>" +
-         std::to_string(model.components.size()) + "</td><td>" + Fmt("%.3f", f->variance_explained) + "</td><td>" +
-         Fmt("%.3f", f->fit_r2) + "</td><td>" + Fmt("%.2f", f->rms_angle_error_deg) + "</td><td>" +
-         Fmt("%.0f", 1000 * f->rms_position_error_m) + "</td><td>" + Fmt("%.0f", 1000 * f->stance_foot_error_m) +
-         "</td><td>" + Fmt("%.3f", f->data_skate_m_per_m) + "</td><td>" + Fmt("%.3f", f->model_skate_m_per_m) + "</td></tr>\n";
+         FormatNumber("%.3f", f->period_s) + "</td><td>" + FormatNumber("%.3f", f->speed_mps) + "</td><td>" +
+         std::to_string(model.components.size()) + "</td><td>" + FormatNumber("%.3f", f->variance_explained) + "</td><td>" +
+         FormatNumber("%.3f", f->fit_r2) + "</td><td>" + FormatNumber("%.2f", f->rms_angle_error_deg) + "</td><td>" +
+         FormatNumber("%.0f", 1000 * f->rms_position_error_m) + "</td><td>" + FormatNumber("%.0f", 1000 * f->stance_foot_error_m) +
+         "</td><td>" + FormatNumber("%.3f", f->data_skate_m_per_m) + "</td><td>" + FormatNumber("%.3f", f->model_skate_m_per_m) + "</td></tr>\n";
     quality.series[0].values.push_back(f->variance_explained);
     quality.series[1].values.push_back(f->fit_r2);
     skate.series[0].values.push_back(f->data_skate_m_per_m);

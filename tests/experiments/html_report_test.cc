@@ -5,10 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "experiments/weight_sampler.h"
-#include "gaitspace/gait/gait_fit.h"
-#include "gaitspace/motion/procedural_walker.h"
 #include "gaitspace/physics/metrics.h"
-#include "walks.h"
+#include "sweep_fixtures.h"
 
 namespace gaitspace::experiments {
 namespace {
@@ -40,27 +38,9 @@ ResultsCsvContents Csv(const std::vector<std::string>& names) {
   return c;
 }
 
-gait::GaitSet FittedSet() {
-  gait::GaitSet set;
-  for (const char* style : {"normal", "tired"}) {
-    Expected<motion::WalkStyle> ws = motion::WalkStyleByName(style);
-    EXPECT_TRUE(ws.ok());
-    gait::GaitFitOptions o;
-    o.name = style;
-    o.space = set.space;
-    gait::GaitFitSummary summary;
-    Expected<gait::GaitModel> g = gait::FitGait(gaitspace::testing::Walk(*ws, 4, 30), o, &summary);
-    EXPECT_TRUE(g.ok()) << g.error();
-    if (!g.ok()) continue;
-    // The second gait's fit is not recorded: the report says so instead of showing numbers.
-    EXPECT_TRUE(set.Add(std::move(g).value(), set.gaits.empty() ? std::optional(summary) : std::nullopt).ok());
-  }
-  return set;
-}
-
 TEST(HtmlReportTest, SectionsFiguresAndLimits) {
   const ResultsCsvContents csv = Csv({"normal", "tired"});
-  const gait::GaitSet set = FittedSet();
+  const gait::GaitSet set = testing::WalkerSet(1);  // tired's fit not recorded: the page says so
   ASSERT_EQ(set.gaits.size(), 2u);
   HtmlReportInput in;
   in.csv_path = "out.csv";

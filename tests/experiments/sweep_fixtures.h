@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -29,8 +30,9 @@ inline PointResult FakeEvaluate(const WeightPoint& p) {
   return ToPointResult(p, check);
 }
 
-// The walker's normal and tired gaits (4 strides at 30 fps each), one set.
-inline gait::GaitSet WalkerSet() {
+// The walker's normal and tired gaits (4 strides at 30 fps each), one set; the fit summaries
+// of the first `with_fits` gaits are recorded in it, the others left unknown.
+inline gait::GaitSet WalkerSet(int with_fits = 0) {
   gait::GaitSet set;
   for (const char* style : {"normal", "tired"}) {
     Expected<motion::WalkStyle> ws = motion::WalkStyleByName(style);
@@ -38,10 +40,12 @@ inline gait::GaitSet WalkerSet() {
     gait::GaitFitOptions o;
     o.name = style;
     o.space = set.space;
-    Expected<gait::GaitModel> g = gait::FitGait(gaitspace::testing::Walk(*ws, 4, 30), o);
+    gait::GaitFitSummary summary;
+    Expected<gait::GaitModel> g = gait::FitGait(gaitspace::testing::Walk(*ws, 4, 30), o, &summary);
     EXPECT_TRUE(g.ok()) << g.error();
     if (g.ok()) {
-      EXPECT_TRUE(set.Add(std::move(g).value()).ok());
+      const bool record = static_cast<int>(set.gaits.size()) < with_fits;
+      EXPECT_TRUE(set.Add(std::move(g).value(), record ? std::optional(summary) : std::nullopt).ok());
     }
   }
   return set;
