@@ -52,12 +52,13 @@ bin=$1 set_json=$2 out=$3 click=$4
 pid=$!
 wid=$(xdotool search --sync --name "gaitspace view" | head -1)
 if [[ $click == yes ]]; then
-  # The window maps before the first frame (the walk is still being built), and a click before
-  # the panel is drawn is lost: click three times, a second apart (each sets the same value).
-  for _ in 1 2 3; do
+  # The window maps before the first frame (the walk is still being built; slow under ASan), and
+  # a click before the panel is drawn is lost: click every second until the viewer exits (each
+  # click sets the same value).
+  while kill -0 "$pid" 2>/dev/null; do
     sleep 1
-    { xdotool windowfocus --sync "$wid" mousemove --window "$wid" 260 90 &&  # tired row, near its right end
-      sleep 0.3 && xdotool mousedown 1 && sleep 0.3 && xdotool mouseup 1; } 2>/dev/null
+    { timeout 5 xdotool windowfocus --sync "$wid" mousemove --window "$wid" 260 90 &&  # tired row, near its right end
+      sleep 0.3 && timeout 5 xdotool mousedown 1 && sleep 0.3 && timeout 5 xdotool mouseup 1; } >/dev/null 2>&1
   done
 fi
 wait $pid
