@@ -10,7 +10,16 @@ if ! command -v xvfb-run >/dev/null; then
   exit 77
 fi
 source "$(dirname "$0")/../render/checks.sh"
-xvfb() { xvfb-run -a -s '-screen 0 1280x800x24' "$@"; }
+# xvfb COMMAND...: COMMAND under Xvfb with its own exit code and stderr. xvfb-run's own cleanup can
+# fail after a command that exits at once ("problem while cleaning up temporary directory", exit
+# 5), so its exit code and messages are kept apart ($tmp/xvfb.log).
+xvfb() {
+  rm -f "$tmp/xvfb.code" "$tmp/xvfb.err"
+  xvfb-run -a -s '-screen 0 1280x800x24' bash -c '"$@" 2>"$0.err"; echo $? >"$0.code"' "$tmp/xvfb" "$@" 2>"$tmp/xvfb.log"
+  [[ -f $tmp/xvfb.err ]] && cat "$tmp/xvfb.err" >&2
+  [[ -f $tmp/xvfb.code ]] || { echo "xvfb-run did not run the command:" >&2; cat "$tmp/xvfb.log" >&2; return 125; }
+  return "$(cat "$tmp/xvfb.code")"
+}
 
 shot() {  # shot NAME OUT.png ARGS...: a 1280x800 screenshot after 30 frames
   local name=$1 out=$2
