@@ -1,14 +1,14 @@
 // gaitspace report OUT.csv [SET.json] -o report.html: one self-contained HTML page of a sweep
 // (experiments/html_report.h), with thumbnails of selected blends rendered headless
 // (render_job.h) when the set is given. Exit 0 written, 2 bad input.
-#include <unistd.h>
+#include <stdlib.h>  // mkdtemp
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <memory>
-#include <sstream>
+#include <optional>
 
 #include "cli_util.h"
 #include "commands.h"
