@@ -36,6 +36,7 @@ gaitspace_add_test(gait_test
   gait/foot_contact_test.cc
   gait/fourier_fit_test.cc
   gait/gait_blend_test.cc
+  gait/gait_cycles_test.cc
   gait/gait_fit_test.cc
   gait/gait_sampling_test.cc
   gait/gait_set_test.cc

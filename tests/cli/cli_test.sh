@@ -89,10 +89,10 @@ head -c 6000 "$good" >"$tmp/short.bvh"
 sed -i '/^Frames:/,$d' "$tmp/short.bvh"
 printf 'Frames: 0\nFrame Time: 0.0333333\n' >>"$tmp/short.bvh"
 check "fit a clip without frames" 2 "$bin" fit "$tmp/short.bvh" -o "$tmp/none.json"
-one_line_error "no frames message" "short.bvh: stride period: no rotation channel moves"
+one_line_error "no frames message" "short.bvh: clip of 0 frames has no gait to find"
 awk '/^Frames:/ {print "Frames:\t40"; next} {print} /^Frame Time:/ {n = NR} n && NR >= n + 40 {exit}' "$good" >"$tmp/40frames.bvh"
 check "fit a 1.3 s clip" 2 "$bin" fit "$tmp/40frames.bvh" -o "$tmp/none.json"
-one_line_error "short clip message" "40frames.bvh: stride period: clip of 40 frames is too short"
+one_line_error "short clip message" "40frames.bvh: no walking or running found \\(fewer than two steady steps\\): 0-39 "
 # Clips of one style (same name) are fitted together into one gait.
 check "fit two clips of one style" 0 "$bin" fit "$good" "$clips/dataset-2_walk_normal_002.bvh" -o "$tmp/pair.json" --json
 if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); g=d["gaits"]; assert len(g)==1 and g[0]["name"]=="normal" and len(g[0]["files"])==2 and g[0]["fit_r2"]>0.5, d' "$tmp/out"; then

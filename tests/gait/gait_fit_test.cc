@@ -78,7 +78,7 @@ TEST(GaitFitTest, OptionsNameTheBadField) {
   }
   {
     GaitFitOptions o;
-    o.segment.min_cycles = 0;
+    o.cycles.segment.min_cycles = 0;
     EXPECT_NE(error_of(o).find("min_cycles"), std::string::npos);
   }
   GaitFitOptions limits;
@@ -98,20 +98,21 @@ TEST(GaitFitTest, RejectsInvalidOptionsAndClips) {
     EXPECT_NE(m.error().find("pcs"), std::string::npos) << m.error();
   }
   {
-    // One stride: too short for a segment of two.
-    Expected<GaitModel> m = FitGait(Walk(style, 1, 30), {});
+    // Less than a stride: no two steady steps (and no loop).
+    Expected<GaitModel> m = FitGait(testing::Frames(Walk(style, 2, 30), 7, 25), {});
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("stride"), std::string::npos) << m.error();
+    EXPECT_NE(m.error().find("fewer than two steady steps"), std::string::npos) << m.error();
   }
   {
-    // A clip that never moves has no stride period.
+    // A clip that never moves has no gait: it stands.
     motion::Motion frozen = walk;
     for (int f = 1; f < frozen.clip.num_frames; ++f) {
       std::copy(walk.clip.frame(0).begin(), walk.clip.frame(0).end(), frozen.clip.frame(f).begin());
     }
     Expected<GaitModel> m = FitGait(frozen, {});
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("stride period"), std::string::npos) << m.error();
+    EXPECT_NE(m.error().find("no walking"), std::string::npos) << m.error();
+    EXPECT_NE(m.error().find("standing"), std::string::npos) << m.error();
   }
   {
     // A posture space of another skeleton.

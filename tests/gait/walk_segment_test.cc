@@ -25,22 +25,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using testing::Walk;
 using testing::Frames;
+using testing::StandAround;
 
 int BodyRoot(const motion::Motion& m) { return motion::MeasureBody({m.skeleton, m.clip}, m.X_WS()).body_root; }
 
-// The walk with its first frame repeated `before` times in front and its last `after` times
-// at the end: standing still around the walk.
-motion::Motion StandAround(const motion::Motion& walk, int before, int after) {
-  motion::Motion m = walk;
-  const std::span<const double> first = walk.clip.frame(0);
-  const std::span<const double> last = walk.clip.frame(walk.clip.num_frames - 1);
-  m.clip.values.clear();
-  for (int i = 0; i < before; ++i) m.clip.values.insert(m.clip.values.end(), first.begin(), first.end());
-  m.clip.values.insert(m.clip.values.end(), walk.clip.values.begin(), walk.clip.values.end());
-  for (int i = 0; i < after; ++i) m.clip.values.insert(m.clip.values.end(), last.begin(), last.end());
-  m.clip.num_frames = walk.clip.num_frames + before + after;
-  return m;
-}
 
 
 Eigen::Vector3d BodyRootIn(const motion::Motion& m, int body_root, int f, const CanonicalFrame& frame) {

@@ -91,11 +91,9 @@ TEST(ReferenceTest, UnsmoothedClipReferenceInterpolatesTheClip) {
   o.dt_s = 0.0005;
   Expected<Reference> r = ReferenceFromClip(b.humanoid, b.model.get(), walk, o);
   ASSERT_TRUE(r.ok()) << r.error();
-  const motion::BodyMeasures body = motion::MeasureBody({walk.skeleton, walk.clip}, walk.X_WS());
-  Expected<gait::StridePeriod> period = gait::EstimateStridePeriod(walk);
-  ASSERT_TRUE(period.ok());
-  Expected<gait::WalkSegment> seg = gait::FindWalkSegment(walk, body.body_root, period->period_s);
-  ASSERT_TRUE(seg.ok());
+  Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(walk);
+  ASSERT_TRUE(cycles.ok()) << cycles.error();
+  const gait::WalkSegment* seg = &cycles->segment;
   MjDataPtr d(mj_makeData(b.model.get()));
   Eigen::Matrix3Xd p;
   double worst = 0;

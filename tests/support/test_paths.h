@@ -11,6 +11,10 @@ namespace gaitspace::testing {
 std::string SharedClipsDir();
 // Every *.bvh in SharedClipsDir(), sorted; empty if the folder is missing.
 std::vector<std::string> SharedClipPaths();
+// ../shared/data: its three folders (bandai-namco-walk, bandai-namco-walk-dataset-1, cmu-142).
+std::string SharedDataDir();
+// Every *.bvh in `dir`, sorted; empty if the folder is missing.
+std::vector<std::string> BvhFilesIn(const std::string& dir);
 // The repository root.
 std::string SourceDir();
 // A fresh temporary directory for this test process.

@@ -24,4 +24,16 @@ motion::Motion Frames(const motion::Motion& m, int first, int count) {
   return out;
 }
 
+motion::Motion StandAround(const motion::Motion& walk, int before, int after) {
+  motion::Motion m = walk;
+  const std::span<const double> first = walk.clip.frame(0);
+  const std::span<const double> last = walk.clip.frame(walk.clip.num_frames - 1);
+  m.clip.values.clear();
+  for (int i = 0; i < before; ++i) m.clip.values.insert(m.clip.values.end(), first.begin(), first.end());
+  m.clip.values.insert(m.clip.values.end(), walk.clip.values.begin(), walk.clip.values.end());
+  for (int i = 0; i < after; ++i) m.clip.values.insert(m.clip.values.end(), last.begin(), last.end());
+  m.clip.num_frames = walk.clip.num_frames + before + after;
+  return m;
+}
+
 }  // namespace gaitspace::testing

@@ -39,6 +39,8 @@ struct CheckArgs {
   std::string presets, junit;
   std::string assist = "on";
   ConventionFlags conventions;
+  int segment = 0;   // clips: the K-th walking segment (0: the rule's)
+  double speed = 0;  // clips walking in place: their speed (0: the stance feet's)
 };
 
 bool IsJson(const std::string& path) { return std::filesystem::path(path).extension() == ".json"; }
@@ -160,7 +162,9 @@ int RunCheck(const CheckArgs& args) {
     if (!args.conventions.ToOptions(&conv, &why)) return Fail(why);
     Expected<motion::Motion> clip = motion::ReadMotion(args.input, conv);
     if (!clip) return Fail(clip.error());
-    humanoid = physics::BuildClipHumanoid(*clip, options.humanoid);
+    options.reference.cycle.segment_index = args.segment;
+    if (args.speed > 0) options.reference.cycle.speed_mps = args.speed;
+    humanoid = physics::BuildClipHumanoid(*clip, options.humanoid, options.reference.cycle);
     if (!humanoid) return Fail(args.input + ": humanoid: " + humanoid.error());
     model = physics::LoadModel(*humanoid);
     if (!model) return Fail(args.input + ": " + model.error());
@@ -204,6 +208,10 @@ void RegisterCheck(CLI::App& app, Runner* run) {
   sub->add_option("--cycles", a->cycles, "Strides of the reference (a clip gives at most its steady segment)")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
+  sub->add_option("--segment", a->segment, "Clips: judge the K-th walking segment found (`info` lists them; default: the most strides)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--speed", a->speed, "Clips that walk in place: their walking speed, m/s (default: from the stance feet)")
+      ->check(CLI::PositiveNumber);
   sub->add_option("--mass", a->mass, "Total body mass, kg")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
   sub->add_option("--trace", a->trace,

@@ -9,6 +9,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "gaitspace/gait/gait_cycles.h"
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/gait/gait_set.h"
 
@@ -24,6 +25,9 @@ struct FitArgs {
   int pcs = kDefaultPcs;
   int harmonics = kDefaultHarmonics;
   bool json = false;
+  bool strict = false;
+  int segment = 0;
+  double speed = 0;
   ConventionFlags conventions;
 };
 
@@ -57,8 +61,10 @@ int RunFit(const FitArgs& args) {
     if (std::sscanf(args.frames.c_str(), "%d%c%d", &a, &colon, &b) != 3 || colon != ':') {
       return Fail("--frames: '" + args.frames + "' is not A:B");
     }
-    options.segment.frames = std::make_pair(a, b);
+    options.cycles.segment.frames = std::make_pair(a, b);
   }
+  options.cycles.segment_index = args.segment;
+  if (args.speed > 0) options.cycles.speed_mps = args.speed;
   if (!options.IsValid(&error)) return Fail(error);
 
   // Clips that share a name are one style, fitted together (in the order first named).
@@ -77,6 +83,7 @@ int RunFit(const FitArgs& args) {
 
   gait::GaitSet set;
   nlohmann::json report = nlohmann::json::array();
+  std::vector<std::string> dropped;
   for (size_t g = 0; g < groups.size(); ++g) {
     std::vector<motion::Motion> motions;
     std::vector<const motion::Motion*> pointers;
@@ -84,16 +91,24 @@ int RunFit(const FitArgs& args) {
     for (size_t i : groups[g]) {
       Expected<motion::Motion> m = motion::ReadMotion(args.clips[i], conv);
       if (!m) return Fail(m.error());
+      // A clip without a gait to find is named and left out; the others are fitted.
+      if (Expected<gait::GaitCycles> c = gait::FindGaitCycles(*m, options.cycles); !c) {
+        if (args.strict || args.clips.size() == 1) return Fail(args.clips[i] + ": " + c.error());
+        std::fprintf(stderr, "%s: left out: %s\n", args.clips[i].c_str(), c.error().c_str());
+        dropped.push_back(args.clips[i]);
+        continue;
+      }
       motions.push_back(std::move(m).value());
       files.push_back(args.clips[i]);
     }
+    if (motions.empty()) continue;
     for (const motion::Motion& m : motions) pointers.push_back(&m);
     options.name = names[g];
     options.space = set.space;
     gait::GaitFitSummary summary;
     Expected<gait::GaitModel> model = gait::FitGait(pointers, options, &summary);
     // One clip: errors name it; several: the message says which ("clip 2: ...").
-    const std::string where = groups[g].size() == 1 ? args.clips[groups[g][0]] : "gait '" + names[g] + "'";
+    const std::string where = motions.size() == 1 ? files[0].get<std::string>() : "gait '" + names[g] + "'";
     if (!model) return Fail(where + ": " + model.error());
     if (Status st = set.Add(std::move(model).value(), summary); !st) return Fail(where + ": " + st.error());
     report.push_back({{"name", options.name},
@@ -113,11 +128,17 @@ int RunFit(const FitArgs& args) {
                       {"model_skate_m_per_m", summary.model_skate_m_per_m}});
     if (!args.json) {
       std::printf("%-12s %s%s\n", options.name.c_str(), summary.BriefReport().c_str(),
-                  groups[g].size() > 1 ? (", " + std::to_string(groups[g].size()) + " clips").c_str() : "");
+                  motions.size() > 1 ? (", " + std::to_string(motions.size()) + " clips").c_str() : "");
     }
   }
+  if (set.gaits.empty()) return Fail("no clip could be fitted (" + std::to_string(dropped.size()) + " left out)");
   if (Status st = gait::WriteGaitSet(args.out, set); !st) return Fail(st.error());
-  if (args.json) std::cout << nlohmann::json{{"set", args.out}, {"gaits", report}}.dump(2) << "\n";
+  if (args.json) std::cout << nlohmann::json{{"set", args.out}, {"gaits", report}, {"left_out", dropped}}.dump(2) << "\n";
+  if (!dropped.empty()) {
+    std::fprintf(stderr, "%zu of %zu clip(s) left out; the set holds the rest (--strict makes this an error)\n", dropped.size(),
+                 args.clips.size());
+    return 1;  // DESIGN §5: "some failed"
+  }
   return kExitOk;
 }
 
@@ -135,6 +156,11 @@ void RegisterFit(CLI::App& app, Runner* run) {
   sub->add_option("--frames", a->frames, "Fit frames A:B instead of the detected steady segment");
   sub->add_option("--name", a->names, "Gait names, one per clip (default: from the file name); clips with one name are fitted together");
   sub->add_flag("--json", a->json, "Print the fit summaries as JSON");
+  sub->add_option("--segment", a->segment, "Fit the K-th walking segment of each clip (`info` lists them; default: the most strides)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--speed", a->speed, "Clips that walk in place: their walking speed, m/s (default: from the stance feet)")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--strict", a->strict, "Fail (exit 2) if any clip cannot be fitted, instead of leaving it out (exit 1)");
   a->conventions.Add(sub);
   sub->callback([a, run] { *run = [a] { return RunFit(*a); }; });
 }

@@ -8,7 +8,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/gait/stride_period.h"
+#include "gaitspace/gait/gait_cycles.h"
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/euler.h"
 #include "gaitspace/motion/motion.h"
@@ -21,6 +21,8 @@ struct InfoArgs {
   std::string path;
   bool json = false;
   ConventionFlags conventions;
+  int segment = 0;
+  double speed = 0;
 };
 
 // Rotation order of a joint as a string ("ZXY"), or its channel list when not three rotations.
@@ -49,7 +51,10 @@ int RunInfo(const InfoArgs& args) {
     }
   }
   const motion::BodyMeasures body = motion::MeasureBody({m->skeleton, m->clip}, m->X_WS());
-  const Expected<gait::StridePeriod> period = gait::EstimateStridePeriod(*m);
+  gait::GaitCycleOptions cycle_options;
+  cycle_options.segment_index = args.segment;
+  if (args.speed > 0) cycle_options.speed_mps = args.speed;
+  const Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(*m, cycle_options);
 
   nlohmann::json j;
   j["file"] = args.path;
@@ -68,12 +73,40 @@ int RunInfo(const InfoArgs& args) {
   j["standing_height_m"] = body.standing_height;
   j["pelvis"] = body.pelvis >= 0 ? nlohmann::json(sk.joint(body.pelvis).name) : nlohmann::json(nullptr);
   j["pelvis_height_m"] = body.pelvis_height;
-  if (period) {
-    j["stride_period_s"] = period->period_s;
-    j["stride_period_correlation"] = period->correlation;
+  if (cycles) {
+    const gait::WalkSegment& seg = cycles->segment;
+    j["stride_period_s"] = seg.period_s;
+    j["speed_mps"] = seg.speed_mps;
+    j["in_place"] = seg.in_place;
+    j["loop"] = seg.loop;
+    j["root_speed_mps"] = seg.root_speed_mps;
+    j["feet_speed_mps"] = cycles->feet_speed_mps;
+    if (seg.loop) {
+      j["loop_frames"] = cycles->loop_frames;
+      j["seam_mismatch"] = cycles->seam_jump;
+    }
+    j["segment"] = {{"first_frame", seg.first_frame}, {"num_frames", seg.num_frames}, {"num_cycles", seg.num_cycles}};
+    j["rule"] = cycles->rule;
+    j["heel_strikes"] = {{"left", cycles->num_strikes[0]}, {"right", cycles->num_strikes[1]}};
   } else {
     j["stride_period_s"] = nullptr;
-    j["stride_period_note"] = period.error();
+    j["stride_period_note"] = cycles.error();
+  }
+  if (cycles && !cycles->segment.loop) {
+    nlohmann::json segs = nlohmann::json::array();
+    for (size_t i = 0; i < cycles->segments.size(); ++i) {
+      const gait::GaitSegmentInfo& s = cycles->segments[i];
+      segs.push_back({{"first_strike", s.first_strike}, {"last_strike", s.last_strike}, {"steps", s.num_steps},
+                      {"strides", s.num_strides}, {"period_s", s.period_s}, {"speed_mps", s.speed_mps},
+                      {"turn_deg", s.turn_deg}, {"duty_factor", s.duty_factor},
+                      {"chosen", static_cast<int>(i) == cycles->chosen}});
+    }
+    j["segments"] = segs;
+    nlohmann::json left = nlohmann::json::array();
+    for (const gait::LeftOutPart& p : cycles->left_out) {
+      left.push_back({{"first_frame", p.first_frame}, {"last_frame", p.last_frame}, {"why", p.why}});
+    }
+    j["left_out"] = left;
   }
   nlohmann::json names = nlohmann::json::array();
   for (const motion::Joint& jt : sk.joints()) {
@@ -103,10 +136,26 @@ int RunInfo(const InfoArgs& args) {
   } else {
     std::printf("standing height %.3f m (joint spread; no pelvis found)\n", body.standing_height);
   }
-  if (period) {
-    std::printf("stride period   %.3f s (autocorrelation %.2f)\n", period->period_s, period->correlation);
-  } else {
-    std::printf("stride period   unknown: %s\n", period.error().c_str());
+  if (!cycles) {
+    std::printf("stride period   unknown: %s\n", cycles.error().c_str());
+    return kExitOk;
+  }
+  const gait::WalkSegment& seg = cycles->segment;
+  const double fps = m->clip.fps();
+  std::printf("stride period   %.3f s, speed %.3f m/s%s\n", seg.period_s, seg.speed_mps,
+              seg.in_place ? " (in place: inferred from the stance feet)" : "");
+  std::printf("gait            frames %d-%d (%d strides): %s\n", seg.first_frame, seg.first_frame + seg.num_frames - 1,
+              seg.num_cycles, cycles->rule.c_str());
+  if (!seg.loop) {
+    for (size_t i = 0; i < cycles->segments.size(); ++i) {
+      const gait::GaitSegmentInfo& s = cycles->segments[i];
+      std::printf("  segment %zu%s  %.1f-%.1f s, %d steps (%d strides), period %.3f s, %.2f m/s, turn %.0f deg, duty %.2f\n",
+                  i + 1, static_cast<int>(i) == cycles->chosen ? "*" : " ", s.first_strike / fps, s.last_strike / fps,
+                  s.num_steps, s.num_strides, s.period_s, s.speed_mps, s.turn_deg, s.duty_factor);
+    }
+    for (const gait::LeftOutPart& p : cycles->left_out) {
+      std::printf("  left out   %.1f-%.1f s: %s\n", p.first_frame / fps, p.last_frame / fps, p.why.c_str());
+    }
   }
   return kExitOk;
 }
@@ -119,6 +168,9 @@ void RegisterInfo(CLI::App& app, Runner* run) {
   sub->add_option("clip", args->path, "BVH file")->required();
   sub->add_flag("--json", args->json, "Print JSON to stdout");
   args->conventions.Add(sub);
+  sub->add_option("--segment", args->segment, "Describe the K-th walking segment found (default: the rule's)")->check(CLI::PositiveNumber);
+  sub->add_option("--speed", args->speed, "Walking speed of a clip that walks in place, m/s (default: from the stance feet)")
+      ->check(CLI::PositiveNumber);
   sub->callback([args, run] { *run = [args] { return RunInfo(*args); }; });
 }
 

@@ -13,6 +13,8 @@ add_library(gaitspace_gait
   phase_alignment.cc
   posture_series.cc
   posture_space.cc
+  gait_cycles.cc
+  gait_events.cc
   stride_period.cc
   walk_segment.cc
 )

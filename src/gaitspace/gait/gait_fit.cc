@@ -10,7 +10,6 @@
 #include "gaitspace/gait/foot_contact.h"
 #include "gaitspace/gait/pca.h"
 #include "gaitspace/gait/phase_alignment.h"
-#include "gaitspace/gait/stride_period.h"
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/euler.h"
 #include "gaitspace/motion/forward_kinematics.h"
@@ -25,7 +24,7 @@ bool GaitFitOptions::IsValid(std::string* error) const {
   if (num_components < 1 || num_components > 64) return fail("--pcs must be in [1, 64]");
   if (harmonics == 0 && num_components > 4) return fail("the paper form has at most 4 components: give --harmonics");
   if (harmonics < 0 || harmonics > 16) return fail("--harmonics must be in [0, 16]");
-  return segment.IsValid(error);
+  return cycles.IsValid(error);
 }
 
 std::string GaitFitSummary::BriefReport() const {
@@ -52,7 +51,7 @@ double BlockAngle(const PostureBlock& b, const Eigen::VectorXd& p, const Eigen::
 struct ClipData {
   const motion::Motion* motion = nullptr;
   WalkSegment segment;
-  double period_s = 0;    // autocorrelation estimate
+  double period_s = 0;    // from the gait events (exact for a loop)
   std::vector<int> feet;  // the two foot leaves (body_measures.h)
   Eigen::MatrixXd P;      // (num_frames x m) postures of the segment
 };
@@ -62,10 +61,9 @@ Expected<ClipData> PrepareClip(const motion::Motion& motion, const GaitFitOption
   std::string why;
   const motion::BodyMeasures body = motion::MeasureBody({motion.skeleton, motion.clip}, motion.X_WS());
   if (body.body_root < 0) return Error{"no body root found"};
-  Expected<StridePeriod> period = EstimateStridePeriod(motion);
-  if (!period) return Error{"stride period: " + period.error()};
-  Expected<WalkSegment> seg = FindWalkSegment(motion, body.body_root, period->period_s, options.segment);
-  if (!seg) return std::move(seg).take_error();
+  Expected<GaitCycles> cycles = FindGaitCycles(motion, options.cycles);
+  if (!cycles) return std::move(cycles).take_error();
+  const WalkSegment* seg = &cycles->segment;
   if (*space) {
     if (!(*space)->skeleton().SameAs(motion.skeleton, 1e-6, &why)) return Error{"skeleton differs from the set's: " + why};
   } else {
@@ -77,9 +75,9 @@ Expected<ClipData> PrepareClip(const motion::Motion& motion, const GaitFitOption
   ClipData c;
   c.motion = &motion;
   c.segment = *seg;
-  c.period_s = period->period_s;
+  c.period_s = seg->period_s;
   c.feet = body.feet;
-  c.P = (*space)->FromFrames(motion, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps);
+  c.P = (*space)->FromFrames(motion, seg->first_frame, seg->num_frames, seg->frame, seg->root_speed_mps);
   if (!c.P.allFinite()) return Error{"non-finite posture in the clip"};
   return c;
 }
@@ -138,8 +136,10 @@ void AccumulateErrors(const ClipData& c, const PostureSpace& space, const Postur
     }
     space.ToChannels(q, c.segment.speed_mps * t, {}, channels);
     motion::ComputeWorldPositions(motion.skeleton, channels, motion.X_WS(), &p_model);
+    // An in-place clip's data is compared as if it travelled at the gait's speed.
+    const Eigen::Isometry3d travel(Eigen::Translation3d((c.segment.speed_mps - c.segment.root_speed_mps) * t, 0.0, 0.0));
     motion::ComputeWorldPositions(motion.skeleton, motion.clip.frame(c.segment.first_frame + i),
-                                  c.segment.frame.X_CW() * motion.X_WS(), &p_data);
+                                  travel * c.segment.frame.X_CW() * motion.X_WS(), &p_data);
     for (int j = 0; j < motion.skeleton.num_joints(); ++j) {
       if (!in_body[static_cast<size_t>(j)]) continue;
       e->pos_sq += (p_model.col(j) - p_data.col(j)).squaredNorm();
@@ -184,6 +184,37 @@ std::vector<std::vector<int>> HarmonicSets(const GaitFitOptions& options) {
                                 : AllHarmonics(options.num_components, options.harmonics);
 }
 
+// With every frame's phase u known, the sines of each component are a linear least-squares fit:
+//    a sin(2 pi h u + f) = (a cos f) sin(2 pi h u) + (a sin f) cos(2 pi h u).
+// C: (n x K) coefficients; phase: (n); appends K components to `model`, sums SSE and SST.
+Status FitSinesAtPhase(const Eigen::MatrixXd& C, const std::vector<double>& phase, const Eigen::MatrixXd& basis,
+                       const std::vector<std::vector<int>>& sets, GaitModel* model, double* sse, double* sst) {
+  const long n = C.rows();
+  for (long k = 0; k < C.cols(); ++k) {
+    const std::vector<int>& hs = sets[static_cast<size_t>(k)];
+    Eigen::MatrixXd A(n, 2 * static_cast<long>(hs.size()));
+    for (long r = 0; r < n; ++r) {
+      for (size_t h = 0; h < hs.size(); ++h) {
+        const double x = 2.0 * std::numbers::pi * hs[h] * phase[static_cast<size_t>(r)];
+        A(r, 2 * static_cast<long>(h)) = std::sin(x);
+        A(r, 2 * static_cast<long>(h) + 1) = std::cos(x);
+      }
+    }
+    const Eigen::VectorXd ab = A.colPivHouseholderQr().solve(C.col(k));
+    if (!ab.allFinite()) return Error{"sine fit of component " + std::to_string(k + 1) + " is not finite"};
+    *sse += (A * ab - C.col(k)).squaredNorm();
+    *sst += C.col(k).squaredNorm();
+    GaitComponent comp{basis.col(k), hs, {}, {}};
+    for (size_t h = 0; h < hs.size(); ++h) {
+      const double alpha = ab[2 * static_cast<long>(h)], beta = ab[2 * static_cast<long>(h) + 1];
+      comp.amplitude.push_back(std::hypot(alpha, beta));
+      comp.phase.push_back(std::atan2(beta, alpha));
+    }
+    model->components.push_back(std::move(comp));
+  }
+  return {};
+}
+
 }  // namespace
 
 Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& options, GaitFitSummary* summary) {
@@ -197,22 +228,38 @@ Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& 
   if (!pca) return std::move(pca).take_error();
   const Eigen::MatrixXd C = (clip->P.rowwise() - pca->mean.transpose()) * pca->basis;  // (n x K)
 
-  FourierFitOptions fo;
-  fo.harmonics = HarmonicSets(options);
-  fo.initial_period_s = std::clamp(clip->period_s, fo.min_period_s, fo.max_period_s);
-  FourierFitSummary fs;
-  Expected<FourierFit> fit = FitFourier(C, motion.clip.frame_time, fo, &fs);
-  if (!fit) return Error{"Fourier fit: " + fit.error()};
-
   GaitModel model;
   model.name = options.name;
   model.space = space;
-  model.frequency_hz = fit->omega / (2.0 * std::numbers::pi);
   model.speed_mps = seg.speed_mps;
   model.mean = pca->mean;
-  for (int k = 0; k < options.num_components; ++k) {
-    const FourierComponent& fc = fit->components[static_cast<size_t>(k)];
-    model.components.push_back({pca->basis.col(k), fc.harmonics, fc.amplitude, fc.phase});
+  FourierFitSummary fs;
+  if (seg.loop) {
+    // A seamless loop's period is its length: the sines at that frequency are a linear fit.
+    model.frequency_hz = 1.0 / seg.period_s;
+    std::vector<double> phase(static_cast<size_t>(C.rows()));
+    for (long r = 0; r < C.rows(); ++r) phase[static_cast<size_t>(r)] = r * motion.clip.frame_time * model.frequency_hz;
+    double sse = 0, sst = 0;
+    if (Status st = FitSinesAtPhase(C, phase, pca->basis, HarmonicSets(options), &model, &sse, &sst); !st) {
+      return Error{st.error()};
+    }
+    fs.r2 = sst > 0 ? 1.0 - sse / sst : 1.0;
+    fs.converged = true;  // a linear fit has no iterations to fail
+  } else {
+    FourierFitOptions fo;
+    fo.harmonics = HarmonicSets(options);
+    // The strikes give the period to within a few frames; searching far from it lets an
+    // irregular take's best "period" be several strides (a CMU take fitted at 3 strides).
+    fo.min_period_s = std::max(0.2, 0.8 * clip->period_s);
+    fo.max_period_s = std::max(fo.min_period_s * 1.01, 1.25 * clip->period_s);
+    fo.initial_period_s = clip->period_s;
+    Expected<FourierFit> fit = FitFourier(C, motion.clip.frame_time, fo, &fs);
+    if (!fit) return Error{"Fourier fit: " + fit.error()};
+    model.frequency_hz = fit->omega / (2.0 * std::numbers::pi);
+    for (int k = 0; k < options.num_components; ++k) {
+      const FourierComponent& fc = fit->components[static_cast<size_t>(k)];
+      model.components.push_back({pca->basis.col(k), fc.harmonics, fc.amplitude, fc.phase});
+    }
   }
   Expected<HeelStrikes> strikes = AlignToLeftHeelStrike(&model);
   if (!strikes) return std::move(strikes).take_error();
@@ -293,30 +340,8 @@ Expected<GaitModel> FitGait(std::span<const motion::Motion* const> clips, const 
   model.frequency_hz = f_sum / static_cast<double>(n);
   model.speed_mps = v_sum / static_cast<double>(n);
   model.mean = pca->mean;
-  const std::vector<std::vector<int>> sets = HarmonicSets(options);
   double sse = 0, sst = 0;
-  for (int k = 0; k < options.num_components; ++k) {
-    const std::vector<int>& hs = sets[static_cast<size_t>(k)];
-    Eigen::MatrixXd A(n, 2 * static_cast<long>(hs.size()));
-    for (long r = 0; r < n; ++r) {
-      for (size_t h = 0; h < hs.size(); ++h) {
-        const double x = 2.0 * std::numbers::pi * hs[h] * phase[static_cast<size_t>(r)];
-        A(r, 2 * static_cast<long>(h)) = std::sin(x);
-        A(r, 2 * static_cast<long>(h) + 1) = std::cos(x);
-      }
-    }
-    const Eigen::VectorXd ab = A.colPivHouseholderQr().solve(C.col(k));
-    if (!ab.allFinite()) return Error{"sine fit of component " + std::to_string(k + 1) + " is not finite"};
-    sse += (A * ab - C.col(k)).squaredNorm();
-    sst += C.col(k).squaredNorm();
-    GaitComponent comp{pca->basis.col(k), hs, {}, {}};
-    for (size_t h = 0; h < hs.size(); ++h) {
-      const double alpha = ab[2 * static_cast<long>(h)], beta = ab[2 * static_cast<long>(h) + 1];
-      comp.amplitude.push_back(std::hypot(alpha, beta));
-      comp.phase.push_back(std::atan2(beta, alpha));
-    }
-    model.components.push_back(std::move(comp));
-  }
+  if (Status st = FitSinesAtPhase(C, phase, pca->basis, HarmonicSets(options), &model, &sse, &sst); !st) return Error{st.error()};
   // 4. Re-align: the pooled fit's heel strike is near phase 0 but not exactly on it.
   Expected<HeelStrikes> strikes = AlignToLeftHeelStrike(&model);
   if (!strikes) return std::move(strikes).take_error();

@@ -1,5 +1,5 @@
-// Fitting a gait model to a clip (DESIGN §3): stride period -> steady straight segment of whole
-// strides -> canonical frame and speed -> posture matrix -> PCA (K components) -> Fourier fit
+// Fitting a gait model to a clip (DESIGN §3): gait cycles (gait_cycles.h: a seamless loop, or the
+// best segment of steady strides, in place or travelling) -> canonical frame and speed -> posture matrix -> PCA (K components) -> Fourier fit
 // with a shared frequency (Ceres, multi-start) -> phase alignment to the left heel strike.
 #pragma once
 
@@ -11,7 +11,7 @@
 #include "gaitspace/expected.h"
 #include "gaitspace/gait/fourier_fit.h"
 #include "gaitspace/gait/gait_model.h"
-#include "gaitspace/gait/walk_segment.h"
+#include "gaitspace/gait/gait_cycles.h"
 #include "gaitspace/motion/motion.h"
 
 namespace gaitspace::gait {
@@ -22,7 +22,7 @@ struct GaitFitOptions {
   // 0: the paper's form, harmonics {1}, {1}, {2}, {2} (K <= 4); H >= 1: harmonics 1..H for
   // every component (the generalisation beyond the paper).
   int harmonics = 0;
-  WalkSegmentOptions segment;
+  GaitCycleOptions cycles;  // how the gait is found in each clip (gait_cycles.h)
   // A posture space to fit in (the first gait's, when fitting a set), else one is built from
   // this clip. Its skeleton must equal the clip's.
   std::shared_ptr<const PostureSpace> space;

@@ -128,9 +128,10 @@ Expected<WalkSegment> FindWalkSegment(const motion::Motion& motion, int body_roo
   const Eigen::Vector2d end = (1.0 - a) * p[static_cast<size_t>(e0)] + a * p[static_cast<size_t>(e1)];
   const Eigen::Vector2d d = end - start;
   const double duration = (end_frame - s.first_frame) * dt;
-  s.frame.yaw = std::atan2(d.y(), d.x());
-  s.speed_mps = d.norm() / duration;
+  s.frame.yaw = options.heading_yaw ? *options.heading_yaw : std::atan2(d.y(), d.x());
   const Eigen::Vector2d heading(std::cos(s.frame.yaw), std::sin(s.frame.yaw));
+  s.speed_mps = options.heading_yaw ? d.dot(heading) / duration : d.norm() / duration;
+  s.root_speed_mps = s.speed_mps;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (int i = 0; i < s.num_frames; ++i) {
     centre += p[static_cast<size_t>(s.first_frame + i)] - s.speed_mps * i * dt * heading;

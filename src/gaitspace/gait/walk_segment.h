@@ -26,6 +26,9 @@ struct WalkSegmentOptions {
   int min_cycles = 2;                   // fewer whole strides is an error
   // Frames [first, last) given by the user instead of the search; still trimmed to whole strides.
   std::optional<std::pair<int, int>> frames;
+  // A heading (world yaw, rad) to use instead of the direction of the displacement: a clip
+  // walking in place has no displacement to take it from (gait_cycles.h gives the body's).
+  std::optional<double> heading_yaw;
   bool IsValid(std::string* error) const;
 };
 
@@ -34,8 +37,15 @@ struct WalkSegment {
   int num_frames = 0;   // covers num_cycles strides: num_frames ~ num_cycles * period / dt
   int num_cycles = 0;
   double period_s = 0.0;
-  double speed_mps = 0.0;  // displacement over exactly num_cycles strides / their duration
-  // Heading +X along that displacement; origin such that the body root's x - v t (t from
+  double speed_mps = 0.0;  // the gait's walking speed: displacement over exactly num_cycles
+                           // strides / their duration, or the stance feet's (in place)
+  // The body root's own speed along the heading: postures are read with x - root_speed t
+  // (PostureSpace::FromFrames) and played back with x + speed t. Equal to speed_mps unless the
+  // clip walks in place (root travel removed), where it is ~0.
+  double root_speed_mps = 0.0;
+  bool in_place = false;  // the root does not travel; speed_mps comes from the feet
+  bool loop = false;      // the clip is a seamless loop of num_cycles strides (frames wrap)
+  // Heading +X along that displacement (or heading_yaw); origin such that the body root's x - v t (t from
   // first_frame) and y have zero mean over the segment.
   CanonicalFrame frame;
 };

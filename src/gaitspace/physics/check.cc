@@ -2,8 +2,7 @@
 
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
-#include "gaitspace/gait/stride_period.h"
-#include "gaitspace/gait/walk_segment.h"
+#include "gaitspace/gait/gait_cycles.h"
 #include "gaitspace/motion/body_measures.h"
 
 namespace gaitspace::physics {
@@ -74,13 +73,13 @@ Expected<Humanoid> BuildSetHumanoid(const gait::GaitSet& set, const HumanoidOpti
   return BuildHumanoid(*samples, References(*set.space), options);
 }
 
-Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidOptions& options) {
+Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidOptions& options,
+                                     const gait::GaitCycleOptions& cycle) {
   const motion::BodyMeasures body = motion::MeasureBody({clip.skeleton, clip.clip}, clip.X_WS());
   if (body.body_root < 0) return Error{"no body root found"};
-  Expected<gait::StridePeriod> period = gait::EstimateStridePeriod(clip);
-  if (!period) return Error{"stride period: " + period.error()};
-  Expected<gait::WalkSegment> seg = gait::FindWalkSegment(clip, body.body_root, period->period_s);
-  if (!seg) return std::move(seg).take_error();
+  Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(clip, cycle);
+  if (!cycles) return std::move(cycles).take_error();
+  const gait::WalkSegment* seg = &cycles->segment;
   Expected<gait::PostureSpace> space =
       gait::PostureSpace::Create(clip, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
   if (!space) return std::move(space).take_error();

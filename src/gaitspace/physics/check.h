@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "gaitspace/expected.h"
+#include "gaitspace/gait/gait_cycles.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/gait/posture_series.h"
 #include "gaitspace/motion/motion.h"
@@ -59,7 +60,8 @@ void Rejudge(const ThresholdTable& thresholds, CheckResult* result);
 // The humanoid for every blend of a set (see above).
 Expected<Humanoid> BuildSetHumanoid(const gait::GaitSet& set, const HumanoidOptions& options);
 // The humanoid for a raw clip.
-Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidOptions& options);
+Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidOptions& options,
+                                     const gait::GaitCycleOptions& cycle = {});
 
 // Judges a blend (any series on the set's posture space) on a humanoid from BuildSetHumanoid.
 Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,

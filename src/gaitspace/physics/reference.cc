@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numbers>
 #include <vector>
 
-#include "gaitspace/gait/stride_period.h"
 #include "gaitspace/motion/body_measures.h"
 
 namespace gaitspace::physics {
@@ -18,7 +18,7 @@ bool ReferenceOptions::IsValid(std::string* error) const {
   if (!(dt_s > 0 && dt_s <= 0.1)) return fail("reference dt_s must be in (0, 0.1]");
   if (cycles < 1 || cycles > 100000) return fail("--cycles must be in [1, 100000]");
   if (!(smoothing_s >= 0 && smoothing_s <= 0.5)) return fail("reference smoothing_s must be in [0, 0.5]");
-  return segment.IsValid(error);
+  return cycle.IsValid(error);
 }
 
 int Reference::NonFiniteFrames() const {
@@ -111,6 +111,35 @@ Eigen::MatrixXd Smooth(const Eigen::MatrixXd& Y, double sigma) {
   return out;
 }
 
+// A seamless loop of `length` frames (sub-frame; its rows are frames 0..L-1) played for
+// `strides_worth` of its length in strides and more: rows at the clip's frame interval, linearly
+// interpolated, across the seam from the last row to the first. Channel angles that come back a
+// whole turn apart are carried on by that turn each play.
+Eigen::MatrixXd PlayLoop(const Eigen::MatrixXd& Y, const gait::PostureSpace& space, double length, int plays) {
+  const long L = Y.rows();
+  const long n = static_cast<long>(std::ceil(plays * length)) + 2;
+  Eigen::VectorXd turn = Eigen::VectorXd::Zero(Y.cols());  // per play
+  const double gap = std::max(length - static_cast<double>(L - 1), 1e-9);
+  for (const gait::PostureBlock& b : space.blocks()) {
+    if (b.kind != gait::PostureBlock::Kind::kChannelAngle) continue;
+    const double next = Y(L - 1, b.column) + (L > 1 ? (Y(L - 1, b.column) - Y(L - 2, b.column)) * gap : 0.0);
+    turn[b.column] = 2.0 * std::numbers::pi * std::round((next - Y(0, b.column)) / (2.0 * std::numbers::pi));
+  }
+  Eigen::MatrixXd out(n, Y.cols());
+  for (long r = 0; r < n; ++r) {
+    const double play = std::floor(r / length);
+    const double s = r - play * length;  // in [0, length)
+    const long i = std::min(static_cast<long>(s), L - 1);
+    const double u = s - static_cast<double>(i);
+    const Eigen::RowVectorXd a = Y.row(i) + play * turn.transpose();
+    const Eigen::RowVectorXd b = i + 1 < L ? Eigen::RowVectorXd(Y.row(i + 1) + play * turn.transpose())
+                                           : Eigen::RowVectorXd(Y.row(0) + (play + 1) * turn.transpose());
+    const double w = i + 1 < L ? u : u / gap;
+    out.row(r) = (1.0 - w) * a + w * b;
+  }
+  return out;
+}
+
 }  // namespace
 
 Expected<Reference> ReferenceFromGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,
@@ -142,16 +171,18 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
   if (!clip.skeleton.SameAs(humanoid.skeleton, 1e-9, &why)) return Error{"the clip's skeleton is not the humanoid's: " + why};
   const motion::BodyMeasures body = motion::MeasureBody({clip.skeleton, clip.clip}, clip.X_WS());
   if (body.body_root < 0) return Error{"no body root found"};
-  Expected<gait::StridePeriod> period = gait::EstimateStridePeriod(clip);
-  if (!period) return Error{"stride period: " + period.error()};
-  Expected<gait::WalkSegment> seg = gait::FindWalkSegment(clip, body.body_root, period->period_s, options.segment);
-  if (!seg) return std::move(seg).take_error();
+  Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(clip, options.cycle);
+  if (!cycles) return std::move(cycles).take_error();
+  const gait::WalkSegment* seg = &cycles->segment;
   Expected<gait::PostureSpace> space =
       gait::PostureSpace::Create(clip, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
   if (!space) return std::move(space).take_error();
   const double dt = clip.clip.frame_time;
-  const Eigen::MatrixXd P = Smooth(space->FromFrames(clip, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps),
-                                   options.smoothing_s / dt);  // (n x m)
+  // Postures are read with the root's own travel and played back at the gait's speed (they
+  // differ for a clip that walks in place).
+  Eigen::MatrixXd raw = space->FromFrames(clip, seg->first_frame, seg->num_frames, seg->frame, seg->root_speed_mps);
+  if (seg->loop) raw = PlayLoop(raw, *space, cycles->loop_frames, options.cycles + seg->num_cycles);
+  const Eigen::MatrixXd P = Smooth(raw, options.smoothing_s / dt);  // (n x m)
   if (!P.allFinite()) return Error{"non-finite posture in the clip"};
   const Eigen::MatrixXd M = SplineSecondDerivatives(P, dt);
   const long n = P.rows();
@@ -165,7 +196,8 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
                   .transpose();
     space->ToChannels(posture, seg->speed_mps * t, {}, channels);
   };
-  // Central differences look h beyond each end: keep clear of the clamped ends.
+  // Central differences look h beyond each end: keep clear of the clamped ends. A loop is
+  // played one stride beyond the strides judged, so the end is no nearer than the clip's.
   const double t_end = std::min((n - 1) * dt, options.cycles * seg->period_s);
   Expected<Reference> r = Sample(humanoid, m, clip.X_WS(), pose, kDiffStep, t_end - kDiffStep, options);
   if (!r) return r;

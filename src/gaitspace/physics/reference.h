@@ -26,7 +26,7 @@
 #include "gaitspace/expected.h"
 #include "gaitspace/gait/posture_series.h"
 #include "gaitspace/gait/posture_space.h"
-#include "gaitspace/gait/walk_segment.h"
+#include "gaitspace/gait/gait_cycles.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/physics/humanoid.h"
 
@@ -36,7 +36,7 @@ struct ReferenceOptions {
   double dt_s = 0.001;        // sample interval (the simulation timestep), in (0, 0.1]
   int cycles = 10;            // strides of a gait model; a clip gives at most this many, >= 1
   double smoothing_s = 0.02;  // clips: Gaussian sigma, in [0, 0.5]; 0 interpolates the raw data
-  gait::WalkSegmentOptions segment;  // clips: how the steady segment is found
+  gait::GaitCycleOptions cycle;  // clips: how the gait is found (gait_cycles.h)
   bool IsValid(std::string* error) const;
 };
 

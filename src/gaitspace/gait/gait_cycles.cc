@@ -1,0 +1,486 @@
+#include "gaitspace/gait/gait_cycles.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numbers>
+#include <utility>
+
+#include "gaitspace/gait/stride_period.h"
+#include "gaitspace/motion/euler.h"
+#include "gaitspace/motion/forward_kinematics.h"
+
+namespace gaitspace::gait {
+
+bool GaitCycleOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!segment.IsValid(error) || !events.IsValid(error)) return false;
+  if (segment_index < 0) return fail("--segment must be at least 1");
+  if (speed_mps && !(*speed_mps > 0.0 && *speed_mps < 20.0)) return fail("--speed must be in (0, 20) m/s");
+  if (!(min_step_s > 0.0 && max_step_s > min_step_s)) return fail("step duration range must satisfy 0 < min < max");
+  if (!(stride_tolerance > 0.0 && stride_tolerance < 1.0)) return fail("stride_tolerance must be in (0, 1)");
+  if (!(max_step_turn_deg > 0.0 && max_step_turn_deg <= 180.0)) return fail("max_step_turn_deg must be in (0, 180]");
+  if (!(in_place_ratio > 0.0 && in_place_ratio < 1.0)) return fail("in_place_ratio must be in (0, 1)");
+  if (!(seam_tolerance > 0.0)) return fail("seam_tolerance must be positive");
+  return true;
+}
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+std::string Fmt(const char* format, double a, double b = 0, double c = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, format, a, b, c);
+  return buf;
+}
+
+// The body root's position channel columns (source axes X, Y, Z; -1 where absent).
+std::array<int, 3> PositionColumns(const motion::Motion& m, int body_root) {
+  std::array<int, 3> cols = {-1, -1, -1};
+  const motion::Joint& j = m.skeleton.joint(body_root);
+  for (size_t k = 0; k < j.channels.size(); ++k) {
+    if (!motion::IsRotation(j.channels[k])) {
+      cols[static_cast<size_t>(motion::ChannelAxis(j.channels[k]))] = j.first_channel + static_cast<int>(k);
+    }
+  }
+  return cols;
+}
+
+// Seamless loops: the loop's length in frames (sub-frame: where between the last two frames,
+// or one frame beyond, the first frame would come back), 0 when the clip is no loop; `jump` is
+// the seam's pose mismatch there over the median frame-to-frame change. Poses are the rotation
+// channels (wrapped differences), so root travel does not count.
+double LoopLength(const motion::Motion& m, double tolerance, double* jump) {
+  const int n = m.clip.num_frames;
+  *jump = 0;
+  if (n < 8) return 0;
+  std::vector<int> rot;
+  for (const motion::Joint& j : m.skeleton.joints()) {
+    for (size_t k = 0; k < j.channels.size(); ++k) {
+      if (motion::IsRotation(j.channels[k])) rot.push_back(j.first_channel + static_cast<int>(k));
+    }
+  }
+  if (rot.empty()) return 0;
+  auto d = [&](int a, int b, int col) { return motion::WrapNear(m.clip.at(a, col) - m.clip.at(b, col), 0.0); };
+  std::vector<double> steps;
+  for (int f = 0; f + 1 < n; ++f) {
+    double s = 0;
+    for (int col : rot) s += d(f + 1, f, col) * d(f + 1, f, col);
+    steps.push_back(std::sqrt(s / static_cast<double>(rot.size())));
+  }
+  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+  const double typical = steps[steps.size() / 2];
+  if (!(typical > 1e-6)) return 0;  // a still clip is no loop
+  // Frame 0 ~ frame n-2 + u (frame n-1 - frame n-2): least squares in u.
+  double ab = 0, bb = 0;
+  for (int col : rot) {
+    ab += d(0, n - 2, col) * d(n - 1, n - 2, col);
+    bb += d(n - 1, n - 2, col) * d(n - 1, n - 2, col);
+  }
+  if (!(bb > 0)) return 0;
+  const double u = ab / bb;
+  if (u < 0.5 || u > 2.5) return 0;
+  double r = 0;
+  for (int col : rot) {
+    const double e = d(0, n - 2, col) - u * d(n - 1, n - 2, col);
+    r += e * e;
+  }
+  r = std::sqrt(r / static_cast<double>(rot.size()));
+  if (r > tolerance * typical) return 0;
+  *jump = r / typical;
+  return n - 2 + u;
+}
+
+// `copies` plays of the loop's first `loop` frames, the root carried on by the travel over one
+// loop of `length` frames (sub-frame, read off the last two frames) each time, plus one closing
+// frame (the first frame of the next play).
+motion::Motion TileLoop(const motion::Motion& m, int body_root, int loop, double length, int copies) {
+  const std::array<int, 3> cols = PositionColumns(m, body_root);
+  const int n = m.clip.num_frames;
+  const int c = m.clip.num_channels;
+  std::array<double, 3> travel = {0, 0, 0};
+  for (int a = 0; a < 3; ++a) {
+    const int col = cols[static_cast<size_t>(a)];
+    if (col < 0) continue;
+    const double end = m.clip.at(n - 2, col) + (length - (n - 2)) * (m.clip.at(n - 1, col) - m.clip.at(n - 2, col));
+    travel[static_cast<size_t>(a)] = end - m.clip.at(0, col);
+  }
+  motion::Motion out = m;
+  out.clip.num_frames = copies * loop + 1;
+  out.clip.values.resize(static_cast<size_t>(out.clip.num_frames) * static_cast<size_t>(c));
+  for (int f = 0; f < out.clip.num_frames; ++f) {
+    const int copy = f / loop, src = f % loop;
+    for (int k = 0; k < c; ++k) out.clip.values[static_cast<size_t>(f * c + k)] = m.clip.at(src, k);
+    for (int a = 0; a < 3; ++a) {
+      const int col = cols[static_cast<size_t>(a)];
+      if (col >= 0) out.clip.values[static_cast<size_t>(f * c + col)] += copy * travel[static_cast<size_t>(a)];
+    }
+  }
+  return out;
+}
+
+struct Strike {
+  double frame;
+  int side;
+};
+
+struct Step {
+  double from, to;  // strike frames
+  int to_index;     // index of the ending strike in the merged list
+  double turn;      // heading change, rad
+  double speed;     // pelvis speed, m/s
+};
+
+double HeadingAt(const GaitEvents& e, double frame) {
+  const int n = e.num_frames;
+  const int i = std::clamp(static_cast<int>(std::floor(frame)), 0, n - 1);
+  const int j = std::min(i + 1, n - 1);
+  const double u = std::clamp(frame - i, 0.0, 1.0);
+  return (1 - u) * e.heading[static_cast<size_t>(i)] + u * e.heading[static_cast<size_t>(j)];
+}
+Eigen::Vector2d PelvisAt(const GaitEvents& e, double frame) {
+  const int n = e.num_frames;
+  const int i = std::clamp(static_cast<int>(std::floor(frame)), 0, n - 1);
+  const int j = std::min(i + 1, n - 1);
+  const double u = std::clamp(frame - i, 0.0, 1.0);
+  return (1 - u) * e.p_WP[static_cast<size_t>(i)] + u * e.p_WP[static_cast<size_t>(j)];
+}
+
+// A run of consistent steps: strikes [first, last] of the merged list.
+struct Run {
+  int first = 0, last = 0;
+};
+
+// Why frames [a, b] between segments are not walking.
+std::string WhyLeftOut(const GaitEvents& e, const std::vector<Strike>& strikes, double a, double b) {
+  int inside = 0;
+  for (const Strike& s : strikes) inside += s.frame > a + 0.5 && s.frame < b - 0.5;
+  double lo = INFINITY, hi = -INFINITY;
+  for (int f = std::max(0, static_cast<int>(a)); f <= std::min(e.num_frames - 1, static_cast<int>(b)); ++f) {
+    lo = std::min(lo, e.heading[static_cast<size_t>(f)]);
+    hi = std::max(hi, e.heading[static_cast<size_t>(f)]);
+  }
+  const double turn = (hi - lo) * kRadToDeg;
+  const double seconds = (b - a) * e.frame_time;
+  if (turn > 135.0) return Fmt("turn-around (heading swings %.0f deg in %.1f s)", turn, seconds);
+  if (turn > 45.0) return Fmt("turning (heading swings %.0f deg in %.1f s)", turn, seconds);
+  if (inside == 0) return Fmt("standing (no step in %.1f s)", seconds);
+  const double speed = (PelvisAt(e, b) - PelvisAt(e, a)).norm() / std::max(seconds, 1e-9);
+  if (speed < 0.05 * e.stature_m) return Fmt("standing or stepping on the spot (%.0f strike(s) in %.1f s)", inside, seconds);
+  return Fmt("irregular steps (a stop, a start or a change of pace: %.0f strike(s) in %.1f s)", inside, seconds);
+}
+
+}  // namespace
+
+Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycleOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+  const int n = motion.clip.num_frames;
+  const double dt = motion.clip.frame_time;
+  GaitCycles out;
+
+  // 1. A seamless loop is judged on three plays of itself.
+  double jump = 0;
+  const double loop_length = options.segment.frames ? 0.0 : LoopLength(motion, options.seam_tolerance, &jump);
+  const int loop = static_cast<int>(std::lround(loop_length));  // whole frames of one play
+  Expected<GaitEvents> probe = DetectGaitEvents(motion, options.events);
+  if (!probe) return std::move(probe).take_error();
+  const int body_root = probe->body_root;
+  motion::Motion tiled;
+  const motion::Motion* scan = &motion;
+  if (loop > 0) {
+    if (PositionColumns(motion, body_root)[0] < 0) return Error{"the body root has no position channels"};
+    tiled = TileLoop(motion, body_root, loop, loop_length, 3);
+    scan = &tiled;
+  }
+  Expected<GaitEvents> events = loop > 0 ? DetectGaitEvents(*scan, options.events) : std::move(probe);
+  if (!events) return std::move(events).take_error();
+  const GaitEvents& e = *events;
+  const int ns = e.num_frames;
+
+  // 2. Steps and segments.
+  std::vector<Strike> strikes;
+  for (int side = 0; side < 2; ++side) {
+    for (double f : e.feet[static_cast<size_t>(side)].strikes) strikes.push_back({f, side});
+    out.num_strikes[side] = static_cast<int>(e.feet[static_cast<size_t>(side)].strikes.size());
+  }
+  std::sort(strikes.begin(), strikes.end(), [](const Strike& a, const Strike& b) { return a.frame < b.frame; });
+  const double slow = 0.05 * e.stature_m;  // m/s: speeds below this are "not moving"
+  std::vector<Run> runs;
+  {
+    Run run{0, 0};
+    auto close = [&](int last) {
+      run.last = last;
+      if (run.last > run.first) runs.push_back(run);
+    };
+    // Stride (two steps) ending at strike k: duration (s) and pelvis speed.
+    auto stride = [&](size_t k) {
+      const double d = (strikes[k].frame - strikes[k - 2].frame) * dt;
+      return std::pair{d, (PelvisAt(e, strikes[k].frame) - PelvisAt(e, strikes[k - 2].frame)).norm() / d};
+    };
+    for (size_t i = 0; i + 1 < strikes.size(); ++i) {
+      const Strike &a = strikes[i], &b = strikes[i + 1];
+      const double duration = (b.frame - a.frame) * dt;
+      const double turn = std::abs(HeadingAt(e, b.frame) - HeadingAt(e, a.frame)) * kRadToDeg;
+      const bool valid = a.side != b.side && duration >= options.min_step_s && duration <= options.max_step_s &&
+                         turn <= options.max_step_turn_deg;
+      if (!valid) {
+        close(static_cast<int>(i));
+        run.first = static_cast<int>(i + 1);
+        continue;
+      }
+      // Strides, not steps, are compared: a limp's two steps differ, its strides do not.
+      if (static_cast<int>(i) >= run.first + 2) {
+        const auto [d1, v1] = stride(i + 1);
+        const auto [d0, v0] = stride(i);
+        const bool consistent = std::abs(d1 - d0) <= options.stride_tolerance * d0 &&
+                                std::abs(v1 - v0) <= options.segment.speed_tolerance * std::max(v0, slow);
+        if (!consistent) {
+          close(static_cast<int>(i));
+          run.first = static_cast<int>(i) - 1;
+        }
+      }
+    }
+    if (!strikes.empty()) close(static_cast<int>(strikes.size()) - 1);
+  }
+  // A segment is fitted in one canonical frame: runs that turn further than the heading
+  // tolerance are cut into their straight parts (consecutive parts share a strike).
+  // The hips yaw within each stride: the range is of the heading averaged over a stride (the
+  // median of two steps) about each frame.
+  std::vector<double> stride_heading = e.heading;
+  {
+    std::vector<double> steps;
+    for (size_t i = 0; i + 1 < strikes.size(); ++i) {
+      if (strikes[i].side != strikes[i + 1].side) steps.push_back(strikes[i + 1].frame - strikes[i].frame);
+    }
+    if (!steps.empty()) {
+      std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+      const int half = std::max(1, static_cast<int>(std::lround(steps[steps.size() / 2])));  // half a stride
+      std::vector<double> sum(static_cast<size_t>(ns) + 1, 0.0);
+      for (int f = 0; f < ns; ++f) sum[static_cast<size_t>(f) + 1] = sum[static_cast<size_t>(f)] + e.heading[static_cast<size_t>(f)];
+      for (int f = 0; f < ns; ++f) {
+        const int a = std::max(0, f - half), b = std::min(ns, f + half + 1);
+        stride_heading[static_cast<size_t>(f)] = (sum[static_cast<size_t>(b)] - sum[static_cast<size_t>(a)]) / (b - a);
+      }
+    }
+  }
+  {
+    const double tol = options.segment.heading_tolerance_deg;
+    auto range = [&](int i, int j) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (int f = static_cast<int>(std::ceil(strikes[static_cast<size_t>(i)].frame));
+           f <= static_cast<int>(strikes[static_cast<size_t>(j)].frame); ++f) {
+        lo = std::min(lo, stride_heading[static_cast<size_t>(f)]);
+        hi = std::max(hi, stride_heading[static_cast<size_t>(f)]);
+      }
+      return hi >= lo ? (hi - lo) * kRadToDeg : 0.0;
+    };
+    std::vector<Run> straight;
+    for (const Run& r : runs) {
+      int i = r.first;
+      while (i < r.last) {
+        int j = i + 1;
+        while (j < r.last && range(i, j + 1) <= tol) ++j;
+        straight.push_back({i, j});
+        i = j;
+      }
+    }
+    runs = std::move(straight);
+  }
+  for (const Run& r : runs) {
+    GaitSegmentInfo s;
+    s.first_strike = strikes[static_cast<size_t>(r.first)].frame;
+    s.last_strike = strikes[static_cast<size_t>(r.last)].frame;
+    s.num_steps = r.last - r.first;
+    s.num_strides = s.num_steps / 2;
+    s.period_s = s.num_strides > 0
+                     ? (strikes[static_cast<size_t>(r.first + 2 * s.num_strides)].frame - s.first_strike) * dt / s.num_strides
+                     : 2.0 * (s.last_strike - s.first_strike) * dt / std::max(1, s.num_steps);
+    s.speed_mps = (PelvisAt(e, s.last_strike) - PelvisAt(e, s.first_strike)).norm() / ((s.last_strike - s.first_strike) * dt);
+    double lo = INFINITY, hi = -INFINITY, contact = 0;
+    int frames = 0;
+    for (int f = static_cast<int>(std::ceil(s.first_strike)); f <= static_cast<int>(s.last_strike); ++f) {
+      lo = std::min(lo, stride_heading[static_cast<size_t>(f)]);
+      hi = std::max(hi, stride_heading[static_cast<size_t>(f)]);
+      contact += 0.5 * (e.feet[0].contact[static_cast<size_t>(f)] + e.feet[1].contact[static_cast<size_t>(f)]);
+      ++frames;
+    }
+    s.turn_deg = frames > 0 ? (hi - lo) * kRadToDeg : 0.0;
+    s.duty_factor = frames > 0 ? contact / frames : 0.0;
+    out.segments.push_back(s);
+  }
+  // Left-out parts: before, between and after the segments (of the scanned clip).
+  {
+    double at = 0;
+    for (const GaitSegmentInfo& s : out.segments) {
+      if (s.first_strike - at > 1.0) out.left_out.push_back({static_cast<int>(at), static_cast<int>(s.first_strike), WhyLeftOut(e, strikes, at, s.first_strike)});
+      at = s.last_strike;
+    }
+    if (ns - 1 - at > 1.0) out.left_out.push_back({static_cast<int>(at), ns - 1, WhyLeftOut(e, strikes, at, ns - 1)});
+  }
+
+  auto describe_parts = [&]() {
+    std::string parts;
+    for (const LeftOutPart& p : out.left_out) {
+      parts += (parts.empty() ? "" : "; ") + std::to_string(p.first_frame) + "-" + std::to_string(p.last_frame) + " " + p.why;
+    }
+    for (const GaitSegmentInfo& s : out.segments) {
+      parts += (parts.empty() ? "" : "; ") + Fmt("%.0f-%.0f: ", s.first_strike, s.last_strike) +
+               std::to_string(s.num_strides) + Fmt(" stride(s), turn %.0f deg", s.turn_deg);
+    }
+    return parts.empty() ? std::string("no heel strike found") : parts;
+  };
+
+  // 3. The segment.
+  WalkSegmentOptions cut = options.segment;
+  double period = 0;
+  int chosen = -1;
+  if (loop > 0) {
+    // Strides per loop from the middle play's steps.
+    double best_period = 0;
+    int best_steps = 0;
+    for (const GaitSegmentInfo& s : out.segments) {
+      if (s.num_steps > best_steps && s.num_strides >= 1) {
+        best_steps = s.num_steps;
+        best_period = s.period_s;
+      }
+    }
+    if (best_period <= 0) return Error{"a seamless loop of " + std::to_string(loop) + " frames, but no stride found in it: " + describe_parts()};
+    const int cycles = std::max(1, static_cast<int>(std::lround(loop_length * dt / best_period)));
+    period = loop_length * dt / cycles;
+    out.loop_frames = loop_length;
+    out.seam_jump = jump;
+    cut.frames = std::pair{0, loop + 1};
+    out.rule = Fmt("seamless loop of %.2f frames (%.0f stride(s)), seam mismatch %.2f of a frame's change", loop_length,
+                   cycles, jump);
+  } else if (options.segment.frames) {
+    // The user's frames: the period of the strikes inside them.
+    const auto [a, b] = *options.segment.frames;
+    double first = -1, last = -1;
+    int steps = 0;
+    for (const Strike& s : strikes) {
+      if (s.frame < a || s.frame > b - 1) continue;
+      if (first < 0) first = s.frame;
+      last = s.frame;
+      ++steps;
+    }
+    --steps;
+    if (steps < 2) return Error{"fewer than two steps in frames " + std::to_string(a) + "-" + std::to_string(b - 1)};
+    period = 2.0 * (last - first) * dt / steps;
+    out.rule = "frames given";
+  } else {
+    if (options.segment_index > 0) {
+      if (options.segment_index > static_cast<int>(out.segments.size())) {
+        return Error{"--segment " + std::to_string(options.segment_index) + ": the clip has " +
+                     std::to_string(out.segments.size()) + " segment(s): " + describe_parts()};
+      }
+      chosen = options.segment_index - 1;
+      out.rule = "segment " + std::to_string(options.segment_index) + " as asked";
+    } else {
+      for (int i = 0; i < static_cast<int>(out.segments.size()); ++i) {
+        const GaitSegmentInfo& s = out.segments[static_cast<size_t>(i)];
+        if (chosen < 0) {
+          chosen = i;
+          continue;
+        }
+        const GaitSegmentInfo& c = out.segments[static_cast<size_t>(chosen)];
+        if (s.num_steps > c.num_steps || (s.num_steps == c.num_steps && s.turn_deg < c.turn_deg)) chosen = i;
+      }
+      out.rule = "the most steps, then the least turn";
+    }
+    if (chosen < 0 || out.segments[static_cast<size_t>(chosen)].num_steps < 2) {
+      return Error{"no walking or running found (fewer than two steady steps): " + describe_parts()};
+    }
+    const GaitSegmentInfo& s = out.segments[static_cast<size_t>(chosen)];
+    period = s.period_s;
+    const double step = 0.5 * period / dt;
+    // Within half a step of the clip's ends, the range runs to them (a strike a frame from the
+    // end cannot be seen, so where the clip starts must not move the segment).
+    int lo = static_cast<int>(std::floor(s.first_strike - step));
+    int hi = static_cast<int>(std::ceil(s.last_strike + step)) + 1;
+    if (lo < 0.5 * step) lo = 0;
+    if (hi > n - 0.5 * step) hi = n;
+    cut.frames = std::pair{lo, hi};
+  }
+  out.chosen = chosen;
+
+  // 4. In place? The stance feet's backward speed relative to the pelvis along the heading,
+  //    median over the frames between each strike and the next toe-off where the foot is low:
+  //    a planted foot's lowest point moves back at the pelvis speed whether the root travels
+  //    or not, and the median ignores the heel and toe rockers.
+  {
+    const int a = std::max(1, cut.frames->first), b = std::min(ns - 1, cut.frames->second);
+    std::vector<double> v;
+    for (int side = 0; side < 2; ++side) {
+      const FootEvents& fe = e.feet[static_cast<size_t>(side)];
+      for (double strike : fe.strikes) {
+        const auto off = std::upper_bound(fe.toe_offs.begin(), fe.toe_offs.end(), strike);
+        if (off == fe.toe_offs.end()) break;
+        for (int f = std::max(a, static_cast<int>(std::ceil(strike))); f < std::min(b, static_cast<int>(*off)); ++f) {
+          if (!fe.contact[static_cast<size_t>(f)]) continue;
+          const double s = e.heading[static_cast<size_t>(f)];
+          const Eigen::Vector2d h(std::cos(s), std::sin(s));
+          const Eigen::Vector2d rel_next = e.p_WP[static_cast<size_t>(f + 1)] - fe.p_WL[static_cast<size_t>(f + 1)];
+          const Eigen::Vector2d rel_prev = e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)];
+          v.push_back((rel_next - rel_prev).dot(h) / (2.0 * dt));
+        }
+      }
+    }
+    if (!v.empty()) {
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      out.feet_speed_mps = v[v.size() / 2];
+    }
+  }
+
+  // The posture autocorrelation over the segment refines the strike period (strikes are read
+  // off a low-passed signal, a frame or so apart); kept when it agrees within 10 %.
+  if (loop == 0) {
+    const int a = std::max(0, cut.frames->first), b = std::min(n, cut.frames->second);
+    motion::Motion part = motion;
+    part.clip.num_frames = b - a;
+    part.clip.values.assign(motion.clip.values.begin() + static_cast<std::ptrdiff_t>(a) * motion.clip.num_channels,
+                            motion.clip.values.begin() + static_cast<std::ptrdiff_t>(b) * motion.clip.num_channels);
+    StridePeriodOptions po;
+    po.min_period_s = 0.9 * period;
+    po.max_period_s = 1.1 * period;
+    Expected<StridePeriod> refined = EstimateStridePeriod(part, po);
+    if (refined && std::abs(refined->period_s - period) < 0.1 * period) period = refined->period_s;
+  } else {
+    cut.min_cycles = 1;
+  }
+
+  // 5. Whole strides (a loop: exactly its frames, on the clip closed by one frame).
+  const motion::Motion* cut_from = &motion;
+  motion::Motion closed;
+  if (loop > 0) {
+    closed = TileLoop(motion, body_root, loop, loop_length, 1);
+    cut_from = &closed;
+  }
+  Expected<WalkSegment> seg = FindWalkSegment(*cut_from, body_root, period, cut);
+  if (!seg) return std::move(seg).take_error();
+  const double root_speed = seg->speed_mps;
+  if (root_speed < options.in_place_ratio * std::max(out.feet_speed_mps, slow)) {
+    // In place: heading from the body, the root's own (small) speed along it.
+    double mean = 0;
+    for (int f = seg->first_frame; f < seg->first_frame + seg->num_frames; ++f) mean += e.heading[static_cast<size_t>(f)];
+    cut.heading_yaw = mean / seg->num_frames;
+    seg = FindWalkSegment(*cut_from, body_root, period, cut);
+    if (!seg) return std::move(seg).take_error();
+    seg->in_place = true;
+    seg->speed_mps = options.speed_mps ? *options.speed_mps : out.feet_speed_mps;
+    if (!(seg->speed_mps > 0)) return Error{"the clip walks in place but its stance feet do not move backward: give --speed"};
+    out.rule += Fmt("; in place (root %.3f m/s), speed %.3f m/s from the stance feet", seg->root_speed_mps, out.feet_speed_mps);
+  } else if (options.speed_mps) {
+    return Error{"--speed is for clips that walk in place; this one travels at " + Fmt("%.3f m/s", root_speed)};
+  }
+  seg->loop = loop > 0;
+  out.segment = *seg;
+  return out;
+}
+
+}  // namespace gaitspace::gait

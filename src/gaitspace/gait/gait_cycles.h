@@ -1,0 +1,83 @@
+// Finding the gait in any clip (docs/gait_events.md): the one detection `info`, `fit` and
+// `check` share.
+//
+// 1. Seamless loop: a clip whose last frame equals its first (or would, one frame later) is an
+//    authored loop. Its period is its length over the strides it holds (counted by 2. on the
+//    loop played three times), and its seam (pose jump across the wrap) is measured.
+// 2. Otherwise gait events (gait_events.h) give heel strikes; consecutive strikes of opposite
+//    feet are steps. A segment is a run of steps whose duration is in [min_step_s, max_step_s]
+//    and whose heading turns by at most max_step_turn_deg per step, where each stride (two
+//    steps, so a limp's unequal steps are allowed) lasts within stride_tolerance of the previous
+//    stride and its pelvis speed changes by at most speed_tolerance (relative, or of 0.05
+//    stature/s when slower); a run is then cut into parts whose heading range is at most
+//    segment.heading_tolerance_deg, since a segment is fitted in one canonical frame (a curved
+//    walk gives its straight parts, not one gait). Frames between segments are left out with a
+//    reason (standing: no step; turning: the heading swings; irregular steps: a stop, a start
+//    or a change of pace).
+// 3. Rule: the segment with the most whole strides, then the straighter one, then the earlier;
+//    or the `segment`-th found (1-based). Its frames, widened by one step on each side (steady
+//    walking runs up to the first strike's previous step) and to the clip's ends when within half
+//    a step of them, are cut into whole strides by
+//    FindWalkSegment at the segment's own period (strike to strike).
+// 4. In place: the root's speed along the heading below in_place_ratio of the stance feet's
+//    backward speed relative to the pelvis. The gait's speed is then the feet's (or `speed_mps`).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "gaitspace/expected.h"
+#include "gaitspace/gait/gait_events.h"
+#include "gaitspace/gait/walk_segment.h"
+#include "gaitspace/motion/motion.h"
+
+namespace gaitspace::gait {
+
+struct GaitCycleOptions {
+  WalkSegmentOptions segment;  // tolerances, frames, min_cycles (its heading_yaw is set here)
+  GaitEventOptions events;
+  int segment_index = 0;  // 0: by the rule; k >= 1: the k-th segment found
+  std::optional<double> speed_mps;  // an in-place clip's walking speed (default: the feet's)
+  double min_step_s = 0.2, max_step_s = 1.6;
+  double stride_tolerance = 0.35;    // relative change of stride duration between strides
+  double max_step_turn_deg = 45.0;   // heading change within one step
+  double in_place_ratio = 0.25;
+  double seam_tolerance = 0.5;  // loop seam: pose jump over the median frame-to-frame change
+  bool IsValid(std::string* error) const;
+};
+
+// One segment of steady steps found in the clip.
+struct GaitSegmentInfo {
+  double first_strike = 0, last_strike = 0;  // frames (sub-frame) of its first and last strikes
+  int num_steps = 0;
+  int num_strides = 0;      // whole strides between its strikes
+  double period_s = 0;      // stride period: strike-to-strike time / strides (2 steps a stride)
+  double speed_mps = 0;     // pelvis speed over the segment
+  double turn_deg = 0;      // heading range over the segment
+  double duty_factor = 0;   // mean fraction of the segment each foot is in contact
+};
+
+// Frames of the clip left out of every segment, and why.
+struct LeftOutPart {
+  int first_frame = 0, last_frame = 0;  // inclusive
+  std::string why;
+};
+
+struct GaitCycles {
+  WalkSegment segment;                    // the chosen one, in whole strides
+  std::vector<GaitSegmentInfo> segments;  // every segment found, in clip order
+  int chosen = -1;                        // index into segments (-1 for a loop)
+  std::vector<LeftOutPart> left_out;
+  std::string rule;                       // one line: how the segment was chosen
+  double loop_frames = 0;                 // length of one loop in frames (sub-frame; loops only)
+  double seam_jump = 0;                   // loop seam pose jump / median frame change
+  double feet_speed_mps = 0;              // stance feet's backward speed relative to the pelvis
+  int num_strikes[2] = {0, 0};            // left, right
+};
+
+// Errors: bad options, no pelvis and feet, or no segment of at least min_cycles strides (the
+// message says what the clip's parts were).
+Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycleOptions& options = {});
+
+}  // namespace gaitspace::gait

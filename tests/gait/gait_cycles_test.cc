@@ -1,0 +1,265 @@
+// FindGaitCycles and DetectGaitEvents (gait_cycles.h, gait_events.h): invalid options first,
+// then the walker (known strikes, period and speed) at several frame rates, standing around it,
+// turns and a turn-around, one authored loop, an in-place clip, and every shared real clip.
+#include "gaitspace/gait/gait_cycles.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "gaitspace/gait/gait_fit.h"
+#include "gaitspace/gait/stride_period.h"
+#include "gaitspace/motion/body_measures.h"
+#include "gaitspace/motion/procedural_walker.h"
+#include "rerig.h"
+#include "test_paths.h"
+#include "walks.h"
+
+namespace gaitspace::gait {
+namespace {
+
+using testing::Frames;
+using testing::StandAround;
+using testing::Walk;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+
+// The body root's horizontal position channels held at their first value: root motion removed,
+// as game engines expect (the walker is Y up, so X and Z).
+motion::Motion InPlace(const motion::Motion& walk) {
+  motion::Motion m = walk;
+  const int root = motion::MeasureBody({m.skeleton, m.clip}, m.X_WS()).body_root;
+  const motion::Joint& j = m.skeleton.joint(root);
+  const Eigen::Vector3d up_S = m.X_WS().linear().transpose() * Eigen::Vector3d::UnitZ();
+  for (size_t k = 0; k < j.channels.size(); ++k) {
+    if (motion::IsRotation(j.channels[k])) continue;
+    const int axis = motion::ChannelAxis(j.channels[k]);
+    if (std::abs(up_S[axis]) > 0.5) continue;  // keep the height
+    const int col = j.first_channel + static_cast<int>(k);
+    for (int f = 0; f < m.clip.num_frames; ++f) {
+      m.clip.values[static_cast<size_t>(f * m.clip.num_channels + col)] = walk.clip.at(0, col);
+    }
+  }
+  return m;
+}
+
+TEST(GaitCyclesTest, OptionsNameTheBadField) {
+  EXPECT_TRUE(GaitCycleOptions().IsValid(nullptr));
+  auto error_of = [](const GaitCycleOptions& o) {
+    std::string e;
+    EXPECT_FALSE(o.IsValid(&e));
+    return e;
+  };
+  GaitCycleOptions o;
+  o.segment_index = -1;
+  EXPECT_NE(error_of(o).find("--segment"), std::string::npos);
+  o = {};
+  o.speed_mps = 0.0;
+  EXPECT_NE(error_of(o).find("--speed"), std::string::npos);
+  o = {};
+  o.stride_tolerance = kNaN;
+  EXPECT_NE(error_of(o).find("stride_tolerance"), std::string::npos);
+  o = {};
+  o.max_step_s = 0.1;
+  EXPECT_NE(error_of(o).find("step duration"), std::string::npos);
+  o = {};
+  o.events.min_step_fraction = 0;
+  EXPECT_NE(error_of(o).find("min_step_fraction"), std::string::npos);
+  o = {};
+  o.segment.speed_tolerance = 2;
+  EXPECT_NE(error_of(o).find("speed_tolerance"), std::string::npos);
+}
+
+TEST(GaitCyclesTest, ClipsWithoutAGaitSayWhatTheyHold) {
+  const motion::Motion walk = Walk({}, 4, 30);
+  // Standing only: the first frame held for 3 s.
+  const motion::Motion still = StandAround(Frames(walk, 0, 1), 90, 0);
+  Expected<GaitCycles> c = FindGaitCycles(still);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().find("no walking"), std::string::npos) << c.error();
+  EXPECT_NE(c.error().find("standing"), std::string::npos) << c.error();
+  Expected<GaitCycles> tiny = FindGaitCycles(Frames(walk, 0, 2));
+  ASSERT_FALSE(tiny.ok());
+  EXPECT_NE(tiny.error().find("2 frames"), std::string::npos) << tiny.error();
+  GaitCycleOptions o;
+  o.segment_index = 3;
+  Expected<GaitCycles> none = FindGaitCycles(Frames(walk, 7, walk.clip.num_frames - 20), o);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().find("1 segment"), std::string::npos) << none.error();
+  o = {};
+  o.speed_mps = 1.0;
+  Expected<GaitCycles> travels = FindGaitCycles(walk, o);
+  ASSERT_FALSE(travels.ok());
+  EXPECT_NE(travels.error().find("in place"), std::string::npos) << travels.error();
+}
+
+// Heel strikes by the coordinate method sit near the walker's planned ones (right at k T, left
+// at (k + 1/2) T) and alternate; their spacing is the period at every frame rate.
+TEST(GaitCyclesTest, WalkerStrikesAndPeriodAtEveryFrameRate) {
+  const motion::WalkStyle style;
+  const double T = motion::StridePeriod(style);
+  for (double fps : {24.0, 30.0, 60.0, 120.0, 240.0}) {
+    SCOPED_TRACE(fps);
+    const motion::Motion m = Walk(style, 6, fps);
+    Expected<GaitEvents> e = DetectGaitEvents(m);
+    ASSERT_TRUE(e.ok()) << e.error();
+    for (int side = 0; side < 2; ++side) {
+      const std::vector<double>& s = e->feet[static_cast<size_t>(side)].strikes;
+      EXPECT_GE(s.size(), 5u);
+      const double offset = side == 0 ? 0.5 : 0.0;  // left half a stride after the right
+      for (double f : s) {
+        const double phase = f / fps / T - offset;
+        EXPECT_LT(std::abs(phase - std::round(phase)), 0.08) << "side " << side << " at " << f / fps << " s";
+      }
+    }
+    Expected<GaitCycles> c = FindGaitCycles(m);
+    ASSERT_TRUE(c.ok()) << c.error();
+    EXPECT_NEAR(c->segment.period_s, T, 0.01 * T);
+    EXPECT_GE(c->segment.num_cycles, 5);
+    EXPECT_NEAR(c->segment.speed_mps, style.speed_mps, 1e-3 * style.speed_mps);
+    EXPECT_FALSE(c->segment.in_place);
+    // Every channel of the walker but the root's travel is periodic: a clip of whole strides is
+    // a seamless loop (of all its strides).
+    EXPECT_TRUE(c->segment.loop);
+    ASSERT_EQ(c->segments.size(), 1u);
+    EXPECT_GT(c->segments[0].duty_factor, 0.5);  // walking has double support
+  }
+}
+
+TEST(GaitCyclesTest, StandingBeforeAndAfterIsLeftOutAndNamed) {
+  const motion::WalkStyle style;
+  const double T = motion::StridePeriod(style);
+  const double fps = 60;
+  const motion::Motion walk = Walk(style, 5, fps);
+  const int before = 120, after = 150;
+  const motion::Motion m = StandAround(walk, before, after);
+  Expected<GaitCycles> c = FindGaitCycles(m);
+  ASSERT_TRUE(c.ok()) << c.error();
+  EXPECT_NEAR(c->segment.period_s, T, 0.01 * T);
+  EXPECT_GE(c->segment.num_cycles, 4);
+  // Widened by a step into the standing, then trimmed to whole strides about the centre: at most
+  // half a stride of standing.
+  EXPECT_GE(c->segment.first_frame, before - 0.5 * T * fps);
+  EXPECT_LE(c->segment.first_frame + c->segment.num_frames, before + walk.clip.num_frames + 0.5 * T * fps);
+  ASSERT_EQ(c->left_out.size(), 2u);
+  for (const LeftOutPart& p : c->left_out) EXPECT_NE(p.why.find("standing"), std::string::npos) << p.why;
+}
+
+// A straight walk cut at a strike not at the clip's start is still one segment; a walk turning
+// slowly (5 deg/s: under the 20 deg heading tolerance over four strides) keeps its strides.
+TEST(GaitCyclesTest, SlowTurnsKeepTheGait) {
+  const motion::WalkStyle style;
+  const double T = motion::StridePeriod(style);
+  const motion::Motion walk = Frames(Walk(style, 8, 60), 10, 450);
+  for (double deg_s : {0.0, 5.0}) {
+    SCOPED_TRACE(deg_s);
+    const motion::Motion m = testing::AddTurn(walk, 0.0, deg_s * std::numbers::pi / 180.0);
+    Expected<GaitCycles> c = FindGaitCycles(m);
+    ASSERT_TRUE(c.ok()) << c.error();
+    EXPECT_FALSE(c->segment.loop);
+    EXPECT_NEAR(c->segment.period_s, T, 0.01 * T);
+    EXPECT_GE(c->segment.num_cycles, 3);
+  }
+}
+
+// One authored cycle (synth --cycles 1) is a seamless loop: fitted as exactly one period, it
+// matches the fit of four strides of the same walk.
+TEST(GaitCyclesTest, OneAuthoredLoopFitsLikeTheWalkItCameFrom) {
+  const motion::WalkStyle style;
+  const double T = motion::StridePeriod(style);
+  for (double fps : {30.0, 60.0}) {
+    SCOPED_TRACE(fps);
+    const motion::Motion one = Walk(style, 1, fps);
+    Expected<GaitCycles> c = FindGaitCycles(one);
+    ASSERT_TRUE(c.ok()) << c.error();
+    EXPECT_TRUE(c->segment.loop);
+    EXPECT_EQ(c->segment.num_cycles, 1);
+    // The loop's length is read to a fraction of a frame (the walker's stride is 32.7 frames
+    // at 30 fps, 65.5 at 60).
+    EXPECT_NEAR(c->segment.period_s, T, 0.15 / fps);
+    EXPECT_LT(c->seam_jump, 0.5);
+    EXPECT_NEAR(c->segment.speed_mps, style.speed_mps, 0.01 * style.speed_mps);
+
+    GaitFitOptions o;
+    o.num_components = 8;
+    o.harmonics = 3;
+    GaitFitSummary s1, s4;
+    Expected<GaitModel> loop = FitGait(one, o, &s1);
+    ASSERT_TRUE(loop.ok()) << loop.error();
+    Expected<GaitModel> four = FitGait(Walk(style, 4, fps), o, &s4);
+    ASSERT_TRUE(four.ok()) << four.error();
+    EXPECT_NEAR(s1.period_s, s4.period_s, 5e-3 * s4.period_s);
+    EXPECT_NEAR(s1.speed_mps, s4.speed_mps, 0.01 * s4.speed_mps);
+    EXPECT_LT(s1.rms_angle_error_deg, s4.rms_angle_error_deg + 0.5);
+    EXPECT_LT(s1.rms_position_error_m, s4.rms_position_error_m + 0.005);
+  }
+}
+
+// An in-place walk (root travel removed) takes its speed from the stance feet and fits like
+// the travelling walk; --speed overrides the inferred speed.
+TEST(GaitCyclesTest, InPlaceWalkTakesItsSpeedFromTheFeet) {
+  const motion::WalkStyle style;
+  const motion::Motion walk = Walk(style, 4, 60);
+  const motion::Motion still = InPlace(walk);
+  Expected<GaitCycles> c = FindGaitCycles(still);
+  ASSERT_TRUE(c.ok()) << c.error();
+  EXPECT_TRUE(c->segment.in_place);
+  EXPECT_LT(std::abs(c->segment.root_speed_mps), 0.01);
+  EXPECT_NEAR(c->segment.speed_mps, style.speed_mps, 0.05 * style.speed_mps);
+  Expected<GaitCycles> travelling = FindGaitCycles(walk);
+  ASSERT_TRUE(travelling.ok());
+  EXPECT_NEAR(c->segment.frame.yaw, travelling->segment.frame.yaw, 0.02);
+  GaitCycleOptions o;
+  o.speed_mps = 0.9;
+  Expected<GaitCycles> given = FindGaitCycles(still, o);
+  ASSERT_TRUE(given.ok()) << given.error();
+  EXPECT_EQ(given->segment.speed_mps, 0.9);
+
+  GaitFitOptions fo;
+  fo.num_components = 8;
+  fo.harmonics = 3;
+  GaitFitSummary a, b;
+  ASSERT_TRUE(FitGait(walk, fo, &a).ok());
+  Expected<GaitModel> m = FitGait(still, fo, &b);
+  ASSERT_TRUE(m.ok()) << m.error();
+  EXPECT_NEAR(b.period_s, a.period_s, 0.01 * a.period_s);
+  EXPECT_NEAR(b.speed_mps, a.speed_mps, 0.05 * a.speed_mps);
+  EXPECT_LT(b.rms_angle_error_deg, a.rms_angle_error_deg + 0.5);
+  // The model travels: its stance feet stay (nearly) put, as the travelling walk's do.
+  EXPECT_LT(b.model_skate_m_per_m, a.model_skate_m_per_m + 0.1);
+}
+
+// Every shared real clip (three folders, two rigs) has a gait to find, at walking periods and
+// speeds; on the Bandai takes the strike period agrees with the posture autocorrelation.
+TEST(GaitCyclesTest, EverySharedRealClipHasAGait) {
+  std::vector<std::string> clips = testing::SharedClipPaths();
+  for (const std::string& dir : {testing::SharedDataDir() + "/bandai-namco-walk-dataset-1", testing::SharedDataDir() + "/cmu-142"}) {
+    for (const std::string& p : testing::BvhFilesIn(dir)) clips.push_back(p);
+  }
+  ASSERT_EQ(clips.size(), 28u + 14u + 1u);
+  for (const std::string& path : clips) {
+    SCOPED_TRACE(path);
+    Expected<motion::Motion> m = motion::ReadMotion(path);
+    ASSERT_TRUE(m.ok()) << m.error();
+    Expected<GaitCycles> c = FindGaitCycles(*m);
+    ASSERT_TRUE(c.ok()) << c.error();
+    EXPECT_GE(c->segment.num_cycles, 2);
+    EXPECT_GT(c->segment.period_s, 0.6);
+    EXPECT_LT(c->segment.period_s, 2.2);
+    EXPECT_GT(c->segment.speed_mps, 0.3);
+    EXPECT_LT(c->segment.speed_mps, 2.0);
+    EXPECT_FALSE(c->segment.in_place);
+    if (path.find("dataset-2") != std::string::npos) {
+      Expected<StridePeriod> auto_period = EstimateStridePeriod(*m);
+      ASSERT_TRUE(auto_period.ok());
+      EXPECT_NEAR(c->segment.period_s, auto_period->period_s, 0.05 * auto_period->period_s);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace gaitspace::gait
