@@ -98,8 +98,12 @@ TEST(ReferenceTest, UnsmoothedClipReferenceInterpolatesTheClip) {
   Eigen::Matrix3Xd p;
   double worst = 0;
   int compared = 0;
-  // Clip frame k sits at t = k / 50 s; samples start at 0.5 ms: index 40 k - 1.
-  for (int k = 1; 40 * k - 1 < r->num_frames; ++k) {
+  // The walker's clip of whole strides is a seamless loop, played for the 10 strides asked.
+  EXPECT_TRUE(seg->loop);
+  EXPECT_NEAR(r->duration_s(), 10 * seg->period_s, 4 * o.dt_s);  // sampled clear of both ends
+  // Clip frame k sits at t = k / 50 s; samples start at 0.5 ms: index 40 k - 1. The first play
+  // of the loop is the clip itself.
+  for (int k = 1; 40 * k - 1 < r->num_frames && k < seg->num_frames; ++k) {
     mju_copy(d->qpos, r->qpos.col(40 * k - 1).data(), b.model->nq);
     mj_kinematics(b.model.get(), d.get());
     motion::ComputeWorldPositions(walk.skeleton, walk.clip.frame(seg->first_frame + k), seg->frame.X_CW() * walk.X_WS(), &p);
