@@ -4,6 +4,7 @@
 #include "gaitspace/gait/gait_cycles.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -15,6 +16,7 @@
 #include "gaitspace/gait/stride_period.h"
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/procedural_walker.h"
+#include "edits.h"
 #include "rerig.h"
 #include "test_paths.h"
 #include "walks.h"
@@ -258,6 +260,95 @@ TEST(GaitCyclesTest, EverySharedRealClipHasAGait) {
       ASSERT_TRUE(auto_period.ok());
       EXPECT_NEAR(c->segment.period_s, auto_period->period_s, 0.05 * auto_period->period_s);
     }
+  }
+}
+
+}  // namespace
+}  // namespace gaitspace::gait
+
+namespace gaitspace::gait {
+namespace {
+
+// RMS over phases of the difference between two gaits on one posture space, root position left
+// out (degrees; the rotation coordinates are rotation vectors and angles), at the best phase
+// shift within 5 % of a stride (phase alignment reads heel strikes off each model, and the
+// models' speeds differ by a few percent).
+double PostureRmsDeg(const GaitModel& a, const GaitModel& b) {
+  const PostureSeries sa = a.Series(), sb = b.Series();
+  double best = INFINITY;
+  for (int k = -50; k <= 50; ++k) {
+    double sum = 0;
+    long count = 0;
+    for (int i = 0; i < 50; ++i) {
+      const Eigen::VectorXd p = sa.Evaluate(i / 50.0), q = sb.Evaluate(i / 50.0 + k * 1e-3);
+      for (const PostureBlock& blk : a.space->blocks()) {
+        if (blk.kind == PostureBlock::Kind::kRootPosition) continue;
+        const int width = blk.kind == PostureBlock::Kind::kChannelAngle ? 1 : 3;
+        sum += (p.segment(blk.column, width) - q.segment(blk.column, width)).squaredNorm();
+        count += width;
+      }
+    }
+    best = std::min(best, std::sqrt(sum / static_cast<double>(count)) * 180.0 / std::numbers::pi);
+  }
+  return best;
+}
+
+// One stride of a real take made into an authored loop, and the take with its root travel
+// removed, fit like the take they came from (three takes, two datasets).
+TEST(GaitCyclesTest, LoopAndInPlaceVersionsOfRealTakesFitLikeTheTake) {
+  const std::string data = testing::SharedDataDir();
+  for (const std::string name : {"bandai-namco-walk/dataset-2_walk_normal_001.bvh",
+                                  "bandai-namco-walk/dataset-2_walk_elderly_001.bvh",
+                                  "bandai-namco-walk-dataset-1/dataset-1_walk_happy_002.bvh"}) {
+    SCOPED_TRACE(name);
+    Expected<motion::Motion> m = motion::ReadMotion(data + "/" + name);
+    ASSERT_TRUE(m.ok()) << m.error();
+    const double dt = m->clip.frame_time;
+    Expected<GaitCycles> c = FindGaitCycles(*m);
+    ASSERT_TRUE(c.ok()) << c.error();
+    GaitFitOptions o;
+    o.num_components = 8;
+    o.harmonics = 3;
+    GaitFitSummary full_s;
+    Expected<GaitModel> full = FitGait(*m, o, &full_s);
+    ASSERT_TRUE(full.ok()) << full.error();
+    o.space = full->space;
+
+    // The loop: the segment's middle stride, its last quarter cross-faded.
+    const int stride = static_cast<int>(std::lround(c->segment.period_s / dt));
+    const int first = c->segment.first_frame + c->segment.num_frames / 2 - stride / 2;
+    const motion::Motion loop = testing::AuthoredLoop(*m, first, stride, stride / 4);
+    Expected<GaitCycles> lc = FindGaitCycles(loop);
+    ASSERT_TRUE(lc.ok()) << lc.error();
+    EXPECT_TRUE(lc->segment.loop) << lc->rule;
+    EXPECT_EQ(lc->segment.num_cycles, 1);
+    EXPECT_NEAR(lc->segment.period_s, stride * dt, 0.5 * dt);
+    GaitFitSummary loop_s;
+    Expected<GaitModel> looped = FitGait(loop, o, &loop_s);
+    ASSERT_TRUE(looped.ok()) << looped.error();
+    // One real stride against the mean of the take's: within the take's own stride-to-stride spread.
+    EXPECT_NEAR(loop_s.period_s, full_s.period_s, 0.05 * full_s.period_s);
+    EXPECT_NEAR(loop_s.speed_mps, full_s.speed_mps, 0.08 * full_s.speed_mps);
+    const double loop_rms = PostureRmsDeg(*full, *looped);
+
+    // In place: the same strides, speed from the feet.
+    const motion::Motion still = testing::InPlace(*m);
+    Expected<GaitCycles> ic = FindGaitCycles(still);
+    ASSERT_TRUE(ic.ok()) << ic.error();
+    EXPECT_TRUE(ic->segment.in_place);
+    // Landing and push-off frames move back slower than the pelvis: on the 43 shared takes the
+    // feet's speed is 0.88-1.06 of the root's (mean 0.95; gait_events.md).
+    EXPECT_NEAR(ic->segment.speed_mps, c->segment.speed_mps, 0.15 * c->segment.speed_mps);
+    GaitFitSummary still_s;
+    Expected<GaitModel> fitted = FitGait(still, o, &still_s);
+    ASSERT_TRUE(fitted.ok()) << fitted.error();
+    EXPECT_NEAR(still_s.period_s, full_s.period_s, 0.01 * full_s.period_s);
+    const double still_rms = PostureRmsDeg(*full, *fitted);
+    std::printf("[ measured ] %s: loop period %+.1f%%, speed %+.1f%%, posture rms %.2f deg; in place speed %+.1f%%, posture rms %.2f deg\n",
+                name.c_str(), 100 * (loop_s.period_s / full_s.period_s - 1), 100 * (loop_s.speed_mps / full_s.speed_mps - 1),
+                loop_rms, 100 * (still_s.speed_mps / full_s.speed_mps - 1), still_rms);
+    EXPECT_LT(loop_rms, 5.0);
+    EXPECT_LT(still_rms, 1.0);
   }
 }
 

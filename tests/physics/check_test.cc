@@ -93,6 +93,36 @@ TEST(CheckTest, EverySharedRealClipIsPlausible) {
   }
 }
 
+// A take with its root travel removed (in place: the root moves as the stance feet say) and one
+// stride of it made into an authored loop (played for the strides asked) are judged like the
+// take: plausible, their skate within 0.1 m/m of the take's (the feet's speed reads up to 12 %
+// low, gait_events.md).
+TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesJudgeLikeTheTake) {
+  const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
+  ASSERT_EQ(clips.size(), 28u);
+  for (size_t i = 0; i < clips.size(); i += 10) {
+    SCOPED_TRACE(clips[i]);
+    Expected<motion::Motion> m = motion::ReadMotion(clips[i]);
+    ASSERT_TRUE(m.ok()) << m.error();
+    const CheckResult take = CheckOrDie(*m);
+    ASSERT_TRUE(take.verdict.plausible()) << Reasons(take.verdict);
+    const CheckResult still = CheckOrDie(gaitspace::testing::InPlace(*m));
+    EXPECT_TRUE(still.verdict.plausible()) << Reasons(still.verdict);
+    EXPECT_NEAR(*still.metrics.Get("skate_m_per_m"), *take.metrics.Get("skate_m_per_m"), 0.1);
+    Expected<gait::GaitCycles> c = gait::FindGaitCycles(*m);
+    ASSERT_TRUE(c.ok()) << c.error();
+    const int stride = static_cast<int>(std::lround(c->segment.period_s / m->clip.frame_time));
+    const int first = c->segment.first_frame + c->segment.num_frames / 2 - stride / 2;
+    const CheckResult loop = CheckOrDie(gaitspace::testing::AuthoredLoop(*m, first, stride, stride / 4));
+    EXPECT_TRUE(loop.verdict.plausible()) << Reasons(loop.verdict);
+    std::printf("[ measured ] %s: skate take %.3f, in place %.3f, loop %.3f m/m; residual %.3f / %.3f / %.3f bw\n",
+                clips[i].substr(clips[i].rfind('/') + 1).c_str(), *take.metrics.Get("skate_m_per_m"),
+                *still.metrics.Get("skate_m_per_m"), *loop.metrics.Get("skate_m_per_m"),
+                *take.metrics.Get("id_residual_mean_bw"), *still.metrics.Get("id_residual_mean_bw"),
+                *loop.metrics.Get("id_residual_mean_bw"));
+  }
+}
+
 // One take per style, each edit failing on the metric that measures what the edit broke.
 TEST(CheckTest, EditsOfRealClipsAreImplausibleForTheRightReason) {
   const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();

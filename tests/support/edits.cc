@@ -3,6 +3,7 @@
 #include <cassert>
 
 #include "gaitspace/motion/body_measures.h"
+#include "gaitspace/motion/euler.h"
 
 namespace gaitspace::testing {
 
@@ -55,6 +56,34 @@ motion::Motion RootTravelScaled(const motion::Motion& m, double factor) {
     const Eigen::Vector3d p_S = R_WS.transpose() * p_W;
     double* v = out.clip.values.data() + static_cast<std::ptrdiff_t>(f) * m.clip.num_channels;
     for (int a = 0; a < 3; ++a) v[cols[static_cast<size_t>(a)]] = p_S[a];
+  }
+  return out;
+}
+
+motion::Motion InPlace(const motion::Motion& m) { return RootTravelScaled(m, 0.0); }
+
+motion::Motion AuthoredLoop(const motion::Motion& m, int first, int count, int blend) {
+  assert(first >= blend && blend < count && first + count < m.clip.num_frames);
+  const int c = m.clip.num_channels;
+  const std::array<int, 3> pos = RootPositionColumns(m);
+  motion::Motion out = m;
+  out.clip.num_frames = count;
+  out.clip.values.assign(m.clip.values.begin() + static_cast<std::ptrdiff_t>(first) * c,
+                         m.clip.values.begin() + static_cast<std::ptrdiff_t>(first + count) * c);
+  for (int f = count - blend; f < count; ++f) {
+    // Smoothstep: 1 with zero slope at the last frame, so the seam is smooth in velocity too.
+    const double x = static_cast<double>(f - (count - blend) + 1) / blend;
+    const double w = x * x * (3.0 - 2.0 * x);
+    for (int k = 0; k < c; ++k) {
+      const double here = m.clip.at(first + f, k);
+      double there = m.clip.at(first + f - count, k);  // one stride earlier
+      if (k == pos[0] || k == pos[1] || k == pos[2]) {
+        there += m.clip.at(first + count, k) - m.clip.at(first, k);  // carried on by a stride
+      } else {
+        there = here + motion::WrapNear(there - here, 0.0);
+      }
+      out.clip.values[static_cast<size_t>(f * c + k)] = (1.0 - w) * here + w * there;
+    }
   }
   return out;
 }

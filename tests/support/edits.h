@@ -14,4 +14,13 @@ motion::Motion RootRaised(const motion::Motion& m, double dz_m);
 // unchanged (so the feet skate).
 motion::Motion RootTravelScaled(const motion::Motion& m, double factor);
 
+// Root motion removed, as game engines expect: the body root's horizontal position held at its
+// first frame's (the height and the legs unchanged), so the stance feet slide backward.
+motion::Motion InPlace(const motion::Motion& m);
+// One authored loop made from a take, as animators do: frames [first, first + count) (one
+// stride), the last `blend` of them cross-faded (smoothstep) into the frames one stride earlier (rotations
+// by wrapped difference, the root carried on by the stride's own travel), the last frame
+// becoming frame first - 1, so that frame `first` follows it. Needs first >= blend.
+motion::Motion AuthoredLoop(const motion::Motion& m, int first, int count, int blend);
+
 }  // namespace gaitspace::testing

@@ -53,7 +53,7 @@ std::array<int, 3> PositionColumns(const motion::Motion& m, int body_root) {
 
 // Seamless loops: the loop's length in frames (sub-frame: where between the last two frames,
 // or one frame beyond, the first frame would come back), 0 when the clip is no loop; `jump` is
-// the seam's pose mismatch there over the median frame-to-frame change. Poses are the rotation
+// the seam's mismatch over the median frame-to-frame change. Poses are the rotation
 // channels (wrapped differences), so root travel does not count.
 double LoopLength(const motion::Motion& m, double tolerance, double* jump) {
   const int n = m.clip.num_frames;
@@ -76,22 +76,55 @@ double LoopLength(const motion::Motion& m, double tolerance, double* jump) {
   std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
   const double typical = steps[steps.size() / 2];
   if (!(typical > 1e-6)) return 0;  // a still clip is no loop
-  // Frame 0 ~ frame n-2 + u (frame n-1 - frame n-2): least squares in u.
-  double ab = 0, bb = 0;
-  for (int col : rot) {
-    ab += d(0, n - 2, col) * d(n - 1, n - 2, col);
-    bb += d(n - 1, n - 2, col) * d(n - 1, n - 2, col);
+  // A walking loop moves at its seam: a clip that starts and ends standing is none, whatever
+  // its end poses.
+  auto step_at = [&](int f) {
+    double s = 0;
+    for (int col : rot) s += d(f + 1, f, col) * d(f + 1, f, col);
+    return std::sqrt(s / static_cast<double>(rot.size()));
+  };
+  if (step_at(0) < 0.25 * typical || step_at(n - 2) < 0.25 * typical) return 0;
+  // Frame 0 against the quadratic through the last three frames at n - 2 + u, u in [0.5, 2.5]
+  // (the closed loop's repeated frame near u = 1, the one-frame-short loop's next near u = 2).
+  // `target(col)` is the value predicted; frames c - 2, c - 1, c are the three.
+  auto mismatch = [&](int c, double u, auto target) {
+    double s = 0;
+    for (int col : rot) {
+      const double d1 = 0.5 * (d(c, c - 1, col) + d(c - 1, c - 2, col));
+      const double d2 = d(c, c - 1, col) - d(c - 1, c - 2, col);
+      const double e = target(col) - (u * d1 + 0.5 * u * u * d2);
+      s += e * e;
+    }
+    return std::sqrt(s / static_cast<double>(rot.size()));
+  };
+  double u = 0.5, r = INFINITY;
+  for (int i = 100; i <= 500; ++i) {  // u = i / 200
+    const double t = i / 200.0;
+    const double m = mismatch(n - 1, t, [&](int col) { return d(0, n - 2, col); });
+    if (m < r) {
+      r = m;
+      u = t;
+    }
   }
-  if (!(bb > 0)) return 0;
-  const double u = ab / bb;
-  if (u < 0.5 || u > 2.5) return 0;
-  double r = 0;
-  for (int col : rot) {
-    const double e = d(0, n - 2, col) - u * d(n - 1, n - 2, col);
-    r += e * e;
+  if (u <= 0.5 || u >= 2.5) return 0;
+  // The same prediction inside the clip (the frame u after each triple's middle, interpolated):
+  // a seam is seamless when it is as predictable as the clip's own frames are (90th percentile;
+  // mocap at 30 fps is noisy), and within `tolerance` frame changes where the clip is smooth.
+  std::vector<double> inside;
+  const int whole = static_cast<int>(std::floor(u));
+  const double frac = u - whole;
+  for (int c = 2; c + whole + 1 < n; ++c) {
+    inside.push_back(mismatch(c, u, [&](int col) {
+      const int f = c - 1 + whole;
+      return d(f, c - 1, col) + frac * d(f + 1, f, col);
+    }));
   }
-  r = std::sqrt(r / static_cast<double>(rot.size()));
-  if (r > tolerance * typical) return 0;
+  if (inside.empty()) return 0;
+  std::nth_element(inside.begin(), inside.begin() + static_cast<std::ptrdiff_t>(inside.size() * 9 / 10), inside.end());
+  const double noise = inside[inside.size() * 9 / 10];
+  // ... but never beyond 2.5 x `tolerance`: real takes that merely end at their start's phase
+  // (1.7-1.9 frame changes apart on the shared clips) are no authored loops.
+  if (r > std::min(std::max(tolerance * typical, noise), 2.5 * tolerance * typical)) return 0;
   *jump = r / typical;
   return n - 2 + u;
 }
@@ -409,32 +442,42 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   }
   out.chosen = chosen;
 
-  // 4. In place? The stance feet's backward speed relative to the pelvis along the heading,
-  //    median over the frames between each strike and the next toe-off where the foot is low:
-  //    a planted foot's lowest point moves back at the pelvis speed whether the root travels
-  //    or not, and the median ignores the heel and toe rockers.
+  // 4. In place? The stance feet's backward velocity relative to the pelvis: at every frame
+  //    some foot is planted (between its strike and its toe-off, low), and a planted foot moves
+  //    back relative to the pelvis at the pelvis's own velocity whether the root travels or not,
+  //    so the mean over the frames is the walking velocity (direction and speed).
+  Eigen::Vector2d feet_velocity = Eigen::Vector2d::Zero();
   {
     const int a = std::max(1, cut.frames->first), b = std::min(ns - 1, cut.frames->second);
-    std::vector<double> v;
+    std::array<std::vector<bool>, 2> stance;
     for (int side = 0; side < 2; ++side) {
       const FootEvents& fe = e.feet[static_cast<size_t>(side)];
+      stance[static_cast<size_t>(side)].assign(static_cast<size_t>(ns), false);
       for (double strike : fe.strikes) {
         const auto off = std::upper_bound(fe.toe_offs.begin(), fe.toe_offs.end(), strike);
-        if (off == fe.toe_offs.end()) break;
-        for (int f = std::max(a, static_cast<int>(std::ceil(strike))); f < std::min(b, static_cast<int>(*off)); ++f) {
-          if (!fe.contact[static_cast<size_t>(f)]) continue;
-          const double s = e.heading[static_cast<size_t>(f)];
-          const Eigen::Vector2d h(std::cos(s), std::sin(s));
-          const Eigen::Vector2d rel_next = e.p_WP[static_cast<size_t>(f + 1)] - fe.p_WL[static_cast<size_t>(f + 1)];
-          const Eigen::Vector2d rel_prev = e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)];
-          v.push_back((rel_next - rel_prev).dot(h) / (2.0 * dt));
+        const int end = off == fe.toe_offs.end() ? ns : static_cast<int>(*off);
+        for (int f = static_cast<int>(std::ceil(strike)); f < end; ++f) {
+          stance[static_cast<size_t>(side)][static_cast<size_t>(f)] = fe.contact[static_cast<size_t>(f)];
         }
       }
     }
-    if (!v.empty()) {
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-      out.feet_speed_mps = v[v.size() / 2];
+    int frames = 0;
+    for (int f = a; f < b; ++f) {
+      Eigen::Vector2d v = Eigen::Vector2d::Zero();
+      int feet = 0;
+      for (int side = 0; side < 2; ++side) {
+        if (!stance[static_cast<size_t>(side)][static_cast<size_t>(f)]) continue;
+        const FootEvents& fe = e.feet[static_cast<size_t>(side)];
+        v += ((e.p_WP[static_cast<size_t>(f + 1)] - fe.p_WL[static_cast<size_t>(f + 1)]) -
+              (e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)])) / (2.0 * dt);
+        ++feet;
+      }
+      if (feet == 0) continue;
+      feet_velocity += v / feet;
+      ++frames;
     }
+    if (frames > 0) feet_velocity /= frames;
+    out.feet_speed_mps = feet_velocity.norm();
   }
 
   // The posture autocorrelation over the segment refines the strike period (strikes are read
@@ -465,10 +508,8 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   if (!seg) return std::move(seg).take_error();
   const double root_speed = seg->speed_mps;
   if (root_speed < options.in_place_ratio * std::max(out.feet_speed_mps, slow)) {
-    // In place: heading from the body, the root's own (small) speed along it.
-    double mean = 0;
-    for (int f = seg->first_frame; f < seg->first_frame + seg->num_frames; ++f) mean += e.heading[static_cast<size_t>(f)];
-    cut.heading_yaw = mean / seg->num_frames;
+    // In place: heading from the feet's backward slide, the root's own (small) speed along it.
+    cut.heading_yaw = std::atan2(feet_velocity.y(), feet_velocity.x());
     seg = FindWalkSegment(*cut_from, body_root, period, cut);
     if (!seg) return std::move(seg).take_error();
     seg->in_place = true;

@@ -19,8 +19,9 @@
 //    walking runs up to the first strike's previous step) and to the clip's ends when within half
 //    a step of them, are cut into whole strides by
 //    FindWalkSegment at the segment's own period (strike to strike).
-// 4. In place: the root's speed along the heading below in_place_ratio of the stance feet's
-//    backward speed relative to the pelvis. The gait's speed is then the feet's (or `speed_mps`).
+// 4. In place: the root's speed below in_place_ratio of the stance feet's backward speed
+//    relative to the pelvis (mean over the frames of the planted foot's, which is the pelvis's
+//    own velocity). The gait's heading and speed are then the feet's (or `speed_mps`).
 #pragma once
 
 #include <optional>
