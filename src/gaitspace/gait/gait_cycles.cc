@@ -447,6 +447,8 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   //    back relative to the pelvis at the pelvis's own velocity whether the root travels or not,
   //    so the mean over the frames is the walking velocity (direction and speed).
   Eigen::Vector2d feet_velocity = Eigen::Vector2d::Zero();
+  std::vector<Eigen::Vector2d> planted(static_cast<size_t>(ns), Eigen::Vector2d::Zero());  // per frame
+  std::vector<bool> has_planted(static_cast<size_t>(ns), false);
   {
     const int a = std::max(1, cut.frames->first), b = std::min(ns - 1, cut.frames->second);
     std::array<std::vector<bool>, 2> stance;
@@ -473,6 +475,29 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
         ++feet;
       }
       if (feet == 0) continue;
+      // Per frame, in double support, the foot whose heel has left the floor rolls on planted
+      // toes, the landing one still rolls its ankle forward about the heel: take the one
+      // whose lowest point is farther back relative to the pelvis (the trailing, pushing foot).
+      if (feet == 2) {
+        const double s = e.heading[static_cast<size_t>(f)];
+        const Eigen::Vector2d hd(std::cos(s), std::sin(s));
+        int pick = 0;
+        double back = -INFINITY;
+        for (int side = 0; side < 2; ++side) {
+          const FootEvents& fe = e.feet[static_cast<size_t>(side)];
+          const double behind = (e.p_WP[static_cast<size_t>(f)] - fe.p_WL[static_cast<size_t>(f)]).dot(hd);
+          if (behind > back) {
+            back = behind;
+            pick = side;
+          }
+        }
+        const FootEvents& fe = e.feet[static_cast<size_t>(pick)];
+        planted[static_cast<size_t>(f)] = ((e.p_WP[static_cast<size_t>(f + 1)] - fe.p_WL[static_cast<size_t>(f + 1)]) -
+                                           (e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)])) / (2.0 * dt);
+      } else {
+        planted[static_cast<size_t>(f)] = v;
+      }
+      has_planted[static_cast<size_t>(f)] = true;
       feet_velocity += v / feet;
       ++frames;
     }
@@ -513,8 +538,33 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     seg = FindWalkSegment(*cut_from, body_root, period, cut);
     if (!seg) return std::move(seg).take_error();
     seg->in_place = true;
-    seg->speed_mps = options.speed_mps ? *options.speed_mps : out.feet_speed_mps;
-    if (!(seg->speed_mps > 0)) return Error{"the clip walks in place but its stance feet do not move backward: give --speed"};
+    // The travel the root lacks, frame by frame, so that the planted feet stay where they land
+    // (root motion extraction reversed): the planted feet's backward velocity along the heading,
+    // held over frames without one, integrated (trapezoid) from the segment's first frame.
+    const Eigen::Vector2d h(std::cos(seg->frame.yaw), std::sin(seg->frame.yaw));
+    std::vector<double> v(static_cast<size_t>(seg->num_frames), feet_velocity.dot(h));
+    for (int i = 0; i < seg->num_frames; ++i) {
+      const int f = seg->first_frame + i;
+      if (f < ns && has_planted[static_cast<size_t>(f)]) {
+        v[static_cast<size_t>(i)] = planted[static_cast<size_t>(f)].dot(h);
+      } else if (i > 0) {
+        v[static_cast<size_t>(i)] = v[static_cast<size_t>(i - 1)];
+      }
+    }
+    seg->added_travel_m.assign(static_cast<size_t>(seg->num_frames), 0.0);
+    for (int i = 1; i < seg->num_frames; ++i) {
+      seg->added_travel_m[static_cast<size_t>(i)] =
+          seg->added_travel_m[static_cast<size_t>(i - 1)] + 0.5 * (v[static_cast<size_t>(i - 1)] + v[static_cast<size_t>(i)]) * dt;
+    }
+    // The gait's speed: that travel over the segment's whole strides (or --speed, the travel
+    // scaled to it).
+    const double duration = (seg->num_frames - 1) * dt;
+    const double feet_speed = duration > 0 ? seg->added_travel_m.back() / duration : 0.0;
+    if (!(feet_speed > 0)) return Error{"the clip walks in place but its stance feet do not move backward: give --speed"};
+    if (options.speed_mps) {
+      for (double& x : seg->added_travel_m) x *= *options.speed_mps / feet_speed;
+    }
+    seg->speed_mps = seg->root_speed_mps + (options.speed_mps ? *options.speed_mps : feet_speed);
     out.rule += Fmt("; in place (root %.3f m/s), speed %.3f m/s from the stance feet", seg->root_speed_mps, out.feet_speed_mps);
   } else if (options.speed_mps) {
     return Error{"--speed is for clips that walk in place; this one travels at " + Fmt("%.3f m/s", root_speed)};

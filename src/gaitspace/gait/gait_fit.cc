@@ -77,7 +77,7 @@ Expected<ClipData> PrepareClip(const motion::Motion& motion, const GaitFitOption
   c.segment = *seg;
   c.period_s = seg->period_s;
   c.feet = body.feet;
-  c.P = (*space)->FromFrames(motion, seg->first_frame, seg->num_frames, seg->frame, seg->root_speed_mps);
+  c.P = SegmentPostures(**space, motion, *seg);
   if (!c.P.allFinite()) return Error{"non-finite posture in the clip"};
   return c;
 }
@@ -136,8 +136,9 @@ void AccumulateErrors(const ClipData& c, const PostureSpace& space, const Postur
     }
     space.ToChannels(q, c.segment.speed_mps * t, {}, channels);
     motion::ComputeWorldPositions(motion.skeleton, channels, motion.X_WS(), &p_model);
-    // An in-place clip's data is compared as if it travelled at the gait's speed.
-    const Eigen::Isometry3d travel(Eigen::Translation3d((c.segment.speed_mps - c.segment.root_speed_mps) * t, 0.0, 0.0));
+    // An in-place clip's data is compared as if it travelled as its feet say.
+    const double added = c.segment.added_travel_m.empty() ? 0.0 : c.segment.added_travel_m[static_cast<size_t>(i)];
+    const Eigen::Isometry3d travel(Eigen::Translation3d(added, 0.0, 0.0));
     motion::ComputeWorldPositions(motion.skeleton, motion.clip.frame(c.segment.first_frame + i),
                                   travel * c.segment.frame.X_CW() * motion.X_WS(), &p_data);
     for (int j = 0; j < motion.skeleton.num_joints(); ++j) {

@@ -141,4 +141,17 @@ Expected<WalkSegment> FindWalkSegment(const motion::Motion& motion, int body_roo
   return s;
 }
 
+Eigen::MatrixXd SegmentPostures(const PostureSpace& space, const motion::Motion& motion, const WalkSegment& s) {
+  Eigen::MatrixXd P = space.FromFrames(motion, s.first_frame, s.num_frames, s.frame, s.root_speed_mps);
+  if (s.added_travel_m.empty()) return P;
+  const double dt = motion.clip.frame_time;
+  for (const PostureBlock& b : space.blocks()) {
+    if (b.kind != PostureBlock::Kind::kRootPosition) continue;
+    for (int i = 0; i < s.num_frames; ++i) {
+      P(i, b.column + 1) += s.added_travel_m[static_cast<size_t>(i)] - (s.speed_mps - s.root_speed_mps) * i * dt;
+    }
+  }
+  return P;
+}
+
 }  // namespace gaitspace::gait

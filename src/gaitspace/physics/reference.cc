@@ -180,7 +180,7 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
   const double dt = clip.clip.frame_time;
   // Postures are read with the root's own travel and played back at the gait's speed (they
   // differ for a clip that walks in place).
-  Eigen::MatrixXd raw = space->FromFrames(clip, seg->first_frame, seg->num_frames, seg->frame, seg->root_speed_mps);
+  Eigen::MatrixXd raw = gait::SegmentPostures(*space, clip, *seg);
   if (seg->loop) raw = PlayLoop(raw, *space, cycles->loop_frames, options.cycles + seg->num_cycles);
   const Eigen::MatrixXd P = Smooth(raw, options.smoothing_s / dt);  // (n x m)
   if (!P.allFinite()) return Error{"non-finite posture in the clip"};
