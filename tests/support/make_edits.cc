@@ -1,5 +1,5 @@
 // Writes the calibration edits (edits.h) of a clip as BVH, for scripts/calibrate.py:
-//   make_edits CLIP.bvh DIR  ->  DIR/STEM_fast2x.bvh, _raised15cm, _lowered10cm, _travel1.6x
+//   make_edits CLIP.bvh DIR  ->  DIR/STEM_fast2x.bvh, _raised15cm, _lowered10cm, _travel1.6x, _inplace
 #include <filesystem>
 #include <iostream>
 
@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       {"_raised15cm.bvh", testing::RootRaised(*m, 0.15)},
       {"_lowered10cm.bvh", testing::RootRaised(*m, -0.10)},
       {"_travel1.6x.bvh", testing::RootTravelScaled(*m, 1.6)},
+      {"_inplace.bvh", testing::InPlace(*m)},
   };
   for (const auto& [suffix, edit] : edits) {
     if (Status st = motion::WriteMotion(base + suffix, edit); !st) {
