@@ -102,7 +102,26 @@ else
 fi
 check "fit synth walk" 0 "$bin" fit "$tmp/walk.bvh" -o "$tmp/walkset.json"
 check "fit one name on two skeletons" 2 "$bin" fit "$good" "$tmp/walk.bvh" --name normal --name normal -o "$tmp/mixed.json"
-one_line_error "two skeletons message" "gait 'normal': clip 2: skeleton differs"
+one_line_error "two skeletons message" "gait 'normal': [^ ]*walk.bvh: skeleton differs"
+
+# Several clips with one that holds no gait: it is named and left out, the rest is fitted (exit 1);
+# --strict makes it an error (exit 2).
+check "fit with a clip left out" 1 "$bin" fit "$good" "$tmp/40frames.bvh" -o "$tmp/left.json" --json
+if grep -q "40frames.bvh: left out: no walking" "$tmp/err" && [[ -s $tmp/left.json ]] &&
+   python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert len(d["gaits"])==1 and d["left_out"][0].endswith("40frames.bvh"), d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL fit with a clip left out"; cat "$tmp/err"; fi
+check "fit --strict with a clip without a gait" 2 "$bin" fit "$good" "$tmp/40frames.bvh" -o "$tmp/strict.json" --strict
+one_line_error "strict message" "40frames.bvh: no walking or running found"
+# The long CMU take: standing, walking, a turn-around and a stop; info lists the segments and the parts left out.
+cmu=$(dirname "$clips")/cmu-142/142_03.bvh
+check "info cmu take" 0 "$bin" info --json "$cmu"
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["segment"]["num_cycles"]>=2 and len(d["segments"])>=2 and any("standing" in p["why"] for p in d["left_out"]) and any("turn" in p["why"] for p in d["left_out"]) and sum(s["chosen"] for s in d["segments"])==1, d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL info of the CMU take"; cat "$tmp/out"; fi
+check "fit cmu take" 0 "$bin" fit "$cmu" -o "$tmp/cmu.json"
+check "info --speed of a travelling clip" 2 "$bin" info "$good" --speed 1.2
+one_line_error "speed message" "normal_001.bvh: --speed is for clips that walk in place"
+check "info --segment beyond the segments" 2 "$bin" info "$good" --segment 9
+check "check --segment of a set" 2 "$bin" check "$tmp/set.json" --weights normal=1 --segment 1
 
 # check: verdicts, exit codes 0 / 1 / 2, JSON, thresholds, trace.
 check "check a real clip" 0 "$bin" check "$good" --json

@@ -12,11 +12,11 @@
 
 #include <gtest/gtest.h>
 
+#include "edits.h"
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/gait/stride_period.h"
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/procedural_walker.h"
-#include "edits.h"
 #include "rerig.h"
 #include "test_paths.h"
 #include "walks.h"
@@ -28,7 +28,6 @@ using testing::Frames;
 using testing::StandAround;
 using testing::Walk;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 
 // The body root's horizontal position channels held at their first value: root motion removed,
 // as game engines expect (the walker is Y up, so X and Z).
@@ -48,6 +47,8 @@ motion::Motion InPlace(const motion::Motion& walk) {
   }
   return m;
 }
+
+double PostureRmsDeg(const GaitModel& a, const GaitModel& b);
 
 TEST(GaitCyclesTest, OptionsNameTheBadField) {
   EXPECT_TRUE(GaitCycleOptions().IsValid(nullptr));
@@ -127,8 +128,16 @@ TEST(GaitCyclesTest, WalkerStrikesAndPeriodAtEveryFrameRate) {
     // Every channel of the walker but the root's travel is periodic: a clip of whole strides is
     // a seamless loop (of all its strides).
     EXPECT_TRUE(c->segment.loop);
-    ASSERT_EQ(c->segments.size(), 1u);
-    EXPECT_GT(c->segments[0].duty_factor, 0.5);  // walking has double support
+    EXPECT_TRUE(c->segments.empty());  // a loop is one segment, all of it
+    EXPECT_EQ(c->num_strikes[0], 6);
+    EXPECT_EQ(c->num_strikes[1], 6);
+    // Cut mid-stride it is no loop: one segment of the strides inside.
+    Expected<GaitCycles> cut = FindGaitCycles(Frames(m, 7, m.clip.num_frames - 20));
+    ASSERT_TRUE(cut.ok()) << cut.error();
+    EXPECT_FALSE(cut->segment.loop);
+    ASSERT_EQ(cut->segments.size(), 1u);
+    EXPECT_NEAR(cut->segment.period_s, T, 0.01 * T);
+    EXPECT_GT(cut->segments[0].duty_factor, 0.5);  // walking has double support
   }
 }
 
@@ -163,8 +172,45 @@ TEST(GaitCyclesTest, SlowTurnsKeepTheGait) {
     Expected<GaitCycles> c = FindGaitCycles(m);
     ASSERT_TRUE(c.ok()) << c.error();
     EXPECT_FALSE(c->segment.loop);
+    EXPECT_FALSE(c->straightened);
     EXPECT_NEAR(c->segment.period_s, T, 0.01 * T);
     EXPECT_GE(c->segment.num_cycles, 3);
+  }
+}
+
+// A walk bent into a circle (15-90 deg/s: up to 100 deg a stride) is still one gait: found as
+// one segment, straightened along its path, and fitted like the straight walk it was bent from.
+TEST(GaitCyclesTest, CurvedWalksAreStraightenedIntoTheirGait) {
+  const motion::WalkStyle style;
+  const double T = motion::StridePeriod(style);
+  const motion::Motion walk = Frames(Walk(style, 8, 60), 10, 480);
+  GaitFitOptions o;
+  o.num_components = 8;
+  o.harmonics = 3;
+  GaitFitSummary straight_s;
+  Expected<GaitModel> straight = FitGait(walk, o, &straight_s);
+  ASSERT_TRUE(straight.ok()) << straight.error();
+  o.space = straight->space;
+  for (double deg_s : {15.0, 45.0, 90.0}) {
+    SCOPED_TRACE(deg_s);
+    const motion::Motion m = testing::Curved(walk, -std::numbers::pi / 2, deg_s * std::numbers::pi / 180.0);
+    Expected<GaitCycles> c = FindGaitCycles(m);
+    ASSERT_TRUE(c.ok()) << c.error();
+    EXPECT_TRUE(c->straightened) << c->rule;
+    EXPECT_NEAR(c->turn_rate_deg_s, deg_s, 0.1 * deg_s);
+    EXPECT_NEAR(c->segment.period_s, T, 0.01 * T);
+    EXPECT_GE(c->segment.num_cycles, 6);
+    // The root's steps projected on the averaged path: 0.4 / 1.1 / 2.4 % short at 15 / 45 / 90 deg/s.
+    EXPECT_NEAR(c->segment.speed_mps, style.speed_mps, 0.03 * style.speed_mps);
+    GaitFitSummary s;
+    Expected<GaitModel> curved = FitGait(m, o, &s);
+    ASSERT_TRUE(curved.ok()) << curved.error();
+    EXPECT_NEAR(s.period_s, straight_s.period_s, 0.01 * straight_s.period_s);
+    EXPECT_NEAR(s.speed_mps, straight_s.speed_mps, 0.03 * straight_s.speed_mps);
+    const double rms = PostureRmsDeg(*straight, *curved);
+    std::printf("[ measured ] walk bent at %.0f deg/s: period %+.2f%%, speed %+.2f%%, posture rms %.2f deg\n", deg_s,
+                100 * (s.period_s / straight_s.period_s - 1), 100 * (s.speed_mps / straight_s.speed_mps - 1), rms);
+    EXPECT_LT(rms, 1.0);
   }
 }
 
@@ -239,7 +285,8 @@ TEST(GaitCyclesTest, InPlaceWalkTakesItsSpeedFromTheFeet) {
 // speeds; on the Bandai takes the strike period agrees with the posture autocorrelation.
 TEST(GaitCyclesTest, EverySharedRealClipHasAGait) {
   std::vector<std::string> clips = testing::SharedClipPaths();
-  for (const std::string& dir : {testing::SharedDataDir() + "/bandai-namco-walk-dataset-1", testing::SharedDataDir() + "/cmu-142"}) {
+  for (const std::string& dir :
+       {testing::SharedDataDir() + "/bandai-namco-walk-dataset-1", testing::SharedDataDir() + "/cmu-142"}) {
     for (const std::string& p : testing::BvhFilesIn(dir)) clips.push_back(p);
   }
   ASSERT_EQ(clips.size(), 28u + 14u + 1u);
@@ -297,9 +344,9 @@ double PostureRmsDeg(const GaitModel& a, const GaitModel& b) {
 // removed, fit like the take they came from (three takes, two datasets).
 TEST(GaitCyclesTest, LoopAndInPlaceVersionsOfRealTakesFitLikeTheTake) {
   const std::string data = testing::SharedDataDir();
-  for (const std::string name : {"bandai-namco-walk/dataset-2_walk_normal_001.bvh",
-                                  "bandai-namco-walk/dataset-2_walk_elderly_001.bvh",
-                                  "bandai-namco-walk-dataset-1/dataset-1_walk_happy_002.bvh"}) {
+  for (const std::string name :
+       {"bandai-namco-walk/dataset-2_walk_normal_001.bvh", "bandai-namco-walk/dataset-2_walk_elderly_001.bvh",
+        "bandai-namco-walk-dataset-1/dataset-1_walk_happy_002.bvh"}) {
     SCOPED_TRACE(name);
     Expected<motion::Motion> m = motion::ReadMotion(data + "/" + name);
     ASSERT_TRUE(m.ok()) << m.error();
@@ -344,9 +391,11 @@ TEST(GaitCyclesTest, LoopAndInPlaceVersionsOfRealTakesFitLikeTheTake) {
     ASSERT_TRUE(fitted.ok()) << fitted.error();
     EXPECT_NEAR(still_s.period_s, full_s.period_s, 0.01 * full_s.period_s);
     const double still_rms = PostureRmsDeg(*full, *fitted);
-    std::printf("[ measured ] %s: loop period %+.1f%%, speed %+.1f%%, posture rms %.2f deg; in place speed %+.1f%%, posture rms %.2f deg\n",
-                name.c_str(), 100 * (loop_s.period_s / full_s.period_s - 1), 100 * (loop_s.speed_mps / full_s.speed_mps - 1),
-                loop_rms, 100 * (still_s.speed_mps / full_s.speed_mps - 1), still_rms);
+    std::printf(
+        "[ measured ] %s: loop period %+.1f%%, speed %+.1f%%, posture rms %.2f deg; in place speed %+.1f%%, posture "
+        "rms %.2f deg\n",
+        name.c_str(), 100 * (loop_s.period_s / full_s.period_s - 1), 100 * (loop_s.speed_mps / full_s.speed_mps - 1),
+        loop_rms, 100 * (still_s.speed_mps / full_s.speed_mps - 1), still_rms);
     EXPECT_LT(loop_rms, 5.0);
     EXPECT_LT(still_rms, 1.0);
   }

@@ -2,8 +2,11 @@
 
 #include <cassert>
 #include <cmath>
+#include <vector>
 
+#include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/forward_kinematics.h"
+#include "gaitspace/motion/root_motion.h"
 
 namespace gaitspace::testing {
 
@@ -229,6 +232,34 @@ Motion AddTurn(const Motion& in, double start_s, double yaw_rate_rad_s) {
   // Keep the rotation channels continuous (MatrixToEuler wraps to (-pi, pi]).
   for (int a = 0; a < 3; ++a) motion::UnwrapAngles(m.clip.values.data() + rot[a], m.clip.num_frames, m.clip.num_channels);
   return m;
+}
+
+Motion Curved(const Motion& in, double heading_yaw, double yaw_rate_rad_s) {
+  const int root = motion::MeasureBody({in.skeleton, in.clip}, in.X_WS()).body_root;
+  const int n = in.clip.num_frames;
+  std::vector<Eigen::Isometry3d> X_WJ;
+  auto root_xy = [&](int f) {
+    motion::ComputeWorldTransforms(in.skeleton, in.clip.frame(f), in.X_WS(), &X_WJ);
+    return Eigen::Vector2d(X_WJ[static_cast<size_t>(root)].translation().head<2>());
+  };
+  const Eigen::Vector2d p0 = root_xy(0);
+  const Eigen::Vector2d h(std::cos(heading_yaw), std::sin(heading_yaw)), left(-h.y(), h.x());
+  std::vector<Eigen::Isometry3d> T(static_cast<size_t>(n));
+  for (int f = 0; f < n; ++f) {
+    const double s = (root_xy(f) - p0).dot(h);  // distance walked
+    const double angle = yaw_rate_rad_s * f * in.clip.frame_time;
+    const double radius = angle != 0.0 ? s / angle : 0.0;
+    const Eigen::Vector2d on_arc =
+        angle != 0.0 ? Eigen::Vector2d(p0 + radius * std::sin(angle) * h + radius * (1.0 - std::cos(angle)) * left)
+                     : Eigen::Vector2d(p0 + s * h);
+    const Eigen::Vector2d on_line = p0 + s * h;
+    T[static_cast<size_t>(f)] = Eigen::Translation3d(on_arc.x(), on_arc.y(), 0.0) *
+                                Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) *
+                                Eigen::Translation3d(-on_line.x(), -on_line.y(), 0.0);
+  }
+  Expected<Motion> out = motion::TransformBodyRoot(in, root, T);
+  assert(out.ok());
+  return std::move(out).value();
 }
 
 Motion CmuLikeRig(const Motion& walk) {

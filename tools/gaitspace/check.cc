@@ -144,6 +144,7 @@ int RunCheck(const CheckArgs& args) {
   std::string what = args.input;
   if (IsJson(args.input)) {
     if (args.weights.empty()) return Fail(args.input + ": a gait set needs --weights NAME=W,...");
+    if (args.segment > 0 || args.speed > 0) return Fail("--segment and --speed apply to a clip (CLIP.bvh), not to a gait set");
     Expected<gait::GaitSet> set = gait::ReadGaitSet(args.input);
     if (!set) return Fail(set.error());
     Expected<std::vector<gait::GaitWeight>> weights = gait::ParseWeights(args.weights);

@@ -12,6 +12,7 @@
 namespace gaitspace::cli {
 
 inline constexpr int kExitOk = 0;
+inline constexpr int kExitSomeFailed = 1;  // DESIGN §5: "implausible" (check) or "some failed"
 inline constexpr int kExitBadInput = 2;
 
 // The gait form `fit` and `demo` use: 8 PCs, harmonics 1..3. Not the paper's (4 PCs, sines

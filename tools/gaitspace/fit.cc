@@ -109,7 +109,16 @@ int RunFit(const FitArgs& args) {
     Expected<gait::GaitModel> model = gait::FitGait(pointers, options, &summary);
     // One clip: errors name it; several: the message says which ("clip 2: ...").
     const std::string where = motions.size() == 1 ? files[0].get<std::string>() : "gait '" + names[g] + "'";
-    if (!model) return Fail(where + ": " + model.error());
+    if (!model) {
+      // Several clips: "clip K: ..." counts the clips fitted; name the file instead.
+      std::string message = model.error();
+      int k = 0;
+      if (motions.size() > 1 && std::sscanf(message.c_str(), "clip %d: ", &k) == 1 && k >= 1 &&
+          k <= static_cast<int>(files.size())) {
+        message = files[static_cast<size_t>(k - 1)].get<std::string>() + ": " + message.substr(message.find(": ") + 2);
+      }
+      return Fail(where + ": " + message);
+    }
     if (Status st = set.Add(std::move(model).value(), summary); !st) return Fail(where + ": " + st.error());
     report.push_back({{"name", options.name},
                       {"files", files},
@@ -137,7 +146,7 @@ int RunFit(const FitArgs& args) {
   if (!dropped.empty()) {
     std::fprintf(stderr, "%zu of %zu clip(s) left out; the set holds the rest (--strict makes this an error)\n", dropped.size(),
                  args.clips.size());
-    return 1;  // DESIGN §5: "some failed"
+    return kExitSomeFailed;
   }
   return kExitOk;
 }

@@ -55,6 +55,8 @@ int RunInfo(const InfoArgs& args) {
   cycle_options.segment_index = args.segment;
   if (args.speed > 0) cycle_options.speed_mps = args.speed;
   const Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(*m, cycle_options);
+  // Asked for a segment or a speed, a clip that cannot give them is an error, not a description.
+  if (!cycles && (args.segment > 0 || args.speed > 0)) return Fail(args.path + ": " + cycles.error());
 
   nlohmann::json j;
   j["file"] = args.path;

@@ -10,6 +10,7 @@
 #include "gaitspace/gait/stride_period.h"
 #include "gaitspace/motion/euler.h"
 #include "gaitspace/motion/forward_kinematics.h"
+#include "gaitspace/motion/root_motion.h"
 
 namespace gaitspace::gait {
 
@@ -20,10 +21,12 @@ bool GaitCycleOptions::IsValid(std::string* error) const {
   };
   if (!segment.IsValid(error) || !events.IsValid(error)) return false;
   if (segment_index < 0) return fail("--segment must be at least 1");
+  if (segment_index > 0 && segment.frames) return fail("--segment and --frames exclude each other");
   if (speed_mps && !(*speed_mps > 0.0 && *speed_mps < 20.0)) return fail("--speed must be in (0, 20) m/s");
   if (!(min_step_s > 0.0 && max_step_s > min_step_s)) return fail("step duration range must satisfy 0 < min < max");
   if (!(stride_tolerance > 0.0 && stride_tolerance < 1.0)) return fail("stride_tolerance must be in (0, 1)");
   if (!(max_step_turn_deg > 0.0 && max_step_turn_deg <= 180.0)) return fail("max_step_turn_deg must be in (0, 180]");
+  if (!(max_turn_rate_change_deg_s > 0.0)) return fail("max_turn_rate_change_deg_s must be positive");
   if (!(in_place_ratio > 0.0 && in_place_ratio < 1.0)) return fail("in_place_ratio must be in (0, 1)");
   if (!(seam_tolerance > 0.0)) return fail("seam_tolerance must be positive");
   return true;
@@ -157,16 +160,64 @@ motion::Motion TileLoop(const motion::Motion& m, int body_root, int loop, double
   return out;
 }
 
+// The clip with the body root carried along a straight line: frame f's body moved rigidly so
+// that the root lands at the distance it has walked along the stride-averaged path c (centred
+// mean over one stride, narrower near the ends of [lo, hi)) and its offset across it, on the
+// line through c(lo) along the path's heading there, turned by the heading change since lo.
+// Frames outside [lo, hi) move with the nearest frame inside. A curved walk becomes the straight
+// walk it is in its heading frame.
+Expected<motion::Motion> Straighten(const motion::Motion& m, int body_root, int stride_frames, int lo, int hi) {
+  const int n = m.clip.num_frames;
+  std::vector<Eigen::Vector2d> p(static_cast<size_t>(n));
+  std::vector<Eigen::Isometry3d> X_WJ;
+  for (int f = 0; f < n; ++f) {
+    motion::ComputeWorldTransforms(m.skeleton, m.clip.frame(f), m.X_WS(), &X_WJ);
+    p[static_cast<size_t>(f)] = X_WJ[static_cast<size_t>(body_root)].translation().head<2>();
+  }
+  const int half = std::max(1, stride_frames / 2);
+  std::vector<Eigen::Vector2d> c(static_cast<size_t>(n));
+  for (int f = lo; f < hi; ++f) {
+    const int r = std::min({half, f - lo, hi - 1 - f});
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int k = f - r; k <= f + r; ++k) sum += p[static_cast<size_t>(k)];
+    c[static_cast<size_t>(f)] = sum / (2 * r + 1);
+  }
+  // Heading of the averaged path; distance walked from the root's own steps projected on it (the
+  // averaged path cuts inside a curve: its length would be short by up to 12 % at 100 deg a
+  // stride); the root's offset across the averaged path kept as it is.
+  std::vector<double> psi(static_cast<size_t>(n), 0.0), arc(static_cast<size_t>(n), 0.0),
+      across(static_cast<size_t>(n), 0.0);
+  for (int f = lo; f < hi; ++f) {
+    const Eigen::Vector2d d =
+        c[static_cast<size_t>(std::min(f + 1, hi - 1))] - c[static_cast<size_t>(std::max(f - 1, lo))];
+    psi[static_cast<size_t>(f)] = std::atan2(d.y(), d.x());
+    if (f > lo)
+      psi[static_cast<size_t>(f)] = motion::WrapNear(psi[static_cast<size_t>(f)], psi[static_cast<size_t>(f - 1)]);
+    const Eigen::Vector2d t(std::cos(psi[static_cast<size_t>(f)]), std::sin(psi[static_cast<size_t>(f)]));
+    if (f > lo)
+      arc[static_cast<size_t>(f)] =
+          arc[static_cast<size_t>(f - 1)] + (p[static_cast<size_t>(f)] - p[static_cast<size_t>(f - 1)]).dot(t);
+    across[static_cast<size_t>(f)] =
+        (p[static_cast<size_t>(f)] - c[static_cast<size_t>(f)]).dot(Eigen::Vector2d(-t.y(), t.x()));
+  }
+  const double psi0 = psi[static_cast<size_t>(lo)];
+  const Eigen::Vector2d h0(std::cos(psi0), std::sin(psi0)), n0(-h0.y(), h0.x());
+  std::vector<Eigen::Isometry3d> T(static_cast<size_t>(n));
+  for (int f = 0; f < n; ++f) {
+    const int g = std::clamp(f, lo, hi - 1);
+    const Eigen::Vector2d to =
+        c[static_cast<size_t>(lo)] + arc[static_cast<size_t>(g)] * h0 + across[static_cast<size_t>(g)] * n0;
+    const Eigen::Vector2d from = p[static_cast<size_t>(g)];
+    T[static_cast<size_t>(f)] = Eigen::Translation3d(to.x(), to.y(), 0.0) *
+                                Eigen::AngleAxisd(psi0 - psi[static_cast<size_t>(g)], Eigen::Vector3d::UnitZ()) *
+                                Eigen::Translation3d(-from.x(), -from.y(), 0.0);
+  }
+  return motion::TransformBodyRoot(m, body_root, T);
+}
+
 struct Strike {
   double frame;
   int side;
-};
-
-struct Step {
-  double from, to;  // strike frames
-  int to_index;     // index of the ending strike in the merged list
-  double turn;      // heading change, rad
-  double speed;     // pelvis speed, m/s
 };
 
 double HeadingAt(const GaitEvents& e, double frame) {
@@ -182,6 +233,14 @@ Eigen::Vector2d PelvisAt(const GaitEvents& e, double frame) {
   const int j = std::min(i + 1, n - 1);
   const double u = std::clamp(frame - i, 0.0, 1.0);
   return (1 - u) * e.p_WP[static_cast<size_t>(i)] + u * e.p_WP[static_cast<size_t>(j)];
+}
+
+double StrideHeadingAt(const std::vector<double>& heading, double frame) {
+  const int n = static_cast<int>(heading.size());
+  const int i = std::clamp(static_cast<int>(std::floor(frame)), 0, n - 1);
+  const int j = std::min(i + 1, n - 1);
+  const double u = std::clamp(frame - i, 0.0, 1.0);
+  return (1 - u) * heading[static_cast<size_t>(i)] + u * heading[static_cast<size_t>(j)];
 }
 
 // A run of consistent steps: strikes [first, last] of the merged list.
@@ -204,7 +263,8 @@ std::string WhyLeftOut(const GaitEvents& e, const std::vector<Strike>& strikes, 
   if (turn > 45.0) return Fmt("turning (heading swings %.0f deg in %.1f s)", turn, seconds);
   if (inside == 0) return Fmt("standing (no step in %.1f s)", seconds);
   const double speed = (PelvisAt(e, b) - PelvisAt(e, a)).norm() / std::max(seconds, 1e-9);
-  if (speed < 0.05 * e.stature_m) return Fmt("standing or stepping on the spot (%.0f strike(s) in %.1f s)", inside, seconds);
+  if (speed < 0.05 * e.stature_m)
+    return Fmt("standing or stepping on the spot (%.0f strike(s) in %.1f s)", inside, seconds);
   return Fmt("irregular steps (a stop, a start or a change of pace: %.0f strike(s) in %.1f s)", inside, seconds);
 }
 
@@ -244,6 +304,26 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   }
   std::sort(strikes.begin(), strikes.end(), [](const Strike& a, const Strike& b) { return a.frame < b.frame; });
   const double slow = 0.05 * e.stature_m;  // m/s: speeds below this are "not moving"
+  // The hips yaw within each stride: the range is of the heading averaged over a stride (the
+  // median of two steps) about each frame.
+  std::vector<double> stride_heading = e.heading;
+  {
+    std::vector<double> steps;
+    for (size_t i = 0; i + 1 < strikes.size(); ++i) {
+      if (strikes[i].side != strikes[i + 1].side) steps.push_back(strikes[i + 1].frame - strikes[i].frame);
+    }
+    if (!steps.empty()) {
+      std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
+      const int half = std::max(1, static_cast<int>(std::lround(steps[steps.size() / 2])));  // half a stride
+      std::vector<double> sum(static_cast<size_t>(ns) + 1, 0.0);
+      for (int f = 0; f < ns; ++f)
+        sum[static_cast<size_t>(f) + 1] = sum[static_cast<size_t>(f)] + e.heading[static_cast<size_t>(f)];
+      for (int f = 0; f < ns; ++f) {
+        const int a = std::max(0, f - half), b = std::min(ns, f + half + 1);
+        stride_heading[static_cast<size_t>(f)] = (sum[static_cast<size_t>(b)] - sum[static_cast<size_t>(a)]) / (b - a);
+      }
+    }
+  }
   std::vector<Run> runs;
   {
     Run run{0, 0};
@@ -251,10 +331,14 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
       run.last = last;
       if (run.last > run.first) runs.push_back(run);
     };
-    // Stride (two steps) ending at strike k: duration (s) and pelvis speed.
+    // Stride (two steps) ending at strike k: duration (s), pelvis speed and turn rate (deg/s,
+    // of the stride-averaged heading).
     auto stride = [&](size_t k) {
       const double d = (strikes[k].frame - strikes[k - 2].frame) * dt;
-      return std::pair{d, (PelvisAt(e, strikes[k].frame) - PelvisAt(e, strikes[k - 2].frame)).norm() / d};
+      const double turn =
+          StrideHeadingAt(stride_heading, strikes[k].frame) - StrideHeadingAt(stride_heading, strikes[k - 2].frame);
+      return std::tuple{d, (PelvisAt(e, strikes[k].frame) - PelvisAt(e, strikes[k - 2].frame)).norm() / d,
+                        turn * kRadToDeg / d};
     };
     for (size_t i = 0; i + 1 < strikes.size(); ++i) {
       const Strike &a = strikes[i], &b = strikes[i + 1];
@@ -269,10 +353,12 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
       }
       // Strides, not steps, are compared: a limp's two steps differ, its strides do not.
       if (static_cast<int>(i) >= run.first + 2) {
-        const auto [d1, v1] = stride(i + 1);
-        const auto [d0, v0] = stride(i);
+        const auto [d1, v1, w1] = stride(i + 1);
+        const auto [d0, v0, w0] = stride(i);
+        // A curve keeps its turn rate; a turn-around or a change of direction does not.
         const bool consistent = std::abs(d1 - d0) <= options.stride_tolerance * d0 &&
-                                std::abs(v1 - v0) <= options.segment.speed_tolerance * std::max(v0, slow);
+                                std::abs(v1 - v0) <= options.segment.speed_tolerance * std::max(v0, slow) &&
+                                std::abs(w1 - w0) <= options.max_turn_rate_change_deg_s;
         if (!consistent) {
           close(static_cast<int>(i));
           run.first = static_cast<int>(i) - 1;
@@ -281,60 +367,18 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     }
     if (!strikes.empty()) close(static_cast<int>(strikes.size()) - 1);
   }
-  // A segment is fitted in one canonical frame: runs that turn further than the heading
-  // tolerance are cut into their straight parts (consecutive parts share a strike).
-  // The hips yaw within each stride: the range is of the heading averaged over a stride (the
-  // median of two steps) about each frame.
-  std::vector<double> stride_heading = e.heading;
-  {
-    std::vector<double> steps;
-    for (size_t i = 0; i + 1 < strikes.size(); ++i) {
-      if (strikes[i].side != strikes[i + 1].side) steps.push_back(strikes[i + 1].frame - strikes[i].frame);
-    }
-    if (!steps.empty()) {
-      std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
-      const int half = std::max(1, static_cast<int>(std::lround(steps[steps.size() / 2])));  // half a stride
-      std::vector<double> sum(static_cast<size_t>(ns) + 1, 0.0);
-      for (int f = 0; f < ns; ++f) sum[static_cast<size_t>(f) + 1] = sum[static_cast<size_t>(f)] + e.heading[static_cast<size_t>(f)];
-      for (int f = 0; f < ns; ++f) {
-        const int a = std::max(0, f - half), b = std::min(ns, f + half + 1);
-        stride_heading[static_cast<size_t>(f)] = (sum[static_cast<size_t>(b)] - sum[static_cast<size_t>(a)]) / (b - a);
-      }
-    }
-  }
-  {
-    const double tol = options.segment.heading_tolerance_deg;
-    auto range = [&](int i, int j) {
-      double lo = INFINITY, hi = -INFINITY;
-      for (int f = static_cast<int>(std::ceil(strikes[static_cast<size_t>(i)].frame));
-           f <= static_cast<int>(strikes[static_cast<size_t>(j)].frame); ++f) {
-        lo = std::min(lo, stride_heading[static_cast<size_t>(f)]);
-        hi = std::max(hi, stride_heading[static_cast<size_t>(f)]);
-      }
-      return hi >= lo ? (hi - lo) * kRadToDeg : 0.0;
-    };
-    std::vector<Run> straight;
-    for (const Run& r : runs) {
-      int i = r.first;
-      while (i < r.last) {
-        int j = i + 1;
-        while (j < r.last && range(i, j + 1) <= tol) ++j;
-        straight.push_back({i, j});
-        i = j;
-      }
-    }
-    runs = std::move(straight);
-  }
   for (const Run& r : runs) {
     GaitSegmentInfo s;
     s.first_strike = strikes[static_cast<size_t>(r.first)].frame;
     s.last_strike = strikes[static_cast<size_t>(r.last)].frame;
     s.num_steps = r.last - r.first;
     s.num_strides = s.num_steps / 2;
-    s.period_s = s.num_strides > 0
-                     ? (strikes[static_cast<size_t>(r.first + 2 * s.num_strides)].frame - s.first_strike) * dt / s.num_strides
-                     : 2.0 * (s.last_strike - s.first_strike) * dt / std::max(1, s.num_steps);
-    s.speed_mps = (PelvisAt(e, s.last_strike) - PelvisAt(e, s.first_strike)).norm() / ((s.last_strike - s.first_strike) * dt);
+    s.period_s =
+        s.num_strides > 0
+            ? (strikes[static_cast<size_t>(r.first + 2 * s.num_strides)].frame - s.first_strike) * dt / s.num_strides
+            : 2.0 * (s.last_strike - s.first_strike) * dt / std::max(1, s.num_steps);
+    s.speed_mps =
+        (PelvisAt(e, s.last_strike) - PelvisAt(e, s.first_strike)).norm() / ((s.last_strike - s.first_strike) * dt);
     double lo = INFINITY, hi = -INFINITY, contact = 0;
     int frames = 0;
     for (int f = static_cast<int>(std::ceil(s.first_strike)); f <= static_cast<int>(s.last_strike); ++f) {
@@ -351,7 +395,9 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   {
     double at = 0;
     for (const GaitSegmentInfo& s : out.segments) {
-      if (s.first_strike - at > 1.0) out.left_out.push_back({static_cast<int>(at), static_cast<int>(s.first_strike), WhyLeftOut(e, strikes, at, s.first_strike)});
+      if (s.first_strike - at > 1.0)
+        out.left_out.push_back(
+            {static_cast<int>(at), static_cast<int>(s.first_strike), WhyLeftOut(e, strikes, at, s.first_strike)});
       at = s.last_strike;
     }
     if (ns - 1 - at > 1.0) out.left_out.push_back({static_cast<int>(at), ns - 1, WhyLeftOut(e, strikes, at, ns - 1)});
@@ -360,7 +406,8 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   auto describe_parts = [&]() {
     std::string parts;
     for (const LeftOutPart& p : out.left_out) {
-      parts += (parts.empty() ? "" : "; ") + std::to_string(p.first_frame) + "-" + std::to_string(p.last_frame) + " " + p.why;
+      parts += (parts.empty() ? "" : "; ") + std::to_string(p.first_frame) + "-" + std::to_string(p.last_frame) + " " +
+               p.why;
     }
     for (const GaitSegmentInfo& s : out.segments) {
       parts += (parts.empty() ? "" : "; ") + Fmt("%.0f-%.0f: ", s.first_strike, s.last_strike) +
@@ -373,6 +420,7 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   WalkSegmentOptions cut = options.segment;
   double period = 0;
   int chosen = -1;
+  GaitSegmentInfo chosen_part;  // the chosen segment, or its straight part
   if (loop > 0) {
     // Strides per loop from the middle play's steps.
     double best_period = 0;
@@ -383,7 +431,9 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
         best_period = s.period_s;
       }
     }
-    if (best_period <= 0) return Error{"a seamless loop of " + std::to_string(loop) + " frames, but no stride found in it: " + describe_parts()};
+    if (best_period <= 0)
+      return Error{"a seamless loop of " + std::to_string(loop) +
+                   " frames, but no stride found in it: " + describe_parts()};
     const int cycles = std::max(1, static_cast<int>(std::lround(loop_length * dt / best_period)));
     period = loop_length * dt / cycles;
     out.loop_frames = loop_length;
@@ -391,19 +441,39 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     cut.frames = std::pair{0, loop + 1};
     out.rule = Fmt("seamless loop of %.2f frames (%.0f stride(s)), seam mismatch %.2f of a frame's change", loop_length,
                    cycles, jump);
-  } else if (options.segment.frames) {
-    // The user's frames: the period of the strikes inside them.
-    const auto [a, b] = *options.segment.frames;
-    double first = -1, last = -1;
-    int steps = 0;
-    for (const Strike& s : strikes) {
-      if (s.frame < a || s.frame > b - 1) continue;
-      if (first < 0) first = s.frame;
-      last = s.frame;
-      ++steps;
+    if (options.segment_index > 1) return Error{"--segment: a seamless loop is one segment"};
+    // Segments and parts were found on three plays of the loop: the loop has one, all of it.
+    out.segments.clear();
+    out.left_out.clear();
+    for (int side = 0; side < 2; ++side) {
+      out.num_strikes[side] = 0;
+      for (double f : e.feet[static_cast<size_t>(side)].strikes) out.num_strikes[side] += f >= loop && f < 2 * loop;
     }
-    --steps;
-    if (steps < 2) return Error{"fewer than two steps in frames " + std::to_string(a) + "-" + std::to_string(b - 1)};
+  } else if (options.segment.frames) {
+    // The user's frames: the period of the longest run of alternating steps inside them.
+    const auto [a, b] = *options.segment.frames;
+    double first = -1, last = -1, run_first = -1;
+    int steps = 0, run_steps = 0;
+    for (size_t i = 0; i < strikes.size(); ++i) {
+      const Strike& s = strikes[i];
+      if (s.frame < a || s.frame > b - 1) continue;
+      const bool alternates = run_first >= 0 && s.side != strikes[i - 1].side &&
+                              (s.frame - strikes[i - 1].frame) * dt >= options.min_step_s &&
+                              (s.frame - strikes[i - 1].frame) * dt <= options.max_step_s;
+      if (!alternates) {
+        run_first = s.frame;
+        run_steps = 0;
+        continue;
+      }
+      ++run_steps;
+      if (run_steps > steps) {
+        steps = run_steps;
+        first = run_first;
+        last = s.frame;
+      }
+    }
+    if (steps < 2)
+      return Error{"fewer than two steady steps in frames " + std::to_string(a) + "-" + std::to_string(b - 1)};
     period = 2.0 * (last - first) * dt / steps;
     out.rule = "frames given";
   } else {
@@ -429,7 +499,41 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     if (chosen < 0 || out.segments[static_cast<size_t>(chosen)].num_steps < 2) {
       return Error{"no walking or running found (fewer than two steady steps): " + describe_parts()};
     }
-    const GaitSegmentInfo& s = out.segments[static_cast<size_t>(chosen)];
+    GaitSegmentInfo s = out.segments[static_cast<size_t>(chosen)];
+    // A segment that turns: its longest straight part (heading range within the tolerance) if
+    // that holds half its strides or more (a walk that then turns), else all of it, straightened
+    // below (a curved walk).
+    if (s.turn_deg > options.segment.heading_tolerance_deg) {
+      const Run& r = runs[static_cast<size_t>(chosen)];
+      int best_i = r.first, best_j = r.first;
+      for (int i = r.first; i < r.last; ++i) {
+        double lo_h = INFINITY, hi_h = -INFINITY;
+        for (int j = i + 1; j <= r.last; ++j) {
+          for (int f = static_cast<int>(std::ceil(strikes[static_cast<size_t>(j - 1)].frame));
+               f <= static_cast<int>(strikes[static_cast<size_t>(j)].frame); ++f) {
+            lo_h = std::min(lo_h, stride_heading[static_cast<size_t>(f)]);
+            hi_h = std::max(hi_h, stride_heading[static_cast<size_t>(f)]);
+          }
+          if ((hi_h - lo_h) * kRadToDeg > options.segment.heading_tolerance_deg) break;
+          if (j - i > best_j - best_i) {
+            best_i = i;
+            best_j = j;
+          }
+        }
+      }
+      const int strides = (best_j - best_i) / 2;
+      if (strides >= std::max(options.segment.min_cycles, s.num_strides / 2 + s.num_strides % 2)) {
+        s.first_strike = strikes[static_cast<size_t>(best_i)].frame;
+        s.last_strike = strikes[static_cast<size_t>(best_j)].frame;
+        s.num_steps = best_j - best_i;
+        s.num_strides = strides;
+        s.period_s = (strikes[static_cast<size_t>(best_i + 2 * strides)].frame - s.first_strike) * dt / strides;
+        s.turn_deg = 0;  // within the tolerance: not straightened
+        out.rule += Fmt("; its straight part (%.0f of %.0f strides)", strides,
+                        out.segments[static_cast<size_t>(chosen)].num_strides);
+      }
+    }
+    chosen_part = s;
     period = s.period_s;
     const double step = 0.5 * period / dt;
     // Within half a step of the clip's ends, the range runs to them (a strike a frame from the
@@ -471,7 +575,8 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
         if (!stance[static_cast<size_t>(side)][static_cast<size_t>(f)]) continue;
         const FootEvents& fe = e.feet[static_cast<size_t>(side)];
         v += ((e.p_WP[static_cast<size_t>(f + 1)] - fe.p_WL[static_cast<size_t>(f + 1)]) -
-              (e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)])) / (2.0 * dt);
+              (e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)])) /
+             (2.0 * dt);
         ++feet;
       }
       if (feet == 0) continue;
@@ -493,7 +598,8 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
         }
         const FootEvents& fe = e.feet[static_cast<size_t>(pick)];
         planted[static_cast<size_t>(f)] = ((e.p_WP[static_cast<size_t>(f + 1)] - fe.p_WL[static_cast<size_t>(f + 1)]) -
-                                           (e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)])) / (2.0 * dt);
+                                           (e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)])) /
+                                          (2.0 * dt);
       } else {
         planted[static_cast<size_t>(f)] = v;
       }
@@ -522,12 +628,26 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     cut.min_cycles = 1;
   }
 
-  // 5. Whole strides (a loop: exactly its frames, on the clip closed by one frame).
+  // 5. Whole strides (a loop: exactly its frames, on the clip closed by one frame; a curved
+  //    walk: on the clip straightened along its path).
   const motion::Motion* cut_from = &motion;
   motion::Motion closed;
   if (loop > 0) {
     closed = TileLoop(motion, body_root, loop, loop_length, 1);
     cut_from = &closed;
+  } else if (chosen >= 0) {
+    const GaitSegmentInfo& s = chosen_part;
+    const bool travels = s.speed_mps >= options.in_place_ratio * std::max(out.feet_speed_mps, slow);
+    if (travels && s.turn_deg > options.segment.heading_tolerance_deg) {
+      Expected<motion::Motion> straight = Straighten(motion, body_root, static_cast<int>(std::lround(period / dt)),
+                                                     cut.frames->first, cut.frames->second);
+      if (!straight) return Error{"a curved walk cannot be straightened: " + straight.error()};
+      out.straightened = std::move(straight).value();
+      cut_from = &*out.straightened;
+      out.turn_rate_deg_s = s.turn_deg / ((s.last_strike - s.first_strike) * dt);
+      out.rule += Fmt("; curved (%.0f deg over the segment, %.0f deg/s): straightened along its path", s.turn_deg,
+                      out.turn_rate_deg_s);
+    }
   }
   Expected<WalkSegment> seg = FindWalkSegment(*cut_from, body_root, period, cut);
   if (!seg) return std::move(seg).take_error();
@@ -551,21 +671,33 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
         v[static_cast<size_t>(i)] = v[static_cast<size_t>(i - 1)];
       }
     }
-    seg->added_travel_m.assign(static_cast<size_t>(seg->num_frames), 0.0);
+    // Relative to the pelvis the feet give the whole walking velocity; the root's own (small)
+    // travel is already in the data, so the travel added is the rest.
+    std::vector<double> feet_travel(static_cast<size_t>(seg->num_frames), 0.0);
     for (int i = 1; i < seg->num_frames; ++i) {
-      seg->added_travel_m[static_cast<size_t>(i)] =
-          seg->added_travel_m[static_cast<size_t>(i - 1)] + 0.5 * (v[static_cast<size_t>(i - 1)] + v[static_cast<size_t>(i)]) * dt;
+      feet_travel[static_cast<size_t>(i)] = feet_travel[static_cast<size_t>(i - 1)] +
+                                            0.5 * (v[static_cast<size_t>(i - 1)] + v[static_cast<size_t>(i)]) * dt;
     }
-    // The gait's speed: that travel over the segment's whole strides (or --speed, the travel
-    // scaled to it).
     const double duration = (seg->num_frames - 1) * dt;
-    const double feet_speed = duration > 0 ? seg->added_travel_m.back() / duration : 0.0;
-    if (!(feet_speed > 0)) return Error{"the clip walks in place but its stance feet do not move backward: give --speed"};
+    const double feet_speed = duration > 0 ? feet_travel.back() / duration : 0.0;
+    double scale = 1.0;  // --speed: the feet's travel scaled to it, or uniform when they give none
     if (options.speed_mps) {
-      for (double& x : seg->added_travel_m) x *= *options.speed_mps / feet_speed;
+      if (feet_speed > 0) {
+        scale = *options.speed_mps / feet_speed;
+      } else {
+        for (int i = 0; i < seg->num_frames; ++i) feet_travel[static_cast<size_t>(i)] = *options.speed_mps * i * dt;
+      }
+    } else if (!(feet_speed > 0)) {
+      return Error{"the clip walks in place but its stance feet do not move backward: give --speed"};
     }
-    seg->speed_mps = seg->root_speed_mps + (options.speed_mps ? *options.speed_mps : feet_speed);
-    out.rule += Fmt("; in place (root %.3f m/s), speed %.3f m/s from the stance feet", seg->root_speed_mps, out.feet_speed_mps);
+    seg->speed_mps = options.speed_mps ? *options.speed_mps : feet_speed;
+    seg->added_travel_m.resize(static_cast<size_t>(seg->num_frames));
+    for (int i = 0; i < seg->num_frames; ++i) {
+      seg->added_travel_m[static_cast<size_t>(i)] =
+          scale * feet_travel[static_cast<size_t>(i)] - seg->root_speed_mps * i * dt;
+    }
+    out.rule += Fmt("; in place (root %.3f m/s), speed %.3f m/s ", seg->root_speed_mps, seg->speed_mps) +
+                (options.speed_mps ? "as given" : "from the planted feet");
   } else if (options.speed_mps) {
     return Error{"--speed is for clips that walk in place; this one travels at " + Fmt("%.3f m/s", root_speed)};
   }

@@ -9,16 +9,18 @@
 //    and whose heading turns by at most max_step_turn_deg per step, where each stride (two
 //    steps, so a limp's unequal steps are allowed) lasts within stride_tolerance of the previous
 //    stride and its pelvis speed changes by at most speed_tolerance (relative, or of 0.05
-//    stature/s when slower); a run is then cut into parts whose heading range is at most
-//    segment.heading_tolerance_deg, since a segment is fitted in one canonical frame (a curved
-//    walk gives its straight parts, not one gait). Frames between segments are left out with a
-//    reason (standing: no step; turning: the heading swings; irregular steps: a stop, a start
-//    or a change of pace).
+//    stature/s when slower) and its turn rate (of the stride-averaged heading) by at most
+//    max_turn_rate_change_deg_s: a curve goes on, a turn-around ends the segment. Frames
+//    between segments are left out with a reason (standing: no step; turning: the heading
+//    swings; irregular steps: a stop, a start or a change of pace).
 // 3. Rule: the segment with the most whole strides, then the straighter one, then the earlier;
 //    or the `segment`-th found (1-based). Its frames, widened by one step on each side (steady
 //    walking runs up to the first strike's previous step) and to the clip's ends when within half
 //    a step of them, are cut into whole strides by
 //    FindWalkSegment at the segment's own period (strike to strike).
+//    A travelling segment whose heading turns by more than segment.heading_tolerance_deg is a
+//    curve: the clip is straightened along its stride-averaged path (GaitCycles::straightened)
+//    and cut from that, so a curved walk is still one gait.
 // 4. In place: the root's speed below in_place_ratio of the stance feet's backward speed
 //    relative to the pelvis (mean over the frames of the planted foot's, which is the pelvis's
 //    own velocity). The gait's heading and speed are then the feet's (or `speed_mps`).
@@ -38,11 +40,12 @@ namespace gaitspace::gait {
 struct GaitCycleOptions {
   WalkSegmentOptions segment;  // tolerances, frames, min_cycles (its heading_yaw is set here)
   GaitEventOptions events;
-  int segment_index = 0;  // 0: by the rule; k >= 1: the k-th segment found
+  int segment_index = 0;            // 0: by the rule; k >= 1: the k-th segment found
   std::optional<double> speed_mps;  // an in-place clip's walking speed (default: the feet's)
   double min_step_s = 0.2, max_step_s = 1.6;
-  double stride_tolerance = 0.35;    // relative change of stride duration between strides
-  double max_step_turn_deg = 45.0;   // heading change within one step
+  double stride_tolerance = 0.35;            // relative change of stride duration between strides
+  double max_step_turn_deg = 60.0;           // heading change within one step
+  double max_turn_rate_change_deg_s = 30.0;  // change of turn rate from one stride to the next
   double in_place_ratio = 0.25;
   double seam_tolerance = 0.5;  // loop seam: pose jump over the median frame-to-frame change
   bool IsValid(std::string* error) const;
@@ -52,11 +55,11 @@ struct GaitCycleOptions {
 struct GaitSegmentInfo {
   double first_strike = 0, last_strike = 0;  // frames (sub-frame) of its first and last strikes
   int num_steps = 0;
-  int num_strides = 0;      // whole strides between its strikes
-  double period_s = 0;      // stride period: strike-to-strike time / strides (2 steps a stride)
-  double speed_mps = 0;     // pelvis speed over the segment
-  double turn_deg = 0;      // heading range over the segment
-  double duty_factor = 0;   // mean fraction of the segment each foot is in contact
+  int num_strides = 0;     // whole strides between its strikes
+  double period_s = 0;     // stride period: strike-to-strike time / strides (2 steps a stride)
+  double speed_mps = 0;    // pelvis speed over the segment
+  double turn_deg = 0;     // heading range over the segment
+  double duty_factor = 0;  // mean fraction of the segment each foot is in contact
 };
 
 // Frames of the clip left out of every segment, and why.
@@ -70,11 +73,17 @@ struct GaitCycles {
   std::vector<GaitSegmentInfo> segments;  // every segment found, in clip order
   int chosen = -1;                        // index into segments (-1 for a loop)
   std::vector<LeftOutPart> left_out;
-  std::string rule;                       // one line: how the segment was chosen
-  double loop_frames = 0;                 // length of one loop in frames (sub-frame; loops only)
-  double seam_jump = 0;                   // loop seam pose jump / median frame change
-  double feet_speed_mps = 0;              // stance feet's backward speed relative to the pelvis
-  int num_strikes[2] = {0, 0};            // left, right
+  std::string rule;             // one line: how the segment was chosen
+  double loop_frames = 0;       // length of one loop in frames (sub-frame; loops only)
+  double seam_jump = 0;         // loop seam pose jump / median frame change
+  double feet_speed_mps = 0;    // stance feet's backward speed relative to the pelvis
+  int num_strikes[2] = {0, 0};  // left, right
+  // A curved walk's clip carried along a straight line (its heading frame): fit and judge
+  // this motion, not the clip, when it is set. `segment`'s frames index both.
+  std::optional<motion::Motion> straightened;
+  double turn_rate_deg_s = 0;  // of the straightened segment
+  // The motion `segment` describes: the straightened clip, or the clip itself.
+  const motion::Motion& Source(const motion::Motion& clip) const { return straightened ? *straightened : clip; }
 };
 
 // Errors: bad options, no pelvis and feet, or no segment of at least min_cycles strides (the

@@ -26,6 +26,7 @@ bool GaitEventOptions::IsValid(std::string* error) const {
 
 std::vector<double> GaussianSmooth(const std::vector<double>& x, double sigma) {
   if (sigma < 0.5 || x.size() < 2) return x;
+  sigma = std::min(sigma, static_cast<double>(x.size()));  // a wider kernel is a mean anyway
   const int half = static_cast<int>(std::ceil(3.0 * sigma));
   std::vector<double> w(static_cast<size_t>(2 * half + 1));
   for (int k = -half; k <= half; ++k) w[static_cast<size_t>(k + half)] = std::exp(-0.5 * k * k / (sigma * sigma));
@@ -107,7 +108,8 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
   const double dt = motion.clip.frame_time;
 
   std::vector<Eigen::Matrix3Xd> p(static_cast<size_t>(n));  // (3 x joints) per frame
-  for (int f = 0; f < n; ++f) motion::ComputeWorldPositions(skel, motion.clip.frame(f), motion.X_WS(), &p[static_cast<size_t>(f)]);
+  for (int f = 0; f < n; ++f)
+    motion::ComputeWorldPositions(skel, motion.clip.frame(f), motion.X_WS(), &p[static_cast<size_t>(f)]);
 
   // Leg chains, pelvis (exclusive) down to the foot leaf.
   std::array<std::vector<int>, 2> chain;
@@ -130,7 +132,8 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
     const std::vector<int>& c = chain[static_cast<size_t>(k)];
     hip[static_cast<size_t>(k)] = c.back();
     for (int j : c) {
-      const double d = median_over_frames([&](const Eigen::Matrix3Xd& q) { return (q.col(j) - q.col(body.pelvis)).norm(); });
+      const double d =
+          median_over_frames([&](const Eigen::Matrix3Xd& q) { return (q.col(j) - q.col(body.pelvis)).norm(); });
       if (d >= 0.03 * stature) {
         hip[static_cast<size_t>(k)] = j;
         break;
@@ -152,7 +155,8 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
   for (int f = 0; f < n; ++f) {
     const Eigen::Vector3d l = p[static_cast<size_t>(f)].col(hip[0]) - p[static_cast<size_t>(f)].col(hip[1]);
     psi[static_cast<size_t>(f)] = std::atan2(-l.x(), l.y());  // forward = Rz(-90 deg) of left
-    if (f > 0) psi[static_cast<size_t>(f)] = motion::WrapNear(psi[static_cast<size_t>(f)], psi[static_cast<size_t>(f - 1)]);
+    if (f > 0)
+      psi[static_cast<size_t>(f)] = motion::WrapNear(psi[static_cast<size_t>(f)], psi[static_cast<size_t>(f - 1)]);
   }
   psi = GaussianSmooth(psi, options.heading_smoothing_s / dt);
 
@@ -201,7 +205,8 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
   for (int k = 0; k < 2; ++k) {
     const double low = Percentile(height[static_cast<size_t>(k)], 0.05);
     for (int f = 1; f < n; ++f) {
-      swing += (reach[static_cast<size_t>(k)][static_cast<size_t>(f)] - reach[static_cast<size_t>(k)][static_cast<size_t>(f - 1)]) *
+      swing += (reach[static_cast<size_t>(k)][static_cast<size_t>(f)] -
+                reach[static_cast<size_t>(k)][static_cast<size_t>(f - 1)]) *
                (height[static_cast<size_t>(k)][static_cast<size_t>(f)] - low);
     }
   }
@@ -231,7 +236,8 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
     const std::vector<double>& z = height[static_cast<size_t>(k)];
     const double low = Percentile(z, 0.05);
     fe.contact.resize(static_cast<size_t>(n));
-    for (int f = 0; f < n; ++f) fe.contact[static_cast<size_t>(f)] = z[static_cast<size_t>(f)] <= low + options.contact_height_fraction * stature;
+    for (int f = 0; f < n; ++f)
+      fe.contact[static_cast<size_t>(f)] = z[static_cast<size_t>(f)] <= low + options.contact_height_fraction * stature;
   }
   return out;
 }

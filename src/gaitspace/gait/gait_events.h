@@ -29,9 +29,9 @@
 namespace gaitspace::gait {
 
 struct GaitEventOptions {
-  double smoothing_s = 0.04;             // Gaussian sigma of the reach and height filter, s
-  double heading_smoothing_s = 0.25;     // Gaussian sigma of the hip-line filter, s
-  double min_step_fraction = 0.06;       // reach swing of a step, fraction of stature
+  double smoothing_s = 0.04;               // Gaussian sigma of the reach and height filter, s
+  double heading_smoothing_s = 0.25;       // Gaussian sigma of the hip-line filter, s
+  double min_step_fraction = 0.06;         // reach swing of a step, fraction of stature
   double contact_height_fraction = 0.025;  // foot height above its low level that is contact
   bool IsValid(std::string* error) const;
 };
@@ -39,10 +39,10 @@ struct GaitEventOptions {
 struct FootEvents {
   int ankle = -1;  // joint indices: the heel-side joint and the foot's leaf
   int leaf = -1;
-  std::vector<double> strikes;   // heel-strike frames (sub-frame), ascending
-  std::vector<double> toe_offs;  // toe-off frames (sub-frame), ascending
-  std::vector<double> reach_m;   // (num_frames) smoothed forward offset of the ankle from the pelvis
-  std::vector<bool> contact;     // (num_frames)
+  std::vector<double> strikes;        // heel-strike frames (sub-frame), ascending
+  std::vector<double> toe_offs;       // toe-off frames (sub-frame), ascending
+  std::vector<double> reach_m;        // (num_frames) smoothed forward offset of the ankle from the pelvis
+  std::vector<bool> contact;          // (num_frames)
   std::vector<Eigen::Vector2d> p_WL;  // (num_frames) horizontal world position of the foot's lowest point
 };
 
@@ -51,9 +51,9 @@ struct GaitEvents {
   double frame_time = 0;
   double stature_m = 0;
   int body_root = -1, pelvis = -1;
-  std::vector<double> heading;                // (num_frames) world yaw of forward, rad, unwrapped
-  std::vector<Eigen::Vector2d> p_WP;          // (num_frames) pelvis, horizontal, world
-  std::array<FootEvents, 2> feet;             // [0] left, [1] right
+  std::vector<double> heading;        // (num_frames) world yaw of forward, rad, unwrapped
+  std::vector<Eigen::Vector2d> p_WP;  // (num_frames) pelvis, horizontal, world
+  std::array<FootEvents, 2> feet;     // [0] left, [1] right
 };
 
 // Errors: a clip without frames, no pelvis or two feet, or a foot without an ankle joint.

@@ -49,20 +49,25 @@ double BlockAngle(const PostureBlock& b, const Eigen::VectorXd& p, const Eigen::
 
 // One clip's share of a fit: its steady segment and posture matrix in the fit's space.
 struct ClipData {
-  const motion::Motion* motion = nullptr;
+  const motion::Motion* motion = nullptr;  // the clip, or `owned`
+  std::shared_ptr<const motion::Motion> owned;  // a curved clip straightened (gait_cycles.h)
   WalkSegment segment;
   double period_s = 0;    // from the gait events (exact for a loop)
   std::vector<int> feet;  // the two foot leaves (body_measures.h)
   Eigen::MatrixXd P;      // (num_frames x m) postures of the segment
 };
 
-Expected<ClipData> PrepareClip(const motion::Motion& motion, const GaitFitOptions& options,
+Expected<ClipData> PrepareClip(const motion::Motion& clip, const GaitFitOptions& options,
                                std::shared_ptr<const PostureSpace>* space) {
   std::string why;
-  const motion::BodyMeasures body = motion::MeasureBody({motion.skeleton, motion.clip}, motion.X_WS());
+  const motion::BodyMeasures body = motion::MeasureBody({clip.skeleton, clip.clip}, clip.X_WS());
   if (body.body_root < 0) return Error{"no body root found"};
-  Expected<GaitCycles> cycles = FindGaitCycles(motion, options.cycles);
+  Expected<GaitCycles> cycles = FindGaitCycles(clip, options.cycles);
   if (!cycles) return std::move(cycles).take_error();
+  ClipData c;
+  // A curved walk is fitted on its straightened copy, which the clip data then owns.
+  if (cycles->straightened) c.owned = std::make_shared<const motion::Motion>(std::move(*cycles->straightened));
+  const motion::Motion& motion = c.owned ? *c.owned : clip;
   const WalkSegment* seg = &cycles->segment;
   if (*space) {
     if (!(*space)->skeleton().SameAs(motion.skeleton, 1e-6, &why)) return Error{"skeleton differs from the set's: " + why};
@@ -72,7 +77,6 @@ Expected<ClipData> PrepareClip(const motion::Motion& motion, const GaitFitOption
     if (!created) return std::move(created).take_error();
     *space = std::make_shared<const PostureSpace>(std::move(created).value());
   }
-  ClipData c;
   c.motion = &motion;
   c.segment = *seg;
   c.period_s = seg->period_s;

@@ -9,6 +9,7 @@ add_library(gaitspace_motion
   skeleton.cc
   walker_skeleton.cc
   procedural_walker.cc
+  root_motion.cc
   xml_escape.cc
 )
 target_include_directories(gaitspace_motion PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -80,10 +80,11 @@ Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidO
   Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(clip, cycle);
   if (!cycles) return std::move(cycles).take_error();
   const gait::WalkSegment* seg = &cycles->segment;
+  const motion::Motion& source = cycles->Source(clip);  // a curved walk straightened
   Expected<gait::PostureSpace> space =
-      gait::PostureSpace::Create(clip, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
+      gait::PostureSpace::Create(source, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
   if (!space) return std::move(space).take_error();
-  return BuildHumanoid(clip, References(*space), options);
+  return BuildHumanoid(source, References(*space), options);
 }
 
 Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,

@@ -111,9 +111,9 @@ Eigen::MatrixXd Smooth(const Eigen::MatrixXd& Y, double sigma) {
   return out;
 }
 
-// A seamless loop of `length` frames (sub-frame; its rows are frames 0..L-1) played for
-// `strides_worth` of its length in strides and more: rows at the clip's frame interval, linearly
-// interpolated, across the seam from the last row to the first. Channel angles that come back a
+// A seamless loop of `length` frames (sub-frame; its rows are frames 0..L-1) played `plays`
+// times: rows at the clip's frame interval, linearly interpolated, across the seam from the
+// last row to the first. Channel angles that come back a
 // whole turn apart are carried on by that turn each play.
 Eigen::MatrixXd PlayLoop(const Eigen::MatrixXd& Y, const gait::PostureSpace& space, double length, int plays) {
   const long L = Y.rows();
@@ -174,14 +174,18 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
   Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(clip, options.cycle);
   if (!cycles) return std::move(cycles).take_error();
   const gait::WalkSegment* seg = &cycles->segment;
+  const motion::Motion& source = cycles->Source(clip);  // a curved walk straightened
   Expected<gait::PostureSpace> space =
-      gait::PostureSpace::Create(clip, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
+      gait::PostureSpace::Create(source, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
   if (!space) return std::move(space).take_error();
   const double dt = clip.clip.frame_time;
   // Postures are read with the root's own travel and played back at the gait's speed (they
   // differ for a clip that walks in place).
-  Eigen::MatrixXd raw = gait::SegmentPostures(*space, clip, *seg);
-  if (seg->loop) raw = PlayLoop(raw, *space, cycles->loop_frames, options.cycles + seg->num_cycles);
+  Eigen::MatrixXd raw = gait::SegmentPostures(*space, source, *seg);
+  // A loop of k strides is played for the strides asked and one play more (clear of the end).
+  if (seg->loop) {
+    raw = PlayLoop(raw, *space, cycles->loop_frames, (options.cycles + seg->num_cycles - 1) / seg->num_cycles + 1);
+  }
   const Eigen::MatrixXd P = Smooth(raw, options.smoothing_s / dt);  // (n x m)
   if (!P.allFinite()) return Error{"non-finite posture in the clip"};
   const Eigen::MatrixXd M = SplineSecondDerivatives(P, dt);
@@ -196,8 +200,7 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
                   .transpose();
     space->ToChannels(posture, seg->speed_mps * t, {}, channels);
   };
-  // Central differences look h beyond each end: keep clear of the clamped ends. A loop is
-  // played one stride beyond the strides judged, so the end is no nearer than the clip's.
+  // Central differences look h beyond each end: keep clear of the clamped ends.
   const double t_end = std::min((n - 1) * dt, options.cycles * seg->period_s);
   Expected<Reference> r = Sample(humanoid, m, clip.X_WS(), pose, kDiffStep, t_end - kDiffStep, options);
   if (!r) return r;
