@@ -93,6 +93,48 @@ TEST(CheckTest, EverySharedRealClipIsPlausible) {
   }
 }
 
+// Flight (notes/gait-events-and-contacts.md): a body off the floor that falls freely needs no
+// contact force, so its frames are flight, not failures; the same body hovering at that height
+// needs its whole weight, and every frame is airborne.
+TEST(CheckTest, FreeFallIsFlightHoveringIsAirborne) {
+  const motion::Motion walk = gaitspace::testing::Walk(motion::WalkStyle(), 4, 60);
+  Expected<Humanoid> h = BuildClipHumanoid(walk, {});
+  ASSERT_TRUE(h.ok()) << h.error();
+  Expected<MjModelPtr> m = LoadModel(*h);
+  ASSERT_TRUE(m.ok()) << m.error();
+  Expected<Reference> r = ReferenceFromClip(*h, m->get(), walk, {});
+  ASSERT_TRUE(r.ok()) << r.error();
+  // One pose, 0.3 s, the root 0.15 m up and thrown at 1.5 m/s (apex 0.26 m, back at 0.16 m).
+  const double g = std::abs(m->get()->opt.gravity[2]), v0 = 1.5;
+  Reference fall = *r, hover = *r;
+  const int n = static_cast<int>(0.3 / r->dt_s) + 1;
+  for (Reference* x : {&fall, &hover}) {
+    x->num_frames = n;
+    x->qpos = r->qpos.col(0).replicate(1, n);
+    x->qvel = Eigen::MatrixXd::Zero(r->qvel.rows(), n);
+    x->qacc = Eigen::MatrixXd::Zero(r->qacc.rows(), n);
+  }
+  for (int t = 0; t < n; ++t) {
+    const double s = t * r->dt_s;
+    fall.qpos(2, t) += 0.15 + v0 * s - 0.5 * g * s * s;
+    fall.qvel(2, t) = v0 - g * s;
+    fall.qacc(2, t) = -g;
+    hover.qpos(2, t) += 0.15;
+  }
+  CheckOptions o;
+  Expected<CheckResult> falling = CheckReference(*h, m->get(), fall, o);
+  ASSERT_TRUE(falling.ok()) << falling.error();
+  Expected<CheckResult> hovering = CheckReference(*h, m->get(), hover, o);
+  ASSERT_TRUE(hovering.ok()) << hovering.error();
+  EXPECT_EQ(*falling->metrics.Get("flight_frac"), 1.0);
+  EXPECT_EQ(*falling->metrics.Get("airborne_frac"), 0.0);
+  EXPECT_LT(*falling->metrics.Get("id_residual_mean_bw"), 0.05);
+  EXPECT_EQ(*hovering->metrics.Get("flight_frac"), 0.0);
+  EXPECT_EQ(*hovering->metrics.Get("airborne_frac"), 1.0);
+  EXPECT_TRUE(HasReason(hovering->verdict, "airborne_frac")) << Reasons(hovering->verdict);
+  EXPECT_FALSE(HasReason(falling->verdict, "airborne_frac")) << Reasons(falling->verdict);
+}
+
 // A take with its root travel removed (in place: the root moves frame by frame as the planted
 // feet say) and one stride of it made into an authored loop (played for the strides asked),
 // against the take. Measured, not yet equal: the in-place versions' residual is 0.11-0.19 bw

@@ -1,5 +1,8 @@
 #include "gaitspace/physics/check.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/gait/gait_cycles.h"
@@ -20,6 +23,25 @@ std::vector<Eigen::Matrix3d> References(const gait::PostureSpace& space) {
   return refs;
 }
 
+// A frame with no sole point on the floor is flight, not a failure, when the body falls freely:
+// no contact can act, so the root force the motion needs must be ~0 (its centre of mass follows
+// gravity; notes/gait-events-and-contacts.md). airborne_frac then counts only the airborne
+// frames that need a force (a walk raised off the floor: ~1 body weight), flight_frac the
+// others, both over the inverse-dynamics frames.
+void CountFlight(const Humanoid& humanoid, const mjModel* m, const Reference& reference, const std::vector<bool>& airborne,
+                 const InverseDynamicsResult& id, MetricSet* metrics) {
+  const double weight = humanoid.total_mass_kg * std::abs(m->opt.gravity[2]);
+  int unsupported = 0, flight = 0;
+  for (const InverseDynamicsFrame& f : id.frames) {
+    const long t = std::lround(f.time_s / reference.dt_s);
+    if (t < 0 || t >= static_cast<long>(airborne.size()) || !airborne[static_cast<size_t>(t)]) continue;
+    (f.residual_force.norm() <= kFreeFallToleranceBw * weight ? flight : unsupported) += 1;
+  }
+  const double frames = std::max<double>(1, static_cast<double>(id.frames.size()));
+  metrics->Set("airborne_frac", unsupported / frames);
+  metrics->Set("flight_frac", flight / frames);
+}
+
 Expected<CheckResult> RunTiers(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
                             const CheckOptions& options) {
   CheckResult out;
@@ -32,12 +54,14 @@ Expected<CheckResult> RunTiers(const Humanoid& humanoid, const mjModel* m, const
   }
   std::unique_ptr<mjData, MjDataDeleter> d(mj_makeData(m));
   if (!d) return Error{"cannot allocate MuJoCo data"};
-  out.metrics.Merge(KinematicMetrics(humanoid, m, d.get(), reference, options.kinematic));
+  std::vector<bool> airborne;
+  out.metrics.Merge(KinematicMetrics(humanoid, m, d.get(), reference, options.kinematic, &airborne));
   out.tiers_run.emplace_back(TierName(Tier::kKinematic));
   std::vector<std::string> instabilities;
   Expected<InverseDynamicsResult> id = InverseDynamics(humanoid, m, reference, options.inverse_dynamics);
   if (id) {
     out.metrics.Merge(id->metrics);
+    CountFlight(humanoid, m, reference, airborne, *id, &out.metrics);
     out.inverse_dynamics = std::move(id).value();
     out.tiers_run.emplace_back(TierName(Tier::kInverseDynamics));
   } else {
@@ -115,6 +139,13 @@ Expected<CheckResult> CheckClip(const Humanoid& humanoid, const mjModel* m, cons
   Expected<Reference> r = ReferenceFromClip(humanoid, m, clip, options.reference);
   if (!r) return std::move(r).take_error();
   return RunTiers(humanoid, m, *r, options);
+}
+
+Expected<CheckResult> CheckReference(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
+                                     const CheckOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+  return RunTiers(humanoid, m, reference, options);
 }
 
 }  // namespace gaitspace::physics

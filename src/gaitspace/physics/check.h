@@ -25,6 +25,9 @@
 
 namespace gaitspace::physics {
 
+// An airborne frame whose root needs at most this much force (in body weights) is free fall.
+inline constexpr double kFreeFallToleranceBw = 0.25;
+
 struct CheckOptions {
   HumanoidOptions humanoid;
   ReferenceOptions reference;
@@ -56,6 +59,10 @@ struct CheckResult {
 // e.g. by the forward tier): unstable if any instability or non-finite metric, else implausible
 // if a threshold fails or there is a finding, else plausible.
 void Rejudge(const ThresholdTable& thresholds, CheckResult* result);
+
+// Judges a reference as it is (no clean-up): the tiers, then the verdict.
+Expected<CheckResult> CheckReference(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
+                                     const CheckOptions& options);
 
 // The humanoid for every blend of a set (see above).
 Expected<Humanoid> BuildSetHumanoid(const gait::GaitSet& set, const HumanoidOptions& options);

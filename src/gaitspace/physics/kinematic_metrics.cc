@@ -28,7 +28,8 @@ void SolePointPositions(const Humanoid& humanoid, const mjModel* m, mjData* d, c
 }
 
 MetricSet KinematicMetrics(const Humanoid& humanoid, const mjModel* m, mjData* d, const Reference& reference,
-                           const KinematicOptions& options) {
+                           const KinematicOptions& options, std::vector<bool>* airborne_frames) {
+  if (airborne_frames) airborne_frames->assign(static_cast<size_t>(reference.num_frames), false);
   const double band = options.contact_band_m;
   Eigen::Matrix3Xd p, previous;
   double deepest = 0, z_min_sum = 0, travel = 0;
@@ -39,7 +40,10 @@ MetricSet KinematicMetrics(const Humanoid& humanoid, const mjModel* m, mjData* d
     const double z_min = p.row(2).minCoeff();
     deepest = std::max(deepest, -z_min);
     z_min_sum += z_min;
-    if (z_min > band) ++airborne;
+    if (z_min > band) {
+      ++airborne;
+      if (airborne_frames) (*airborne_frames)[static_cast<size_t>(t)] = true;
+    }
     if (t > 0) {
       for (Eigen::Index k = 0; k < p.cols(); ++k) {
         if (p(2, k) <= band && previous(2, k) <= band) travel += (p.col(k).head<2>() - previous.col(k).head<2>()).norm();

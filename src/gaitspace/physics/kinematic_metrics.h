@@ -7,6 +7,8 @@
 //   penetration_m  = max(0, -min_t z_min(t))                 deepest point below the floor
 //   float_m        = mean_t z_min(t)                          how high the lowest point floats
 //   airborne_frac  = #{t : z_min(t) > band} / #frames         no sole point on the floor
+//                    (check.h then counts only the frames where the body does not fall
+//                    freely: a run's flight needs no contact force)
 //   skate_m_per_m  = mean_k sum_t [z_k(t) <= band and z_k(t-1) <= band] |xy_k(t) - xy_k(t-1)|
 //                    / distance walked                         travel on the floor per metre
 //                  distance walked = max(|speed|, kMinSkateSpeed_mps) x duration: a blend that
@@ -16,6 +18,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -38,7 +41,8 @@ void SolePointPositions(const Humanoid& humanoid, const mjModel* m, mjData* d, c
                         Eigen::Matrix3Xd* p_W);
 
 // The four kinematic metrics of the reference. `d`: scratch state of `m`.
+// `airborne`, if given, receives (num_frames) flags: no sole point on the floor.
 MetricSet KinematicMetrics(const Humanoid& humanoid, const mjModel* m, mjData* d, const Reference& reference,
-                           const KinematicOptions& options = {});
+                           const KinematicOptions& options = {}, std::vector<bool>* airborne = nullptr);
 
 }  // namespace gaitspace::physics

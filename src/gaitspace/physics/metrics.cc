@@ -11,7 +11,8 @@ namespace {
 constexpr MetricInfo kMetrics[] = {
     {"penetration_m", "m", Tier::kKinematic, "deepest sole point below the floor"},
     {"float_m", "m", Tier::kKinematic, "mean height of the lowest sole point"},
-    {"airborne_frac", "1", Tier::kKinematic, "frames with no sole point on the floor"},
+    {"airborne_frac", "1", Tier::kKinematic, "frames with no sole point on the floor that are not free fall"},
+    {"flight_frac", "1", Tier::kKinematic, "frames with no sole point on the floor in free fall (a run's flight)"},
     {"skate_m_per_m", "m/m", Tier::kKinematic, "sole travel while on the floor per metre walked"},
     {"cleanup_foot_shift_m", "m", Tier::kKinematic, "most a foot was moved to plant it (gait models)"},
     {"cleanup_root_drop_m", "m", Tier::kKinematic, "most the root was lowered so the legs reach (gait models)"},
