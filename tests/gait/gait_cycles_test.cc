@@ -3,6 +3,7 @@
 // turns and a turn-around, one authored loop, an in-place clip, and every shared real clip.
 #include "gaitspace/gait/gait_cycles.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -212,6 +213,33 @@ TEST(GaitCyclesTest, CurvedWalksAreStraightenedIntoTheirGait) {
                 100 * (s.period_s / straight_s.period_s - 1), 100 * (s.speed_mps / straight_s.speed_mps - 1), rms);
     EXPECT_LT(rms, 1.0);
   }
+}
+
+// A turn-around (180 deg in 1.6 s) between two straight walks ends the segment: the parts are
+// found either side, the turn is left out and named, and the segment chosen lies on one side.
+TEST(GaitCyclesTest, ATurnAroundSplitsTheWalk) {
+  const motion::WalkStyle style;
+  const double T = motion::StridePeriod(style);
+  const double fps = 60;
+  const motion::Motion walk = Frames(Walk(style, 10, fps), 10, 640);
+  const double t0 = 4.0, t1 = 5.6;
+  const motion::Motion m = testing::Bent(walk, -std::numbers::pi / 2, [&](double t) {
+    const double u = std::clamp((t - t0) / (t1 - t0), 0.0, 1.0);
+    return std::numbers::pi * u * u * (3 - 2 * u);
+  });
+  Expected<GaitCycles> c = FindGaitCycles(m);
+  ASSERT_TRUE(c.ok()) << c.error();
+  EXPECT_NEAR(c->segment.period_s, T, 0.01 * T);
+  EXPECT_GE(c->segment.num_cycles, 3);
+  EXPECT_GE(c->segments.size(), 2u);
+  const int first = c->segment.first_frame, last = first + c->segment.num_frames;
+  EXPECT_TRUE(last <= (t0 + 0.3) * fps || first >= (t1 - 0.3) * fps) << first << "-" << last << ": " << c->rule;
+  EXPECT_FALSE(c->straightened) << c->rule;
+  bool named = false;
+  for (const LeftOutPart& p : c->left_out) {
+    named |= p.why.find("turn-around") != std::string::npos && p.first_frame < t1 * fps && p.last_frame > t0 * fps;
+  }
+  EXPECT_TRUE(named);
 }
 
 // One authored cycle (synth --cycles 1) is a seamless loop: fitted as exactly one period, it

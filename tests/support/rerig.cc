@@ -234,7 +234,7 @@ Motion AddTurn(const Motion& in, double start_s, double yaw_rate_rad_s) {
   return m;
 }
 
-Motion Curved(const Motion& in, double heading_yaw, double yaw_rate_rad_s) {
+Motion Bent(const Motion& in, double heading_yaw, const std::function<double(double)>& yaw) {
   const int root = motion::MeasureBody({in.skeleton, in.clip}, in.X_WS()).body_root;
   const int n = in.clip.num_frames;
   std::vector<Eigen::Isometry3d> X_WJ;
@@ -243,23 +243,28 @@ Motion Curved(const Motion& in, double heading_yaw, double yaw_rate_rad_s) {
     return Eigen::Vector2d(X_WJ[static_cast<size_t>(root)].translation().head<2>());
   };
   const Eigen::Vector2d p0 = root_xy(0);
-  const Eigen::Vector2d h(std::cos(heading_yaw), std::sin(heading_yaw)), left(-h.y(), h.x());
+  const Eigen::Vector2d h(std::cos(heading_yaw), std::sin(heading_yaw));
   std::vector<Eigen::Isometry3d> T(static_cast<size_t>(n));
+  Eigen::Vector2d on_path = p0;  // the path point at the distance walked, integrated
+  double s_prev = 0;
   for (int f = 0; f < n; ++f) {
+    const double t = f * in.clip.frame_time;
     const double s = (root_xy(f) - p0).dot(h);  // distance walked
-    const double angle = yaw_rate_rad_s * f * in.clip.frame_time;
-    const double radius = angle != 0.0 ? s / angle : 0.0;
-    const Eigen::Vector2d on_arc =
-        angle != 0.0 ? Eigen::Vector2d(p0 + radius * std::sin(angle) * h + radius * (1.0 - std::cos(angle)) * left)
-                     : Eigen::Vector2d(p0 + s * h);
+    const double a = yaw(t), a_mid = yaw(t - 0.5 * in.clip.frame_time);
+    if (f > 0) on_path += (s - s_prev) * (Eigen::Rotation2Dd(a_mid) * h);
+    s_prev = s;
     const Eigen::Vector2d on_line = p0 + s * h;
-    T[static_cast<size_t>(f)] = Eigen::Translation3d(on_arc.x(), on_arc.y(), 0.0) *
-                                Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()) *
+    T[static_cast<size_t>(f)] = Eigen::Translation3d(on_path.x(), on_path.y(), 0.0) *
+                                Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()) *
                                 Eigen::Translation3d(-on_line.x(), -on_line.y(), 0.0);
   }
   Expected<Motion> out = motion::TransformBodyRoot(in, root, T);
   assert(out.ok());
   return std::move(out).value();
+}
+
+Motion Curved(const Motion& in, double heading_yaw, double yaw_rate_rad_s) {
+  return Bent(in, heading_yaw, [yaw_rate_rad_s](double t) { return yaw_rate_rad_s * t; });
 }
 
 Motion CmuLikeRig(const Motion& walk) {

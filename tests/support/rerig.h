@@ -3,6 +3,8 @@
 // with ZYX channels at 120 fps; 19-joint rigs with ZXY channels at 100 fps) in tests.
 #pragma once
 
+#include <functional>
+
 #include <string>
 
 #include "gaitspace/expected.h"
@@ -29,10 +31,12 @@ motion::Motion SetRotationOrder(const motion::Motion& in, const motion::EulerOrd
 // (a left turn for > 0). The first joint must carry three position and three rotation channels.
 motion::Motion AddTurn(const motion::Motion& in, double start_s, double yaw_rate_rad_s);
 
-// A straight walk bent into a circle: frame f's whole body carried rigidly from the straight
-// line to the arc of radius v / yaw_rate at the same distance walked, turned by yaw_rate t
-// (left for > 0). `heading_yaw` is the walk's world heading (the walker's: -pi/2), the root's
-// travel along it the distance walked. The inverse of what gait_cycles straightens.
+// A straight walk bent along a path that turns by yaw(t) (rad, left for > 0, yaw(0) = 0):
+// frame f's whole body carried rigidly from the straight line to the path at the same distance
+// walked, turned by yaw(t). `heading_yaw` is the walk's world heading (the walker's: -pi/2), the
+// root's travel along it the distance walked. The inverse of what gait_cycles straightens.
+motion::Motion Bent(const motion::Motion& in, double heading_yaw, const std::function<double(double)>& yaw);
+// Bent into a circle: yaw(t) = yaw_rate t.
 motion::Motion Curved(const motion::Motion& in, double heading_yaw, double yaw_rate_rad_s);
 
 // The procedural walker's motion re-rigged CMU-style: 31 joints (LHipJoint, LowerBack,

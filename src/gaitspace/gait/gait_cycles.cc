@@ -249,7 +249,7 @@ struct Run {
 };
 
 // Why frames [a, b] between segments are not walking.
-std::string WhyLeftOut(const GaitEvents& e, const std::vector<Strike>& strikes, double a, double b) {
+std::string WhyLeftOut(const GaitEvents& e, const std::vector<Strike>& strikes, double a, double b, double stride_frames) {
   int inside = 0;
   for (const Strike& s : strikes) inside += s.frame > a + 0.5 && s.frame < b - 0.5;
   double lo = INFINITY, hi = -INFINITY;
@@ -261,6 +261,11 @@ std::string WhyLeftOut(const GaitEvents& e, const std::vector<Strike>& strikes, 
   const double seconds = (b - a) * e.frame_time;
   if (turn > 135.0) return Fmt("turn-around (heading swings %.0f deg in %.1f s)", turn, seconds);
   if (turn > 45.0) return Fmt("turning (heading swings %.0f deg in %.1f s)", turn, seconds);
+  // At the clip's ends, less than a stride before the first strike or after the last one is
+  // only the part of the walk no event bounds.
+  if (inside == 0 && stride_frames > 0 && b - a < stride_frames && (a <= 0.5 || b >= e.num_frames - 1.5)) {
+    return a <= 0.5 ? "before the first heel strike" : "after the last heel strike";
+  }
   if (inside == 0) return Fmt("standing (no step in %.1f s)", seconds);
   const double speed = (PelvisAt(e, b) - PelvisAt(e, a)).norm() / std::max(seconds, 1e-9);
   if (speed < 0.05 * e.stature_m)
@@ -393,14 +398,22 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   }
   // Left-out parts: before, between and after the segments (of the scanned clip).
   {
+    double stride_frames = 0;  // the longest segment's, to tell the clip's unbounded ends
+    int most = 0;
+    for (const GaitSegmentInfo& s : out.segments) {
+      if (s.num_steps > most) {
+        most = s.num_steps;
+        stride_frames = s.period_s / dt;
+      }
+    }
     double at = 0;
     for (const GaitSegmentInfo& s : out.segments) {
       if (s.first_strike - at > 1.0)
         out.left_out.push_back(
-            {static_cast<int>(at), static_cast<int>(s.first_strike), WhyLeftOut(e, strikes, at, s.first_strike)});
+            {static_cast<int>(at), static_cast<int>(s.first_strike), WhyLeftOut(e, strikes, at, s.first_strike, stride_frames)});
       at = s.last_strike;
     }
-    if (ns - 1 - at > 1.0) out.left_out.push_back({static_cast<int>(at), ns - 1, WhyLeftOut(e, strikes, at, ns - 1)});
+    if (ns - 1 - at > 1.0) out.left_out.push_back({static_cast<int>(at), ns - 1, WhyLeftOut(e, strikes, at, ns - 1, stride_frames)});
   }
 
   auto describe_parts = [&]() {
