@@ -284,7 +284,7 @@ TEST(GaitCyclesTest, InPlaceWalkTakesItsSpeedFromTheFeet) {
   Expected<GaitCycles> c = FindGaitCycles(still);
   ASSERT_TRUE(c.ok()) << c.error();
   EXPECT_TRUE(c->segment.in_place);
-  EXPECT_LT(std::abs(c->segment.root_speed_mps), 0.01);
+  EXPECT_LT(std::abs(c->own_root_speed_mps), 0.01);
   EXPECT_NEAR(c->segment.speed_mps, style.speed_mps, 0.05 * style.speed_mps);
   Expected<GaitCycles> travelling = FindGaitCycles(walk);
   ASSERT_TRUE(travelling.ok());

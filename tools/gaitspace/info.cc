@@ -81,7 +81,8 @@ int RunInfo(const InfoArgs& args) {
     j["speed_mps"] = seg.speed_mps;
     j["in_place"] = seg.in_place;
     j["loop"] = seg.loop;
-    j["root_speed_mps"] = seg.root_speed_mps;
+    j["root_speed_mps"] = seg.in_place ? cycles->own_root_speed_mps : seg.speed_mps;
+    j["straightened"] = cycles->straightened;
     j["feet_speed_mps"] = cycles->feet_speed_mps;
     if (seg.loop) {
       j["loop_frames"] = cycles->loop_frames;

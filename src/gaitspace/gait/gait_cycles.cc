@@ -655,8 +655,9 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
       Expected<motion::Motion> straight = Straighten(motion, body_root, static_cast<int>(std::lround(period / dt)),
                                                      cut.frames->first, cut.frames->second);
       if (!straight) return Error{"a curved walk cannot be straightened: " + straight.error()};
-      out.straightened = std::move(straight).value();
-      cut_from = &*out.straightened;
+      out.carried = std::move(straight).value();
+      out.straightened = true;
+      cut_from = &*out.carried;
       out.turn_rate_deg_s = s.turn_deg / ((s.last_strike - s.first_strike) * dt);
       out.rule += Fmt("; curved (%.0f deg over the segment, %.0f deg/s): straightened along its path", s.turn_deg,
                       out.turn_rate_deg_s);
@@ -670,7 +671,6 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     cut.heading_yaw = std::atan2(feet_velocity.y(), feet_velocity.x());
     seg = FindWalkSegment(*cut_from, body_root, period, cut);
     if (!seg) return std::move(seg).take_error();
-    seg->in_place = true;
     // The travel the root lacks, frame by frame, so that the planted feet stay where they land
     // (root motion extraction reversed): the planted feet's backward velocity along the heading,
     // held over frames without one, integrated (trapezoid) from the segment's first frame.
@@ -684,8 +684,6 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
         v[static_cast<size_t>(i)] = v[static_cast<size_t>(i - 1)];
       }
     }
-    // Relative to the pelvis the feet give the whole walking velocity; the root's own (small)
-    // travel is already in the data, so the travel added is the rest.
     std::vector<double> feet_travel(static_cast<size_t>(seg->num_frames), 0.0);
     for (int i = 1; i < seg->num_frames; ++i) {
       feet_travel[static_cast<size_t>(i)] = feet_travel[static_cast<size_t>(i - 1)] +
@@ -703,13 +701,27 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     } else if (!(feet_speed > 0)) {
       return Error{"the clip walks in place but its stance feet do not move backward: give --speed"};
     }
-    seg->speed_mps = options.speed_mps ? *options.speed_mps : feet_speed;
-    seg->added_travel_m.resize(static_cast<size_t>(seg->num_frames));
-    for (int i = 0; i < seg->num_frames; ++i) {
-      seg->added_travel_m[static_cast<size_t>(i)] =
-          scale * feet_travel[static_cast<size_t>(i)] - seg->root_speed_mps * i * dt;
+    // The clip given that travel along the heading (the root's own, small, travel is in it
+    // already): frames before the segment keep none, frames after keep the segment's last. The
+    // segment is then cut from that travelling clip like any other.
+    const double own_speed = seg->speed_mps;
+    const int first = seg->first_frame, count = seg->num_frames;
+    std::vector<Eigen::Isometry3d> T(static_cast<size_t>(cut_from->clip.num_frames), Eigen::Isometry3d::Identity());
+    for (int f = 0; f < cut_from->clip.num_frames; ++f) {
+      const int i = std::clamp(f - first, 0, count - 1);
+      const double x = scale * feet_travel[static_cast<size_t>(i)] - own_speed * i * dt;
+      T[static_cast<size_t>(f)] = Eigen::Translation3d(x * h.x(), x * h.y(), 0.0);
     }
-    out.rule += Fmt("; in place (root %.3f m/s), speed %.3f m/s ", seg->root_speed_mps, seg->speed_mps) +
+    Expected<motion::Motion> travelled = motion::TransformBodyRoot(*cut_from, body_root, T);
+    if (!travelled) return Error{"an in-place clip cannot be given its travel: " + travelled.error()};
+    out.carried = std::move(travelled).value();
+    cut.heading_yaw.reset();
+    seg = FindWalkSegment(*out.carried, body_root, period, cut);
+    if (!seg) return std::move(seg).take_error();
+    seg->in_place = true;
+    if (options.speed_mps) seg->speed_mps = *options.speed_mps;  // exactly (whole strides read it within 0.5 %)
+    out.own_root_speed_mps = own_speed;
+    out.rule += Fmt("; in place (root %.3f m/s), speed %.3f m/s ", own_speed, seg->speed_mps) +
                 (options.speed_mps ? "as given" : "from the planted feet");
   } else if (options.speed_mps) {
     return Error{"--speed is for clips that walk in place; this one travels at " + Fmt("%.3f m/s", root_speed)};

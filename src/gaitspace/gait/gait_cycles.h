@@ -19,11 +19,12 @@
 //    a step of them, are cut into whole strides by
 //    FindWalkSegment at the segment's own period (strike to strike).
 //    A travelling segment whose heading turns by more than segment.heading_tolerance_deg is a
-//    curve: the clip is straightened along its stride-averaged path (GaitCycles::straightened)
+//    curve: the clip is straightened along its stride-averaged path (GaitCycles::carried)
 //    and cut from that, so a curved walk is still one gait.
 // 4. In place: the root's speed below in_place_ratio of the stance feet's backward speed
 //    relative to the pelvis (mean over the frames of the planted foot's, which is the pelvis's
-//    own velocity). The gait's heading and speed are then the feet's (or `speed_mps`).
+//    own velocity). The clip is then given, frame by frame, the travel the planted feet say
+//    (GaitCycles::carried), scaled to `speed_mps` if given, and cut from that.
 #pragma once
 
 #include <optional>
@@ -78,12 +79,15 @@ struct GaitCycles {
   double seam_jump = 0;         // loop seam pose jump / median frame change
   double feet_speed_mps = 0;    // stance feet's backward speed relative to the pelvis
   int num_strikes[2] = {0, 0};  // left, right
-  // A curved walk's clip carried along a straight line (its heading frame): fit and judge
-  // this motion, not the clip, when it is set. `segment`'s frames index both.
-  std::optional<motion::Motion> straightened;
-  double turn_rate_deg_s = 0;  // of the straightened segment
-  // The motion `segment` describes: the straightened clip, or the clip itself.
-  const motion::Motion& Source(const motion::Motion& clip) const { return straightened ? *straightened : clip; }
+  // The clip as its gait is read, when that is not the clip itself: carried along a straight
+  // line (a curve, straightened) or given the travel its planted feet say (in place). Fit and
+  // judge this motion when it is set; `segment`'s frames index both.
+  std::optional<motion::Motion> carried;
+  bool straightened = false;     // `carried` is the clip straightened
+  double turn_rate_deg_s = 0;    // of the straightened segment
+  double own_root_speed_mps = 0;  // in place: the root's own speed, before the feet's travel
+  // The motion `segment` describes: `carried`, or the clip itself.
+  const motion::Motion& Source(const motion::Motion& clip) const { return carried ? *carried : clip; }
 };
 
 // Errors: bad options, no pelvis and feet, or no segment of at least min_cycles strides (the

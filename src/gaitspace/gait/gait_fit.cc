@@ -50,7 +50,7 @@ double BlockAngle(const PostureBlock& b, const Eigen::VectorXd& p, const Eigen::
 // One clip's share of a fit: its steady segment and posture matrix in the fit's space.
 struct ClipData {
   const motion::Motion* motion = nullptr;  // the clip, or `owned`
-  std::shared_ptr<const motion::Motion> owned;  // a curved clip straightened (gait_cycles.h)
+  std::shared_ptr<const motion::Motion> owned;  // the clip carried (gait_cycles.h)
   WalkSegment segment;
   double period_s = 0;    // from the gait events (exact for a loop)
   std::vector<int> feet;  // the two foot leaves (body_measures.h)
@@ -65,8 +65,9 @@ Expected<ClipData> PrepareClip(const motion::Motion& clip, const GaitFitOptions&
   Expected<GaitCycles> cycles = FindGaitCycles(clip, options.cycles);
   if (!cycles) return std::move(cycles).take_error();
   ClipData c;
-  // A curved walk is fitted on its straightened copy, which the clip data then owns.
-  if (cycles->straightened) c.owned = std::make_shared<const motion::Motion>(std::move(*cycles->straightened));
+  // A curved walk is fitted straightened, an in-place one given its travel: on that copy, which
+  // the clip data then owns.
+  if (cycles->carried) c.owned = std::make_shared<const motion::Motion>(std::move(*cycles->carried));
   const motion::Motion& motion = c.owned ? *c.owned : clip;
   const WalkSegment* seg = &cycles->segment;
   if (*space) {
@@ -81,7 +82,7 @@ Expected<ClipData> PrepareClip(const motion::Motion& clip, const GaitFitOptions&
   c.segment = *seg;
   c.period_s = seg->period_s;
   c.feet = body.feet;
-  c.P = SegmentPostures(**space, motion, *seg);
+  c.P = (*space)->FromFrames(motion, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps);
   if (!c.P.allFinite()) return Error{"non-finite posture in the clip"};
   return c;
 }
@@ -140,11 +141,8 @@ void AccumulateErrors(const ClipData& c, const PostureSpace& space, const Postur
     }
     space.ToChannels(q, c.segment.speed_mps * t, {}, channels);
     motion::ComputeWorldPositions(motion.skeleton, channels, motion.X_WS(), &p_model);
-    // An in-place clip's data is compared as if it travelled as its feet say.
-    const double added = c.segment.added_travel_m.empty() ? 0.0 : c.segment.added_travel_m[static_cast<size_t>(i)];
-    const Eigen::Isometry3d travel(Eigen::Translation3d(added, 0.0, 0.0));
     motion::ComputeWorldPositions(motion.skeleton, motion.clip.frame(c.segment.first_frame + i),
-                                  travel * c.segment.frame.X_CW() * motion.X_WS(), &p_data);
+                                  c.segment.frame.X_CW() * motion.X_WS(), &p_data);
     for (int j = 0; j < motion.skeleton.num_joints(); ++j) {
       if (!in_body[static_cast<size_t>(j)]) continue;
       e->pos_sq += (p_model.col(j) - p_data.col(j)).squaredNorm();

@@ -131,7 +131,6 @@ Expected<WalkSegment> FindWalkSegment(const motion::Motion& motion, int body_roo
   s.frame.yaw = options.heading_yaw ? *options.heading_yaw : std::atan2(d.y(), d.x());
   const Eigen::Vector2d heading(std::cos(s.frame.yaw), std::sin(s.frame.yaw));
   s.speed_mps = options.heading_yaw ? d.dot(heading) / duration : d.norm() / duration;
-  s.root_speed_mps = s.speed_mps;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   for (int i = 0; i < s.num_frames; ++i) {
     centre += p[static_cast<size_t>(s.first_frame + i)] - s.speed_mps * i * dt * heading;
@@ -139,19 +138,6 @@ Expected<WalkSegment> FindWalkSegment(const motion::Motion& motion, int body_roo
   centre /= s.num_frames;
   s.frame.origin = Eigen::Vector3d(centre.x(), centre.y(), 0.0);
   return s;
-}
-
-Eigen::MatrixXd SegmentPostures(const PostureSpace& space, const motion::Motion& motion, const WalkSegment& s) {
-  Eigen::MatrixXd P = space.FromFrames(motion, s.first_frame, s.num_frames, s.frame, s.root_speed_mps);
-  if (s.added_travel_m.empty()) return P;
-  const double dt = motion.clip.frame_time;
-  for (const PostureBlock& b : space.blocks()) {
-    if (b.kind != PostureBlock::Kind::kRootPosition) continue;
-    for (int i = 0; i < s.num_frames; ++i) {
-      P(i, b.column + 1) += s.added_travel_m[static_cast<size_t>(i)] - (s.speed_mps - s.root_speed_mps) * i * dt;
-    }
-  }
-  return P;
 }
 
 }  // namespace gaitspace::gait

@@ -38,26 +38,13 @@ struct WalkSegment {
   int num_frames = 0;   // covers num_cycles strides: num_frames ~ num_cycles * period / dt
   int num_cycles = 0;
   double period_s = 0.0;
-  double speed_mps = 0.0;  // the gait's walking speed: displacement over exactly num_cycles
-                           // strides / their duration, or the stance feet's (in place)
-  // The body root's own speed along the heading: postures are read with x - root_speed t
-  // (PostureSpace::FromFrames) and played back with x + speed t. Equal to speed_mps unless the
-  // clip walks in place (root travel removed), where it is ~0.
-  double root_speed_mps = 0.0;
-  bool in_place = false;  // the root does not travel; speed_mps comes from the feet
-  // In place: (num_frames) forward travel the root lacks, metres from the segment's first frame,
-  // as the planted feet say; empty otherwise. The gait's root goes x + added_travel.
-  std::vector<double> added_travel_m;
+  double speed_mps = 0.0;  // displacement over exactly num_cycles strides / their duration
+  bool in_place = false;  // the clip's root did not travel; its travel came from the feet
   bool loop = false;      // the clip is a seamless loop of num_cycles strides (frames wrap)
   // Heading +X along that displacement (or heading_yaw); origin such that the body root's x - v t (t from
   // first_frame) and y have zero mean over the segment.
   CanonicalFrame frame;
 };
-
-// Postures of the segment's frames in `space` (same skeleton): FromFrames at the root's own
-// speed, then, in place, the forward coordinate given the travel the feet say, so that it is
-// x + added_travel - speed t like a travelling clip's. (num_frames x space.dimension()).
-Eigen::MatrixXd SegmentPostures(const PostureSpace& space, const motion::Motion& motion, const WalkSegment& segment);
 
 // `body_root`: the joint carrying the root motion (BodyMeasures::body_root); `period_s`: the
 // stride period (EstimateStridePeriod). Errors name the clip frames examined.

@@ -104,7 +104,7 @@ Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidO
   Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(clip, cycle);
   if (!cycles) return std::move(cycles).take_error();
   const gait::WalkSegment* seg = &cycles->segment;
-  const motion::Motion& source = cycles->Source(clip);  // a curved walk straightened
+  const motion::Motion& source = cycles->Source(clip);  // straightened, or given its travel
   Expected<gait::PostureSpace> space =
       gait::PostureSpace::Create(source, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
   if (!space) return std::move(space).take_error();

@@ -174,14 +174,12 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
   Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(clip, options.cycle);
   if (!cycles) return std::move(cycles).take_error();
   const gait::WalkSegment* seg = &cycles->segment;
-  const motion::Motion& source = cycles->Source(clip);  // a curved walk straightened
+  const motion::Motion& source = cycles->Source(clip);  // straightened, or given its travel
   Expected<gait::PostureSpace> space =
       gait::PostureSpace::Create(source, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
   if (!space) return std::move(space).take_error();
   const double dt = clip.clip.frame_time;
-  // Postures are read with the root's own travel and played back at the gait's speed (they
-  // differ for a clip that walks in place).
-  Eigen::MatrixXd raw = gait::SegmentPostures(*space, source, *seg);
+  Eigen::MatrixXd raw = space->FromFrames(source, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps);
   // A loop of k strides is played for the strides asked and one play more (clear of the end).
   if (seg->loop) {
     raw = PlayLoop(raw, *space, cycles->loop_frames, (options.cycles + seg->num_cycles - 1) / seg->num_cycles + 1);
