@@ -68,6 +68,16 @@ TEST(GaitCyclesTest, OptionsNameTheBadField) {
   o.stride_tolerance = kNaN;
   EXPECT_NE(error_of(o).find("stride_tolerance"), std::string::npos);
   o = {};
+  o.stride_speed_tolerance = 1.0;
+  EXPECT_NE(error_of(o).find("stride_speed_tolerance"), std::string::npos);
+  o = {};
+  o.max_turn_rate_change_deg_s = 0;
+  EXPECT_NE(error_of(o).find("max_turn_rate_change_deg_s"), std::string::npos);
+  o = {};
+  o.segment_index = 1;
+  o.segment.frames = std::pair{0, 100};
+  EXPECT_NE(error_of(o).find("exclude each other"), std::string::npos);
+  o = {};
   o.max_step_s = 0.1;
   EXPECT_NE(error_of(o).find("step duration"), std::string::npos);
   o = {};

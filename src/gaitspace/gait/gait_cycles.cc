@@ -25,6 +25,9 @@ bool GaitCycleOptions::IsValid(std::string* error) const {
   if (speed_mps && !(*speed_mps > 0.0 && *speed_mps < 20.0)) return fail("--speed must be in (0, 20) m/s");
   if (!(min_step_s > 0.0 && max_step_s > min_step_s)) return fail("step duration range must satisfy 0 < min < max");
   if (!(stride_tolerance > 0.0 && stride_tolerance < 1.0)) return fail("stride_tolerance must be in (0, 1)");
+  if (!(stride_speed_tolerance > 0.0 && stride_speed_tolerance < 1.0)) {
+    return fail("stride_speed_tolerance must be in (0, 1)");
+  }
   if (!(max_step_turn_deg > 0.0 && max_step_turn_deg <= 180.0)) return fail("max_step_turn_deg must be in (0, 180]");
   if (!(max_turn_rate_change_deg_s > 0.0)) return fail("max_turn_rate_change_deg_s must be positive");
   if (!(in_place_ratio > 0.0 && in_place_ratio < 1.0)) return fail("in_place_ratio must be in (0, 1)");
@@ -362,7 +365,7 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
         const auto [d0, v0, w0] = stride(i);
         // A curve keeps its turn rate; a turn-around or a change of direction does not.
         const bool consistent = std::abs(d1 - d0) <= options.stride_tolerance * d0 &&
-                                std::abs(v1 - v0) <= options.segment.speed_tolerance * std::max(v0, slow) &&
+                                std::abs(v1 - v0) <= options.stride_speed_tolerance * std::max(v0, slow) &&
                                 std::abs(w1 - w0) <= options.max_turn_rate_change_deg_s;
         if (!consistent) {
           close(static_cast<int>(i));

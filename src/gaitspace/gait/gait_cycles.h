@@ -8,7 +8,7 @@
 //    feet are steps. A segment is a run of steps whose duration is in [min_step_s, max_step_s]
 //    and whose heading turns by at most max_step_turn_deg per step, where each stride (two
 //    steps, so a limp's unequal steps are allowed) lasts within stride_tolerance of the previous
-//    stride and its pelvis speed changes by at most speed_tolerance (relative, or of 0.05
+//    stride and its pelvis speed changes by at most stride_speed_tolerance (relative, or of 0.05
 //    stature/s when slower) and its turn rate (of the stride-averaged heading) by at most
 //    max_turn_rate_change_deg_s: a curve goes on, a turn-around ends the segment. Frames
 //    between segments are left out with a reason (standing: no step; turning: the heading
@@ -39,14 +39,15 @@
 namespace gaitspace::gait {
 
 struct GaitCycleOptions {
-  WalkSegmentOptions segment;  // tolerances, frames, min_cycles (its heading_yaw is set here)
+  WalkSegmentOptions segment;  // heading tolerance, frames, min_cycles (heading_yaw is set here)
   GaitEventOptions events;
   int segment_index = 0;            // 0: by the rule; k >= 1: the k-th segment found
   std::optional<double> speed_mps;  // an in-place clip's walking speed (default: the feet's)
   double min_step_s = 0.2, max_step_s = 1.6;
-  double stride_tolerance = 0.35;            // relative change of stride duration between strides
+  double stride_tolerance = 0.5;             // relative change of stride duration between strides
+  double stride_speed_tolerance = 0.4;       // relative change of stride speed between strides
   double max_step_turn_deg = 60.0;           // heading change within one step
-  double max_turn_rate_change_deg_s = 30.0;  // change of turn rate from one stride to the next
+  double max_turn_rate_change_deg_s = 45.0;  // change of turn rate from one stride to the next
   double in_place_ratio = 0.25;
   double seam_tolerance = 0.5;  // loop seam: pose jump over the median frame-to-frame change
   bool IsValid(std::string* error) const;
