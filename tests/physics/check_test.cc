@@ -35,12 +35,21 @@ std::string Reasons(const Verdict& v) {
   return s;
 }
 
-CheckResult CheckOrDie(const motion::Motion& clip) {
+// The humanoid BuildClipHumanoid makes of a clip, and its model.
+testing::Built ClipBodyOrDie(const motion::Motion& clip) {
   Expected<Humanoid> h = BuildClipHumanoid(clip, {});
   EXPECT_TRUE(h.ok()) << h.error();
+  if (!h.ok()) return {};
   Expected<MjModelPtr> m = LoadModel(*h);
   EXPECT_TRUE(m.ok()) << m.error();
-  Expected<CheckResult> r = CheckClip(*h, m->get(), clip, {});
+  if (!m.ok()) return {};
+  return {std::move(h).value(), std::move(m).value()};
+}
+
+CheckResult CheckOrDie(const motion::Motion& clip) {
+  const testing::Built b = ClipBodyOrDie(clip);
+  if (!b.model) return CheckResult{};
+  Expected<CheckResult> r = CheckClip(b.humanoid, b.model.get(), clip, {});
   EXPECT_TRUE(r.ok()) << r.error();
   return r.ok() ? std::move(r).value() : CheckResult{};
 }
@@ -98,14 +107,14 @@ TEST(CheckTest, EverySharedRealClipIsPlausible) {
 // needs its whole weight, and every frame is airborne.
 TEST(CheckTest, FreeFallIsFlightHoveringIsAirborne) {
   const motion::Motion walk = gaitspace::testing::Walk(motion::WalkStyle(), 4, 60);
-  Expected<Humanoid> h = BuildClipHumanoid(walk, {});
-  ASSERT_TRUE(h.ok()) << h.error();
-  Expected<MjModelPtr> m = LoadModel(*h);
-  ASSERT_TRUE(m.ok()) << m.error();
-  Expected<Reference> r = ReferenceFromClip(*h, m->get(), walk, {});
+  const testing::Built b = ClipBodyOrDie(walk);
+  ASSERT_TRUE(b.model);
+  const Humanoid* h = &b.humanoid;
+  const mjModel* model = b.model.get();
+  Expected<Reference> r = ReferenceFromClip(*h, model, walk, {});
   ASSERT_TRUE(r.ok()) << r.error();
   // One pose, 0.3 s, the root 0.15 m up and thrown at 1.5 m/s (apex 0.26 m, back at 0.16 m).
-  const double g = std::abs(m->get()->opt.gravity[2]), v0 = 1.5;
+  const double g = std::abs(model->opt.gravity[2]), v0 = 1.5;
   Reference fall = *r, hover = *r;
   const int n = static_cast<int>(0.3 / r->dt_s) + 1;
   for (Reference* x : {&fall, &hover}) {
@@ -122,9 +131,9 @@ TEST(CheckTest, FreeFallIsFlightHoveringIsAirborne) {
     hover.qpos(2, t) += 0.15;
   }
   CheckOptions o;
-  Expected<CheckResult> falling = CheckReference(*h, m->get(), fall, o);
+  Expected<CheckResult> falling = CheckReference(*h, model, fall, o);
   ASSERT_TRUE(falling.ok()) << falling.error();
-  Expected<CheckResult> hovering = CheckReference(*h, m->get(), hover, o);
+  Expected<CheckResult> hovering = CheckReference(*h, model, hover, o);
   ASSERT_TRUE(hovering.ok()) << hovering.error();
   EXPECT_EQ(*falling->metrics.Get("flight_frac"), 1.0);
   EXPECT_EQ(*falling->metrics.Get("airborne_frac"), 0.0);
