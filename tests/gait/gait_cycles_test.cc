@@ -51,6 +51,23 @@ motion::Motion InPlace(const motion::Motion& walk) {
 
 double PostureRmsDeg(const GaitModel& a, const GaitModel& b);
 
+// Every heel strike DetectGaitEvents finds in a walker clip is within `tolerance` of a stride
+// of a planned one (right at t = kT, left half a stride later), and each foot has five or more.
+void ExpectStrikesNearThePlan(const motion::Motion& m, double T, double tolerance) {
+  const double fps = 1.0 / m.clip.frame_time;
+  Expected<GaitEvents> e = DetectGaitEvents(m);
+  ASSERT_TRUE(e.ok()) << e.error();
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<double>& s = e->feet[static_cast<size_t>(side)].strikes;
+    EXPECT_GE(s.size(), 5u);
+    const double offset = side == 0 ? 0.5 : 0.0;  // left half a stride after the right
+    for (double f : s) {
+      const double phase = f / fps / T - offset;
+      EXPECT_LT(std::abs(phase - std::round(phase)), tolerance) << "side " << side << " at " << f / fps << " s";
+    }
+  }
+}
+
 TEST(GaitCyclesTest, OptionsNameTheBadField) {
   EXPECT_TRUE(GaitCycleOptions().IsValid(nullptr));
   auto error_of = [](const GaitCycleOptions& o) {
@@ -119,17 +136,7 @@ TEST(GaitCyclesTest, WalkerStrikesAndPeriodAtEveryFrameRate) {
   for (double fps : {24.0, 30.0, 60.0, 120.0, 240.0}) {
     SCOPED_TRACE(fps);
     const motion::Motion m = Walk(style, 6, fps);
-    Expected<GaitEvents> e = DetectGaitEvents(m);
-    ASSERT_TRUE(e.ok()) << e.error();
-    for (int side = 0; side < 2; ++side) {
-      const std::vector<double>& s = e->feet[static_cast<size_t>(side)].strikes;
-      EXPECT_GE(s.size(), 5u);
-      const double offset = side == 0 ? 0.5 : 0.0;  // left half a stride after the right
-      for (double f : s) {
-        const double phase = f / fps / T - offset;
-        EXPECT_LT(std::abs(phase - std::round(phase)), 0.08) << "side " << side << " at " << f / fps << " s";
-      }
-    }
+    ExpectStrikesNearThePlan(m, T, 0.08);
     Expected<GaitCycles> c = FindGaitCycles(m);
     ASSERT_TRUE(c.ok()) << c.error();
     EXPECT_NEAR(c->segment.period_s, T, 0.01 * T);
@@ -149,6 +156,38 @@ TEST(GaitCyclesTest, WalkerStrikesAndPeriodAtEveryFrameRate) {
     ASSERT_EQ(cut->segments.size(), 1u);
     EXPECT_NEAR(cut->segment.period_s, T, 0.01 * T);
     EXPECT_GT(cut->segments[0].duty_factor, 0.5);  // walking has double support
+  }
+}
+
+// Runs are gaits too: the walker's jog and run (flight in every step) at 30-120 fps give their
+// strikes, period and speed like a walk, and in place their feet give their speed. The reach
+// peaks before touchdown in a run (the swinging leg is drawn back as it lands), so the strikes
+// are read ~8 % of a stride early (0.06 s): within 10 %. In place, no foot shows the travel in
+// flight, which is interpolated, while the pelvis surges against the centre of mass (+-15 %):
+// within 7 % (measured -0.8 to -5.1 %). Contact by height (a few centimetres) reads the duty
+// factor ~0.11 high (printed, not asserted).
+TEST(GaitCyclesTest, WalkerRunsAreGaitsAtEveryFrameRate) {
+  for (const std::string& name : motion::RunStyleNames()) {
+    const motion::WalkStyle style = *motion::WalkStyleByName(name);
+    const double T = motion::StridePeriod(style);
+    for (double fps : {30.0, 60.0, 120.0}) {
+      SCOPED_TRACE(name + " at " + std::to_string(fps));
+      const motion::Motion m = Walk(style, 6, fps);
+      ExpectStrikesNearThePlan(m, T, 0.1);
+      Expected<GaitCycles> cut = FindGaitCycles(Frames(m, 5, m.clip.num_frames - 9));
+      ASSERT_TRUE(cut.ok()) << cut.error();
+      ASSERT_EQ(cut->segments.size(), 1u);
+      EXPECT_NEAR(cut->segment.period_s, T, 0.01 * T);
+      EXPECT_GE(cut->segment.num_cycles, 4);
+      EXPECT_NEAR(cut->segment.speed_mps, style.speed_mps, 0.01 * style.speed_mps);
+      Expected<GaitCycles> still = FindGaitCycles(InPlace(m));
+      ASSERT_TRUE(still.ok()) << still.error();
+      EXPECT_TRUE(still->segment.in_place);
+      EXPECT_NEAR(still->segment.speed_mps, style.speed_mps, 0.07 * style.speed_mps);
+      std::printf("[ measured ] %s at %.0f fps: period %+.2f%%, duty %.3f (true %.2f); in place speed %+.1f%%\n",
+                  name.c_str(), fps, 100 * (cut->segment.period_s / T - 1), cut->segments[0].duty_factor,
+                  style.duty_factor, 100 * (still->segment.speed_mps / style.speed_mps - 1));
+    }
   }
 }
 

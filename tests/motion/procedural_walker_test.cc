@@ -31,9 +31,12 @@ struct Walk {
   std::vector<std::vector<Eigen::Isometry3d>> X_WJ;  // (num_frames x num_joints) world poses
 };
 
+// The walks and the runs: the ground truth holds for both.
 std::vector<Walk> PresetWalks() {
   std::vector<Walk> walks;
-  for (const std::string& name : WalkStyleNames()) {
+  std::vector<std::string> names = WalkStyleNames();
+  for (const std::string& run : RunStyleNames()) names.push_back(run);
+  for (const std::string& name : names) {
     Walk w;
     w.name = name;
     Expected<WalkStyle> style = WalkStyleByName(name);
@@ -123,10 +126,10 @@ TEST(ProceduralWalkerTest, RejectsEveryOutOfRangeFieldByName) {
     double low, high;  // one value below and one above the range
   };
   const Case cases[] = {
-      {"speed_mps", &WalkStyle::speed_mps, 0.0, 3.5},
+      {"speed_mps", &WalkStyle::speed_mps, 0.0, 6.5},
       {"cadence_steps_per_min", &WalkStyle::cadence_steps_per_min, 30, 250},
       {"step_width_m", &WalkStyle::step_width_m, -0.01, 0.6},
-      {"duty_factor", &WalkStyle::duty_factor, 0.5, 0.9},
+      {"duty_factor", &WalkStyle::duty_factor, 0.15, 0.9},
       {"trunk_lean_deg", &WalkStyle::trunk_lean_deg, -30, 60},
       {"knee_lift_m", &WalkStyle::knee_lift_m, 0.0, 0.4},
       {"heel_strike_deg", &WalkStyle::heel_strike_deg, -1, 35},
@@ -208,7 +211,10 @@ TEST(ProceduralWalkerTest, EveryPresetSynthesisesOnThe21JointSkeleton) {
   for (const char* required : {"normal", "brisk", "tired", "proud"}) {
     EXPECT_NE(std::find(names.begin(), names.end(), required), names.end()) << required;
   }
-  ASSERT_EQ(Walks().size(), names.size());
+  const std::vector<std::string> runs = RunStyleNames();
+  ASSERT_EQ(Walks().size(), names.size() + runs.size());
+  for (const std::string& name : names) EXPECT_FALSE(IsRun(*WalkStyleByName(name))) << name;
+  for (const std::string& name : runs) EXPECT_TRUE(IsRun(*WalkStyleByName(name))) << name;
   for (const Walk& w : Walks()) {
     SCOPED_TRACE(w.name);
     EXPECT_TRUE(w.options.style.IsValid(nullptr));
@@ -294,7 +300,8 @@ TEST(ProceduralWalkerTest, FootPhasesFollowTheStyle) {
                                                                      : FootPhase::kForefootRocker;
         EXPECT_EQ(FootPhaseAt(s, side, t), expected) << SideName(side) << " t " << t;
       }
-      EXPECT_GT(stance_frames, w.motion.clip.num_frames / 2) << SideName(side);
+      // duty_factor of the frames (a walk more than half, a run less), within a frame a stance.
+      EXPECT_NEAR(stance_frames, s.duty_factor * (w.motion.clip.num_frames - 1), 2 * 3 + 1) << SideName(side);
     }
   }
 }
@@ -617,13 +624,78 @@ TEST(ProceduralWalkerTest, TheNormalPresetWalksLikeAPerson) {
   EXPECT_GT(off_pitch, 15.0);
 }
 
+// Centre of mass of the walker as point masses at its bones' midpoints, de Leva (1996) male
+// fractions (the run's flight is planned on this model).
+Eigen::Vector3d CentreOfMass(const Skeleton& sk, const std::vector<Eigen::Isometry3d>& X) {
+  auto at = [&](const std::string& name) -> Eigen::Vector3d { return X[U(sk.FindJoint(name))].translation(); };
+  auto end = [&](const std::string& name) -> Eigen::Vector3d {
+    for (int c : sk.Children(sk.FindJoint(name))) {
+      if (sk.joint(c).end_site) return X[U(c)].translation();
+    }
+    ADD_FAILURE() << name << " has no end site";
+    return Eigen::Vector3d::Zero();
+  };
+  Eigen::Vector3d c = 0.1117 * 0.5 * (at("Hips") + at("Spine")) + 0.1633 * 0.5 * (at("Spine") + at("Spine1")) +
+                      0.1596 * 0.5 * (at("Spine1") + at("Neck")) + 0.0694 * 0.5 * (at("Head") + end("Head"));
+  for (const std::string s : {"Left", "Right"}) {
+    c += 0.0271 * 0.5 * (at(s + "Arm") + at(s + "ForeArm")) + 0.0162 * 0.5 * (at(s + "ForeArm") + at(s + "Hand")) +
+         0.0061 * 0.5 * (at(s + "Hand") + end(s + "Hand")) + 0.1416 * 0.5 * (at(s + "UpLeg") + at(s + "Leg")) +
+         0.0433 * 0.5 * (at(s + "Leg") + at(s + "Foot")) + 0.0137 * 0.5 * (at(s + "Foot") + at(s + "ToeBase"));
+  }
+  return c;
+}
+
+// 9. A run: between the steps both feet are off the floor (every sole point above it) and the
+// centre of mass falls freely, vertical acceleration -g and none forward, through the whole
+// flight; the pelvis is lowest in mid-stance.
+TEST(ProceduralWalkerTest, RunsFlyBetweenStepsWithTheCentreOfMassInFreeFall) {
+  int runs = 0;
+  for (const Walk& w : Walks()) {
+    if (!IsRun(w.options.style)) continue;
+    ++runs;
+    SCOPED_TRACE(w.name);
+    const WalkStyle& s = w.options.style;
+    const double dt = w.motion.clip.frame_time, T = StridePeriod(s);
+    int flight_frames = 0;
+    double worst_fall = 0.0, worst_forward = 0.0, lowest_sole_in_flight = 1.0;
+    auto com = [&](int f) { return CentreOfMass(w.motion.skeleton, w.X_WJ[U(f)]); };
+    for (int f = 1; f + 1 < w.motion.clip.num_frames; ++f) {
+      bool flight = true;
+      for (int g = f - 1; g <= f + 1; ++g) {
+        flight = flight && !FootInStance(s, Side::kLeft, g * dt) && !FootInStance(s, Side::kRight, g * dt);
+      }
+      if (!flight) continue;
+      ++flight_frames;
+      const Eigen::Vector3d a = (com(f + 1) - 2.0 * com(f) + com(f - 1)) / (dt * dt);  // world: Z up
+      worst_fall = std::max(worst_fall, std::abs(a.z() + 9.81));
+      worst_forward = std::max(worst_forward, std::abs(a.y()));
+      for (const Side side : kSides) {
+        const std::array<Eigen::Vector3d, 5> p = SolePoints(w.X_WJ[U(f)], FindLeg(w.motion.skeleton, side), w.options.body);
+        for (const Eigen::Vector3d& q : p) lowest_sole_in_flight = std::min(lowest_sole_in_flight, q.z());
+      }
+    }
+    // Flight is 1 - 2 duty of the time; counted here are frames whose neighbours fly too.
+    EXPECT_GT(flight_frames, 0.8 * (1.0 - 2.0 * s.duty_factor) * (w.motion.clip.num_frames - 1) - 2 * 6);
+    EXPECT_LT(worst_fall, 0.05);  // m/s^2 (0.005 g): the correction is a series of 48 harmonics
+    EXPECT_LT(worst_forward, 0.05);
+    EXPECT_GT(lowest_sole_in_flight, 0.0) << "a sole point on the floor in flight";
+    const int mid = static_cast<int>(std::lround(0.5 * s.duty_factor * T / dt));
+    EXPECT_LT(w.X_WJ[U(mid)][0].translation().z(), w.X_WJ[0][0].translation().z() - 0.01);
+    std::printf("[ measured ] %s: %d flight frames, centre of mass off free fall by %.3f m/s^2 (up), %.3f (forward)\n",
+                w.name.c_str(), flight_frames, worst_fall, worst_forward);
+  }
+  EXPECT_EQ(runs, static_cast<int>(RunStyleNames().size()));
+}
+
 // MeasureBody estimates stature from the pelvis height (0.530 of stature when standing): every
-// preset walks tall enough for the estimate to land within 10%.
+// preset walks tall enough for the estimate to land within 10%. A run's stance knee bends more
+// (its pelvis sits lower), so it reads shorter: within 15%.
 TEST(ProceduralWalkerTest, MeasureBodyRecoversTheStatureOfEveryPreset) {
   for (const Walk& w : Walks()) {
     const BodyMeasures m = MeasureBody({w.motion.skeleton, w.motion.clip}, w.motion.X_WS());
     EXPECT_EQ(m.pelvis, 0) << w.name;
-    EXPECT_NEAR(m.standing_height, w.options.body.stature_m, 0.1 * w.options.body.stature_m) << w.name;
+    const double tolerance = IsRun(w.options.style) ? 0.15 : 0.1;
+    EXPECT_NEAR(m.standing_height, w.options.body.stature_m, tolerance * w.options.body.stature_m) << w.name;
   }
 }
 

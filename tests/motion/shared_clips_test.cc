@@ -7,6 +7,7 @@
 #include "gaitspace/motion/bvh_writer.h"
 #include "gaitspace/motion/forward_kinematics.h"
 #include "gaitspace/motion/motion.h"
+#include "edits.h"
 #include "test_paths.h"
 
 namespace gaitspace::motion {
@@ -67,6 +68,25 @@ TEST(SharedClipsTest, NormalisedClipsArePhysicallySane) {
       if (lowest - body.floor_height < 0.05) ++grounded;
     }
     EXPECT_GT(grounded, 0.9 * m->clip.num_frames);
+  }
+}
+
+// Held in place (the root's horizontal travel removed, as game engines expect), written and read
+// back as a new file, every clip is still read as cm and Y up with its walking joint as the
+// body root: a root standing 4 m from the origin still bounces (the shared rigs hang Hips under
+// a static joint_Root, which must not be taken for the body).
+TEST(SharedClipsTest, InPlaceVersionsAreReadWithTheSameConventionsAndBody) {
+  for (const std::string& path : testing::SharedClipPaths()) {
+    SCOPED_TRACE(path);
+    Expected<Motion> m = ReadMotion(path);
+    ASSERT_TRUE(m.ok()) << m.error();
+    Expected<BvhDocument> doc = ParseBvh(FormatBvh(Denormalize(testing::InPlace(*m))), "in place");
+    ASSERT_TRUE(doc.ok()) << doc.error();
+    const Motion still = Normalize(std::move(doc).value());
+    EXPECT_EQ(still.source.unit, LengthUnit::kCentimetre);
+    EXPECT_EQ(still.source.up, UpAxis::kY);
+    EXPECT_EQ(MeasureBody({still.skeleton, still.clip}, still.X_WS()).body_root,
+              MeasureBody({m->skeleton, m->clip}, m->X_WS()).body_root);
   }
 }
 

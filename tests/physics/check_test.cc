@@ -4,6 +4,7 @@
 // gives bit-identical metrics.
 #include "gaitspace/physics/check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -144,33 +145,114 @@ TEST(CheckTest, FreeFallIsFlightHoveringIsAirborne) {
   EXPECT_FALSE(HasReason(falling->verdict, "airborne_frac")) << Reasons(falling->verdict);
 }
 
+// The walker's jog and run (their centre of mass falls freely in flight) are plausible, and
+// the run's flight frames need no force (free fall), so they count as flight, not as airborne
+// failures; the jog's short flight keeps a sole within the contact band. The same runs raised
+// 15 cm are implausible for the same reasons as a raised walk.
+TEST(CheckTest, WalkerRunsArePlausibleTheirFlightIsFreeFall) {
+  for (const std::string& name : motion::RunStyleNames()) {
+    SCOPED_TRACE(name);
+    const motion::WalkStyle style = *motion::WalkStyleByName(name);
+    const motion::Motion run = gaitspace::testing::Walk(style, 6, 60);
+    const CheckResult r = CheckOrDie(run);
+    EXPECT_TRUE(r.verdict.plausible()) << Reasons(r.verdict);
+    EXPECT_EQ(*r.metrics.Get("airborne_frac"), 0.0);
+    if (name == "run") {
+      EXPECT_GT(*r.metrics.Get("flight_frac"), 0.05);
+    }
+    std::printf("[ measured ] walker %s: residual %.3f bw (p95 %.2f), flight %.3f, airborne %.3f, skate %.3f m/m\n",
+                name.c_str(), *r.metrics.Get("id_residual_mean_bw"), *r.metrics.Get("id_residual_p95_bw"),
+                *r.metrics.Get("flight_frac"), *r.metrics.Get("airborne_frac"), *r.metrics.Get("skate_m_per_m"));
+    const CheckResult raised = CheckOrDie(gaitspace::testing::RootRaised(run, 0.15));
+    EXPECT_TRUE(HasReason(raised.verdict, "float_m")) << Reasons(raised.verdict);
+    EXPECT_TRUE(HasReason(raised.verdict, "id_residual_mean_bw")) << Reasons(raised.verdict);
+  }
+}
+
+// A gait model of the walker's run is a run too when it keeps the root's motion: with 16
+// principal components and harmonics 1..8 its flight is free fall and it is plausible. With the
+// `fit` default (8 components, harmonics 1..3) the root's centimetre-scale bounce and surge are
+// among the components left out (root position rms 3.2 mm against 1.0 mm), its flight needs
+// 0.25 bw and it is implausible (printed, not asserted).
+TEST(CheckTest, AGaitModelOfTheWalkerRunIsPlausibleWithEnoughComponents) {
+  const motion::Motion run = gaitspace::testing::Walk(*motion::WalkStyleByName("run"), 6, 60);
+  for (const auto& [components, harmonics] : {std::pair{16, 8}, std::pair{8, 3}}) {
+    SCOPED_TRACE(std::to_string(components) + " components, harmonics 1.." + std::to_string(harmonics));
+    gait::GaitFitOptions o;
+    o.num_components = components;
+    o.harmonics = harmonics;
+    o.name = "run";
+    const std::vector<const motion::Motion*> clips = {&run};
+    Expected<gait::GaitModel> g = gait::FitGait(clips, o);
+    ASSERT_TRUE(g.ok()) << g.error();
+    EXPECT_NEAR(1.0 / g->frequency_hz, motion::StridePeriod(*motion::WalkStyleByName("run")), 0.005);
+    EXPECT_NEAR(g->speed_mps, 3.2, 0.03);
+    const testing::BuiltGait b = testing::BuildGaitOrDie(std::move(g).value());
+    ASSERT_TRUE(b.body.model);
+    Expected<CheckResult> r = CheckGait(b.body.humanoid, b.body.model.get(), b.series, *b.set.space, {});
+    ASSERT_TRUE(r.ok()) << r.error();
+    std::printf("[ measured ] walker run model, %d components, harmonics 1..%d: %s, residual %.3f bw, flight %.3f, "
+                "airborne %.3f\n",
+                components, harmonics, VerdictName(r->verdict.kind).data(), *r->metrics.Get("id_residual_mean_bw"),
+                *r->metrics.Get("flight_frac"), *r->metrics.Get("airborne_frac"));
+    if (components == 16) {
+      EXPECT_TRUE(r->verdict.plausible()) << Reasons(r->verdict);
+      EXPECT_GT(*r->metrics.Get("flight_frac"), 0.03);
+    }
+  }
+}
+
 // A take with its root travel removed (in place: the root moves frame by frame as the planted
-// feet say) and one stride of it made into an authored loop (played for the strides asked),
-// against the take. Measured, not yet equal: the in-place versions' residual is 0.11-0.19 bw
-// (the takes' 0.014-0.05), over the 0.1 threshold, because the data's lowest joint is not the
-// sole's contact point through the heel and toe rockers (docs/gait_events.md). What holds: their
-// feet skate within 0.1 m/m of the take's, and the loops' mean residual is within the threshold.
+// feet say, along and across the heading, since holding the root still drops the pelvis's sway
+// too) and one stride of it made into an authored loop (a quarter-stride crossfade at its seam,
+// played for the strides asked), against the take: one take of each dataset-2 style and two of
+// dataset 1. The in-place version is judged like the take: plausible, its residual within
+// 0.02 bw and its skate within 0.02 m/m of the take's (measured: +0.007 bw, +0.014 m/m at most).
+// The loops are plausible but three whose strides differ most: their crossfade drags the
+// planted foot from where one stride put it to where the previous one did, faster than the
+// 0.25 m/s a contact may slide, for 0.05-0.16 s per loop (kDraggedSeams: implausible for their
+// residual until sliding contacts can carry load, issue 13). The CMU take is left out: its own verdict is
+// issue 13's (penetration 7.4 cm with this rig's soles).
 TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesAgainstTheTake) {
   const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
   ASSERT_EQ(clips.size(), 28u);
   const double max_residual = *DefaultThresholds().Find("id_residual_mean_bw")->max;
-  for (size_t i = 0; i < clips.size(); i += 10) {
-    SCOPED_TRACE(clips[i]);
-    Expected<motion::Motion> m = motion::ReadMotion(clips[i]);
+  std::vector<std::string> paths;
+  for (size_t i = 0; i < clips.size(); i += 4) paths.push_back(clips[i]);
+  const std::vector<std::string> others = gaitspace::testing::BvhFilesIn(gaitspace::testing::SharedDataDir() +
+                                                                          "/bandai-namco-walk-dataset-1");
+  ASSERT_GE(others.size(), 14u);
+  paths.push_back(others[0]);
+  paths.push_back(others[7]);
+  const std::vector<std::string> kDraggedSeams = {"dataset-2_walk_exhausted_001", "dataset-2_walk_masculine_001",
+                                                  "dataset-1_walk_masculinity_002"};
+  for (const std::string& path : paths) {
+    SCOPED_TRACE(path);
+    Expected<motion::Motion> m = motion::ReadMotion(path);
     ASSERT_TRUE(m.ok()) << m.error();
     const CheckResult take = CheckOrDie(*m);
     ASSERT_TRUE(take.verdict.plausible()) << Reasons(take.verdict);
     const CheckResult still = CheckOrDie(gaitspace::testing::InPlace(*m));
-    EXPECT_NEAR(*still.metrics.Get("skate_m_per_m"), *take.metrics.Get("skate_m_per_m"), 0.1);
+    EXPECT_TRUE(still.verdict.plausible()) << Reasons(still.verdict);
+    EXPECT_LE(*still.metrics.Get("id_residual_mean_bw"), *take.metrics.Get("id_residual_mean_bw") + 0.02);
+    EXPECT_NEAR(*still.metrics.Get("skate_m_per_m"), *take.metrics.Get("skate_m_per_m"), 0.02);
     Expected<gait::GaitCycles> c = gait::FindGaitCycles(*m);
     ASSERT_TRUE(c.ok()) << c.error();
     const int stride = static_cast<int>(std::lround(c->segment.period_s / m->clip.frame_time));
     const int first = c->segment.first_frame + c->segment.num_frames / 2 - stride / 2;
     const CheckResult loop = CheckOrDie(gaitspace::testing::AuthoredLoop(*m, first, stride, stride / 4));
-    EXPECT_LE(*loop.metrics.Get("id_residual_mean_bw"), max_residual) << Reasons(loop.verdict);
+    const bool dragged = std::any_of(kDraggedSeams.begin(), kDraggedSeams.end(),
+                                     [&](const std::string& name) { return path.find(name) != std::string::npos; });
+    if (dragged) {
+      EXPECT_TRUE(HasReason(loop.verdict, "id_residual_mean_bw") || HasReason(loop.verdict, "id_residual_p95_bw"))
+          << Reasons(loop.verdict);
+    } else {
+      EXPECT_TRUE(loop.verdict.plausible()) << Reasons(loop.verdict);
+      EXPECT_LE(*loop.metrics.Get("id_residual_mean_bw"), max_residual);
+    }
     std::printf("[ measured ] %s: skate take %.3f, in place %.3f, loop %.3f m/m; residual %.3f / %.3f / %.3f bw "
                 "(p95 %.2f / %.2f / %.2f); verdicts %s / %s / %s\n",
-                clips[i].substr(clips[i].rfind('/') + 1).c_str(), *take.metrics.Get("skate_m_per_m"),
+                path.substr(path.rfind('/') + 1).c_str(), *take.metrics.Get("skate_m_per_m"),
                 *still.metrics.Get("skate_m_per_m"), *loop.metrics.Get("skate_m_per_m"),
                 *take.metrics.Get("id_residual_mean_bw"), *still.metrics.Get("id_residual_mean_bw"),
                 *loop.metrics.Get("id_residual_mean_bw"), *take.metrics.Get("id_residual_p95_bw"),

@@ -18,6 +18,7 @@
 #include "gaitspace/physics/check.h"
 #include "gaitspace/physics/inverse_dynamics.h"
 #include "gaitspace/physics/kinematic_metrics.h"
+#include "physics_fixtures.h"
 #include "test_paths.h"
 
 namespace gaitspace::physics {
@@ -47,10 +48,10 @@ class ContactCleanupTest : public ::testing::Test {
 };
 
 std::string ClipPath(const std::string& stem) {
-  for (const std::string& p : testing::SharedClipPaths()) {
+  for (const std::string& p : gaitspace::testing::SharedClipPaths()) {
     if (p.find(stem) != std::string::npos) return p;
   }
-  ADD_FAILURE() << stem << " missing from " << testing::SharedClipsDir();
+  ADD_FAILURE() << stem << " missing from " << gaitspace::testing::SharedClipsDir();
   return "";
 }
 
@@ -306,17 +307,13 @@ TEST_F(ContactCleanupTest, FittedGaitSkatesLessAndNeedsLessResidualDeterministic
   fo.name = "normal";
   Expected<gait::GaitModel> model = gait::FitGait(ptrs, fo);
   ASSERT_TRUE(model.ok()) << model.error();
-  gait::GaitSet set;
-  ASSERT_TRUE(set.Add(std::move(model).value()).ok());
-  Expected<Humanoid> h = BuildSetHumanoid(set, {});
-  ASSERT_TRUE(h.ok()) << h.error();
-  Expected<MjModelPtr> m = LoadModel(*h);
-  ASSERT_TRUE(m.ok()) << m.error();
-  Expected<gait::PostureSeries> series = gait::BlendGaits(set, std::vector<double>{1.0});
-  ASSERT_TRUE(series.ok()) << series.error();
+  const testing::BuiltGait b = testing::BuildGaitOrDie(std::move(model).value());
+  ASSERT_TRUE(b.body.model);
+  const Humanoid* h = &b.body.humanoid;
+  const MjModelPtr* m = &b.body.model;
   ReferenceOptions ro;
   ro.cycles = 3;
-  Expected<Reference> r = ReferenceFromGait(*h, m->get(), *series, *set.space, ro);
+  Expected<Reference> r = ReferenceFromGait(*h, m->get(), b.series, *b.set.space, ro);
   ASSERT_TRUE(r.ok()) << r.error();
   ContactCleanupSummary s;
   const Reference out = CleanOrDie(*h, m->get(), *r, &s);

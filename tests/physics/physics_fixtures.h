@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/procedural_walker.h"
+#include "gaitspace/physics/check.h"
 #include "gaitspace/physics/humanoid.h"
 #include "gaitspace/physics/reference.h"
 
@@ -28,6 +31,35 @@ inline Built BuildOrDie(const motion::Motion& samples, const HumanoidOptions& op
   Expected<MjModelPtr> m = LoadModel(*h);
   EXPECT_TRUE(m.ok()) << m.error();
   return {std::move(h).value(), std::move(m).value()};
+}
+
+// One fitted gait as a set of one, the humanoid BuildSetHumanoid makes of it with its model,
+// and the gait itself as a series (weight 1). `model` is null when a step failed the test.
+struct BuiltGait {
+  gait::GaitSet set;
+  Built body;
+  gait::PostureSeries series;
+};
+
+inline BuiltGait BuildGaitOrDie(gait::GaitModel gait) {
+  BuiltGait out;
+  out.set.space = gait.space;
+  if (Status st = out.set.Add(std::move(gait)); !st) {
+    ADD_FAILURE() << st.error();
+    return out;
+  }
+  Expected<Humanoid> h = BuildSetHumanoid(out.set, {});
+  EXPECT_TRUE(h.ok()) << h.error();
+  if (!h) return out;
+  Expected<MjModelPtr> m = LoadModel(*h);
+  EXPECT_TRUE(m.ok()) << m.error();
+  if (!m) return out;
+  Expected<gait::PostureSeries> series = gait::BlendGaits(out.set, std::vector<double>{1.0});
+  EXPECT_TRUE(series.ok()) << series.error();
+  if (!series) return out;
+  out.body = {std::move(h).value(), std::move(m).value()};
+  out.series = std::move(series).value();
+  return out;
 }
 
 // The walker standing in its rest pose (every rotation zero: legs straight, feet flat), the

@@ -23,7 +23,7 @@ struct SynthArgs {
   double stature = kUnset;
   // Style overrides; NaN = keep the preset's value.
   double speed = kUnset, cadence = kUnset, step_width = kUnset, trunk_lean = kUnset, knee_lift = kUnset,
-         arm_swing = kUnset, bounce = kUnset;
+         arm_swing = kUnset, bounce = kUnset, duty = kUnset;
 };
 
 void Override(double flag, double* field) {
@@ -33,6 +33,7 @@ void Override(double flag, double* field) {
 int RunSynth(const SynthArgs& args) {
   if (args.list) {
     for (const std::string& name : motion::WalkStyleNames()) std::cout << name << "\n";
+    for (const std::string& name : motion::RunStyleNames()) std::cout << name << " (run)\n";
     return kExitOk;
   }
   if (args.out.empty()) return Fail("synth: -o OUT.bvh is required");
@@ -47,6 +48,7 @@ int RunSynth(const SynthArgs& args) {
   Override(args.knee_lift, &options.style.knee_lift_m);
   Override(args.arm_swing, &options.style.arm_swing_deg);
   Override(args.bounce, &options.style.bounce_m);
+  Override(args.duty, &options.style.duty_factor);
   Override(args.stature, &options.body.stature_m);
   options.cycles = args.cycles;
   options.fps = args.fps;
@@ -73,7 +75,8 @@ void RegisterSynth(CLI::App& app, Runner* run) {
   sub->add_option("--trunk-lean", a->trunk_lean, "Forward trunk lean, degrees");
   sub->add_option("--knee-lift", a->knee_lift, "Swing foot clearance, m");
   sub->add_option("--arm-swing", a->arm_swing, "Arm swing amplitude, degrees");
-  sub->add_option("--bounce", a->bounce, "Vertical pelvis bounce amplitude, m");
+  sub->add_option("--bounce", a->bounce, "Vertical pelvis bounce amplitude, m (walks only)");
+  sub->add_option("--duty", a->duty, "Stance fraction of a stride: > 0.5 walks, < 0.5 runs (flight)");
   sub->callback([a, run] { *run = [a] { return RunSynth(*a); }; });
 }
 

@@ -38,6 +38,10 @@ bool GaitCycleOptions::IsValid(std::string* error) const {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// A planted frame next to a flight whose backward speed differs from the median of the frames
+// within a quarter stride by more than this fraction of it is a touchdown or a takeoff
+// (moving), not a plant.
+constexpr double kPlantedOutlier = 0.1;
 
 std::string Fmt(const char* format, double a, double b = 0, double c = 0) {
   char buf[160];
@@ -114,8 +118,9 @@ double LoopLength(const motion::Motion& m, double tolerance, double* jump) {
   }
   if (u <= 0.5 || u >= 2.5) return 0;
   // The same prediction inside the clip (the frame u after each triple's middle, interpolated):
-  // a seam is seamless when it is as predictable as the clip's own frames are (90th percentile;
-  // mocap at 30 fps is noisy), and within `tolerance` frame changes where the clip is smooth.
+  // a seam is seamless when it is as predictable as the clip's own frames are (within twice
+  // their 90th percentile: mocap at 30 fps is noisy, and a crossfaded seam bends the last
+  // frames' velocity), and within `tolerance` frame changes where the clip is smooth.
   std::vector<double> inside;
   const int whole = static_cast<int>(std::floor(u));
   const double frac = u - whole;
@@ -130,7 +135,19 @@ double LoopLength(const motion::Motion& m, double tolerance, double* jump) {
   const double noise = inside[inside.size() * 9 / 10];
   // ... but never beyond 2.5 x `tolerance`: real takes that merely end at their start's phase
   // (1.7-1.9 frame changes apart on the shared clips) are no authored loops.
-  if (r > std::min(std::max(tolerance * typical, noise), 2.5 * tolerance * typical)) return 0;
+  if (r > std::min(std::max(tolerance * typical, 2.0 * noise), 2.5 * tolerance * typical)) return 0;
+  // Authored loops are whole frames long (closed, or one frame short): a length a whole frame
+  // away that fits within the clip's own noise of the best is that one (noise in the last three
+  // frames would otherwise shift every replayed seam by a fraction of a frame).
+  double snapped = INFINITY;
+  for (const double whole_u : {1.0, 2.0}) {
+    const double m = mismatch(n - 1, whole_u, [&](int col) { return d(0, n - 2, col); });
+    if (m <= r + noise && m < snapped) {
+      snapped = m;
+      u = whole_u;
+    }
+  }
+  if (snapped < INFINITY) r = snapped;
   *jump = r / typical;
   return n - 2 + u;
 }
@@ -569,12 +586,19 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   Eigen::Vector2d feet_velocity = Eigen::Vector2d::Zero();
   std::vector<Eigen::Vector2d> planted(static_cast<size_t>(ns), Eigen::Vector2d::Zero());  // per frame
   std::vector<bool> has_planted(static_cast<size_t>(ns), false);
+  std::vector<Eigen::Vector2d> still(static_cast<size_t>(ns), Eigen::Vector2d::Zero());  // minus the foot's velocity
   {
     const int a = std::max(1, cut.frames->first), b = std::min(ns - 1, cut.frames->second);
     std::array<std::vector<bool>, 2> stance;
     for (int side = 0; side < 2; ++side) {
       const FootEvents& fe = e.feet[static_cast<size_t>(side)];
       stance[static_cast<size_t>(side)].assign(static_cast<size_t>(ns), false);
+      // A foot down when the clip starts is in stance until its first toe-off.
+      if (!fe.toe_offs.empty() && (fe.strikes.empty() || fe.toe_offs.front() < fe.strikes.front())) {
+        for (int f = 0; f < std::min(ns, static_cast<int>(fe.toe_offs.front())); ++f) {
+          stance[static_cast<size_t>(side)][static_cast<size_t>(f)] = fe.contact[static_cast<size_t>(f)];
+        }
+      }
       for (double strike : fe.strikes) {
         const auto off = std::upper_bound(fe.toe_offs.begin(), fe.toe_offs.end(), strike);
         const int end = off == fe.toe_offs.end() ? ns : static_cast<int>(*off);
@@ -583,6 +607,11 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
         }
       }
     }
+    // The lowest foot joint's velocity relative to the pelvis is that of one joint, so the
+    // lowest point passing from the ball to the toe tip adds no spike.
+    auto pelvis_velocity = [&](int f) -> Eigen::Vector2d {
+      return (e.p_WP[static_cast<size_t>(f + 1)] - e.p_WP[static_cast<size_t>(f - 1)]) / (2.0 * dt);
+    };
     int frames = 0;
     for (int f = a; f < b; ++f) {
       Eigen::Vector2d v = Eigen::Vector2d::Zero();
@@ -590,19 +619,17 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
       for (int side = 0; side < 2; ++side) {
         if (!stance[static_cast<size_t>(side)][static_cast<size_t>(f)]) continue;
         const FootEvents& fe = e.feet[static_cast<size_t>(side)];
-        v += ((e.p_WP[static_cast<size_t>(f + 1)] - fe.p_WL[static_cast<size_t>(f + 1)]) -
-              (e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)])) /
-             (2.0 * dt);
+        v += pelvis_velocity(f) - fe.v_WL[static_cast<size_t>(f)];
         ++feet;
       }
       if (feet == 0) continue;
+      int pick = stance[0][static_cast<size_t>(f)] ? 0 : 1;
       // Per frame, in double support, the foot whose heel has left the floor rolls on planted
       // toes, the landing one still rolls its ankle forward about the heel: take the one
       // whose lowest point is farther back relative to the pelvis (the trailing, pushing foot).
       if (feet == 2) {
         const double s = e.heading[static_cast<size_t>(f)];
         const Eigen::Vector2d hd(std::cos(s), std::sin(s));
-        int pick = 0;
         double back = -INFINITY;
         for (int side = 0; side < 2; ++side) {
           const FootEvents& fe = e.feet[static_cast<size_t>(side)];
@@ -612,18 +639,41 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
             pick = side;
           }
         }
-        const FootEvents& fe = e.feet[static_cast<size_t>(pick)];
-        planted[static_cast<size_t>(f)] = ((e.p_WP[static_cast<size_t>(f + 1)] - fe.p_WL[static_cast<size_t>(f + 1)]) -
-                                           (e.p_WP[static_cast<size_t>(f - 1)] - fe.p_WL[static_cast<size_t>(f - 1)])) /
-                                          (2.0 * dt);
-      } else {
-        planted[static_cast<size_t>(f)] = v;
       }
+      const FootEvents& fe = e.feet[static_cast<size_t>(pick)];
+      planted[static_cast<size_t>(f)] = pelvis_velocity(f) - fe.v_WL[static_cast<size_t>(f)];
+      still[static_cast<size_t>(f)] = -fe.v_WL[static_cast<size_t>(f)];
       has_planted[static_cast<size_t>(f)] = true;
       feet_velocity += v / feet;
       ++frames;
     }
     if (frames > 0) feet_velocity /= frames;
+    // A run's foot touching down or taking off still moves while its lowest point is low (the
+    // contact height reaches a few centimetres): at each edge of a frame gap with no foot down
+    // (flight), frames are dropped while they differ from the median of the frames within a
+    // quarter stride by more than kPlantedOutlier of it. A walk has a foot down throughout.
+    const Eigen::Vector2d d = feet_velocity.norm() > 0 ? feet_velocity.normalized() : Eigen::Vector2d::UnitX();
+    const int w = std::max(1, static_cast<int>(std::lround(0.25 * period / dt)));
+    auto along = [&](int f) { return planted[static_cast<size_t>(f)].dot(d); };
+    auto moving = [&](int f) {
+      std::vector<double> around;
+      for (int g = std::max(a, f - w); g <= std::min(b - 1, f + w); ++g) {
+        if (has_planted[static_cast<size_t>(g)]) around.push_back(along(g));
+      }
+      const auto mid = around.begin() + static_cast<std::ptrdiff_t>(around.size() / 2);
+      std::nth_element(around.begin(), mid, around.end());
+      return std::abs(along(f) - *mid) > kPlantedOutlier * std::abs(*mid);
+    };
+    std::vector<bool> kept = has_planted;
+    for (int f = a + 1; f < b; ++f) {
+      if (has_planted[static_cast<size_t>(f)] == has_planted[static_cast<size_t>(f - 1)]) continue;
+      const int inward = has_planted[static_cast<size_t>(f)] ? 1 : -1;
+      for (int g = inward > 0 ? f : f - 1; g >= a && g < b && has_planted[static_cast<size_t>(g)] && moving(g);
+           g += inward) {
+        kept[static_cast<size_t>(g)] = false;
+      }
+    }
+    has_planted = std::move(kept);
     out.feet_speed_mps = feet_velocity.norm();
   }
 
@@ -675,45 +725,58 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     seg = FindWalkSegment(*cut_from, body_root, period, cut);
     if (!seg) return std::move(seg).take_error();
     // The travel the root lacks, frame by frame, so that the planted feet stay where they land
-    // (root motion extraction reversed): the planted feet's backward velocity along the heading,
-    // held over frames without one, integrated (trapezoid) from the segment's first frame.
+    // (root motion extraction reversed): minus the planted foot's own horizontal velocity, both
+    // components (a clip held still drops the pelvis's sway too), interpolated linearly over
+    // frames without one (a run's flight keeps its horizontal velocity), integrated
+    // (trapezoid) from the segment's first frame. A root that still moves a little is
+    // corrected as much as it needs.
     const Eigen::Vector2d h(std::cos(seg->frame.yaw), std::sin(seg->frame.yaw));
-    std::vector<double> v(static_cast<size_t>(seg->num_frames), feet_velocity.dot(h));
-    for (int i = 0; i < seg->num_frames; ++i) {
-      const int f = seg->first_frame + i;
-      if (f < ns && has_planted[static_cast<size_t>(f)]) {
-        v[static_cast<size_t>(i)] = planted[static_cast<size_t>(f)].dot(h);
-      } else if (i > 0) {
-        v[static_cast<size_t>(i)] = v[static_cast<size_t>(i - 1)];
+    const int first = seg->first_frame, count = seg->num_frames;
+    std::vector<Eigen::Vector2d> u(static_cast<size_t>(count), Eigen::Vector2d::Zero());
+    int last = -1;  // the last frame with a planted foot
+    for (int i = 0; i < count; ++i) {
+      const int f = first + i;
+      if (f >= ns || !has_planted[static_cast<size_t>(f)]) continue;
+      u[static_cast<size_t>(i)] = still[static_cast<size_t>(f)];
+      for (int j = last + 1; j < i; ++j) {  // the gap before it; before the first, held
+        const double w = last < 0 ? 1.0 : static_cast<double>(j - last) / (i - last);
+        u[static_cast<size_t>(j)] = (1.0 - w) * (last < 0 ? u[static_cast<size_t>(i)] : u[static_cast<size_t>(last)]) +
+                                    w * u[static_cast<size_t>(i)];
       }
+      last = i;
     }
-    std::vector<double> feet_travel(static_cast<size_t>(seg->num_frames), 0.0);
-    for (int i = 1; i < seg->num_frames; ++i) {
-      feet_travel[static_cast<size_t>(i)] = feet_travel[static_cast<size_t>(i - 1)] +
-                                            0.5 * (v[static_cast<size_t>(i - 1)] + v[static_cast<size_t>(i)]) * dt;
+    for (int j = last + 1; last >= 0 && j < count; ++j) u[static_cast<size_t>(j)] = u[static_cast<size_t>(last)];
+    std::vector<Eigen::Vector2d> travel(static_cast<size_t>(count), Eigen::Vector2d::Zero());
+    for (int i = 1; i < count; ++i) {
+      travel[static_cast<size_t>(i)] =
+          travel[static_cast<size_t>(i - 1)] + 0.5 * (u[static_cast<size_t>(i - 1)] + u[static_cast<size_t>(i)]) * dt;
     }
-    const double duration = (seg->num_frames - 1) * dt;
-    const double feet_speed = duration > 0 ? feet_travel.back() / duration : 0.0;
-    double scale = 1.0;  // --speed: the feet's travel scaled to it, or uniform when they give none
+    const double duration = (count - 1) * dt;
+    const double own_speed = seg->speed_mps;
+    const double feet_speed = duration > 0 ? travel.back().dot(h) / duration + own_speed : 0.0;
+    // --speed: the travel along the heading scaled so that the walk has that speed (or uniform
+    // when the feet give none); across it, kept.
+    std::vector<double> along(static_cast<size_t>(count)), across(static_cast<size_t>(count));
+    for (int i = 0; i < count; ++i) {
+      along[static_cast<size_t>(i)] = travel[static_cast<size_t>(i)].dot(h);
+      across[static_cast<size_t>(i)] = travel[static_cast<size_t>(i)].dot(Eigen::Vector2d(-h.y(), h.x()));
+    }
     if (options.speed_mps) {
-      if (feet_speed > 0) {
-        scale = *options.speed_mps / feet_speed;
-      } else {
-        for (int i = 0; i < seg->num_frames; ++i) feet_travel[static_cast<size_t>(i)] = *options.speed_mps * i * dt;
+      for (int i = 0; i < count; ++i) {
+        double& x = along[static_cast<size_t>(i)];
+        x = feet_speed > 0 ? (x + own_speed * i * dt) * (*options.speed_mps / feet_speed) - own_speed * i * dt
+                           : (*options.speed_mps - own_speed) * i * dt;
       }
     } else if (!(feet_speed > 0)) {
       return Error{"the clip walks in place but its stance feet do not move backward: give --speed"};
     }
-    // The clip given that travel along the heading (the root's own, small, travel is in it
-    // already): frames before the segment keep none, frames after keep the segment's last. The
-    // segment is then cut from that travelling clip like any other.
-    const double own_speed = seg->speed_mps;
-    const int first = seg->first_frame, count = seg->num_frames;
+    // The clip given that travel (frames before the segment keep none, frames after keep the
+    // segment's last); the segment is then cut from that travelling clip like any other.
     std::vector<Eigen::Isometry3d> T(static_cast<size_t>(cut_from->clip.num_frames), Eigen::Isometry3d::Identity());
     for (int f = 0; f < cut_from->clip.num_frames; ++f) {
-      const int i = std::clamp(f - first, 0, count - 1);
-      const double x = scale * feet_travel[static_cast<size_t>(i)] - own_speed * i * dt;
-      T[static_cast<size_t>(f)] = Eigen::Translation3d(x * h.x(), x * h.y(), 0.0);
+      const size_t i = static_cast<size_t>(std::clamp(f - first, 0, count - 1));
+      const Eigen::Vector2d x = along[i] * h + across[i] * Eigen::Vector2d(-h.y(), h.x());
+      T[static_cast<size_t>(f)] = Eigen::Translation3d(x.x(), x.y(), 0.0);
     }
     Expected<motion::Motion> travelled = motion::TransformBodyRoot(*cut_from, body_root, T);
     if (!travelled) return Error{"an in-place clip cannot be given its travel: " + travelled.error()};

@@ -170,7 +170,7 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
   for (int f = 0; f < n; ++f) out.p_WP[static_cast<size_t>(f)] = p[static_cast<size_t>(f)].col(body.pelvis).head<2>();
 
   std::array<std::vector<double>, 2> reach, lateral, height;
-  std::array<std::vector<Eigen::Vector2d>, 2> lowest_xy;
+  std::array<std::vector<Eigen::Vector2d>, 2> lowest_xy, lowest_v;
   for (int k = 0; k < 2; ++k) {
     std::vector<double>& r = reach[static_cast<size_t>(k)];
     std::vector<double>& y = lateral[static_cast<size_t>(k)];
@@ -179,6 +179,7 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
     y.resize(static_cast<size_t>(n));
     z.resize(static_cast<size_t>(n));
     lowest_xy[static_cast<size_t>(k)].resize(static_cast<size_t>(n));
+    lowest_v[static_cast<size_t>(k)].assign(static_cast<size_t>(n), Eigen::Vector2d::Zero());
     const std::vector<int>& c = chain[static_cast<size_t>(k)];
     const auto first = std::find(c.begin(), c.end(), ankle[static_cast<size_t>(k)]);
     for (int f = 0; f < n; ++f) {
@@ -188,11 +189,19 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
       r[static_cast<size_t>(f)] = d.x() * std::cos(s) + d.y() * std::sin(s);
       y[static_cast<size_t>(f)] = -d.x() * std::sin(s) + d.y() * std::cos(s);
       double lowest = INFINITY;
+      int lowest_joint = *first;
       for (auto it = first; it != c.end(); ++it) {
         if (q(2, *it) < lowest) {
           lowest = q(2, *it);
-          lowest_xy[static_cast<size_t>(k)][static_cast<size_t>(f)] = q.col(*it).head<2>();
+          lowest_joint = *it;
         }
+      }
+      lowest_xy[static_cast<size_t>(k)][static_cast<size_t>(f)] = q.col(lowest_joint).head<2>();
+      if (n > 1) {
+        const int f0 = std::max(0, f - 1), f1 = std::min(n - 1, f + 1);
+        lowest_v[static_cast<size_t>(k)][static_cast<size_t>(f)] =
+            (p[static_cast<size_t>(f1)].col(lowest_joint) - p[static_cast<size_t>(f0)].col(lowest_joint)).head<2>() /
+            ((f1 - f0) * dt);
       }
       z[static_cast<size_t>(f)] = lowest;
     }
@@ -232,6 +241,7 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
     fe.leaf = body.feet[static_cast<size_t>(k)];
     fe.reach_m = reach[static_cast<size_t>(k)];
     fe.p_WL = lowest_xy[static_cast<size_t>(k)];
+    fe.v_WL = lowest_v[static_cast<size_t>(k)];
     ZigZag(fe.reach_m, options.min_step_fraction * stature, &fe.strikes, &fe.toe_offs);
     const std::vector<double>& z = height[static_cast<size_t>(k)];
     const double low = Percentile(z, 0.05);

@@ -44,6 +44,10 @@ struct FootEvents {
   std::vector<double> reach_m;        // (num_frames) smoothed forward offset of the ankle from the pelvis
   std::vector<bool> contact;          // (num_frames)
   std::vector<Eigen::Vector2d> p_WL;  // (num_frames) horizontal world position of the foot's lowest point
+  // (num_frames) horizontal world velocity of the joint that is lowest at that frame, m/s: a
+  // central difference of that one joint (one-sided at the clip's ends), so that the lowest
+  // point passing from the ball to the toe tip is no jump in velocity.
+  std::vector<Eigen::Vector2d> v_WL;
 };
 
 struct GaitEvents {

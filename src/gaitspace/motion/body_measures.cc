@@ -30,14 +30,21 @@ int CommonAncestor(const Skeleton& sk, int a, int b) {
   return a;
 }
 
-// The joint with position channels whose translation moves most across the clip (relative to
-// its size), preferring larger subtrees; without one, the root with the largest subtree.
+// The joint with position channels that move across the clip by more than 1 % of the body
+// hanging below it (its subtree's chain length: a walk held in place still bounces by a few
+// per cent of it, however far from the origin it stands), the largest subtree among them;
+// without one, the root with the largest subtree.
 int BodyRoot(const BvhDocument& doc, int sample_frames) {
   const Skeleton& sk = doc.skeleton;
   const int n = sk.num_joints();
   std::vector<int> subtree(static_cast<size_t>(n), 1);
+  std::vector<double> below(static_cast<size_t>(n), 0.0);  // longest chain of offsets below the joint
   for (int i = n - 1; i > 0; --i) {
-    if (sk.joint(i).parent >= 0) subtree[static_cast<size_t>(sk.joint(i).parent)] += subtree[static_cast<size_t>(i)];
+    const int parent = sk.joint(i).parent;
+    if (parent < 0) continue;
+    subtree[static_cast<size_t>(parent)] += subtree[static_cast<size_t>(i)];
+    below[static_cast<size_t>(parent)] =
+        std::max(below[static_cast<size_t>(parent)], sk.joint(i).offset.norm() + below[static_cast<size_t>(i)]);
   }
   int best = -1;
   for (int i = 0; i < n; ++i) {
@@ -51,8 +58,7 @@ int BodyRoot(const BvhDocument& doc, int sample_frames) {
         lo = std::min(lo, doc.clip.at(f, col));
         hi = std::max(hi, doc.clip.at(f, col));
       }
-      const double size = std::max({std::abs(lo), std::abs(hi), j.offset.norm()});
-      if (hi - lo > 0.01 * size) moving = true;
+      if (hi - lo > 0.01 * below[static_cast<size_t>(i)]) moving = true;
     }
     if (moving && (best < 0 || subtree[static_cast<size_t>(i)] > subtree[static_cast<size_t>(best)])) best = i;
   }

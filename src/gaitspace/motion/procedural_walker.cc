@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "gaitspace/motion/euler.h"
+#include "gaitspace/motion/forward_kinematics.h"
 
 namespace gaitspace::motion {
 
@@ -53,6 +54,11 @@ constexpr double kArmHangDeg = 80.0;
 // A forward-swinging arm bends the elbow by up to this fraction more, a backward one less.
 constexpr double kElbowSwingGain = 0.4;
 constexpr int kMaxFrames = 1000000;
+constexpr double kGravity = 9.81;  // m/s^2, a run's flight
+// A run's centre-of-mass correction: stride samples, Fourier harmonics kept, fixed-point passes.
+constexpr int kCorrectionSamples = 240;
+constexpr int kCorrectionHarmonics = 48;
+constexpr int kCorrectionIterations = 6;
 
 struct Range {
   const char* name;
@@ -87,7 +93,8 @@ int NumFrames(const WalkOptions& o) {
 void StanceClock(const WalkStyle& s, Side side, double t, double* k, double* since_strike, double* strike) {
   const double T = StridePeriod(s);
   const double first = side == Side::kLeft ? 0.5 * T : 0.0;  // heel strike of stance 0
-  *k = std::floor((t - first) / T);
+  // A time computed as a strike time is that strike's, whatever the rounding of t / T.
+  *k = std::floor((t - first) / T + 1e-9);
   *strike = first + *k * T;
   *since_strike = t - *strike;
 }
@@ -267,13 +274,48 @@ struct PelvisPlan {
   double yaw = 0, tilt = 0;  // rad
 };
 
-// The pelvis at time t with base height h0.
-PelvisPlan PlanPelvis(const WalkStyle& s, double h0, double t) {
+// A run's pelvis height above its height at touchdown, t s after a right heel strike (m).
+// Each step (T / 2) has a stance of s = duty T and a flight of f = T / 2 - s. In flight the
+// pelvis falls freely; in stance the floor pushes with a half sine whose mean over the step
+// is the body weight, so the vertical acceleration is a = (pi A / s) sin(pi tau / s) - g with
+// A = g T / 4. Integrated from the touchdown velocity -g f / 2, the height is back at its
+// touchdown value at takeoff (+g f / 2 up) and again at the next touchdown: periodic, with
+// continuous velocity and acceleration (a = -g at both ends of the stance).
+double RunBounce(const WalkStyle& s, double t) {
+  const double half = 0.5 * StridePeriod(s), stance = s.duty_factor * StridePeriod(s), flight = half - stance;
+  const double tau = t - std::floor(t / half) * half, A = kGravity * half / 2.0;
+  if (tau < stance) {
+    return -0.5 * kGravity * flight * tau + A * (tau - stance / kPi * std::sin(kPi * tau / stance)) -
+           0.5 * kGravity * tau * tau;
+  }
+  const double up = tau - stance;
+  return 0.5 * kGravity * flight * up - 0.5 * kGravity * up * up;
+}
+
+// A run's pelvis offset (source frame) as a function of time: periodic with the stride, a
+// Fourier series so that it is smooth to any derivative. Empty (zero) for a walk.
+struct PelvisCorrection {
+  double period = 0;
+  std::vector<Eigen::Vector3d> cosines, sines;  // harmonic h of the stride frequency, h = 0..
+  Eigen::Vector3d At(double t) const {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (size_t h = 0; h < cosines.size(); ++h) {
+      const double a = 2.0 * kPi * static_cast<double>(h) * t / period;
+      x += cosines[h] * std::cos(a) + sines[h] * std::sin(a);
+    }
+    return x;
+  }
+};
+
+// The pelvis at time t with base height h0, offset by `correction` when there is one.
+PelvisPlan PlanPelvis(const WalkStyle& s, double h0, double t, const PelvisCorrection* correction = nullptr) {
   const double T = StridePeriod(s), w = 2.0 * kPi / T;
   const double since_mid = t - kPelvisPeak * s.duty_factor * T;  // right mid-stance
   const double c1 = std::cos(w * since_mid), c2 = std::cos(2.0 * w * since_mid);
+  const double height = IsRun(s) ? RunBounce(s, t) : s.bounce_m * c2;
   PelvisPlan p;
-  p.position = {-s.hip_sway_m * c1, h0 + s.bounce_m * c2, s.speed_mps * t};
+  p.position = {-s.hip_sway_m * c1, h0 + height, s.speed_mps * t};
+  if (correction) p.position += correction->At(t);
   // Right hip forward at right heel strike (positive yaw turns +Z toward +X, the left).
   p.yaw = s.pelvis_yaw_deg * kDegToRad * std::cos(w * t);
   p.tilt = s.pelvis_tilt_deg * kDegToRad;
@@ -320,11 +362,11 @@ Eigen::Matrix3d WriteRotation(const Joint& j, const Eigen::Matrix3d& R_local, st
 
 // One frame of channel values at time t. row: (num_channels), zero-filled by the caller.
 void PoseAt(const WalkOptions& o, const FootTiming& ft, const Skeleton& sk, const Rig& rig, double h0, double t,
-            std::span<double> row) {
+            std::span<double> row, const PelvisCorrection* correction) {
   const WalkStyle& s = o.style;
   const double wt = 2.0 * kPi * t / StridePeriod(s);
 
-  const PelvisPlan pelvis = PlanPelvis(s, h0, t);
+  const PelvisPlan pelvis = PlanPelvis(s, h0, t, correction);
   const Joint& hips = sk.joint(rig.hips);
   for (size_t k = 0; k < 3; ++k)
     row[static_cast<size_t>(hips.first_channel) + k] = pelvis.position[static_cast<Eigen::Index>(k)];
@@ -391,13 +433,136 @@ void PoseAt(const WalkOptions& o, const FootTiming& ft, const Skeleton& sk, cons
   }
 }
 
+// The base height for `correction`: each sample bounds h0 by the height at which that leg is
+// at full allowed reach; the motion is periodic, so one stride covers the whole walk.
+Expected<double> BaseHeight(const WalkOptions& o, const FootTiming& ft, const Skeleton& sk, const Rig& rig,
+                            const PelvisCorrection* correction) {
+  const double reach = kMaxLegExtension * (sk.joint(rig.leg[0]).offset.norm() + sk.joint(rig.foot[0]).offset.norm());
+  const double T = StridePeriod(o.style);
+  double h0 = std::numeric_limits<double>::infinity();
+  for (int n = 0; n < kReachSamplesPerStride; ++n) {
+    const double t = T * n / kReachSamplesPerStride;
+    const PelvisPlan pelvis = PlanPelvis(o.style, 0.0, t, correction);
+    for (size_t i = 0; i < 2; ++i) {
+      const Eigen::Vector3d H = pelvis.position + pelvis.rotation * sk.joint(rig.upleg[i]).offset;
+      const Eigen::Vector3d d = PlanFoot(o, ft, i == 0 ? Side::kLeft : Side::kRight, t).ankle - H;
+      const double horizontal2 = d.x() * d.x() + d.z() * d.z();
+      if (horizontal2 >= reach * reach) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "walk style: a foot is out of the leg's reach (%.3f m from the hip horizontally, the leg "
+                      "reaches %.3f m): lower style.speed_mps or style.duty_factor, raise "
+                      "style.cadence_steps_per_min or body.stature_m",
+                      std::sqrt(horizontal2), reach);
+        return Error{buf};
+      }
+      h0 = std::min(h0, d.y() + std::sqrt(reach * reach - horizontal2));
+    }
+  }
+  return h0;
+}
+
+// The walker's body as point masses at its bones' midpoints, with de Leva's (1996) male
+// segment fractions (the humanoid builder's table, physics/segment_table.h; motion/ cannot
+// use it): enough to put a run's centre of mass where the humanoid's will be.
+struct MassPoint {
+  int a = 0, b = 0;  // joints; the point is their midpoint
+  double fraction = 0;
+};
+
+std::vector<MassPoint> MassPoints(const Skeleton& sk, const Rig& rig) {
+  auto end_site = [&sk](int j) {  // the End Site below joint j
+    for (int c : sk.Children(j)) {
+      if (sk.joint(c).end_site) return c;
+    }
+    assert(false);
+    return j;
+  };
+  std::vector<MassPoint> points = {{rig.hips, rig.spine, 0.1117},
+                                   {rig.spine, rig.chest, 0.1633},
+                                   {rig.chest, rig.neck, 0.1596},
+                                   {rig.head, end_site(rig.head), 0.0694}};
+  for (size_t i = 0; i < 2; ++i) {
+    const int hand = sk.FindJoint(i == 0 ? "LeftHand" : "RightHand");
+    assert(hand >= 0);
+    points.push_back({rig.arm[i], rig.forearm[i], 0.0271});
+    points.push_back({rig.forearm[i], hand, 0.0162});
+    points.push_back({hand, end_site(hand), 0.0061});
+    points.push_back({rig.upleg[i], rig.leg[i], 0.1416});
+    points.push_back({rig.leg[i], rig.foot[i], 0.0433});
+    points.push_back({rig.foot[i], rig.toe[i], 0.0137});
+  }
+  return points;
+}
+
+struct RunPlan {
+  double h0 = 0;                  // pelvis base height, m
+  PelvisCorrection correction;  // empty for a walk
+};
+
+// A walk's base height; a run's too, with the pelvis offset that makes the centre of mass of
+// the mass points (not only the pelvis) fall freely in flight and follow the half-sine floor
+// force in stance: the planned pelvis path is the centre of mass's (less its mean offset from
+// the pelvis), and the offset the pose adds is taken back out. The legs' IK depends a little
+// on the pelvis, so the offset is iterated to a fixed point (kCorrectionIterations).
+Expected<RunPlan> PlanBody(const WalkOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) return Error{why};
+  const Skeleton sk = MakeWalkerSkeleton(o.body);
+  const Rig rig = MakeRig(sk);
+  const FootTiming ft = MakeFootTiming(o);
+  RunPlan plan;
+  Expected<double> h0 = BaseHeight(o, ft, sk, rig, nullptr);
+  if (!h0) return std::move(h0).take_error();
+  plan.h0 = *h0;
+  if (!IsRun(o.style)) return plan;
+  const double T = StridePeriod(o.style);
+  const std::vector<MassPoint> points = MassPoints(sk, rig);
+  std::vector<double> row(static_cast<size_t>(sk.num_channels()));
+  Eigen::Matrix3Xd p;
+  std::vector<Eigen::Vector3d> offset(kCorrectionSamples);  // centre of mass from the pelvis
+  plan.correction.period = T;
+  for (int iteration = 0; iteration < kCorrectionIterations; ++iteration) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int k = 0; k < kCorrectionSamples; ++k) {
+      std::fill(row.begin(), row.end(), 0.0);
+      PoseAt(o, ft, sk, rig, plan.h0, T * k / kCorrectionSamples, row, &plan.correction);
+      ComputeWorldPositions(sk, row, Eigen::Isometry3d::Identity(), &p);
+      Eigen::Vector3d com = Eigen::Vector3d::Zero();
+      for (const MassPoint& m : points) com += m.fraction * 0.5 * (p.col(m.a) + p.col(m.b));
+      offset[static_cast<size_t>(k)] = com - p.col(rig.hips);
+      mean += offset[static_cast<size_t>(k)] / kCorrectionSamples;
+    }
+    // The pelvis offset that cancels the centre of mass's own: height and travel (Y, Z); the
+    // sideways sway is left as planned.
+    PelvisCorrection next;
+    next.period = T;
+    next.cosines.assign(kCorrectionHarmonics + 1, Eigen::Vector3d::Zero());
+    next.sines.assign(kCorrectionHarmonics + 1, Eigen::Vector3d::Zero());
+    for (int k = 0; k < kCorrectionSamples; ++k) {
+      Eigen::Vector3d target = mean - offset[static_cast<size_t>(k)];
+      target.x() = 0.0;
+      for (int h = 0; h <= kCorrectionHarmonics; ++h) {
+        const double a = 2.0 * kPi * h * k / kCorrectionSamples, w = (h == 0 ? 1.0 : 2.0) / kCorrectionSamples;
+        next.cosines[static_cast<size_t>(h)] += w * std::cos(a) * target;
+        next.sines[static_cast<size_t>(h)] += w * std::sin(a) * target;
+      }
+    }
+    plan.correction = std::move(next);
+    h0 = BaseHeight(o, ft, sk, rig, &plan.correction);
+    if (!h0) return std::move(h0).take_error();
+    plan.h0 = *h0;
+  }
+  return plan;
+}
+
 }  // namespace
 
 bool WalkStyle::IsValid(std::string* error) const {
-  return CheckRanges({{"speed_mps", speed_mps, 0.1, 3.0, "m/s"},
+  return CheckRanges({{"speed_mps", speed_mps, 0.1, 6.0, "m/s"},
                       {"cadence_steps_per_min", cadence_steps_per_min, 40, 200, "steps/min"},
                       {"step_width_m", step_width_m, 0.0, 0.5, "m"},
-                      {"duty_factor", duty_factor, 0.51, 0.85, ""},
+                      {"duty_factor", duty_factor, 0.2, 0.85, ""},
                       {"trunk_lean_deg", trunk_lean_deg, -20, 45, "deg"},
                       {"knee_lift_m", knee_lift_m, 0.005, 0.3, "m"},
                       {"heel_strike_deg", heel_strike_deg, 0, 30, "deg"},
@@ -416,6 +581,10 @@ bool WalkStyle::IsValid(std::string* error) const {
 }
 
 std::vector<std::string> WalkStyleNames() { return {"normal", "brisk", "slow", "tired", "proud"}; }
+
+std::vector<std::string> RunStyleNames() { return {"jog", "run"}; }
+
+bool IsRun(const WalkStyle& style) { return style.duty_factor < 0.5; }
 
 Expected<WalkStyle> WalkStyleByName(std::string_view name) {
   WalkStyle s;  // "normal": an adult's comfortable walk
@@ -493,8 +662,29 @@ Expected<WalkStyle> WalkStyleByName(std::string_view name) {
     s.toe_out_deg = 10;
     return s;
   }
+  if (name == "jog" || name == "run") {  // flight phases: duty factor < 0.5, legs and arms bent
+    const bool run = name == "run";
+    s.speed_mps = run ? 3.2 : 2.3;
+    s.cadence_steps_per_min = run ? 170 : 160;
+    s.duty_factor = run ? 0.36 : 0.42;
+    s.step_width_m = 0.07;
+    s.trunk_lean_deg = run ? 8 : 6;
+    s.knee_lift_m = run ? 0.16 : 0.11;
+    s.heel_strike_deg = run ? 10 : 14;
+    s.heel_off_fraction = 0.4;
+    s.toe_off_deg = run ? 40 : 35;
+    s.arm_swing_deg = run ? 35 : 28;
+    s.elbow_flex_deg = run ? 85 : 75;
+    s.hip_sway_m = 0.01;
+    s.pelvis_yaw_deg = run ? 8 : 6;
+    s.pelvis_roll_deg = 4;
+    s.chest_yaw_deg = run ? 8 : 6;
+    s.toe_out_deg = 3;
+    return s;
+  }
   std::string known;
   for (const std::string& n : WalkStyleNames()) known += (known.empty() ? "" : ", ") + n;
+  for (const std::string& n : RunStyleNames()) known += ", " + n;
   return Error{"unknown walk style '" + std::string(name) + "' (known: " + known + ")"};
 }
 
@@ -567,41 +757,14 @@ std::vector<SoleContact> PlannedContacts(const WalkOptions& options, Side side, 
 }
 
 Expected<double> PelvisBaseHeight(const WalkOptions& o) {
-  std::string why;
-  if (!o.IsValid(&why)) return Error{why};
-  const Skeleton sk = MakeWalkerSkeleton(o.body);
-  const Rig rig = MakeRig(sk);
-  const double reach = kMaxLegExtension * (sk.joint(rig.leg[0]).offset.norm() + sk.joint(rig.foot[0]).offset.norm());
-  const double T = StridePeriod(o.style);
-  const FootTiming ft = MakeFootTiming(o);
-  // Each sample bounds h0 by the height at which that leg is at full allowed reach; the
-  // motion is periodic, so one stride covers the whole walk.
-  double h0 = std::numeric_limits<double>::infinity();
-  for (int n = 0; n < kReachSamplesPerStride; ++n) {
-    const double t = T * n / kReachSamplesPerStride;
-    const PelvisPlan pelvis = PlanPelvis(o.style, 0.0, t);
-    for (size_t i = 0; i < 2; ++i) {
-      const Eigen::Vector3d H = pelvis.position + pelvis.rotation * sk.joint(rig.upleg[i]).offset;
-      const Eigen::Vector3d d = PlanFoot(o, ft, i == 0 ? Side::kLeft : Side::kRight, t).ankle - H;
-      const double horizontal2 = d.x() * d.x() + d.z() * d.z();
-      if (horizontal2 >= reach * reach) {
-        char buf[320];
-        std::snprintf(buf, sizeof buf,
-                      "walk style: a foot is out of the leg's reach (%.3f m from the hip horizontally, the leg "
-                      "reaches %.3f m): lower style.speed_mps or style.duty_factor, raise "
-                      "style.cadence_steps_per_min or body.stature_m",
-                      std::sqrt(horizontal2), reach);
-        return Error{buf};
-      }
-      h0 = std::min(h0, d.y() + std::sqrt(reach * reach - horizontal2));
-    }
-  }
-  return h0;
+  Expected<RunPlan> plan = PlanBody(o);
+  if (!plan) return std::move(plan).take_error();
+  return plan->h0;
 }
 
 Expected<Motion> SynthesizeWalk(const WalkOptions& options) {
-  Expected<double> h0 = PelvisBaseHeight(options);  // validates the options too
-  if (!h0) return std::move(h0).take_error();
+  Expected<RunPlan> plan = PlanBody(options);  // validates the options too
+  if (!plan) return std::move(plan).take_error();
   Motion m;
   m.skeleton = MakeWalkerSkeleton(options.body);
   m.source.unit = LengthUnit::kCentimetre;
@@ -614,7 +777,8 @@ Expected<Motion> SynthesizeWalk(const WalkOptions& options) {
   clip.num_channels = m.skeleton.num_channels();
   clip.values.assign(static_cast<size_t>(clip.num_frames) * static_cast<size_t>(clip.num_channels), 0.0);
   for (int f = 0; f < clip.num_frames; ++f) {
-    PoseAt(options, ft, m.skeleton, rig, *h0, f * clip.frame_time, clip.frame(f));
+    PoseAt(options, ft, m.skeleton, rig, plan->h0, f * clip.frame_time, clip.frame(f),
+           IsRun(options.style) ? &plan->correction : nullptr);
   }
   for (const Joint& j : m.skeleton.joints()) {
     for (size_t k = 0; k < j.channels.size(); ++k) {

@@ -28,7 +28,9 @@
 //    if a sole point would otherwise dip below the floor; the foot pitches up to 25 deg more
 //    toe down in mid-swing, following the shank; the toes straighten by heel strike.
 //  - Pelvis (Hips): z = v t exactly; sway toward the stance foot, bounce (highest 43% into each
-//    stance, lowest in double support), yaw, roll and a constant forward tilt. Its base height
+//    stance, lowest in double support), yaw, roll and a constant forward tilt. A run's pelvis
+//    instead falls freely in flight and is pushed up by a half-sine floor force in stance
+//    (lowest in mid-stance), the force averaging the body weight over a step. Its base height
 //    h0 is the highest at which no leg ever reaches beyond 99% of thigh + shank
 //    (PelvisBaseHeight, sampled), so the analytic two-link leg IK never clamps, the planned
 //    foot poses are reached exactly, and the stance knee stays near-straight in mid-stance
@@ -65,11 +67,11 @@ enum class FootPhase {
 // How the walker walks. SI units except the angles, which are degrees (they are typed by
 // people on the command line). Ranges are checked by IsValid.
 struct WalkStyle {
-  double speed_mps = 1.3;              // forward speed, m/s, in [0.1, 3]
+  double speed_mps = 1.3;              // forward speed, m/s, in [0.1, 6]
   double cadence_steps_per_min = 110;  // steps (half strides) per minute, in [40, 200]
   double step_width_m = 0.12;          // lateral distance between the ankles, m, in [0, 0.5]
-  double duty_factor = 0.62;           // stance fraction of a stride, in [0.51, 0.85] (walking
-                                       // has double support, so > 0.5)
+  double duty_factor = 0.62;           // stance fraction of a stride, in [0.2, 0.85]: > 0.5 is a
+                                       // walk (double support), < 0.5 a run (flight, IsRun)
   double trunk_lean_deg = 4;           // forward lean of the chest from vertical, deg, in [-20, 45]
   double knee_lift_m = 0.05;           // swing foot clearance: peak ankle lift over the swing's
                                        // toe-off-to-heel-strike curve, m, in [0.005, 0.3]
@@ -83,7 +85,8 @@ struct WalkStyle {
   double elbow_flex_deg = 15;          // mean elbow flexion, deg, in [0, 120]; a forward-swinging
                                        // arm bends up to 40% more, a backward one 40% less
   double bounce_m = 0.024;             // vertical pelvis bounce amplitude (twice per stride,
-                                       // highest in mid-stance), m, in [0, 0.1]
+                                       // highest in mid-stance), m, in [0, 0.1]; unused by a
+                                       // run, whose height follows from its timing
   double hip_sway_m = 0.025;           // lateral pelvis sway amplitude toward the stance foot, m,
                                        // in [0, 0.15]
   double pelvis_yaw_deg = 5;           // pelvis rotation amplitude (the stepping leg's hip forward),
@@ -99,10 +102,16 @@ struct WalkStyle {
   bool IsValid(std::string* error) const;
 };
 
-// Preset styles for `gaitspace synth --style NAME`: normal, brisk, slow, tired, proud.
+// Preset walks for `gaitspace synth --style NAME` (and the demo's gait set): normal, brisk,
+// slow, tired, proud.
 std::vector<std::string> WalkStyleNames();
-// The preset named `name` (one of WalkStyleNames()), else an error listing the names.
+// Preset runs (IsRun), also for `synth --style`: jog, run.
+std::vector<std::string> RunStyleNames();
+// The preset named `name` (one of WalkStyleNames() or RunStyleNames()), else an error listing
+// the names.
 Expected<WalkStyle> WalkStyleByName(std::string_view name);
+// A run: duty factor < 0.5, so each step ends in a flight phase with both feet off the floor.
+bool IsRun(const WalkStyle& style);
 
 struct WalkOptions {
   WalkStyle style;
