@@ -51,6 +51,7 @@ gaitspace_add_test(gait_test
 gaitspace_add_test(physics_test
   physics/contact_cleanup_test.cc
   physics/check_test.cc
+  physics/foot_fit_test.cc
   physics/humanoid_test.cc
   physics/inverse_dynamics_test.cc
   physics/kinematic_metrics_test.cc

@@ -125,7 +125,9 @@ check "check --segment of a set" 2 "$bin" check "$tmp/set.json" --weights normal
 
 # check: verdicts, exit codes 0 / 1 / 2, JSON, thresholds, trace.
 check "check a real clip" 0 "$bin" check "$good" --json
-if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["plausible"] is True and d["verdict"]=="plausible" and d["reasons"]==[] and 0<=d["metrics"]["id_residual_mean_bw"]<0.1 and "penetration_m" in d["metrics"], d' "$tmp/out"; then
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["plausible"] is True and d["verdict"]=="plausible" and d["reasons"]==[] and 0<=d["metrics"]["id_residual_mean_bw"]<0.1 and "penetration_m" in d["metrics"], d
+b=d["body"]; assert abs(b["floor_m"])<0.05 and len(b["feet"])==2 and [f["side"] for f in b["feet"]]==["left","right"], b
+for f in b["feet"]: assert 0.15<f["footprint_m"]<0.35 and len(f["boxes"])==2 and all(0<x["length_m"]<0.3 and 0<x["width_m"]<0.15 for x in f["boxes"]), f' "$tmp/out"; then
   passed=$((passed + 1))
 else
   failed=$((failed + 1)); echo "FAIL check json"; cat "$tmp/out"

@@ -46,7 +46,7 @@ TEST(InverseDynamicsTest, StandingStillTheFeetCarryTheWeight) {
   EXPECT_LT(*id->metrics.Get("id_residual_p95_bw"), 1e-6);
   const double w = Weight(b.humanoid, b.model.get());
   for (const InverseDynamicsFrame& f : id->frames) {
-    EXPECT_EQ(f.contacts, 16);  // every corner of both feet's two sole boxes
+    EXPECT_EQ(f.contacts, 8);  // every corner of both feet's sole box (toes that never bend: a rigid foot)
     EXPECT_NEAR(f.contact_force.z(), w, 1e-6 * w);
     EXPECT_NEAR(f.contact_force.head<2>().norm(), 0.0, 1e-6 * w);
   }
@@ -78,16 +78,42 @@ TEST(InverseDynamicsTest, ABodyHeldOffTheFloorNeedsOneBodyWeight) {
   for (const InverseDynamicsFrame& f : id->frames) EXPECT_EQ(f.contacts, 0);
 }
 
-// Sliding slower than max_slide_mps the feet still push; faster, they cannot.
-TEST(InverseDynamicsTest, FeetThatSlideTooFastCannotPush) {
+// Sliding slower than max_slide_mps the feet stick and push as they need. Faster, they slide:
+// with kinetic friction 0 they carry nothing (the whole weight is residual); with mu_k they can
+// push only along n - mu_k v_hat, so they hold the weight up only while braking the slide, and
+// the best they do leaves sin(atan mu_k) of it (the missing push along the slide) as residual.
+TEST(InverseDynamicsTest, SlidingFeetPushOnlyAgainstTheirSlide) {
   const motion::Motion stand = StandingWalker();
   testing::Built b = BuildOrDie(stand);
   InverseDynamicsOptions o;
-  for (const double speed : {0.5 * o.max_slide_mps, 2.0 * o.max_slide_mps}) {
-    const Reference r = HeldReference(b.humanoid, b.model.get(), stand, 0.2, Eigen::Vector3d(speed, 0, 0));
-    Expected<InverseDynamicsResult> id = InverseDynamics(b.humanoid, b.model.get(), r, o);
-    ASSERT_TRUE(id.ok()) << id.error();
-    EXPECT_NEAR(*id->metrics.Get("id_residual_mean_bw"), speed < o.max_slide_mps ? 0.0 : 1.0, 1e-6) << speed;
+  const Reference slow = HeldReference(b.humanoid, b.model.get(), stand, 0.2, Eigen::Vector3d(0.5 * o.max_slide_mps, 0, 0));
+  Expected<InverseDynamicsResult> stick = InverseDynamics(b.humanoid, b.model.get(), slow, o);
+  ASSERT_TRUE(stick.ok()) << stick.error();
+  EXPECT_NEAR(*stick->metrics.Get("id_residual_mean_bw"), 0.0, 1e-6);
+  for (const InverseDynamicsFrame& f : stick->frames) EXPECT_EQ(f.sliding, 0);
+  for (const double direction : {1.0, -1.0}) {
+    const Reference fast =
+        HeldReference(b.humanoid, b.model.get(), stand, 0.2, Eigen::Vector3d(direction * 2.0 * o.max_slide_mps, 0, 0));
+    InverseDynamicsOptions frictionless = o;
+    frictionless.kinetic_friction = 0;
+    Expected<InverseDynamicsResult> none = InverseDynamics(b.humanoid, b.model.get(), fast, frictionless);
+    ASSERT_TRUE(none.ok()) << none.error();
+    EXPECT_NEAR(*none->metrics.Get("id_residual_mean_bw"), 1.0, 1e-6);
+    Expected<InverseDynamicsResult> slide = InverseDynamics(b.humanoid, b.model.get(), fast, o);
+    ASSERT_TRUE(slide.ok()) << slide.error();
+    const double best = std::sin(std::atan(o.kinetic_friction));  // 0.51 for mu_k 0.6
+    EXPECT_GE(*slide->metrics.Get("id_residual_mean_bw"), best - 1e-6);
+    EXPECT_LT(*slide->metrics.Get("id_residual_mean_bw"), best + 0.05);
+    const double weight = b.humanoid.total_mass_kg * std::abs(b.model->opt.gravity[2]);
+    for (const InverseDynamicsFrame& f : slide->frames) {
+      EXPECT_GT(f.sliding, 0);
+      EXPECT_EQ(f.sliding, f.contacts);
+      // The residual pushes along the slide (friction brakes it); the floor holds most of the
+      // weight (force alone: 1 / (1 + mu_k^2) = 0.74 of it; the moment rows share the fit).
+      EXPECT_GT(direction * f.residual_force.x(), 0.3 * weight);
+      EXPECT_GT(f.contact_force.z(), 0.5 * weight);
+      EXPECT_LT(direction * f.contact_force.x(), -0.2 * weight);
+    }
   }
 }
 

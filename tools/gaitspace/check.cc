@@ -45,6 +45,26 @@ struct CheckArgs {
 
 bool IsJson(const std::string& path) { return std::filesystem::path(path).extension() == ".json"; }
 
+// The floor and the soles the verdict stood the humanoid on: per foot the frame its soles were
+// fitted in (of the clip or the gait's samples), heel to toe, and each box (m).
+nlohmann::json BodyJson(const physics::Humanoid& h) {
+  nlohmann::json feet = nlohmann::json::array();
+  for (size_t k = 0; k < 2; ++k) {
+    nlohmann::json boxes = nlohmann::json::array();
+    for (const physics::SoleBox& b : h.feet[k].boxes) {
+      boxes.push_back({{"joint", h.skeleton.joint(b.joint).name},
+                       {"length_m", 2.0 * b.half_size.x()},
+                       {"width_m", 2.0 * b.half_size.y()},
+                       {"height_m", 2.0 * b.half_size.z()}});
+    }
+    feet.push_back({{"side", k == 0 ? "left" : "right"},
+                    {"stance_frame", h.feet[k].stance_frame},
+                    {"footprint_m", h.feet[k].footprint_m},
+                    {"boxes", boxes}});
+  }
+  return {{"floor_m", h.floor_height_m}, {"mass_kg", h.total_mass_kg}, {"feet", feet}};
+}
+
 Status WriteTrace(const std::string& path, const physics::CheckResult& r) {
   std::string text = "time_s,contacts,id_residual_fx,id_residual_fy,id_residual_fz,contact_fx,contact_fy,contact_fz,"
                      "max_joint_torque_nm\n";
@@ -192,6 +212,7 @@ int RunCheck(const CheckArgs& args) {
                         {"tiers", result->tiers_run},
                         {"metrics", metrics}};
     if (!args.weights.empty()) j["weights"] = args.weights;
+    j["body"] = BodyJson(*humanoid);
     std::cout << j.dump(2) << "\n";
   } else {
     PrintText(what, *result, options.thresholds);

@@ -2,13 +2,20 @@
 //
 // The data pivots about the toe joint a few cm above the floor (shared clips: 4.2-4.9 cm), so
 // the boxes are built down to the floor, not around the bones. Rule, per foot:
-//  - Stance frame: the frame of `samples` minimising the height of the ankle plus the height of
-//    the toe joint (the foot's leaf for a one-segment foot): lowest and flattest.
+//  - Stance frame (FlatStanceFrame): of the frames where the foot stands flat (ankle and toe
+//    joint, or the leaf for a one-segment foot, both within kFlatBand of stature of their own
+//    low levels and both slower than kFlatSpeed statures per second), the one whose foot is
+//    oriented most like their mean (the floor's normal in the ankle's frame): one frame that
+//    is typical of all the stance, not the lowest one (a long take's lowest frame can be a
+//    foot rolled onto its heel). Without flat frames: the frame minimising the ankle's height
+//    plus the toe joint's.
 //  - In that frame, the sole is horizontal at z_sole, its long axis the
 //    horizontal direction from the ankle to the toe joint (leaf). Footprint: from the heel,
 //    kHeelBack foot lengths behind the ankle, to the toe tip, the farther of the foot's leaf
 //    and kToeTipForward foot lengths ahead of the ankle; the foot box ends at the toe joint and
-//    the toe box covers the rest. A foot without a toe joint is rigid: its one box ends at the
+//    the toe box covers the rest. A foot whose toe joint bends by less than kRigidToeDeg over
+//    the samples (ToeBendRangeDeg: a toe joint the data does not animate) is taken as one
+//    without, its toe joint as its leaf (it sits at the ball). A foot without a toe joint is rigid: its one box ends at the
 //    farther of the leaf and the ball of the foot (kBallForward ahead of the ankle), where a real
 //    foot bends as the heel rises. Foot length = kFootLength x standing height; width =
 //    kFootWidth / kFootLength of the footprint length. Drillis, Contini & Bluestein (1964) foot
@@ -42,6 +49,9 @@ inline constexpr double kBallForward = 0.51;
 inline constexpr double kMinBoxHeight = 0.01;   // m
 inline constexpr double kMinSoleDepth = 0.005;  // m below the lowest foot joint
 inline constexpr double kMaxSoleDepth = 0.045;  // of stature below the lowest foot joint
+inline constexpr double kFlatBand = 0.015;      // of stature above a joint's low level: flat
+inline constexpr double kRigidToeDeg = 10.0;    // toes bending less than this are a rigid foot
+inline constexpr double kFlatSpeed = 0.1;       // statures per second: still
 
 struct SoleBox {
   int joint = -1;                                         // skeleton joint whose body holds it
@@ -56,6 +66,13 @@ struct FootFit {
   std::vector<SoleBox> boxes;  // foot box, then toe box if the foot has a toe joint
   double footprint_m = 0.0;    // heel to toe tip
 };
+
+// How far the toes bend over `samples` (range of the toe's rotation in the foot's frame about
+// its hinge, deg); 0 for a foot without a toe joint.
+double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot);
+
+// The frame of `samples` the foot's soles are fitted in (the stance frame of the rule above).
+int FlatStanceFrame(const motion::Motion& samples, const FootChain& foot, double stature_m);
 
 // Fits the sole boxes of one foot (see the rule above). samples: SI units; floor_z: world Z of
 // the floor; stature_m > 0.

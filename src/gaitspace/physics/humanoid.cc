@@ -236,6 +236,7 @@ Expected<Humanoid> BuildHumanoid(const motion::Motion& samples, const std::vecto
   for (int k = 0; k < 2; ++k) {
     fits[U(k)] = FitFoot(samples, t.feet[U(k)], t.forward_W, h.floor_height_m, t.standing_height_m);
     h.stance_frames[U(k)] = fits[U(k)].stance_frame;
+    h.feet[U(k)] = fits[U(k)];
     for (const SoleBox& b : fits[U(k)].boxes) boxes[b.joint].push_back(b);
   }
 

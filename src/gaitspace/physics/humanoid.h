@@ -47,6 +47,7 @@
 #include "gaitspace/expected.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/physics/body_topology.h"
+#include "gaitspace/physics/foot_fit.h"
 #include "gaitspace/physics/segment_table.h"
 
 namespace gaitspace::physics {
@@ -124,6 +125,7 @@ struct Humanoid {
   std::array<std::vector<SolePoint>, 2> soles;  // [0] left, [1] right: 4 corners per sole box,
                                                 // foot box first (8 points with toes, else 4)
   std::array<int, 2> stance_frames = {0, 0};    // samples frame each sole was fitted in
+  std::array<FootFit, 2> feet;                  // [0] left, [1] right: the fitted sole boxes
   double floor_height_m = 0.0;                  // world Z of the floor plane
   double total_mass_kg = 0.0;
   int nq = 0, nv = 0, nbody = 0;                // sizes LoadModel checks

@@ -17,6 +17,7 @@ bool InverseDynamicsOptions::IsValid(std::string* error) const {
   if (!(contact_band_m > 0 && contact_band_m <= 0.2)) return fail("contact_band_m must be in (0, 0.2]");
   if (!(max_slide_mps > 0 && max_slide_mps <= 10)) return fail("max_slide_mps must be in (0, 10]");
   if (!(friction > 0 && friction <= 10)) return fail("friction must be in (0, 10]");
+  if (!(kinetic_friction >= 0 && kinetic_friction <= 10)) return fail("kinetic_friction must be in [0, 10]");
   if (pyramid_edges != 4 && pyramid_edges != 8) return fail("pyramid_edges must be 4 or 8");
   if (frame_stride < 1) return fail("frame_stride must be >= 1");
   return true;
@@ -64,6 +65,7 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
   solver.set_options(no);
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jacp(3, nv);
   std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>> jac_of;  // per candidate
+  std::vector<std::vector<Eigen::Vector3d>> dirs_of;                              // per candidate
   Eigen::MatrixXd A;
   Eigen::VectorXd x, joint_tau(nv - 6);
   InverseDynamicsResult out;
@@ -78,20 +80,37 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
     const Eigen::Map<const Eigen::VectorXd> tau(d->qfrc_inverse, nv);
     if (!tau.allFinite()) return Error{"inverse dynamics is not finite at t = " + std::to_string(t * reference.dt_s) + " s"};
 
-    // Contact candidates and their pyramid columns on the root rows.
+    // Contact candidates and their force directions (a pyramid's edges, or the one direction
+    // a sliding point can push in), as columns on the root rows.
     jac_of.clear();
+    dirs_of.clear();
+    int sliding = 0;
     for (const SolePoint* s : points) {
       Eigen::Vector3d p = SolePointInWorld(d.get(), *s);
       if (p.z() - humanoid.floor_height_m > options.contact_band_m) continue;
       mj_jac(mi.get(), d.get(), jacp.data(), nullptr, p.data(), s->body_id);
       const Eigen::Vector3d v = jacp * reference.qvel.col(t);
-      if (v.head<2>().norm() > options.max_slide_mps) continue;
+      const double slide = v.head<2>().norm();
+      if (slide <= options.max_slide_mps) {
+        dirs_of.push_back(edge_dirs);
+      } else if (options.kinetic_friction > 0) {
+        const Eigen::Vector2d t_hat = v.head<2>() / slide;
+        dirs_of.push_back(
+            {Eigen::Vector3d(-options.kinetic_friction * t_hat.x(), -options.kinetic_friction * t_hat.y(), 1.0).normalized()});
+        ++sliding;
+      } else {
+        continue;
+      }
       jac_of.push_back(jacp);
     }
     const int k = static_cast<int>(jac_of.size());
-    A.resize(6, k * edges);
-    for (int c = 0; c < k; ++c) {
-      for (int j = 0; j < edges; ++j) A.col(c * edges + j) = jac_of[static_cast<size_t>(c)].leftCols(6).transpose() * edge_dirs[static_cast<size_t>(j)];
+    int columns = 0;
+    for (const std::vector<Eigen::Vector3d>& dirs : dirs_of) columns += static_cast<int>(dirs.size());
+    A.resize(6, columns);
+    for (int c = 0, col = 0; c < k; ++c) {
+      for (const Eigen::Vector3d& e : dirs_of[static_cast<size_t>(c)]) {
+        A.col(col++) = jac_of[static_cast<size_t>(c)].leftCols(6).transpose() * e;
+      }
     }
     const Eigen::VectorXd b = tau.head<6>();
     Eigen::VectorXd f_root = Eigen::VectorXd::Zero(6);
@@ -99,13 +118,13 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
     joint_tau = tau.tail(nv - 6);
     if (k > 0) {
       NnlsSummary summary;
-      if (Status st = solver.Solve(A, b, k * edges, &x, &summary); !st) {
+      if (Status st = solver.Solve(A, b, columns, &x, &summary); !st) {
         return Error{"contact forces at t = " + std::to_string(t * reference.dt_s) + " s: " + st.error()};
       }
       f_root = A * x;
-      for (int c = 0; c < k; ++c) {
+      for (int c = 0, col = 0; c < k; ++c) {
         Eigen::Vector3d f = Eigen::Vector3d::Zero();
-        for (int j = 0; j < edges; ++j) f += x[c * edges + j] * edge_dirs[static_cast<size_t>(j)];
+        for (const Eigen::Vector3d& e : dirs_of[static_cast<size_t>(c)]) f += x[col++] * e;
         contact_force += f;
         joint_tau -= jac_of[static_cast<size_t>(c)].rightCols(nv - 6).transpose() * f;
       }
@@ -120,6 +139,7 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
     InverseDynamicsFrame frame;
     frame.time_s = t * reference.dt_s;
     frame.contacts = k;
+    frame.sliding = sliding;
     frame.residual_force = r_force;
     frame.contact_force = contact_force;
     frame.max_joint_torque_nm = joint_tau.size() ? joint_tau.cwiseAbs().maxCoeff() : 0.0;

@@ -3,9 +3,12 @@
 // Per frame, with (q, v, a) = the reference's qpos, qvel, qacc:
 //  1. tau = M(q) a + c(q, v): mj_inverse on a copy of the model without armature, damping or
 //     constraints (DESIGN §4: controller damping and armature are not physics).
-//  2. Contact candidates: sole points (humanoid.h) within contact_band_m of the floor whose
-//     horizontal speed is at most max_slide_mps (a point that slides cannot push without
-//     slipping). Each gets a friction pyramid of `pyramid_edges` unit edges n + mu t_j.
+//  2. Contact candidates: sole points (humanoid.h) within contact_band_m of the floor. One whose
+//     horizontal speed is at most max_slide_mps sticks: it gets a friction pyramid of
+//     `pyramid_edges` unit edges n + mu t_j. A faster one slides: Coulomb friction lets it push
+//     only along n - mu_k v_hat, against its slide (one column; Stewart & Trinkle 1996), so a
+//     dragged foot can carry load while braking the drag, and a loaded foot skating the wrong
+//     way cannot supply what the body needs.
 //  3. The root's six rows of tau (force and moment the whole body needs) are explained by
 //     non-negative edge coefficients x: min |A x - tau_root|^2, x >= 0, A = the root rows of
 //     J_k^T e_j (nnls.h). What is left, r = tau_root - A x, is the root wrench no contact can
@@ -35,8 +38,10 @@ namespace gaitspace::physics {
 
 struct InverseDynamicsOptions {
   double contact_band_m = 0.02;  // a sole point this close to the floor may push, in (0, 0.2]
-  double max_slide_mps = 0.25;   // and if its horizontal speed is at most this, in (0, 10]
+  double max_slide_mps = 0.25;   // sticks if its horizontal speed is at most this, in (0, 10]
   double friction = 1.0;         // pyramid half-angle tan, in (0, 10]
+  double kinetic_friction = 0.6; // mu_k of a sliding point (shoe on floor 0.6-1.0), in [0, 10];
+                                 // 0: a sliding point carries no load
   int pyramid_edges = 4;         // 4 or 8
   int frame_stride = 1;          // evaluate every k-th frame, >= 1
   bool IsValid(std::string* error) const;
@@ -45,7 +50,8 @@ struct InverseDynamicsOptions {
 // Per evaluated frame, for --trace.
 struct InverseDynamicsFrame {
   double time_s = 0;
-  int contacts = 0;                               // candidates used
+  int contacts = 0;                               // candidates used (sticking and sliding)
+  int sliding = 0;                                // of which sliding
   Eigen::Vector3d residual_force = Eigen::Vector3d::Zero();   // N, world
   Eigen::Vector3d contact_force = Eigen::Vector3d::Zero();    // N, world, sum over contacts
   double max_joint_torque_nm = 0;
