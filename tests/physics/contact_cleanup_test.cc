@@ -339,3 +339,69 @@ TEST_F(ContactCleanupTest, FittedGaitSkatesLessAndNeedsLessResidualDeterministic
 
 }  // namespace
 }  // namespace gaitspace::physics
+
+namespace gaitspace::physics {
+namespace {
+
+// The clean-up never hurts: the 14 dataset-1 takes fitted as one set (`fit` defaults), each
+// input gait at weight 1 judged cleaned and raw (`check --feet raw`). Wherever raw is
+// plausible, cleaned is too, and its residual is at most 0.01 bw higher. Measured: 12 of 14
+// plausible cleaned against 7 raw; sad (its model's feet skate 0.63 m/m either way) and tired
+// (plants out of the legs' reach, left raw with a reason) are not. Before the knee was held to
+// its flexion axis in the IK, musical and proud were implausible cleaned only (1.56 / 0.34 bw
+// against 0.05 / 0.003 raw): their ball-joint knees snapped between IK basins.
+TEST(ContactCleanupSets, CleaningTheDatasetOneInputsNeverHurts) {
+  const std::vector<std::string> paths =
+      gaitspace::testing::BvhFilesIn(gaitspace::testing::SharedDataDir() + "/bandai-namco-walk-dataset-1");
+  ASSERT_EQ(paths.size(), 14u);
+  std::vector<motion::Motion> takes;
+  for (const std::string& p : paths) {
+    Expected<motion::Motion> m = motion::ReadMotion(p);
+    ASSERT_TRUE(m.ok()) << m.error();
+    takes.push_back(std::move(m).value());
+  }
+  gait::GaitSet set;
+  for (size_t i = 0; i < takes.size(); ++i) {
+    gait::GaitFitOptions o;  // `fit`'s defaults
+    o.num_components = 8;
+    o.harmonics = 3;
+    const size_t from = paths[i].rfind("walk_") + 5;
+    o.name = paths[i].substr(from, paths[i].rfind('_') - from);  // "musical" of ..._walk_musical_002.bvh
+    o.space = set.space;
+    const std::vector<const motion::Motion*> one = {&takes[i]};
+    Expected<gait::GaitModel> g = gait::FitGait(one, o);
+    ASSERT_TRUE(g.ok()) << paths[i] << ": " << g.error();
+    if (!set.space) set.space = g->space;
+    ASSERT_TRUE(set.Add(std::move(g).value()).ok());
+  }
+  Expected<Humanoid> h = BuildSetHumanoid(set, {});
+  ASSERT_TRUE(h.ok()) << h.error();
+  Expected<MjModelPtr> m = LoadModel(*h);
+  ASSERT_TRUE(m.ok()) << m.error();
+  int plausible_cleaned = 0, plausible_raw = 0;
+  for (size_t i = 0; i < set.gaits.size(); ++i) {
+    std::vector<double> w(set.gaits.size(), 0.0);
+    w[i] = 1.0;
+    Expected<gait::PostureSeries> s = gait::BlendGaits(set, w);
+    ASSERT_TRUE(s.ok()) << s.error();
+    CheckOptions cleaned, raw;
+    raw.contact_cleanup.reset();
+    Expected<CheckResult> c = CheckGait(*h, m->get(), *s, *set.space, cleaned);
+    Expected<CheckResult> r = CheckGait(*h, m->get(), *s, *set.space, raw);
+    ASSERT_TRUE(c.ok() && r.ok());
+    SCOPED_TRACE(set.gaits[i].name);
+    plausible_cleaned += c->verdict.plausible();
+    plausible_raw += r->verdict.plausible();
+    if (r->verdict.plausible()) {
+      EXPECT_TRUE(c->verdict.plausible()) << (c->verdict.reasons.empty() ? "" : c->verdict.reasons.front());
+    }
+    EXPECT_LE(*c->metrics.Get("id_residual_mean_bw"), *r->metrics.Get("id_residual_mean_bw") + 0.01);
+    std::printf("[ measured ] dataset-1 %-14s cleaned %s %.3f bw, raw %s %.3f bw\n", set.gaits[i].name.c_str(),
+                VerdictName(c->verdict.kind).data(), *c->metrics.Get("id_residual_mean_bw"),
+                VerdictName(r->verdict.kind).data(), *r->metrics.Get("id_residual_mean_bw"));
+  }
+  EXPECT_GE(plausible_cleaned, plausible_raw);
+}
+
+}  // namespace
+}  // namespace gaitspace::physics

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 namespace gaitspace::physics {
@@ -39,6 +40,9 @@ Eigen::Vector3d RotationVector(const Eigen::Matrix3d& R) {
 }
 
 // 6s^5 - 15s^4 + 10s^3 on [0, 1]: zero first and second derivatives at both ends.
+// How much harder a ball-joint knee is held to the input off its flexion axis.
+constexpr double kKneeOffAxisWeight = 100.0;
+
 double SmootherStep(double s) {
   s = std::clamp(s, 0.0, 1.0);
   return s * s * s * (s * (6.0 * s - 15.0) + 10.0);
@@ -52,6 +56,11 @@ struct Foot {
   int hip_body = -1;             // MuJoCo body of the chain's top joint
   double length_m = 0;           // hip to ankle, straight
   std::vector<bool> qpos_mask;   // (nq): qpos of the IK's joints (hip .. ankle)
+  // The knee's regularisation when it is a ball joint: its dofs (first of three in leg_dofs,
+  // -1 if none) and the weight matrix mu a a^T + mu_off (I - a a^T), a the axis the input's
+  // knee turns about most (its flexion).
+  int knee_column = -1;
+  Eigen::Matrix3d knee_weight = Eigen::Matrix3d::Zero();
 };
 
 
@@ -178,6 +187,29 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
     }
     if (chain.toe >= 0 && HasDofs(humanoid.joints[static_cast<size_t>(chain.toe)])) {
       f.toe_joint = chain.toe;
+    }
+    // A ball-joint knee (BVH knees have three channels) lets the IK reach a plant by twisting
+    // and splaying the knee instead of flexing it; with the weak regularisation that suits the
+    // hip and ankle, the solution drifts along those directions until it snaps back (a knee
+    // from 18 to 51 deg in 8 ms: 200 bw of residual). Off the knee's own flexion axis (the
+    // principal axis of the input's knee angular velocity) it is held kKneeOffAxisWeight
+    // times harder.
+    if (f.leg_joints.size() >= 3) {
+      const HumanoidJoint& knee = humanoid.joints[static_cast<size_t>(f.leg_joints[1])];
+      if (knee.kind == JointKind::kBall && knee.num_dofs == 3) {
+        Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+        for (int t = 0; t < n; ++t) {
+          const Eigen::Vector3d w = in.qvel.block<3, 1>(knee.dof_address, t);
+          C += w * w.transpose();
+        }
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+        const Eigen::Vector3d a = eig.eigenvectors().col(2);
+        const double mu = options.ik_damping * options.ik_damping;
+        f.knee_weight = mu * a * a.transpose() + kKneeOffAxisWeight * mu * (Eigen::Matrix3d::Identity() - a * a.transpose());
+        for (size_t c = 0; c < f.leg_dofs.size(); ++c) {
+          if (f.leg_dofs[c] == knee.dof_address) f.knee_column = static_cast<int>(c);
+        }
+      }
     }
   }
 
@@ -454,6 +486,7 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
       const double mu = options.ik_damping * options.ik_damping;
       double pos_err = 0, rot_err = 0, last_err_norm = 0;
       Eigen::LDLT<Eigen::MatrixXd> H_ldlt(k);
+      Eigen::MatrixXd W(k, k);  // the regularisation (mu, the knee's off-axis directions more)
       for (int it = 0;; ++it) {
         mju_copy(d->qpos, q.data(), nq);
         mj_kinematics(m, d.get());
@@ -474,7 +507,9 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
             J.block<3, 1>(0, c) = jacp.col(f.leg_dofs[static_cast<size_t>(c)]);
             J.block<3, 1>(3, c) = kRotationScale_m * jacr.col(f.leg_dofs[static_cast<size_t>(c)]);
           }
-          H_ldlt.compute(J.transpose() * J + mu * Eigen::MatrixXd::Identity(k, k));
+          W = mu * Eigen::MatrixXd::Identity(k, k);
+          if (f.knee_column >= 0) W.block<3, 3>(f.knee_column, f.knee_column) = f.knee_weight;
+          H_ldlt.compute(J.transpose() * J + W);
         }
         last_err_norm = err_norm;
         // Clamped errors (Buss & Kim 2005) for the first, large steps.
@@ -487,7 +522,7 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
         // solution, so the solution is a smooth function of the goal and of the input pose even
         // where the stretched leg is nearly singular (there it gives up a little of the goal
         // instead of swinging the knee), and does not depend on the warm start.
-        const Eigen::VectorXd dq = H_ldlt.solve(J.transpose() * e + mu * d0);
+        const Eigen::VectorXd dq = H_ldlt.solve(J.transpose() * e + W * d0);
         stepv.setZero();
         for (int c = 0; c < k; ++c) stepv[f.leg_dofs[static_cast<size_t>(c)]] = dq[c];
         q_before = q;

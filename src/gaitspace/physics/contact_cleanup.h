@@ -43,7 +43,10 @@
 //     MuJoCo's body Jacobian (mj_jacBody) restricted to the leg chain's dofs (every joint from
 //     the ankle up to, not including, the pelvis: hip, knee, ankle; body_topology.h). The
 //     regularised problem has a unique solution that is a smooth function of the goal and the
-//     input pose (the redundant knee and hip twist do not wander), reached from a warm start:
+//     input pose (the redundant knee and hip twist do not wander; a ball-joint knee is held
+//     100 times harder off its flexion axis, the principal axis of the input's knee angular
+//     velocity, else it twisted and splayed to reach a plant and then snapped back, 200 bw of
+//     residual on two dataset-1 styles), reached from a warm start:
 //     the previous frame's solution moved by the input's own change of the leg. Errors are
 //     clamped per iteration (2 cm, 0.1 rad), steps applied with mj_integratePos (ball joints
 //     stay unit quaternions), iterated until the step is below 1e-8 rad (IK noise is amplified
