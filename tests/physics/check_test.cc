@@ -169,6 +169,27 @@ TEST(CheckTest, WalkerRunsArePlausibleTheirFlightIsFreeFall) {
   }
 }
 
+// One authored cycle of the walker (`synth --cycles 1`: a seamless loop of one stride, played
+// for the strides asked) is judged like the 4-stride walk it is one stride of, and so is the
+// 4-stride walk held in place (travel from its planted feet).
+TEST(CheckTest, TheWalkersOneCycleLoopAndInPlaceWalkJudgeLikeTheWalk) {
+  const motion::WalkStyle style;
+  const motion::Motion walk = gaitspace::testing::Walk(style, 4, 60);
+  const CheckResult full = CheckOrDie(walk);
+  ASSERT_TRUE(full.verdict.plausible()) << Reasons(full.verdict);
+  const CheckResult loop = CheckOrDie(gaitspace::testing::Walk(style, 1, 60));
+  const CheckResult still = CheckOrDie(gaitspace::testing::InPlace(walk));
+  for (const CheckResult* r : {&loop, &still}) {
+    EXPECT_TRUE(r->verdict.plausible()) << Reasons(r->verdict);
+    EXPECT_NEAR(*r->metrics.Get("id_residual_mean_bw"), *full.metrics.Get("id_residual_mean_bw"), 0.02);
+    EXPECT_NEAR(*r->metrics.Get("skate_m_per_m"), *full.metrics.Get("skate_m_per_m"), 0.03);
+  }
+  std::printf("[ measured ] walker: residual %.3f / loop %.3f / in place %.3f bw, skate %.3f / %.3f / %.3f m/m\n",
+              *full.metrics.Get("id_residual_mean_bw"), *loop.metrics.Get("id_residual_mean_bw"),
+              *still.metrics.Get("id_residual_mean_bw"), *full.metrics.Get("skate_m_per_m"),
+              *loop.metrics.Get("skate_m_per_m"), *still.metrics.Get("skate_m_per_m"));
+}
+
 // A gait model of the walker's run is a run too when it keeps the root's motion: with 16
 // principal components and harmonics 1..8 its flight is free fall and it is plausible. With the
 // `fit` default (8 components, harmonics 1..3) the root's centimetre-scale bounce and surge are
