@@ -69,6 +69,11 @@ check "synth" 0 "$bin" synth --style normal --cycles 3 -o "$tmp/walk.bvh"
 check "info synth" 0 "$bin" info --json "$tmp/walk.bvh"
 check "synth unknown style" 2 "$bin" synth --style moonwalk -o "$tmp/x.bvh"
 check "synth bad speed" 2 "$bin" synth --speed -3 -o "$tmp/x.bvh"
+check "synth bad duty" 2 "$bin" synth --duty 0.1 -o "$tmp/x.bvh"
+check "synth a run" 0 "$bin" synth --style run --cycles 4 -o "$tmp/run.bvh"
+check "check a run" 0 "$bin" check "$tmp/run.bvh" --json
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); m=d["metrics"]; assert d["plausible"] and m["flight_frac"]>0.05 and m["airborne_frac"]==0, m' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL a run's flight is not flight"; cat "$tmp/out"; fi
 check "synth without -o" 2 "$bin" synth
 
 # fit and blend.

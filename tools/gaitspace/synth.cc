@@ -33,7 +33,7 @@ void Override(double flag, double* field) {
 int RunSynth(const SynthArgs& args) {
   if (args.list) {
     for (const std::string& name : motion::WalkStyleNames()) std::cout << name << "\n";
-    for (const std::string& name : motion::RunStyleNames()) std::cout << name << " (run)\n";
+    for (const std::string& name : motion::RunStyleNames()) std::cout << name << " (a run: flight in every step)\n";
     return kExitOk;
   }
   if (args.out.empty()) return Fail("synth: -o OUT.bvh is required");
