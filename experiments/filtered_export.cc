@@ -11,6 +11,8 @@
 #include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/bvh_writer.h"
 #include "gaitspace/motion/motion.h"
+#include "gaitspace/physics/check.h"
+#include "gaitspace/physics/judged_motion.h"
 #include "gaitspace/physics/metrics.h"
 
 namespace gaitspace::experiments {
@@ -87,6 +89,11 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
   if (ec) return Error{o.out_dir + ": cannot create: " + ec.message()};
   if (Status st = RemovePreviousExport(o.out_dir); !st) return Error{st.error()};
 
+  // The sweep judged each blend with its feet cleaned: the files hold that motion.
+  Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(set, {});
+  if (!humanoid) return Error{o.set_path + ": humanoid: " + humanoid.error()};
+  Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
+  if (!model) return Error{o.set_path + ": " + model.error()};
   std::vector<ExportedBlend> chosen;
   gait::GaitSet out_set;
   nlohmann::json blends = nlohmann::json::array();
@@ -101,10 +108,13 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
     gait::GaitSamplingOptions so;
     so.cycles = o.cycles;
     so.fps = o.fps;
-    Expected<motion::Motion> m = gait::SampleGait(*blend, *set.space, so);
+    Expected<physics::JudgedMotion> m = physics::SampleJudgedGait(*humanoid, model->get(), *blend, *set.space, so,
+                                                                 physics::ContactCleanupOptions{});
     if (!m) return Error{o.csv_path + ": row " + std::to_string(row.id) + ": " + m.error()};
     const std::string bvh = e.name + ".bvh";
-    if (Status st = motion::WriteMotion((std::filesystem::path(o.out_dir) / bvh).string(), *m); !st) return Error{st.error()};
+    if (Status st = motion::WriteMotion((std::filesystem::path(o.out_dir) / bvh).string(), m->motion); !st) {
+      return Error{st.error()};
+    }
     if (Status st = out_set.Add(gait::GaitModel::FromSeries(e.name, set.space, *blend)); !st) return Error{st.error()};
     nlohmann::json weights = nlohmann::json::object(), metrics = nlohmann::json::object();
     for (size_t g = 0; g < csv.gait_names.size(); ++g) weights[csv.gait_names[g]] = row.weights[g];
@@ -112,7 +122,8 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
       if (row.metrics[i]) metrics[std::string(all[i].name)] = *row.metrics[i];
     }
     blends.push_back({{"name", e.name}, {"id", row.id}, {"key", row.key}, {"weights", weights}, {"margin", *margin},
-                      {"verdict", row.verdict}, {"metrics", metrics}, {"bvh", bvh}});
+                      {"verdict", row.verdict}, {"metrics", metrics}, {"bvh", bvh},
+                      {"feet", m->cleaned ? std::string("cleaned") : "raw: " + m->why}});
     chosen.push_back(e);
   }
   nlohmann::json meta = nlohmann::json::object();

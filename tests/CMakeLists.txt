@@ -54,6 +54,7 @@ gaitspace_add_test(physics_test
   physics/foot_fit_test.cc
   physics/humanoid_test.cc
   physics/inverse_dynamics_test.cc
+  physics/judged_motion_test.cc
   physics/kinematic_metrics_test.cc
   physics/metrics_test.cc
   physics/nnls_test.cc

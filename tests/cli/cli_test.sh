@@ -70,6 +70,7 @@ check "info synth" 0 "$bin" info --json "$tmp/walk.bvh"
 check "synth unknown style" 2 "$bin" synth --style moonwalk -o "$tmp/x.bvh"
 check "synth bad speed" 2 "$bin" synth --speed -3 -o "$tmp/x.bvh"
 check "synth bad duty" 2 "$bin" synth --duty 0.1 -o "$tmp/x.bvh"
+check "blend bad --feet" 2 "$bin" blend "$tmp/walk.bvh" --weights normal=1 --feet dirty --bvh "$tmp/x.bvh"
 check "synth a run" 0 "$bin" synth --style run --cycles 4 -o "$tmp/run.bvh"
 check "check a run" 0 "$bin" check "$tmp/run.bvh" --json
 if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); m=d["metrics"]; assert d["plausible"] and m["flight_frac"]>0.05 and m["airborne_frac"]==0, m' "$tmp/out"; then

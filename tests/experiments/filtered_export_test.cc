@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "experiments/weight_sampler.h"
+#include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/physics/metrics.h"
 #include "sweep_fixtures.h"
@@ -88,6 +90,15 @@ TEST(FilteredExportTest, PlausibleRowsBecomeBvhAndASetWithTheirWeightsAndMetrics
   EXPECT_EQ(sel["blends"][0]["weights"]["normal"], 1.0);
   EXPECT_EQ(sel["blends"][0]["metrics"]["skate_m_per_m"], 0.1);
   EXPECT_EQ(sel["blends"][0]["bvh"], "blend_0.bvh");
+  // The file holds the motion the sweep judged: the blend with its feet cleaned.
+  EXPECT_EQ(sel["blends"][0]["feet"], "cleaned");
+  gait::GaitSamplingOptions so;
+  so.cycles = 2;
+  so.fps = o.fps;
+  Expected<motion::Motion> raw = gait::SampleGait(*gait::BlendGaits(set, std::vector<double>{1, 0}), *set.space, so);
+  ASSERT_TRUE(raw.ok()) << raw.error();
+  ASSERT_EQ(m->clip.values.size(), raw->clip.values.size());
+  EXPECT_NE(m->clip.values, raw->clip.values);
   EXPECT_EQ(sel["sweep_metadata"]["cycles"], "2");
   // Deterministic: the same export gives the same bytes.
   const std::string first = testing::FileBytes(o.out_dir + "/blend_0.bvh");

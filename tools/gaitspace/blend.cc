@@ -2,12 +2,15 @@
 // a gait set and/or as BVH.
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "cli_util.h"
 #include "commands.h"
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/gait/gait_set.h"
+#include "gaitspace/physics/check.h"
+#include "gaitspace/physics/judged_motion.h"
 
 namespace gaitspace::cli {
 
@@ -21,6 +24,7 @@ struct BlendArgs {
   std::string name = "blend";
   int cycles = 4;
   double fps = 30.0;
+  std::string feet = "clean";
 };
 
 int RunBlend(const BlendArgs& args) {
@@ -41,9 +45,18 @@ int RunBlend(const BlendArgs& args) {
     gait::GaitSamplingOptions so;
     so.cycles = args.cycles;
     so.fps = args.fps;
-    Expected<motion::Motion> m = gait::SampleGait(*blend, *set->space, so);
-    if (!m) return Fail(m.error());
-    if (Status st = motion::WriteMotion(args.out_bvh, *m); !st) return Fail(st.error());
+    // The motion `check` judges: with the feet cleaned (the default, as `check`), or raw.
+    std::optional<physics::ContactCleanupOptions> cleanup;
+    if (args.feet == "clean") cleanup.emplace();
+    Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(*set, {});
+    if (!humanoid) return Fail(args.set + ": humanoid: " + humanoid.error());
+    Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
+    if (!model) return Fail(args.set + ": " + model.error());
+    Expected<physics::JudgedMotion> m =
+        physics::SampleJudgedGait(*humanoid, model->get(), *blend, *set->space, so, cleanup);
+    if (!m) return Fail(args.set + ": " + m.error());
+    if (!m->why.empty()) std::fprintf(stderr, "blend: %s: the BVH holds the raw blend\n", m->why.c_str());
+    if (Status st = motion::WriteMotion(args.out_bvh, m->motion); !st) return Fail(st.error());
   }
   return kExitOk;
 }
@@ -60,6 +73,9 @@ void RegisterBlend(CLI::App& app, Runner* run) {
   sub->add_option("--bvh", a->out_bvh, "Write the blend as BVH (source skeleton and conventions)");
   sub->add_option("--cycles", a->cycles, "Strides in the BVH")->capture_default_str()->check(CLI::Range(1, 10000));
   sub->add_option("--fps", a->fps, "Frames per second of the BVH")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
+  sub->add_option("--feet", a->feet, "clean: the BVH holds the motion `check` judges (feet planted by leg IK); raw: the blend as fitted")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"clean", "raw"}));
   sub->callback([a, run] { *run = [a] { return RunBlend(*a); }; });
 }
 

@@ -10,6 +10,7 @@ add_library(gaitspace_physics
   foot_fit.cc
   humanoid.cc
   inverse_dynamics.cc
+  judged_motion.cc
   kinematic_metrics.cc
   metrics.cc
   nnls.cc
