@@ -46,10 +46,10 @@ gait::GaitSet TwoStyles() {
 TEST(JudgedMotion, WithoutACleanUpItIsTheSampledBlend) {
   const gait::GaitSet set = TwoStyles();
   ASSERT_EQ(set.gaits.size(), 2u);
-  Expected<Humanoid> h = BuildSetHumanoid(set, {});
-  ASSERT_TRUE(h.ok()) << h.error();
-  Expected<MjModelPtr> m = LoadModel(*h);
-  ASSERT_TRUE(m.ok()) << m.error();
+  const testing::Built b = testing::BuildSetBodyOrDie(set);
+  ASSERT_TRUE(b.model);
+  const Humanoid* h = &b.humanoid;
+  const MjModelPtr* m = &b.model;
   Expected<gait::PostureSeries> s = gait::BlendGaits(set, std::vector<double>{0.5, 0.5});
   ASSERT_TRUE(s.ok()) << s.error();
   gait::GaitSamplingOptions so;
@@ -67,10 +67,10 @@ TEST(JudgedMotion, WithoutACleanUpItIsTheSampledBlend) {
 TEST(JudgedMotion, TheCleanedClipIsJudgedAsTheGaitWas) {
   const gait::GaitSet set = TwoStyles();
   ASSERT_EQ(set.gaits.size(), 2u);
-  Expected<Humanoid> h = BuildSetHumanoid(set, {});
-  ASSERT_TRUE(h.ok()) << h.error();
-  Expected<MjModelPtr> m = LoadModel(*h);
-  ASSERT_TRUE(m.ok()) << m.error();
+  const testing::Built b = testing::BuildSetBodyOrDie(set);
+  ASSERT_TRUE(b.model);
+  const Humanoid* h = &b.humanoid;
+  const MjModelPtr* m = &b.model;
   for (size_t i = 0; i < 2; ++i) {
     SCOPED_TRACE(set.gaits[i].name);
     std::vector<double> w(2, 0.0);

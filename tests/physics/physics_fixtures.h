@@ -33,6 +33,18 @@ inline Built BuildOrDie(const motion::Motion& samples, const HumanoidOptions& op
   return {std::move(h).value(), std::move(m).value()};
 }
 
+// The humanoid BuildSetHumanoid makes of a gait set, and its model (null when a step failed
+// the test).
+inline Built BuildSetBodyOrDie(const gait::GaitSet& set) {
+  Expected<Humanoid> h = BuildSetHumanoid(set, {});
+  EXPECT_TRUE(h.ok()) << h.error();
+  if (!h) return {};
+  Expected<MjModelPtr> m = LoadModel(*h);
+  EXPECT_TRUE(m.ok()) << m.error();
+  if (!m) return {};
+  return {std::move(h).value(), std::move(m).value()};
+}
+
 // One fitted gait as a set of one, the humanoid BuildSetHumanoid makes of it with its model,
 // and the gait itself as a series (weight 1). `model` is null when a step failed the test.
 struct BuiltGait {
@@ -48,16 +60,12 @@ inline BuiltGait BuildGaitOrDie(gait::GaitModel gait) {
     ADD_FAILURE() << st.error();
     return out;
   }
-  Expected<Humanoid> h = BuildSetHumanoid(out.set, {});
-  EXPECT_TRUE(h.ok()) << h.error();
-  if (!h) return out;
-  Expected<MjModelPtr> m = LoadModel(*h);
-  EXPECT_TRUE(m.ok()) << m.error();
-  if (!m) return out;
+  Built body = BuildSetBodyOrDie(out.set);
+  if (!body.model) return out;
   Expected<gait::PostureSeries> series = gait::BlendGaits(out.set, std::vector<double>{1.0});
   EXPECT_TRUE(series.ok()) << series.error();
   if (!series) return out;
-  out.body = {std::move(h).value(), std::move(m).value()};
+  out.body = std::move(body);
   out.series = std::move(series).value();
   return out;
 }
