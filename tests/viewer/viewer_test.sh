@@ -88,7 +88,7 @@ else
   bad "xdotool is not installed (apt-get install xdotool; scripts/setup.sh does): the slider is not tested"
 fi
 
-# Export: the panel's code path writes the blend `gaitspace blend --bvh` writes, byte for byte.
+# Export: the panel's code path writes what `gaitspace blend --bvh` writes (the judged, cleaned motion), byte for byte.
 xvfb "$bin" view "$set_json" --weights tired=1.5,brisk=-0.5 --frames 2 --screenshot "$tmp/e.png" --export "$tmp/view.bvh" >"$tmp/out" 2>"$tmp/err" &&
   "$bin" blend "$set_json" --weights tired=1.5,brisk=-0.5 --bvh "$tmp/blend.bvh" >/dev/null 2>&1 &&
   cmp -s "$tmp/view.bvh" "$tmp/blend.bvh" && ok || { bad "export: viewer's BVH differs from blend's"; cat "$tmp/err"; }

@@ -7,6 +7,7 @@
 
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
+#include "gaitspace/physics/judged_motion.h"
 #include "gaitspace/render/image_output.h"
 #include "gaitspace/render/playback.h"
 #include "panel.h"
@@ -85,9 +86,12 @@ Status App::ExportBlend() const {
   if (!input_.set) return Error{"export: a clip input has no blend"};
   Expected<gait::PostureSeries> blend = gait::BlendGaits(*input_.set, shown_weights_);
   if (!blend) return Error{blend.error()};
-  Expected<motion::Motion> m = gait::SampleGait(*blend, *input_.set->space, gait::GaitSamplingOptions{});
+  // What `blend --bvh` writes: the motion the verdict judges, its feet cleaned.
+  Expected<physics::JudgedMotion> m = physics::SampleJudgedGait(input_.humanoid, input_.model.get(), *blend,
+                                                               *input_.set->space, gait::GaitSamplingOptions{},
+                                                               physics::ContactCleanupOptions{});
   if (!m) return Error{m.error()};
-  return motion::WriteMotion(state_.export_path, *m);
+  return motion::WriteMotion(state_.export_path, m->motion);
 }
 
 void App::Draw(bool last_screenshot_frame, std::vector<unsigned char>* pixels) {
