@@ -67,6 +67,11 @@ for b, r in zip(sel["blends"], plausible):
     assert b["metrics"]["skate_m_per_m"] == float(r["skate_m_per_m"])
 assert (len(plausible) == 0) or os.path.exists(sys.argv[1] + "/set.json")
 ' "$tmp/exp" "$tmp/full.csv"
+# What was exported is what was judged: every exported file, checked as a clip, is plausible.
+for f in "$tmp"/exp/blend_*.bvh; do
+  [[ -e $f ]] || continue
+  run "check exported $(basename "$f")" 0 "$bin" check "$f"
+done
 run "export huge margin" 0 "$bin" export "$tmp/full.csv" --plausible --min-margin 2 -o "$tmp/exp2" --set "$tmp/set.json" --cycles 1
 check "export none" 'import json, sys; assert json.load(open(sys.argv[1]))["exported"] == 0' "$tmp/exp2/selection.json"
 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired --pcs 3 -o "$tmp/set3.json" >/dev/null 2>&1
