@@ -110,6 +110,20 @@ check "fit synth walk" 0 "$bin" fit "$tmp/walk.bvh" -o "$tmp/walkset.json"
 check "fit one name on two skeletons" 2 "$bin" fit "$good" "$tmp/walk.bvh" --name normal --name normal -o "$tmp/mixed.json"
 one_line_error "two skeletons message" "gait 'normal': [^ ]*walk.bvh: skeleton differs"
 
+# What is exported is what was judged, on real data: a line sweep between two styles (four takes
+# each), its plausible rows exported, and every file checked back as a clip is plausible too.
+check "fit normal and active" 0 "$bin" fit "$clips"/dataset-2_walk_normal_00?.bvh "$clips"/dataset-2_walk_active_00?.bvh \
+  --name normal normal normal normal active active active active -o "$tmp/na.json"
+run "sweep normal:active" "0|1" "$bin" sweep "$tmp/na.json" --line normal:active --range -0.5:1.5 --step 0.5 --cycles 4 --quiet -o "$tmp/na.csv"
+check "export the line" 0 "$bin" export "$tmp/na.csv" --plausible -o "$tmp/naexp" --set "$tmp/na.json" --cycles 4
+exported=0
+for f in "$tmp"/naexp/blend_*.bvh; do
+  [[ -e $f ]] || continue
+  exported=$((exported + 1))
+  check "check exported $(basename "$f")" 0 "$bin" check "$f"
+done
+(( exported >= 3 )) && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL only $exported blends exported"; }
+
 # Several clips with one that holds no gait: it is named and left out, the rest is fitted (exit 1);
 # --strict makes it an error (exit 2).
 check "fit with a clip left out" 1 "$bin" fit "$good" "$tmp/40frames.bvh" -o "$tmp/left.json" --json
