@@ -2,7 +2,6 @@
 // a gait set and/or as BVH.
 #include <cstdio>
 #include <memory>
-#include <optional>
 
 #include "cli_util.h"
 #include "commands.h"
@@ -46,17 +45,23 @@ int RunBlend(const BlendArgs& args) {
     so.cycles = args.cycles;
     so.fps = args.fps;
     // The motion `check` judges: with the feet cleaned (the default, as `check`), or raw.
-    std::optional<physics::ContactCleanupOptions> cleanup;
-    if (args.feet == "clean") cleanup.emplace();
-    Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(*set, {});
-    if (!humanoid) return Fail(args.set + ": humanoid: " + humanoid.error());
-    Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
-    if (!model) return Fail(args.set + ": " + model.error());
-    Expected<physics::JudgedMotion> m =
-        physics::SampleJudgedGait(*humanoid, model->get(), *blend, *set->space, so, cleanup);
-    if (!m) return Fail(args.set + ": " + m.error());
-    if (!m->why.empty()) std::fprintf(stderr, "blend: %s: the BVH holds the raw blend\n", m->why.c_str());
-    if (Status st = motion::WriteMotion(args.out_bvh, m->motion); !st) return Fail(st.error());
+    motion::Motion out;
+    if (args.feet == "raw") {
+      Expected<motion::Motion> m = gait::SampleGait(*blend, *set->space, so);
+      if (!m) return Fail(args.set + ": " + m.error());
+      out = std::move(m).value();
+    } else {
+      Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(*set, {});
+      if (!humanoid) return Fail(args.set + ": humanoid (for --feet clean; --feet raw needs none): " + humanoid.error());
+      Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
+      if (!model) return Fail(args.set + ": " + model.error());
+      Expected<physics::JudgedMotion> m = physics::SampleJudgedGait(*humanoid, model->get(), *blend, *set->space, so,
+                                                                   physics::ContactCleanupOptions{});
+      if (!m) return Fail(args.set + ": " + m.error());
+      if (!m->why.empty()) std::fprintf(stderr, "blend: %s: the BVH holds the raw blend\n", m->why.c_str());
+      out = std::move(m->motion);
+    }
+    if (Status st = motion::WriteMotion(args.out_bvh, out); !st) return Fail(st.error());
   }
   return kExitOk;
 }
