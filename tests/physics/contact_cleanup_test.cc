@@ -354,30 +354,17 @@ TEST(ContactCleanupSets, CleaningTheDatasetOneInputsNeverHurts) {
   const std::vector<std::string> paths =
       gaitspace::testing::BvhFilesIn(gaitspace::testing::SharedDataDir() + "/bandai-namco-walk-dataset-1");
   ASSERT_EQ(paths.size(), 14u);
-  std::vector<motion::Motion> takes;
+  std::vector<std::string> names;
   for (const std::string& p : paths) {
-    Expected<motion::Motion> m = motion::ReadMotion(p);
-    ASSERT_TRUE(m.ok()) << m.error();
-    takes.push_back(std::move(m).value());
+    const size_t from = p.rfind("walk_") + 5;
+    names.push_back(p.substr(from, p.rfind('_') - from));  // "musical" of ..._walk_musical_002.bvh
   }
-  gait::GaitSet set;
-  for (size_t i = 0; i < takes.size(); ++i) {
-    gait::GaitFitOptions o;  // `fit`'s defaults
-    o.num_components = 8;
-    o.harmonics = 3;
-    const size_t from = paths[i].rfind("walk_") + 5;
-    o.name = paths[i].substr(from, paths[i].rfind('_') - from);  // "musical" of ..._walk_musical_002.bvh
-    o.space = set.space;
-    const std::vector<const motion::Motion*> one = {&takes[i]};
-    Expected<gait::GaitModel> g = gait::FitGait(one, o);
-    ASSERT_TRUE(g.ok()) << paths[i] << ": " << g.error();
-    if (!set.space) set.space = g->space;
-    ASSERT_TRUE(set.Add(std::move(g).value()).ok());
-  }
-  Expected<Humanoid> h = BuildSetHumanoid(set, {});
-  ASSERT_TRUE(h.ok()) << h.error();
-  Expected<MjModelPtr> m = LoadModel(*h);
-  ASSERT_TRUE(m.ok()) << m.error();
+  const gait::GaitSet set = testing::FitEachClipOrDie(paths, names);
+  ASSERT_EQ(set.gaits.size(), paths.size());
+  const testing::Built b = testing::BuildSetBodyOrDie(set);
+  ASSERT_TRUE(b.model);
+  const Humanoid* h = &b.humanoid;
+  const MjModelPtr* m = &b.model;
   int plausible_cleaned = 0, plausible_raw = 0;
   for (size_t i = 0; i < set.gaits.size(); ++i) {
     std::vector<double> w(set.gaits.size(), 0.0);

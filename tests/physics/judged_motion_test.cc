@@ -10,7 +10,6 @@
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/gait_blend.h"
-#include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/physics/check.h"
 #include "physics_fixtures.h"
 #include "test_paths.h"
@@ -19,37 +18,26 @@ namespace gaitspace::physics {
 namespace {
 
 // Two dataset-1 takes whose raw models skid (happy, active: implausible raw, plausible
-// cleaned, ContactCleanupSets), fitted with `fit`'s defaults into one set.
-gait::GaitSet TwoStyles() {
+// cleaned, ContactCleanupSets), fitted with `fit`'s defaults into one set, with its humanoid.
+struct TwoStyles {
   gait::GaitSet set;
-  for (const char* style : {"happy", "active"}) {
-    const std::string path =
-        gaitspace::testing::SharedDataDir() + "/bandai-namco-walk-dataset-1/dataset-1_walk_" + style + "_002.bvh";
-    Expected<motion::Motion> m = motion::ReadMotion(path);
-    EXPECT_TRUE(m.ok()) << m.error();
-    if (!m) return set;
-    gait::GaitFitOptions o;
-    o.num_components = 8;
-    o.harmonics = 3;
-    o.name = style;
-    o.space = set.space;
-    const std::vector<const motion::Motion*> one = {&*m};
-    Expected<gait::GaitModel> g = gait::FitGait(one, o);
-    EXPECT_TRUE(g.ok()) << g.error();
-    if (!g) return set;
-    if (!set.space) set.space = g->space;
-    EXPECT_TRUE(set.Add(std::move(g).value()).ok());
-  }
-  return set;
+  testing::Built body;
+};
+
+TwoStyles FitTwoStyles() {
+  const std::string dir = gaitspace::testing::SharedDataDir() + "/bandai-namco-walk-dataset-1/dataset-1_walk_";
+  TwoStyles out;
+  out.set = testing::FitEachClipOrDie({dir + "happy_002.bvh", dir + "active_002.bvh"}, {"happy", "active"});
+  if (out.set.gaits.size() == 2) out.body = testing::BuildSetBodyOrDie(out.set);
+  return out;
 }
 
 TEST(JudgedMotion, WithoutACleanUpItIsTheSampledBlend) {
-  const gait::GaitSet set = TwoStyles();
-  ASSERT_EQ(set.gaits.size(), 2u);
-  const testing::Built b = testing::BuildSetBodyOrDie(set);
-  ASSERT_TRUE(b.model);
-  const Humanoid* h = &b.humanoid;
-  const MjModelPtr* m = &b.model;
+  const TwoStyles two = FitTwoStyles();
+  ASSERT_TRUE(two.body.model);
+  const gait::GaitSet& set = two.set;
+  const Humanoid* h = &two.body.humanoid;
+  const MjModelPtr* m = &two.body.model;
   Expected<gait::PostureSeries> s = gait::BlendGaits(set, std::vector<double>{0.5, 0.5});
   ASSERT_TRUE(s.ok()) << s.error();
   gait::GaitSamplingOptions so;
@@ -65,12 +53,11 @@ TEST(JudgedMotion, WithoutACleanUpItIsTheSampledBlend) {
 // raw blend written as a clip does not (it skids). Measured (4 strides): happy 0.044 bw as a
 // gait, 0.043 as the cleaned clip, 0.218 as the raw clip; active 0.046 / 0.050 / 0.119.
 TEST(JudgedMotion, TheCleanedClipIsJudgedAsTheGaitWas) {
-  const gait::GaitSet set = TwoStyles();
-  ASSERT_EQ(set.gaits.size(), 2u);
-  const testing::Built b = testing::BuildSetBodyOrDie(set);
-  ASSERT_TRUE(b.model);
-  const Humanoid* h = &b.humanoid;
-  const MjModelPtr* m = &b.model;
+  const TwoStyles two = FitTwoStyles();
+  ASSERT_TRUE(two.body.model);
+  const gait::GaitSet& set = two.set;
+  const Humanoid* h = &two.body.humanoid;
+  const MjModelPtr* m = &two.body.model;
   for (size_t i = 0; i < 2; ++i) {
     SCOPED_TRACE(set.gaits[i].name);
     std::vector<double> w(2, 0.0);

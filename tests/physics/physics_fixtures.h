@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/gait_blend.h"
+#include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/gait/gait_set.h"
+#include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/procedural_walker.h"
 #include "gaitspace/physics/check.h"
@@ -31,6 +33,29 @@ inline Built BuildOrDie(const motion::Motion& samples, const HumanoidOptions& op
   Expected<MjModelPtr> m = LoadModel(*h);
   EXPECT_TRUE(m.ok()) << m.error();
   return {std::move(h).value(), std::move(m).value()};
+}
+
+// Each clip fitted alone as one gait (`fit`'s defaults: 8 components, harmonics 1..3) into one
+// set, the first clip's posture space shared; gait k is named names[k].
+inline gait::GaitSet FitEachClipOrDie(const std::vector<std::string>& paths, const std::vector<std::string>& names) {
+  gait::GaitSet set;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    Expected<motion::Motion> m = motion::ReadMotion(paths[i]);
+    EXPECT_TRUE(m.ok()) << m.error();
+    if (!m) return set;
+    gait::GaitFitOptions o;
+    o.num_components = 8;
+    o.harmonics = 3;
+    o.name = names[i];
+    o.space = set.space;
+    const std::vector<const motion::Motion*> one = {&*m};
+    Expected<gait::GaitModel> g = gait::FitGait(one, o);
+    EXPECT_TRUE(g.ok()) << paths[i] << ": " << g.error();
+    if (!g) return set;
+    if (!set.space) set.space = g->space;
+    EXPECT_TRUE(set.Add(std::move(g).value()).ok());
+  }
+  return set;
 }
 
 // The humanoid BuildSetHumanoid makes of a gait set, and its model (null when a step failed

@@ -584,7 +584,6 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   //    back relative to the pelvis at the pelvis's own velocity whether the root travels or not,
   //    so the mean over the frames is the walking velocity (direction and speed).
   Eigen::Vector2d feet_velocity = Eigen::Vector2d::Zero();
-  std::vector<Eigen::Vector2d> planted(static_cast<size_t>(ns), Eigen::Vector2d::Zero());  // per frame
   std::vector<bool> has_planted(static_cast<size_t>(ns), false);
   std::vector<Eigen::Vector2d> still(static_cast<size_t>(ns), Eigen::Vector2d::Zero());  // minus the foot's velocity
   {
@@ -641,7 +640,6 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
         }
       }
       const FootEvents& fe = e.feet[static_cast<size_t>(pick)];
-      planted[static_cast<size_t>(f)] = pelvis_velocity(f) - fe.v_WL[static_cast<size_t>(f)];
       still[static_cast<size_t>(f)] = -fe.v_WL[static_cast<size_t>(f)];
       has_planted[static_cast<size_t>(f)] = true;
       feet_velocity += v / feet;
@@ -654,7 +652,8 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     // quarter stride by more than kPlantedOutlier of it. A walk has a foot down throughout.
     const Eigen::Vector2d d = feet_velocity.norm() > 0 ? feet_velocity.normalized() : Eigen::Vector2d::UnitX();
     const int w = std::max(1, static_cast<int>(std::lround(0.25 * period / dt)));
-    auto along = [&](int f) { return planted[static_cast<size_t>(f)].dot(d); };
+    // The planted foot's backward speed relative to the pelvis.
+    auto along = [&](int f) { return (pelvis_velocity(f) + still[static_cast<size_t>(f)]).dot(d); };
     auto moving = [&](int f) {
       std::vector<double> around;
       for (int g = std::max(a, f - w); g <= std::min(b - 1, f + w); ++g) {

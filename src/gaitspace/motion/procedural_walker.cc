@@ -315,7 +315,7 @@ PelvisPlan PlanPelvis(const WalkStyle& s, double h0, double t, const PelvisCorre
   const double height = IsRun(s) ? RunBounce(s, t) : s.bounce_m * c2;
   PelvisPlan p;
   p.position = {-s.hip_sway_m * c1, h0 + height, s.speed_mps * t};
-  if (correction) p.position += correction->At(t);
+  if (correction && !correction->cosines.empty()) p.position += correction->At(t);
   // Right hip forward at right heel strike (positive yaw turns +Z toward +X, the left).
   p.yaw = s.pelvis_yaw_deg * kDegToRad * std::cos(w * t);
   p.tilt = s.pelvis_tilt_deg * kDegToRad;
@@ -777,8 +777,7 @@ Expected<Motion> SynthesizeWalk(const WalkOptions& options) {
   clip.num_channels = m.skeleton.num_channels();
   clip.values.assign(static_cast<size_t>(clip.num_frames) * static_cast<size_t>(clip.num_channels), 0.0);
   for (int f = 0; f < clip.num_frames; ++f) {
-    PoseAt(options, ft, m.skeleton, rig, plan->h0, f * clip.frame_time, clip.frame(f),
-           IsRun(options.style) ? &plan->correction : nullptr);
+    PoseAt(options, ft, m.skeleton, rig, plan->h0, f * clip.frame_time, clip.frame(f), &plan->correction);
   }
   for (const Joint& j : m.skeleton.joints()) {
     for (size_t k = 0; k < j.channels.size(); ++k) {

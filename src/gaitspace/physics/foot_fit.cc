@@ -45,56 +45,67 @@ double Percentile(std::vector<double> v, double p) {
   return *k;
 }
 
-}  // namespace
+// The poses of one foot's joints in every frame of the samples: one forward-kinematics pass for
+// all that fitting a foot reads. toe is empty for a foot without a toe joint.
+struct FootPoses {
+  std::vector<Eigen::Isometry3d> ankle, toe, leaf;
+};
 
-int FlatStanceFrame(const motion::Motion& samples, const FootChain& foot, double stature_m) {
-  const motion::Skeleton& sk = samples.skeleton;
-  const int front = foot.toe >= 0 ? foot.toe : foot.leaf;
-  const int n = samples.clip.num_frames;
+FootPoses PosesOf(const motion::Motion& samples, const FootChain& foot) {
+  FootPoses out;
   std::vector<Eigen::Isometry3d> X_WJ;
-  std::vector<Eigen::Vector3d> p_A(U(n)), p_F(U(n));
-  std::vector<Eigen::Vector3d> up_A(U(n));  // the floor normal (world Z) in the ankle body's frame
+  for (int f = 0; f < samples.clip.num_frames; ++f) {
+    motion::ComputeWorldTransforms(samples.skeleton, samples.clip.frame(f), samples.X_WS(), &X_WJ);
+    out.ankle.push_back(X_WJ[U(foot.ankle)]);
+    if (foot.toe >= 0) out.toe.push_back(X_WJ[U(foot.toe)]);
+    out.leaf.push_back(X_WJ[U(foot.leaf)]);
+  }
+  return out;
+}
+
+// FlatStanceFrame on the poses; `front` holds the toe's poses or the leaf's (a rigid foot).
+int FlatFrame(const FootPoses& poses, const std::vector<Eigen::Isometry3d>& front, double stature_m,
+              double frame_time) {
+  const int n = static_cast<int>(poses.ankle.size());
   std::vector<double> z_A(U(n)), z_F(U(n));
   int lowest = 0;
   for (int f = 0; f < n; ++f) {
-    motion::ComputeWorldTransforms(sk, samples.clip.frame(f), samples.X_WS(), &X_WJ);
-    p_A[U(f)] = X_WJ[U(foot.ankle)].translation();
-    p_F[U(f)] = X_WJ[U(front)].translation();
-    up_A[U(f)] = X_WJ[U(foot.ankle)].linear().transpose() * Eigen::Vector3d::UnitZ();
-    z_A[U(f)] = p_A[U(f)].z();
-    z_F[U(f)] = p_F[U(f)].z();
+    z_A[U(f)] = poses.ankle[U(f)].translation().z();
+    z_F[U(f)] = front[U(f)].translation().z();
     if (z_A[U(f)] + z_F[U(f)] < z_A[U(lowest)] + z_F[U(lowest)]) lowest = f;
   }
+  // The floor normal (world Z) in the ankle body's frame.
+  auto up_A = [&](int f) -> Eigen::Vector3d { return poses.ankle[U(f)].linear().transpose() * Eigen::Vector3d::UnitZ(); };
   // Foot flat: ankle and front joint both near their own low levels and both still.
   const double low_A = Percentile(z_A, 0.05), low_F = Percentile(z_F, 0.05), band = kFlatBand * stature_m;
-  const double still = kFlatSpeed * stature_m * samples.clip.frame_time;  // per frame
+  const double still = kFlatSpeed * stature_m * frame_time;  // per frame
+  auto moved = [&](const std::vector<Eigen::Isometry3d>& X, int f, int g) {
+    return (X[U(g)].translation() - X[U(f)].translation()).head<2>().norm();
+  };
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   std::vector<int> flat;
   for (int f = 0; f < n; ++f) {
     const int g = f + 1 < n ? f + 1 : f - 1;
     if (g < 0 || z_A[U(f)] > low_A + band || z_F[U(f)] > low_F + band) continue;
-    if ((p_A[U(g)] - p_A[U(f)]).head<2>().norm() > still || (p_F[U(g)] - p_F[U(f)]).head<2>().norm() > still) continue;
+    if (moved(poses.ankle, f, g) > still || moved(front, f, g) > still) continue;
     flat.push_back(f);
-    mean += up_A[U(f)];
+    mean += up_A(f);
   }
   if (flat.empty() || mean.norm() < 1e-9) return lowest;
   mean.normalize();
   // The flat frame whose foot is oriented most like the mean of them all.
   int best = flat.front();
   for (int f : flat) {
-    if (up_A[U(f)].dot(mean) > up_A[U(best)].dot(mean)) best = f;
+    if (up_A(f).dot(mean) > up_A(best).dot(mean)) best = f;
   }
   return best;
 }
 
-double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot) {
-  if (foot.toe < 0) return 0.0;
-  std::vector<Eigen::Isometry3d> X_WJ;
+// ToeBendRangeDeg on the poses of a foot with a toe joint.
+double ToeBendRange(const FootPoses& poses) {
   std::vector<Eigen::Matrix3d> bend;  // the toe's rotation in the foot's frame, per frame
-  for (int f = 0; f < samples.clip.num_frames; ++f) {
-    motion::ComputeWorldTransforms(samples.skeleton, samples.clip.frame(f), samples.X_WS(), &X_WJ);
-    bend.push_back(X_WJ[U(foot.ankle)].linear().transpose() * X_WJ[U(foot.toe)].linear());
-  }
+  for (size_t f = 0; f < poses.toe.size(); ++f) bend.push_back(poses.ankle[f].linear().transpose() * poses.toe[f].linear());
+  if (bend.empty()) return 0.0;
   // The spread of those rotations (the largest angle between two of them, from the one
   // farthest from the first frame's): the toes' bending, or their jitter.
   auto angle = [](const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) { return Eigen::AngleAxisd(a.transpose() * b).angle(); };
@@ -107,21 +118,31 @@ double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot) {
   return spread * 180.0 / std::numbers::pi;
 }
 
+}  // namespace
+
+int FlatStanceFrame(const motion::Motion& samples, const FootChain& foot, double stature_m) {
+  const FootPoses poses = PosesOf(samples, foot);
+  return FlatFrame(poses, foot.toe >= 0 ? poses.toe : poses.leaf, stature_m, samples.clip.frame_time);
+}
+
+double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot) {
+  return foot.toe < 0 ? 0.0 : ToeBendRange(PosesOf(samples, foot));
+}
+
 FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, const Eigen::Vector3d& forward_W,
                 double floor_z, double stature_m) {
-  const motion::Skeleton& sk = samples.skeleton;
+  const FootPoses poses = PosesOf(samples, foot_chain);
   // Toes the data never bends are part of a rigid foot (CMU-style rigs carry a toe joint they
   // do not animate): one box to the ball, or the toe box would dig in as the heel rises.
   FootChain foot = foot_chain;
-  if (foot.toe >= 0 && ToeBendRangeDeg(samples, foot) < kRigidToeDeg) foot.toe = -1;
-  const int front = foot.toe >= 0 ? foot.toe : foot.leaf;
+  if (foot.toe >= 0 && ToeBendRange(poses) < kRigidToeDeg) foot.toe = -1;
+  const std::vector<Eigen::Isometry3d>& front = foot.toe >= 0 ? poses.toe : poses.leaf;
   FootFit fit;
-  fit.stance_frame = FlatStanceFrame(samples, foot, stature_m);
-  std::vector<Eigen::Isometry3d> X_WJ;
-  motion::ComputeWorldTransforms(sk, samples.clip.frame(fit.stance_frame), samples.X_WS(), &X_WJ);
-  const Eigen::Vector3d p_A = X_WJ[U(foot.ankle)].translation();
-  const Eigen::Vector3d p_F = X_WJ[U(front)].translation();
-  const Eigen::Vector3d p_L = X_WJ[U(foot.leaf)].translation();
+  fit.stance_frame = FlatFrame(poses, front, stature_m, samples.clip.frame_time);
+  const size_t k = U(fit.stance_frame);
+  const Eigen::Vector3d p_A = poses.ankle[k].translation();
+  const Eigen::Vector3d p_F = front[k].translation();
+  const Eigen::Vector3d p_L = poses.leaf[k].translation();
   Eigen::Vector3d d = p_F - p_A;
   d.z() = 0.0;
   d = d.norm() > 1e-3 ? d.normalized() : forward_W;
@@ -134,7 +155,7 @@ FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, cons
   // A one-segment foot is rigid: its box ends at the ball of the foot, where a real foot bends
   // at push-off (a box reaching the toe tip would dig into the floor as the heel rises).
   // A toe joint that never bends sits at the ball: the rigid foot ends there, not at its leaf.
-  const double leaf = foot_chain.toe >= 0 && foot.toe < 0 ? (X_WJ[U(foot_chain.toe)].translation() - p_A).dot(d)
+  const double leaf = foot_chain.toe >= 0 && foot.toe < 0 ? (poses.toe[k].translation() - p_A).dot(d)
                                                           : (p_L - p_A).dot(d);
   const double tip = foot.toe >= 0 ? std::max({leaf, kToeTipForward * foot_length, s_front + 0.02})
                                    : std::max(leaf, kBallForward * foot_length);
@@ -145,7 +166,8 @@ FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, cons
     z_top = std::max(z_top, z_sole + kMinBoxHeight);
     SoleBox box;
     box.joint = joint;
-    box.X_BG = X_WJ[U(joint)].inverse() * BoxInWorld(p_A, d, s0, s1, z_sole, z_top);
+    const Eigen::Isometry3d& X_WB = joint == foot.ankle ? poses.ankle[k] : poses.toe[k];
+    box.X_BG = X_WB.inverse() * BoxInWorld(p_A, d, s0, s1, z_sole, z_top);
     box.half_size = Eigen::Vector3d(0.5 * (s1 - s0), half_width, 0.5 * (z_top - z_sole));
     fit.boxes.push_back(box);
   };
