@@ -233,8 +233,8 @@ TEST(CheckTest, AGaitModelOfTheWalkerRunIsPlausibleWithEnoughComponents) {
 // foot from where one stride put it to where the previous one did, for 0.05-0.16 s per loop,
 // and a sliding foot can push only against its slide (kinetic friction), which is not the push
 // the body needs there (kDraggedSeams: implausible for their residual's p95; their mean is
-// 0.07-0.10 bw). The CMU take is left out: its own verdict is issue 13's (its toe boxes dig
-// 7.9 cm into the floor where the data bends the toes down at push-off).
+// 0.07-0.10 bw). The CMU take is left out (CmuTakeHasRigidSolesThatDoNotDig: its stance feet
+// slide in the data).
 TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesAgainstTheTake) {
   const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
   ASSERT_EQ(clips.size(), 28u);
@@ -280,6 +280,28 @@ TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesAgainstTheTake) {
                 VerdictName(take.verdict.kind).data(), VerdictName(still.verdict.kind).data(),
                 VerdictName(loop.verdict.kind).data());
   }
+}
+
+// The shared CMU take bends its toes down through the floor at push-off (its toe boxes dug
+// 7.9 cm in): both feet are fitted rigid, to the ball, and its soles stay above the penetration
+// threshold. Its verdict is not asserted: its stance feet slide in the data (14 % of the
+// reference's frames have every sole point within 2 cm of the floor moving more than 2 cm in
+// 80 ms, the Bandai takes at most 0.6 %), which the kinetic-friction rule makes a residual
+// (p95 0.46 bw against 0.3).
+TEST(CheckTest, CmuTakeHasRigidSolesThatDoNotDig) {
+  Expected<motion::Motion> m = motion::ReadMotion(gaitspace::testing::SharedDataDir() + "/cmu-142/142_03.bvh");
+  ASSERT_TRUE(m.ok()) << m.error();
+  const testing::Built b = ClipBodyOrDie(*m);
+  ASSERT_TRUE(b.model);
+  for (const FootFit& foot : b.humanoid.feet) EXPECT_EQ(foot.boxes.size(), 1u);
+  Expected<CheckResult> r = CheckClip(b.humanoid, b.model.get(), *m, {});
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_LE(*r->metrics.Get("penetration_m"), *DefaultThresholds().Find("penetration_m")->max);
+  EXPECT_FALSE(HasReason(r->verdict, "penetration_m")) << Reasons(r->verdict);
+  EXPECT_FALSE(HasReason(r->verdict, "airborne_frac")) << Reasons(r->verdict);
+  std::printf("[ measured ] 142_03: penetration %.3f m, residual mean %.3f bw, p95 %.3f bw, verdict %s\n",
+              *r->metrics.Get("penetration_m"), *r->metrics.Get("id_residual_mean_bw"),
+              *r->metrics.Get("id_residual_p95_bw"), VerdictName(r->verdict.kind).data());
 }
 
 // One take per style, each edit failing on the metric that measures what the edit broke.

@@ -1,5 +1,6 @@
 // foot_fit.h: the frame the soles are fitted in is a typical flat-foot frame of the stance, toes
-// that bend make a toe box and toes that never bend a rigid foot.
+// that bend with the floor make a toe box, toes that never bend or bend down through the floor
+// a rigid foot.
 #include "gaitspace/physics/foot_fit.h"
 
 #include <cmath>
@@ -104,6 +105,32 @@ TEST(FootFit, ToesThatNeverBendMakeOneRigidSole) {
   Expected<BodyTopology> tw = ClassifyBody(walk);
   ASSERT_TRUE(tw.ok()) << tw.error();
   EXPECT_EQ(FitFoot(walk, tw->feet[0], tw->forward_W, 0.0, tw->standing_height_m).boxes.size(), 2u);
+}
+
+// The walker's toes bent the other way (down through the floor at push-off, as a toe solved from
+// noisy markers can be): their toe box would dig deeper than a rigid foot's sole by more than
+// kToeDepthMargin of stature, so the foot is fitted rigid; the walker's own toes keep theirs.
+TEST(FootFit, ToesBendingThroughTheFloorMakeARigidSole) {
+  motion::Motion walk = gaitspace::testing::Walk(motion::WalkStyle(), 3, 60);
+  Expected<BodyTopology> t = ClassifyBody(walk);
+  ASSERT_TRUE(t.ok()) << t.error();
+  for (const FootChain& foot : t->feet) {
+    ASSERT_EQ(FitFoot(walk, foot, t->forward_W, 0.0, t->standing_height_m).boxes.size(), 2u);
+  }
+  for (const FootChain& foot : t->feet) {
+    const motion::Joint& toe = walk.skeleton.joint(foot.toe);
+    for (int f = 0; f < walk.clip.num_frames; ++f) {
+      for (size_t c = 0; c < toe.channels.size(); ++c) {
+        if (motion::IsRotation(toe.channels[c])) walk.clip.at(f, toe.first_channel + static_cast<int>(c)) *= -1.0;
+      }
+    }
+  }
+  for (const FootChain& foot : t->feet) {
+    EXPECT_GE(ToeBendRangeDeg(walk, foot), kRigidToeDeg);  // they still bend
+    const FootFit fit = FitFoot(walk, foot, t->forward_W, 0.0, t->standing_height_m);
+    ASSERT_EQ(fit.boxes.size(), 1u);
+    EXPECT_EQ(fit.boxes[0].joint, foot.ankle);
+  }
 }
 
 }  // namespace

@@ -66,11 +66,11 @@ nlohmann::json BodyJson(const physics::Humanoid& h) {
 }
 
 Status WriteTrace(const std::string& path, const physics::CheckResult& r) {
-  std::string text = "time_s,contacts,id_residual_fx,id_residual_fy,id_residual_fz,contact_fx,contact_fy,contact_fz,"
+  std::string text = "time_s,contacts,sliding,id_residual_fx,id_residual_fy,id_residual_fz,contact_fx,contact_fy,contact_fz,"
                      "max_joint_torque_nm\n";
   char buf[256];
   for (const physics::InverseDynamicsFrame& f : r.inverse_dynamics.frames) {
-    std::snprintf(buf, sizeof buf, "%.6f,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", f.time_s, f.contacts,
+    std::snprintf(buf, sizeof buf, "%.6f,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", f.time_s, f.contacts, f.sliding,
                   f.residual_force.x(), f.residual_force.y(), f.residual_force.z(), f.contact_force.x(),
                   f.contact_force.y(), f.contact_force.z(), f.max_joint_torque_nm);
     text += buf;

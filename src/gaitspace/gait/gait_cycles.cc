@@ -769,12 +769,18 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     } else if (!(feet_speed > 0)) {
       return Error{"the clip walks in place but its stance feet do not move backward: give --speed"};
     }
-    // The clip given that travel (frames before the segment keep none, frames after keep the
-    // segment's last); the segment is then cut from that travelling clip like any other.
+    // The clip given that travel (frames before and after the segment carried on at its mean
+    // velocity, so a reference that reads a few frames beyond it sees no stop); the segment is
+    // then cut from that travelling clip like any other.
+    const Eigen::Vector2d mean_velocity =
+        duration > 0 ? Eigen::Vector2d((along.back() - along.front()) / duration, (across.back() - across.front()) / duration)
+                     : Eigen::Vector2d::Zero();
     std::vector<Eigen::Isometry3d> T(static_cast<size_t>(cut_from->clip.num_frames), Eigen::Isometry3d::Identity());
     for (int f = 0; f < cut_from->clip.num_frames; ++f) {
-      const size_t i = static_cast<size_t>(std::clamp(f - first, 0, count - 1));
-      const Eigen::Vector2d x = along[i] * h + across[i] * Eigen::Vector2d(-h.y(), h.x());
+      const int i = std::clamp(f - first, 0, count - 1);
+      const Eigen::Vector2d beyond = mean_velocity * ((f - first - i) * dt);
+      const Eigen::Vector2d x = (along[static_cast<size_t>(i)] + beyond.x()) * h +
+                                (across[static_cast<size_t>(i)] + beyond.y()) * Eigen::Vector2d(-h.y(), h.x());
       T[static_cast<size_t>(f)] = Eigen::Translation3d(x.x(), x.y(), 0.0);
     }
     Expected<motion::Motion> travelled = motion::TransformBodyRoot(*cut_from, body_root, T);

@@ -129,16 +129,56 @@ double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot) {
   return foot.toe < 0 ? 0.0 : ToeBendRange(PosesOf(samples, foot));
 }
 
+namespace {
+
+// Depth of the soles below floor_z in the samples: the kDepthPercentile of the per-frame deepest
+// corner (0 where none is below).
+double SoleDepth(const FootPoses& poses, const FootChain& foot, const FootFit& fit, double floor_z) {
+  std::vector<double> depth;
+  for (size_t f = 0; f < poses.ankle.size(); ++f) {
+    double z_min = std::numeric_limits<double>::infinity();
+    for (const SoleBox& box : fit.boxes) {
+      const Eigen::Isometry3d& X_WB = box.joint == foot.ankle ? poses.ankle[f] : poses.toe[f];
+      z_min = std::min(z_min, (X_WB * box.BottomCorners()).row(2).minCoeff());
+    }
+    depth.push_back(std::max(0.0, floor_z - z_min));
+  }
+  return Percentile(depth, kDepthPercentile);
+}
+
+FootFit FitBoxes(const FootPoses& poses, const FootChain& foot_chain, bool rigid, const Eigen::Vector3d& forward_W,
+                 double floor_z, double stature_m, double frame_time);
+
+}  // namespace
+
 FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, const Eigen::Vector3d& forward_W,
                 double floor_z, double stature_m) {
   const FootPoses poses = PosesOf(samples, foot_chain);
+  const double dt = samples.clip.frame_time;
   // Toes the data never bends are part of a rigid foot (CMU-style rigs carry a toe joint they
   // do not animate): one box to the ball, or the toe box would dig in as the heel rises.
+  if (foot_chain.toe < 0 || ToeBendRange(poses) < kRigidToeDeg) {
+    return FitBoxes(poses, foot_chain, true, forward_W, floor_z, stature_m, dt);
+  }
+  // Toes that bend, but not with the floor (a toe solved from noisy markers stays straight as
+  // the heel rises, or rotates down through the floor): the rigid foot the data supports.
+  FootFit toes = FitBoxes(poses, foot_chain, false, forward_W, floor_z, stature_m, dt);
+  FootFit rigid = FitBoxes(poses, foot_chain, true, forward_W, floor_z, stature_m, dt);
+  const double d_toes = SoleDepth(poses, foot_chain, toes, floor_z);
+  const double d_rigid = SoleDepth(poses, foot_chain, rigid, floor_z);
+  return d_toes > d_rigid + kToeDepthMargin * stature_m ? rigid : toes;
+}
+
+namespace {
+
+FootFit FitBoxes(const FootPoses& poses, const FootChain& foot_chain, bool rigid, const Eigen::Vector3d& forward_W,
+                 double floor_z, double stature_m, double frame_time) {
   FootChain foot = foot_chain;
-  if (foot.toe >= 0 && ToeBendRange(poses) < kRigidToeDeg) foot.toe = -1;
-  const std::vector<Eigen::Isometry3d>& front = foot.toe >= 0 ? poses.toe : poses.leaf;
+  if (rigid) foot.toe = -1;
+  // The ball: the toe joint (a rigid foot with one ends there), else the leaf.
+  const std::vector<Eigen::Isometry3d>& front = foot_chain.toe >= 0 ? poses.toe : poses.leaf;
   FootFit fit;
-  fit.stance_frame = FlatFrame(poses, front, stature_m, samples.clip.frame_time);
+  fit.stance_frame = FlatFrame(poses, front, stature_m, frame_time);
   const size_t k = U(fit.stance_frame);
   const Eigen::Vector3d p_A = poses.ankle[k].translation();
   const Eigen::Vector3d p_F = front[k].translation();
@@ -179,5 +219,7 @@ FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, cons
   }
   return fit;
 }
+
+}  // namespace
 
 }  // namespace gaitspace::physics

@@ -15,10 +15,16 @@
 //    and kToeTipForward foot lengths ahead of the ankle; the foot box ends at the toe joint and
 //    the toe box covers the rest. A foot whose toe joint bends by less than kRigidToeDeg over
 //    the samples (ToeBendRangeDeg: a toe joint the data does not animate) is taken as one
-//    without, its toe joint as its leaf (it sits at the ball). A foot without a toe joint is rigid: its one box ends at the
-//    farther of the leaf and the ball of the foot (kBallForward ahead of the ankle), where a real
-//    foot bends as the heel rises. Foot length = kFootLength x standing height; width =
-//    kFootWidth / kFootLength of the footprint length. Drillis, Contini & Bluestein (1964) foot
+//    without, its toe joint as its leaf (it sits at the ball). So is a foot whose toes bend
+//    but not with the floor: fitted both ways, the toe boxes' sole depth (the kDepthPercentile
+//    over the samples of the deepest corner below floor_z) exceeds the rigid sole's by more
+//    than kToeDepthMargin of stature (the CMU take's toes turn down through the floor at push-off:
+//    5.4 / 4.1 cm against 1.1 / 1.5 cm rigid, margin 2.2 cm; the toe boxes of the 28 + 14
+//    Bandai takes at most 1.3 cm deeper than rigid, margin ~2.0 cm). A foot
+//    without a toe joint is rigid: its one box ends at the farther of the leaf and the ball of
+//    the foot (kBallForward ahead of the ankle), where a real foot bends as the heel rises.
+//    Foot length = kFootLength x standing height; width = kFootWidth / kFootLength of the
+//    footprint length. Drillis, Contini & Bluestein (1964) foot
 //    length 0.152 H and width 0.055 H (as in Winter 2009, Fig. 4.1); ankle 22% and toe tip
 //    78% of the foot length from the heel as in the procedural walker (walker_skeleton.cc).
 //  - z_sole = floor_z, kept between kMinSoleDepth and kMaxSoleDepth x stature below the lower of
@@ -52,6 +58,8 @@ inline constexpr double kMaxSoleDepth = 0.045;  // of stature below the lowest f
 inline constexpr double kFlatBand = 0.015;      // of stature above a joint's low level: flat
 inline constexpr double kRigidToeDeg = 10.0;    // toes bending less than this are a rigid foot
 inline constexpr double kFlatSpeed = 0.1;       // statures per second: still
+inline constexpr double kDepthPercentile = 0.95;  // of frames, for a fit's sole depth
+inline constexpr double kToeDepthMargin = 0.012;  // of stature: toes digging deeper are rigid
 
 struct SoleBox {
   int joint = -1;                                         // skeleton joint whose body holds it

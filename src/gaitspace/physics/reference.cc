@@ -32,6 +32,7 @@ int Reference::NonFiniteFrames() const {
 namespace {
 
 constexpr double kDiffStep = 5e-4;  // s, central differences
+constexpr double kEdgeMargin_s = 0.1;  // clip frames kept beyond each end of the segment
 
 // Channels (source frame, SI) of the pose at time t.
 using PoseFunction = std::function<void(double t, std::span<double> channels)>;
@@ -112,12 +113,13 @@ Eigen::MatrixXd Smooth(const Eigen::MatrixXd& Y, double sigma) {
 }
 
 // A seamless loop of `length` frames (sub-frame; its rows are frames 0..L-1) played `plays`
-// times: rows at the clip's frame interval, linearly interpolated, across the seam from the
-// last row to the first. Channel angles that come back a
-// whole turn apart are carried on by that turn each play.
-Eigen::MatrixXd PlayLoop(const Eigen::MatrixXd& Y, const gait::PostureSpace& space, double length, int plays) {
+// times after the last `before` frames of a play: rows at the clip's frame interval, linearly
+// interpolated, across the seam from the last row to the first (row `before` is frame 0).
+// Channel angles that come back a whole turn apart are carried on by that turn each play.
+Eigen::MatrixXd PlayLoop(const Eigen::MatrixXd& Y, const gait::PostureSpace& space, double length, int plays,
+                         int before) {
   const long L = Y.rows();
-  const long n = static_cast<long>(std::ceil(plays * length)) + 2;
+  const long n = static_cast<long>(std::ceil(plays * length)) + 2 + before;
   Eigen::VectorXd turn = Eigen::VectorXd::Zero(Y.cols());  // per play
   const double gap = std::max(length - static_cast<double>(L - 1), 1e-9);
   for (const gait::PostureBlock& b : space.blocks()) {
@@ -127,8 +129,9 @@ Eigen::MatrixXd PlayLoop(const Eigen::MatrixXd& Y, const gait::PostureSpace& spa
   }
   Eigen::MatrixXd out(n, Y.cols());
   for (long r = 0; r < n; ++r) {
-    const double play = std::floor(r / length);
-    const double s = r - play * length;  // in [0, length)
+    const double q = static_cast<double>(r - before);
+    const double play = std::floor(q / length);
+    const double s = q - play * length;  // in [0, length)
     const long i = std::min(static_cast<long>(s), L - 1);
     const double u = s - static_cast<double>(i);
     const Eigen::RowVectorXd a = Y.row(i) + play * turn.transpose();
@@ -179,27 +182,45 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
       gait::PostureSpace::Create(source, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
   if (!space) return std::move(space).take_error();
   const double dt = clip.clip.frame_time;
-  Eigen::MatrixXd raw = space->FromFrames(source, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps);
-  // A loop of k strides is played for the strides asked and one play more (clear of the end).
+  // Frames before the segment (the clip's own, or a loop's previous play) keep the smoothing
+  // and the spline's free ends out of the judged time: a truncated window biases velocities
+  // and the natural spline forces zero acceleration at its ends (both show as residual force).
+  const int margin = static_cast<int>(std::ceil(kEdgeMargin_s / dt));
+  int before = 0, after = 0;
+  Eigen::MatrixXd raw;
   if (seg->loop) {
-    raw = PlayLoop(raw, *space, cycles->loop_frames, (options.cycles + seg->num_cycles - 1) / seg->num_cycles + 1);
+    raw = space->FromFrames(source, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps);
+    // A loop of k strides is played for the strides asked and one play more (clear of the
+    // end), after the end of a play before it.
+    before = std::min(margin, seg->num_frames);
+    const int plays = (options.cycles + seg->num_cycles - 1) / seg->num_cycles + 1;
+    raw = PlayLoop(raw, *space, cycles->loop_frames, plays, before);
+  } else {
+    before = std::min(margin, seg->first_frame);
+    after = std::min(margin, source.clip.num_frames - seg->first_frame - seg->num_frames);
+    raw = space->FromFrames(source, seg->first_frame - before, seg->num_frames + before + after, seg->frame,
+                            seg->speed_mps);
   }
+  // Rows are counted from `before` frames ahead of the segment; so is the forward offset of
+  // clip frames (a loop's rows repeat: its offset runs from the segment's start).
+  const double t0 = before * dt;
+  const double offset0 = seg->loop ? 0.0 : t0;
   const Eigen::MatrixXd P = Smooth(raw, options.smoothing_s / dt);  // (n x m)
   if (!P.allFinite()) return Error{"non-finite posture in the clip"};
   const Eigen::MatrixXd M = SplineSecondDerivatives(P, dt);
   const long n = P.rows();
   Eigen::VectorXd posture(P.cols());
   const PoseFunction pose = [&](double t, std::span<double> channels) {
-    const double s = std::clamp(t / dt, 0.0, static_cast<double>(n - 1));
+    const double s = std::clamp((t + t0) / dt, 0.0, static_cast<double>(n - 1));
     const long i = std::min(static_cast<long>(s), n - 2);
     const double u = s - static_cast<double>(i), w = 1.0 - u;
     posture = (w * P.row(i) + u * P.row(i + 1) +
                (dt * dt / 6.0) * ((w * w * w - w) * M.row(i) + (u * u * u - u) * M.row(i + 1)))
                   .transpose();
-    space->ToChannels(posture, seg->speed_mps * t, {}, channels);
+    space->ToChannels(posture, seg->speed_mps * (t + offset0), {}, channels);
   };
   // Central differences look h beyond each end: keep clear of the clamped ends.
-  const double t_end = std::min((n - 1) * dt, options.cycles * seg->period_s);
+  const double t_end = std::min((n - 1 - after) * dt - t0, options.cycles * seg->period_s);
   Expected<Reference> r = Sample(humanoid, m, clip.X_WS(), pose, kDiffStep, t_end - kDiffStep, options);
   if (!r) return r;
   r->speed_mps = seg->speed_mps;
