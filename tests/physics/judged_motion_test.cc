@@ -3,7 +3,9 @@
 // file as a clip judges as `check` of the gait judged it.
 #include "gaitspace/physics/judged_motion.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,19 @@ TwoStyles FitTwoStyles() {
   out.set = testing::FitEachClipOrDie({dir + "happy_002.bvh", dir + "active_002.bvh"}, {"happy", "active"});
   if (out.set.gaits.size() == 2) out.body = testing::BuildSetBodyOrDie(out.set);
   return out;
+}
+
+// A written file judged as a clip, on the humanoid a clip of it builds.
+CheckResult CheckClipOrDie(const motion::Motion& clip) {
+  Expected<Humanoid> hc = BuildClipHumanoid(clip, {});
+  EXPECT_TRUE(hc.ok()) << hc.error();
+  if (!hc.ok()) return {};
+  Expected<MjModelPtr> mc = LoadModel(*hc);
+  EXPECT_TRUE(mc.ok()) << mc.error();
+  if (!mc.ok()) return {};
+  Expected<CheckResult> r = CheckClip(*hc, mc->get(), clip, {});
+  EXPECT_TRUE(r.ok()) << r.error();
+  return r.ok() ? std::move(r).value() : CheckResult{};
 }
 
 TEST(JudgedMotion, WithoutACleanUpItIsTheSampledBlend) {
@@ -77,16 +92,7 @@ TEST(JudgedMotion, TheCleanedClipIsJudgedAsTheGaitWas) {
     ASSERT_TRUE(raw.ok()) << raw.error();
     EXPECT_NE(cleaned->motion.clip.values, raw->motion.clip.values);
     // Each file is judged as a clip, on the humanoid a clip of it builds.
-    auto check_clip = [](const motion::Motion& clip) {
-      Expected<Humanoid> hc = BuildClipHumanoid(clip, {});
-      EXPECT_TRUE(hc.ok()) << hc.error();
-      Expected<MjModelPtr> mc = LoadModel(*hc);
-      EXPECT_TRUE(mc.ok()) << mc.error();
-      Expected<CheckResult> r = CheckClip(*hc, mc->get(), clip, {});
-      EXPECT_TRUE(r.ok()) << r.error();
-      return std::move(r).value();
-    };
-    const CheckResult as_clip = check_clip(cleaned->motion), raw_clip = check_clip(raw->motion);
+    const CheckResult as_clip = CheckClipOrDie(cleaned->motion), raw_clip = CheckClipOrDie(raw->motion);
     std::printf("[ measured ] %s: gait %s %.3f bw, cleaned clip %s %.3f bw, raw clip %s %.3f bw\n",
                 set.gaits[i].name.c_str(), VerdictName(as_gait->verdict.kind).data(),
                 *as_gait->metrics.Get("id_residual_mean_bw"), VerdictName(as_clip.verdict.kind).data(),
@@ -95,6 +101,40 @@ TEST(JudgedMotion, TheCleanedClipIsJudgedAsTheGaitWas) {
     EXPECT_TRUE(as_gait->verdict.plausible());
     EXPECT_EQ(as_clip.verdict.kind, as_gait->verdict.kind);
     EXPECT_FALSE(raw_clip.verdict.plausible());
+  }
+}
+
+// A clip's verdict does not depend on how many strides it holds: each input and the 50/50 blend,
+// cleaned and raw, written with 4 and with 10 strides (seamless loops: a clip of 4 is played on
+// to the 10 judged) get one verdict, their residual mean within 0.01 bw or 15 %. Measured: within
+// 0.004 bw but happy's raw blend (it skids): 0.238 bw at 4 strides, 0.212 at 10, both implausible.
+TEST(JudgedMotion, FourAndTenStridesOfOneBlendAgree) {
+  const TwoStyles two = FitTwoStyles();
+  ASSERT_TRUE(two.body.model);
+  const gait::GaitSet& set = two.set;
+  for (const std::vector<double>& w : std::vector<std::vector<double>>{{1, 0}, {0, 1}, {0.5, 0.5}}) {
+    Expected<gait::PostureSeries> s = gait::BlendGaits(set, w);
+    ASSERT_TRUE(s.ok()) << s.error();
+    for (const bool clean : {true, false}) {
+      SCOPED_TRACE(std::to_string(w[0]) + (clean ? " cleaned" : " raw"));
+      std::optional<ContactCleanupOptions> cleanup;
+      if (clean) cleanup = ContactCleanupOptions{};
+      std::vector<CheckResult> r;
+      for (const int cycles : {4, 10}) {
+        gait::GaitSamplingOptions so;
+        so.cycles = cycles;
+        Expected<JudgedMotion> j = SampleJudgedGait(two.body.humanoid, two.body.model.get(), *s, *set.space, so, cleanup);
+        ASSERT_TRUE(j.ok()) << j.error();
+        r.push_back(CheckClipOrDie(j->motion));
+      }
+      std::printf("[ measured ] happy %.1f, %s: 4 strides %s %.3f bw (p95 %.3f), 10 strides %s %.3f bw (p95 %.3f)\n", w[0],
+                  clean ? "cleaned" : "raw", VerdictName(r[0].verdict.kind).data(), *r[0].metrics.Get("id_residual_mean_bw"),
+                  *r[0].metrics.Get("id_residual_p95_bw"), VerdictName(r[1].verdict.kind).data(),
+                  *r[1].metrics.Get("id_residual_mean_bw"), *r[1].metrics.Get("id_residual_p95_bw"));
+      EXPECT_EQ(r[0].verdict.kind, r[1].verdict.kind);
+      const double mean4 = *r[0].metrics.Get("id_residual_mean_bw"), mean10 = *r[1].metrics.Get("id_residual_mean_bw");
+      EXPECT_NEAR(mean4, mean10, std::max(0.01, 0.15 * mean10));
+    }
   }
 }
 
