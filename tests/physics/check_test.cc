@@ -36,24 +36,7 @@ std::string Reasons(const Verdict& v) {
   return s;
 }
 
-// The humanoid BuildClipHumanoid makes of a clip, and its model.
-testing::Built ClipBodyOrDie(const motion::Motion& clip) {
-  Expected<Humanoid> h = BuildClipHumanoid(clip, {});
-  EXPECT_TRUE(h.ok()) << h.error();
-  if (!h.ok()) return {};
-  Expected<MjModelPtr> m = LoadModel(*h);
-  EXPECT_TRUE(m.ok()) << m.error();
-  if (!m.ok()) return {};
-  return {std::move(h).value(), std::move(m).value()};
-}
-
-CheckResult CheckOrDie(const motion::Motion& clip) {
-  const testing::Built b = ClipBodyOrDie(clip);
-  if (!b.model) return CheckResult{};
-  Expected<CheckResult> r = CheckClip(b.humanoid, b.model.get(), clip, {});
-  EXPECT_TRUE(r.ok()) << r.error();
-  return r.ok() ? std::move(r).value() : CheckResult{};
-}
+using testing::CheckClipOrDie;
 
 // The four shared takes of each style fitted together, one gait per style, into *set.
 void FitSharedStyles(const std::vector<std::string>& styles, gait::GaitFitOptions options, gait::GaitSet* set) {
@@ -97,7 +80,7 @@ TEST(CheckTest, EverySharedRealClipIsPlausible) {
   for (const std::string& path : clips) {
     Expected<motion::Motion> m = motion::ReadMotion(path);
     ASSERT_TRUE(m.ok()) << m.error();
-    const CheckResult r = CheckOrDie(*m);
+    const CheckResult r = CheckClipOrDie(*m);
     EXPECT_TRUE(r.verdict.plausible()) << path << ": " << Reasons(r.verdict);
     EXPECT_EQ(r.tiers_run.size(), 2u);
   }
@@ -108,7 +91,7 @@ TEST(CheckTest, EverySharedRealClipIsPlausible) {
 // needs its whole weight, and every frame is airborne.
 TEST(CheckTest, FreeFallIsFlightHoveringIsAirborne) {
   const motion::Motion walk = gaitspace::testing::Walk(motion::WalkStyle(), 4, 60);
-  const testing::Built b = ClipBodyOrDie(walk);
+  const testing::Built b = testing::BuildClipBodyOrDie(walk);
   ASSERT_TRUE(b.model);
   const Humanoid* h = &b.humanoid;
   const mjModel* model = b.model.get();
@@ -154,7 +137,7 @@ TEST(CheckTest, WalkerRunsArePlausibleTheirFlightIsFreeFall) {
     SCOPED_TRACE(name);
     const motion::WalkStyle style = *motion::WalkStyleByName(name);
     const motion::Motion run = gaitspace::testing::Walk(style, 6, 60);
-    const CheckResult r = CheckOrDie(run);
+    const CheckResult r = CheckClipOrDie(run);
     EXPECT_TRUE(r.verdict.plausible()) << Reasons(r.verdict);
     EXPECT_EQ(*r.metrics.Get("airborne_frac"), 0.0);
     if (name == "run") {
@@ -163,7 +146,7 @@ TEST(CheckTest, WalkerRunsArePlausibleTheirFlightIsFreeFall) {
     std::printf("[ measured ] walker %s: residual %.3f bw (p95 %.2f), flight %.3f, airborne %.3f, skate %.3f m/m\n",
                 name.c_str(), *r.metrics.Get("id_residual_mean_bw"), *r.metrics.Get("id_residual_p95_bw"),
                 *r.metrics.Get("flight_frac"), *r.metrics.Get("airborne_frac"), *r.metrics.Get("skate_m_per_m"));
-    const CheckResult raised = CheckOrDie(gaitspace::testing::RootRaised(run, 0.15));
+    const CheckResult raised = CheckClipOrDie(gaitspace::testing::RootRaised(run, 0.15));
     EXPECT_TRUE(HasReason(raised.verdict, "float_m")) << Reasons(raised.verdict);
     EXPECT_TRUE(HasReason(raised.verdict, "id_residual_mean_bw")) << Reasons(raised.verdict);
   }
@@ -175,10 +158,10 @@ TEST(CheckTest, WalkerRunsArePlausibleTheirFlightIsFreeFall) {
 TEST(CheckTest, TheWalkersOneCycleLoopAndInPlaceWalkJudgeLikeTheWalk) {
   const motion::WalkStyle style;
   const motion::Motion walk = gaitspace::testing::Walk(style, 4, 60);
-  const CheckResult full = CheckOrDie(walk);
+  const CheckResult full = CheckClipOrDie(walk);
   ASSERT_TRUE(full.verdict.plausible()) << Reasons(full.verdict);
-  const CheckResult loop = CheckOrDie(gaitspace::testing::Walk(style, 1, 60));
-  const CheckResult still = CheckOrDie(gaitspace::testing::InPlace(walk));
+  const CheckResult loop = CheckClipOrDie(gaitspace::testing::Walk(style, 1, 60));
+  const CheckResult still = CheckClipOrDie(gaitspace::testing::InPlace(walk));
   for (const CheckResult* r : {&loop, &still}) {
     EXPECT_TRUE(r->verdict.plausible()) << Reasons(r->verdict);
     EXPECT_NEAR(*r->metrics.Get("id_residual_mean_bw"), *full.metrics.Get("id_residual_mean_bw"), 0.02);
@@ -251,9 +234,9 @@ TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesAgainstTheTake) {
     SCOPED_TRACE(path);
     Expected<motion::Motion> m = motion::ReadMotion(path);
     ASSERT_TRUE(m.ok()) << m.error();
-    const CheckResult take = CheckOrDie(*m);
+    const CheckResult take = CheckClipOrDie(*m);
     ASSERT_TRUE(take.verdict.plausible()) << Reasons(take.verdict);
-    const CheckResult still = CheckOrDie(gaitspace::testing::InPlace(*m));
+    const CheckResult still = CheckClipOrDie(gaitspace::testing::InPlace(*m));
     EXPECT_TRUE(still.verdict.plausible()) << Reasons(still.verdict);
     EXPECT_LE(*still.metrics.Get("id_residual_mean_bw"), *take.metrics.Get("id_residual_mean_bw") + 0.02);
     EXPECT_NEAR(*still.metrics.Get("skate_m_per_m"), *take.metrics.Get("skate_m_per_m"), 0.04);
@@ -261,7 +244,7 @@ TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesAgainstTheTake) {
     ASSERT_TRUE(c.ok()) << c.error();
     const int stride = static_cast<int>(std::lround(c->segment.period_s / m->clip.frame_time));
     const int first = c->segment.first_frame + c->segment.num_frames / 2 - stride / 2;
-    const CheckResult loop = CheckOrDie(gaitspace::testing::AuthoredLoop(*m, first, stride, stride / 4));
+    const CheckResult loop = CheckClipOrDie(gaitspace::testing::AuthoredLoop(*m, first, stride, stride / 4));
     const bool dragged = std::any_of(kDraggedSeams.begin(), kDraggedSeams.end(),
                                      [&](const std::string& name) { return path.find(name) != std::string::npos; });
     if (dragged) {
@@ -291,7 +274,7 @@ TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesAgainstTheTake) {
 TEST(CheckTest, CmuTakeHasRigidSolesThatDoNotDig) {
   Expected<motion::Motion> m = motion::ReadMotion(gaitspace::testing::SharedDataDir() + "/cmu-142/142_03.bvh");
   ASSERT_TRUE(m.ok()) << m.error();
-  const testing::Built b = ClipBodyOrDie(*m);
+  const testing::Built b = testing::BuildClipBodyOrDie(*m);
   ASSERT_TRUE(b.model);
   for (const FootFit& foot : b.humanoid.feet) EXPECT_EQ(foot.boxes.size(), 1u);
   Expected<CheckResult> r = CheckClip(b.humanoid, b.model.get(), *m, {});
@@ -312,15 +295,15 @@ TEST(CheckTest, EditsOfRealClipsAreImplausibleForTheRightReason) {
     SCOPED_TRACE(clips[i]);
     Expected<motion::Motion> m = motion::ReadMotion(clips[i]);
     ASSERT_TRUE(m.ok()) << m.error();
-    const CheckResult fast = CheckOrDie(gaitspace::testing::TimeScaled(*m, 2.0));
+    const CheckResult fast = CheckClipOrDie(gaitspace::testing::TimeScaled(*m, 2.0));
     EXPECT_FALSE(fast.verdict.plausible());
     EXPECT_TRUE(HasReason(fast.verdict, "id_residual_mean_bw")) << Reasons(fast.verdict);
-    const CheckResult raised = CheckOrDie(gaitspace::testing::RootRaised(*m, 0.15));
+    const CheckResult raised = CheckClipOrDie(gaitspace::testing::RootRaised(*m, 0.15));
     EXPECT_TRUE(HasReason(raised.verdict, "float_m")) << Reasons(raised.verdict);
     EXPECT_TRUE(HasReason(raised.verdict, "id_residual_mean_bw")) << Reasons(raised.verdict);
-    const CheckResult lowered = CheckOrDie(gaitspace::testing::RootRaised(*m, -0.10));
+    const CheckResult lowered = CheckClipOrDie(gaitspace::testing::RootRaised(*m, -0.10));
     EXPECT_TRUE(HasReason(lowered.verdict, "penetration_m")) << Reasons(lowered.verdict);
-    const CheckResult travel = CheckOrDie(gaitspace::testing::RootTravelScaled(*m, 1.6));
+    const CheckResult travel = CheckClipOrDie(gaitspace::testing::RootTravelScaled(*m, 1.6));
     EXPECT_TRUE(HasReason(travel.verdict, "id_residual_mean_bw")) << Reasons(travel.verdict);
   }
 }
@@ -427,12 +410,12 @@ TEST(CheckTest, OtherRigsAndFrameRatesNeedNoRetuning) {
     const motion::Motion walk = gaitspace::testing::Walk(motion::WalkStyle(), 5, fps);
     const motion::Motion rig = fps == 120.0 ? gaitspace::testing::CmuLikeRig(walk) : gaitspace::testing::NineteenJointRig(walk);
     SCOPED_TRACE(rig.skeleton.num_joints());
-    const CheckResult r = CheckOrDie(rig);
+    const CheckResult r = CheckClipOrDie(rig);
     EXPECT_TRUE(r.verdict.plausible()) << Reasons(r.verdict);
     EXPECT_LT(*r.metrics.Get("penetration_m"), 0.02);
     EXPECT_LT(*r.metrics.Get("id_residual_mean_bw"), 0.1);
-    EXPECT_TRUE(HasReason(CheckOrDie(gaitspace::testing::RootRaised(rig, 0.15)).verdict, "float_m"));
-    EXPECT_TRUE(HasReason(CheckOrDie(gaitspace::testing::TimeScaled(rig, 2.0)).verdict, "id_residual_mean_bw"));
+    EXPECT_TRUE(HasReason(CheckClipOrDie(gaitspace::testing::RootRaised(rig, 0.15)).verdict, "float_m"));
+    EXPECT_TRUE(HasReason(CheckClipOrDie(gaitspace::testing::TimeScaled(rig, 2.0)).verdict, "id_residual_mean_bw"));
   }
 }
 
@@ -465,7 +448,7 @@ TEST(CheckTest, TheSameCheckTwiceIsBitIdentical) {
   ASSERT_FALSE(clips.empty());
   Expected<motion::Motion> m = motion::ReadMotion(clips.front());
   ASSERT_TRUE(m.ok()) << m.error();
-  const CheckResult a = CheckOrDie(*m), b = CheckOrDie(*m);
+  const CheckResult a = CheckClipOrDie(*m), b = CheckClipOrDie(*m);
   const auto va = a.metrics.Values(), vb = b.metrics.Values();
   ASSERT_EQ(va.size(), vb.size());
   for (size_t i = 0; i < va.size(); ++i) {

@@ -34,19 +34,6 @@ TwoStyles FitTwoStyles() {
   return out;
 }
 
-// A written file judged as a clip, on the humanoid a clip of it builds.
-CheckResult CheckClipOrDie(const motion::Motion& clip) {
-  Expected<Humanoid> hc = BuildClipHumanoid(clip, {});
-  EXPECT_TRUE(hc.ok()) << hc.error();
-  if (!hc.ok()) return {};
-  Expected<MjModelPtr> mc = LoadModel(*hc);
-  EXPECT_TRUE(mc.ok()) << mc.error();
-  if (!mc.ok()) return {};
-  Expected<CheckResult> r = CheckClip(*hc, mc->get(), clip, {});
-  EXPECT_TRUE(r.ok()) << r.error();
-  return r.ok() ? std::move(r).value() : CheckResult{};
-}
-
 TEST(JudgedMotion, WithoutACleanUpItIsTheSampledBlend) {
   const TwoStyles two = FitTwoStyles();
   ASSERT_TRUE(two.body.model);
@@ -92,7 +79,7 @@ TEST(JudgedMotion, TheCleanedClipIsJudgedAsTheGaitWas) {
     ASSERT_TRUE(raw.ok()) << raw.error();
     EXPECT_NE(cleaned->motion.clip.values, raw->motion.clip.values);
     // Each file is judged as a clip, on the humanoid a clip of it builds.
-    const CheckResult as_clip = CheckClipOrDie(cleaned->motion), raw_clip = CheckClipOrDie(raw->motion);
+    const CheckResult as_clip = testing::CheckClipOrDie(cleaned->motion), raw_clip = testing::CheckClipOrDie(raw->motion);
     std::printf("[ measured ] %s: gait %s %.3f bw, cleaned clip %s %.3f bw, raw clip %s %.3f bw\n",
                 set.gaits[i].name.c_str(), VerdictName(as_gait->verdict.kind).data(),
                 *as_gait->metrics.Get("id_residual_mean_bw"), VerdictName(as_clip.verdict.kind).data(),
@@ -125,7 +112,7 @@ TEST(JudgedMotion, FourAndTenStridesOfOneBlendAgree) {
         so.cycles = cycles;
         Expected<JudgedMotion> j = SampleJudgedGait(two.body.humanoid, two.body.model.get(), *s, *set.space, so, cleanup);
         ASSERT_TRUE(j.ok()) << j.error();
-        r.push_back(CheckClipOrDie(j->motion));
+        r.push_back(testing::CheckClipOrDie(j->motion));
       }
       std::printf("[ measured ] happy %.1f, %s: 4 strides %s %.3f bw (p95 %.3f), 10 strides %s %.3f bw (p95 %.3f)\n", w[0],
                   clean ? "cleaned" : "raw", VerdictName(r[0].verdict.kind).data(), *r[0].metrics.Get("id_residual_mean_bw"),

@@ -60,14 +60,26 @@ inline gait::GaitSet FitEachClipOrDie(const std::vector<std::string>& paths, con
 
 // The humanoid BuildSetHumanoid makes of a gait set, and its model (null when a step failed
 // the test).
-inline Built BuildSetBodyOrDie(const gait::GaitSet& set) {
-  Expected<Humanoid> h = BuildSetHumanoid(set, {});
+inline Built BodyOrDie(Expected<Humanoid> h) {
   EXPECT_TRUE(h.ok()) << h.error();
   if (!h) return {};
   Expected<MjModelPtr> m = LoadModel(*h);
   EXPECT_TRUE(m.ok()) << m.error();
   if (!m) return {};
   return {std::move(h).value(), std::move(m).value()};
+}
+inline Built BuildSetBodyOrDie(const gait::GaitSet& set) { return BodyOrDie(BuildSetHumanoid(set, {})); }
+
+// The humanoid BuildClipHumanoid makes of a clip, and its model (null when a step failed).
+inline Built BuildClipBodyOrDie(const motion::Motion& clip) { return BodyOrDie(BuildClipHumanoid(clip, {})); }
+
+// A clip judged with the default options on the humanoid it builds (empty when a step failed).
+inline CheckResult CheckClipOrDie(const motion::Motion& clip) {
+  const Built b = BuildClipBodyOrDie(clip);
+  if (!b.model) return CheckResult{};
+  Expected<CheckResult> r = CheckClip(b.humanoid, b.model.get(), clip, {});
+  EXPECT_TRUE(r.ok()) << r.error();
+  return r.ok() ? std::move(r).value() : CheckResult{};
 }
 
 // One fitted gait as a set of one, the humanoid BuildSetHumanoid makes of it with its model,
