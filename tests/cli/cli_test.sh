@@ -75,6 +75,20 @@ check "synth a run" 0 "$bin" synth --style run --cycles 4 -o "$tmp/run.bvh"
 check "check a run" 0 "$bin" check "$tmp/run.bvh" --json
 if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); m=d["metrics"]; assert d["plausible"] and m["flight_frac"]>0.05 and m["airborne_frac"]==0, m' "$tmp/out"; then
   passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL a run's flight is not flight"; cat "$tmp/out"; fi
+check "info a run" 0 "$bin" info --json "$tmp/run.bvh"
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["run"] and d["flight_fraction"]>0.02 and d["duty_factor"]<0.5, d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL info does not see the run's flight"; cat "$tmp/out"; fi
+check "info a walk" 0 "$bin" info --json "$tmp/walk.bvh"
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert not d["run"] and d["flight_fraction"]==0 and d["duty_factor"]>0.55, d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL info sees flight in a walk"; cat "$tmp/out"; fi
+# A run is fitted in the run form (16 x 8) unless the form is given, and its model is a plausible run.
+check "fit a run" 0 "$bin" fit "$tmp/run.bvh" -o "$tmp/runset.json" --json
+if python3 -c 'import json,sys; g=json.load(open(sys.argv[1]))["gaits"][0]; assert g["run_form"] and g["pcs"]==16 and g["harmonics"]==8, g' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL a run not fitted in the run form"; cat "$tmp/out"; fi
+check "check a fitted run" 0 "$bin" check "$tmp/runset.json" --weights run=1 --cycles 4
+check "fit a run, form given" 0 "$bin" fit "$tmp/run.bvh" -o "$tmp/runset3.json" --harmonics 3 --json
+if python3 -c 'import json,sys; g=json.load(open(sys.argv[1]))["gaits"][0]; assert not g["run_form"] and g["pcs"]==8 and g["harmonics"]==3, g' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL a given form not kept"; cat "$tmp/out"; fi
 check "synth without -o" 2 "$bin" synth
 
 # fit and blend.

@@ -184,6 +184,11 @@ TEST(GaitCyclesTest, WalkerRunsAreGaitsAtEveryFrameRate) {
       ASSERT_TRUE(still.ok()) << still.error();
       EXPECT_TRUE(still->segment.in_place);
       EXPECT_NEAR(still->segment.speed_mps, style.speed_mps, 0.07 * style.speed_mps);
+      // The run's flight is seen (a run); the jog's, shorter, is not: its feet stay within the
+      // contact height through it (a walk by contacts, duty read ~0.53).
+      if (name == "run") {
+        EXPECT_TRUE(cut->IsRun()) << "flight " << cut->flight_fraction;
+      }
       std::printf("[ measured ] %s at %.0f fps: period %+.2f%%, duty %.3f (true %.2f); in place speed %+.1f%%\n",
                   name.c_str(), fps, 100 * (cut->segment.period_s / T - 1), cut->segments[0].duty_factor,
                   style.duty_factor, 100 * (still->segment.speed_mps / style.speed_mps - 1));
@@ -379,6 +384,8 @@ TEST(GaitCyclesTest, EverySharedRealClipHasAGait) {
     EXPECT_GT(c->segment.speed_mps, 0.3);
     EXPECT_LT(c->segment.speed_mps, 2.0);
     EXPECT_FALSE(c->segment.in_place);
+    EXPECT_FALSE(c->IsRun()) << "flight " << c->flight_fraction;  // walks: no frame without a foot down
+    EXPECT_EQ(c->flight_fraction, 0.0);
     if (path.find("dataset-2") != std::string::npos) {
       Expected<StridePeriod> auto_period = EstimateStridePeriod(*m);
       ASSERT_TRUE(auto_period.ok());

@@ -20,6 +20,11 @@ inline constexpr int kExitBadInput = 2;
 // plausible (README, docs/calibration.md).
 inline constexpr int kDefaultPcs = 8;
 inline constexpr int kDefaultHarmonics = 3;
+// `fit`'s form for a run (flight seen in its contacts, gait_cycles.h IsRun): a flight's
+// parabola and landing need the step's higher harmonics (stride harmonics 2, 4, 6, 8); the
+// walker's run fitted 8 x 3 is implausible (0.22 bw), 16 x 8 plausible (0.07 bw).
+inline constexpr int kRunPcs = 16;
+inline constexpr int kRunHarmonics = 8;
 
 // Prints a one-line error and returns the bad-input exit code.
 inline int Fail(const std::string& message) {

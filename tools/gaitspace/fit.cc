@@ -24,6 +24,7 @@ struct FitArgs {
   std::string frames;
   int pcs = kDefaultPcs;
   int harmonics = kDefaultHarmonics;
+  bool form_given = false;  // --pcs or --harmonics given: no run form
   bool json = false;
   bool strict = false;
   int segment = 0;
@@ -87,21 +88,28 @@ int RunFit(const FitArgs& args) {
   for (size_t g = 0; g < groups.size(); ++g) {
     std::vector<motion::Motion> motions;
     std::vector<const motion::Motion*> pointers;
+    int runs = 0;
     nlohmann::json files = nlohmann::json::array();
     for (size_t i : groups[g]) {
       Expected<motion::Motion> m = motion::ReadMotion(args.clips[i], conv);
       if (!m) return Fail(m.error());
       // A clip without a gait to find is named and left out; the others are fitted.
-      if (Expected<gait::GaitCycles> c = gait::FindGaitCycles(*m, options.cycles); !c) {
+      Expected<gait::GaitCycles> c = gait::FindGaitCycles(*m, options.cycles);
+      if (!c) {
         if (args.strict || args.clips.size() == 1) return Fail(args.clips[i] + ": " + c.error());
         std::fprintf(stderr, "%s: left out: %s\n", args.clips[i].c_str(), c.error().c_str());
         dropped.push_back(args.clips[i]);
         continue;
       }
+      runs += c->IsRun();
       motions.push_back(std::move(m).value());
       files.push_back(args.clips[i]);
     }
     if (motions.empty()) continue;
+    // A style whose clips run (most of them) gets the run form unless the form was given.
+    const bool run_form = !args.form_given && 2 * runs > static_cast<int>(motions.size());
+    options.num_components = run_form ? kRunPcs : args.pcs;
+    options.harmonics = run_form ? kRunHarmonics : args.harmonics;
     for (const motion::Motion& m : motions) pointers.push_back(&m);
     options.name = names[g];
     options.space = set.space;
@@ -134,10 +142,16 @@ int RunFit(const FitArgs& args) {
                       {"compression_ratio", summary.compression_ratio},
                       {"stance_foot_error_m", summary.stance_foot_error_m},
                       {"data_skate_m_per_m", summary.data_skate_m_per_m},
-                      {"model_skate_m_per_m", summary.model_skate_m_per_m}});
+                      {"model_skate_m_per_m", summary.model_skate_m_per_m},
+                      {"run_form", run_form},
+                      {"pcs", options.num_components},
+                      {"harmonics", options.harmonics}});
     if (!args.json) {
-      std::printf("%-12s %s%s\n", options.name.c_str(), summary.BriefReport().c_str(),
-                  motions.size() > 1 ? (", " + std::to_string(motions.size()) + " clips").c_str() : "");
+      std::printf("%-12s %s%s%s\n", options.name.c_str(), summary.BriefReport().c_str(),
+                  motions.size() > 1 ? (", " + std::to_string(motions.size()) + " clips").c_str() : "",
+                  run_form ? (", a run: " + std::to_string(kRunPcs) + " PCs x " + std::to_string(kRunHarmonics) +
+                              " harmonics").c_str()
+                           : "");
     }
   }
   if (set.gaits.empty()) return Fail("no clip could be fitted (" + std::to_string(dropped.size()) + " left out)");
@@ -158,9 +172,11 @@ void RegisterFit(CLI::App& app, Runner* run) {
   CLI::App* sub = app.add_subcommand("fit", "Fit a gait model (PCA + sines, Troje 2002) to each clip into a gait set");
   sub->add_option("clips", a->clips, "BVH walk clips (one skeleton)")->required();
   sub->add_option("-o,--output", a->out, "Gait set JSON to write")->required();
-  sub->add_option("--pcs", a->pcs, "Principal components K")->capture_default_str();
+  sub->add_option("--pcs", a->pcs, "Principal components K (a run, unless --pcs or --harmonics is given: 16)")
+      ->capture_default_str();
   sub->add_option("--harmonics", a->harmonics,
-                  "H: harmonics 1..H per component; 0: the paper's sines (1,1,2,2; with --pcs 4 the paper's form)")
+                  "H: harmonics 1..H per component; 0: the paper's sines (1,1,2,2; with --pcs 4 the paper's form); a run, "
+                  "unless --pcs or --harmonics is given: 8")
       ->capture_default_str();
   sub->add_option("--frames", a->frames, "Fit frames A:B instead of the detected steady segment");
   sub->add_option("--name", a->names, "Gait names, one per clip (default: from the file name); clips with one name are fitted together");
@@ -171,7 +187,10 @@ void RegisterFit(CLI::App& app, Runner* run) {
       ->check(CLI::PositiveNumber);
   sub->add_flag("--strict", a->strict, "Fail (exit 2) if any clip cannot be fitted, instead of leaving it out (exit 1)");
   a->conventions.Add(sub);
-  sub->callback([a, run] { *run = [a] { return RunFit(*a); }; });
+  sub->callback([a, run, sub] {
+    a->form_given = sub->count("--pcs") > 0 || sub->count("--harmonics") > 0;
+    *run = [a] { return RunFit(*a); };
+  });
 }
 
 }  // namespace gaitspace::cli

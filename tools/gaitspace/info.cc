@@ -91,6 +91,9 @@ int RunInfo(const InfoArgs& args) {
     j["segment"] = {{"first_frame", seg.first_frame}, {"num_frames", seg.num_frames}, {"num_cycles", seg.num_cycles}};
     j["rule"] = cycles->rule;
     j["heel_strikes"] = {{"left", cycles->num_strikes[0]}, {"right", cycles->num_strikes[1]}};
+    j["duty_factor"] = cycles->duty_factor;
+    j["flight_fraction"] = cycles->flight_fraction;
+    j["run"] = cycles->IsRun();
   } else {
     j["stride_period_s"] = nullptr;
     j["stride_period_note"] = cycles.error();
@@ -149,6 +152,8 @@ int RunInfo(const InfoArgs& args) {
               seg.in_place ? " (in place: inferred from the stance feet)" : "");
   std::printf("gait            frames %d-%d (%d strides): %s\n", seg.first_frame, seg.first_frame + seg.num_frames - 1,
               seg.num_cycles, cycles->rule.c_str());
+  std::printf("contact         duty %.2f, flight %.0f %% of the frames: %s\n", cycles->duty_factor,
+              100 * cycles->flight_fraction, cycles->IsRun() ? "a run" : "a walk");
   if (!seg.loop) {
     for (size_t i = 0; i < cycles->segments.size(); ++i) {
       const gait::GaitSegmentInfo& s = cycles->segments[i];

@@ -578,6 +578,20 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     cut.frames = std::pair{lo, hi};
   }
   out.chosen = chosen;
+  {
+    // Contact over the gait's frames (a loop's middle play): duty factor and flight.
+    const int a = loop > 0 ? loop : cut.frames->first;
+    const int b = std::min(loop > 0 ? 2 * loop : cut.frames->second, static_cast<int>(e.feet[0].contact.size()));
+    double contact = 0;
+    int flight = 0;
+    for (int f = a; f < b; ++f) {
+      const bool l = e.feet[0].contact[static_cast<size_t>(f)], r = e.feet[1].contact[static_cast<size_t>(f)];
+      contact += 0.5 * (l + r);
+      flight += !l && !r;
+    }
+    out.duty_factor = b > a ? contact / (b - a) : 0.0;
+    out.flight_fraction = b > a ? static_cast<double>(flight) / (b - a) : 0.0;
+  }
 
   // 4. In place? The stance feet's backward velocity relative to the pelvis: at every frame
   //    some foot is planted (between its strike and its toe-off, low), and a planted foot moves

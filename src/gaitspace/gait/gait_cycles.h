@@ -70,6 +70,9 @@ struct LeftOutPart {
   std::string why;
 };
 
+// A gait with at least this fraction of frames in flight (neither foot in contact) is a run.
+inline constexpr double kRunFlightFraction = 0.02;
+
 struct GaitCycles {
   WalkSegment segment;                    // the chosen one, in whole strides
   std::vector<GaitSegmentInfo> segments;  // every segment found, in clip order
@@ -80,6 +83,10 @@ struct GaitCycles {
   double seam_jump = 0;         // loop seam pose jump / median frame change
   double feet_speed_mps = 0;    // stance feet's backward speed relative to the pelvis
   int num_strikes[2] = {0, 0};  // left, right
+  // Over the gait's frames (a loop's, one play): the mean fraction each foot is in contact, and
+  // the fraction with neither foot in contact (a run's flight; a walk has none).
+  double duty_factor = 0, flight_fraction = 0;
+  bool IsRun() const { return flight_fraction >= kRunFlightFraction; }
   // The clip as its gait is read, when that is not the clip itself: carried along a straight
   // line (a curve, straightened) or given the travel its planted feet say (in place). Fit and
   // judge this motion when it is set; `segment`'s frames index both.
