@@ -163,10 +163,14 @@ out += ["", "What this says: every real clip passes and every edit fails, each f
         "(the slowest take, 0.38 m/s: twice as fast is an ordinary walk, so that edit is not",
         "necessarily implausible). Of their fitted inputs 12 of 14 are plausible: sad's model",
         "skates (its fit is poor) and tired's plants are beyond the legs' reach. The CMU take is",
-        "implausible as recorded (penetration 7.9 cm where the data bends its toes down into the",
-        "floor at push-off, and a p95 residual of 0.44 bw where single stance feet slide at heel",
-        "strike): the verdict does not hold on that rig yet (issue 13). The walker re-rigged both",
-        "ways is plausible and its edits are not."]
+        "implausible as recorded, on its residual's p95 alone: its toes, which the data bends down",
+        "through the floor at push-off, make a rigid foot (penetration 2 cm, was 7.9), but its",
+        "stance feet slide in the data (the ball moves 2-3 cm sideways at push-off; 14 % of its",
+        "frames have every sole point near the floor moving more than 2 cm in 80 ms, the Bandai",
+        "takes at most 0.6 %), where a sliding foot pushes only against its slide. Its rigid feet",
+        "also read 16 % of its frames as flight (the ball lifts before the other heel lands). The",
+        "verdict does not hold on that rig yet (issue 13). The walker re-rigged both ways is",
+        "plausible and its edits are not."]
 out += ["", "## Per case", "", "| group | case | verdict | reasons |", "|---|---|---|---|"]
 for g, rows in groups.items():
     for name, r in rows:
