@@ -15,6 +15,7 @@
 #include "edits.h"
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_fit.h"
+#include "gaitspace/physics/body_topology.h"
 #include "physics_fixtures.h"
 #include "rerig.h"
 #include "test_paths.h"
@@ -417,6 +418,35 @@ TEST(CheckTest, OtherRigsAndFrameRatesNeedNoRetuning) {
     EXPECT_TRUE(HasReason(CheckClipOrDie(gaitspace::testing::RootRaised(rig, 0.15)).verdict, "float_m"));
     EXPECT_TRUE(HasReason(CheckClipOrDie(gaitspace::testing::TimeScaled(rig, 2.0)).verdict, "id_residual_mean_bw"));
   }
+}
+
+// Feet that end at the ankle (a zero-length End Site, no foot bone): the knees give the forward
+// direction, each sole is one rigid box from the heel to the ball, and the walk is plausible,
+// fitted or not; raised, it is not.
+TEST(CheckTest, FeetEndingAtTheAnkleAreFeet) {
+  const motion::Motion walk = gaitspace::testing::Walk(motion::WalkStyle(), 4, 60);
+  motion::Motion rig = gaitspace::testing::PruneToEndSite(walk, "LeftToeBase", 0.0);
+  rig = gaitspace::testing::PruneToEndSite(rig, "RightToeBase", 0.0);
+  const testing::Built b = testing::BuildClipBodyOrDie(rig);
+  ASSERT_TRUE(b.model);
+  for (const FootFit& foot : b.humanoid.feet) EXPECT_EQ(foot.boxes.size(), 1u);
+  Expected<BodyTopology> t = ClassifyBody(rig);
+  ASSERT_TRUE(t.ok()) << t.error();
+  EXPECT_GT(t->forward_W.dot(Eigen::Vector3d(0, -1, 0)), 0.99);  // the walker walks along world -Y
+  const CheckResult r = CheckClipOrDie(rig);
+  EXPECT_TRUE(r.verdict.plausible()) << Reasons(r.verdict);
+  EXPECT_TRUE(HasReason(CheckClipOrDie(gaitspace::testing::RootRaised(rig, 0.15)).verdict, "float_m"));
+  gait::GaitFitOptions o;
+  o.name = "ankle";
+  o.num_components = 8;
+  o.harmonics = 3;
+  Expected<gait::GaitModel> g = gait::FitGait(rig, o);
+  ASSERT_TRUE(g.ok()) << g.error();
+  const testing::BuiltGait fitted = testing::BuildGaitOrDie(std::move(g).value());
+  ASSERT_TRUE(fitted.body.model);
+  Expected<CheckResult> rg = CheckGait(fitted.body.humanoid, fitted.body.model.get(), fitted.series, *fitted.set.space, {});
+  ASSERT_TRUE(rg.ok()) << rg.error();
+  EXPECT_TRUE(rg->verdict.plausible()) << Reasons(rg->verdict);
 }
 
 // A blend that evaluates to NaN is reported as unstable with the reason, not judged or crashed.

@@ -149,7 +149,7 @@ Motion AddLeaf(const Motion& in, const std::string& parent, const std::string& n
   return Rebuild(in, spec);
 }
 
-Motion PruneToEndSite(const Motion& in, const std::string& name) {
+Motion PruneToEndSite(const Motion& in, const std::string& name, double offset_scale) {
   std::vector<NewJoint> spec = Identity(in);
   const int j = Find(spec, name);
   // Remove descendants (contiguous after j), then turn j into an End Site.
@@ -165,6 +165,7 @@ Motion PruneToEndSite(const Motion& in, const std::string& name) {
   NewJoint& n = spec[static_cast<size_t>(j)];
   n.joint.end_site = true;
   n.joint.channels.clear();
+  n.joint.offset *= offset_scale;
   n.joint.name = spec[static_cast<size_t>(n.joint.parent)].joint.name + "_End";
   n.source = -1;
   return Rebuild(in, spec);

@@ -21,8 +21,9 @@ motion::Motion SplitBone(const motion::Motion& in, const std::string& child, con
 // `parent` had is removed.
 motion::Motion AddLeaf(const motion::Motion& in, const std::string& parent, const std::string& name,
                        const Eigen::Vector3d& offset, const motion::EulerOrder& order);
-// Replaces joint `name` and its subtree by an End Site at the joint's position.
-motion::Motion PruneToEndSite(const motion::Motion& in, const std::string& name);
+// Replaces joint `name` and its subtree by an End Site at the joint's position, or with its
+// offset scaled by `offset_scale` (0: at the parent, a bone of zero length).
+motion::Motion PruneToEndSite(const motion::Motion& in, const std::string& name, double offset_scale = 1.0);
 // Re-expresses every joint's rotation channels in `order` (joints with three rotations).
 motion::Motion SetRotationOrder(const motion::Motion& in, const motion::EulerOrder& order);
 

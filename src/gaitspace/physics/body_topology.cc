@@ -131,7 +131,19 @@ Expected<BodyTopology> ClassifyBody(const motion::Motion& samples) {
     for (const Eigen::Matrix3Xd& p : p_W) fwd += p.col(tip) - p.col(leg.foot.ankle);
   }
   fwd.z() = 0.0;
-  if (fwd.norm() < 1e-9) return Error{"ClassifyBody: the feet have no horizontal direction"};
+  // Feet that end at the ankle (a zero-length End Site) point nowhere: the knees do, since a
+  // knee flexes only forward of the line from hip to ankle.
+  if (fwd.norm() < 1e-3 * static_cast<double>(p_W.size())) {  // under a millimetre per frame
+    fwd.setZero();
+    for (const Leg& leg : legs) {
+      const size_t i = U(leg.thigh_index);
+      for (const Eigen::Matrix3Xd& p : p_W) {
+        fwd += p.col(leg.path[i + 1]) - 0.5 * (p.col(leg.path[i]) + p.col(leg.path[i + 2]));
+      }
+    }
+    fwd.z() = 0.0;
+  }
+  if (fwd.norm() < 1e-9) return Error{"ClassifyBody: neither the feet nor the knees give a forward direction"};
   t.forward_W = fwd.normalized();
   const Eigen::Vector3d left_W = Eigen::Vector3d::UnitZ().cross(t.forward_W);
   auto lateral = [&](int ja, int jb) {  // mean of (p_a - p_b) . left
