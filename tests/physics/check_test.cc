@@ -433,8 +433,9 @@ TEST(CheckTest, FeetEndingAtTheAnkleAreFeet) {
   Expected<BodyTopology> t = ClassifyBody(rig);
   ASSERT_TRUE(t.ok()) << t.error();
   EXPECT_GT(t->forward_W.dot(Eigen::Vector3d(0, -1, 0)), 0.99);  // the walker walks along world -Y
-  const CheckResult r = CheckClipOrDie(rig);
-  EXPECT_TRUE(r.verdict.plausible()) << Reasons(r.verdict);
+  Expected<CheckResult> r = CheckClip(b.humanoid, b.model.get(), rig, {});
+  ASSERT_TRUE(r.ok()) << r.error();
+  EXPECT_TRUE(r->verdict.plausible()) << Reasons(r->verdict);
   EXPECT_TRUE(HasReason(CheckClipOrDie(gaitspace::testing::RootRaised(rig, 0.15)).verdict, "float_m"));
   gait::GaitFitOptions o;
   o.name = "ankle";

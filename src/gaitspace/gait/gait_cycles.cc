@@ -293,6 +293,23 @@ std::string WhyLeftOut(const GaitEvents& e, const std::vector<Strike>& strikes, 
   return Fmt("irregular steps (a stop, a start or a change of pace: %.0f strike(s) in %.1f s)", inside, seconds);
 }
 
+// Over frames [a, b) of the events: the mean fraction each foot is in contact (duty factor)
+// and the fraction with neither foot in contact (flight); zeros for an empty range.
+struct ContactShare {
+  double duty = 0, flight = 0;
+};
+ContactShare ContactOver(const GaitEvents& e, int a, int b) {
+  double contact = 0;
+  int flight = 0;
+  for (int f = a; f < b; ++f) {
+    const bool l = e.feet[0].contact[static_cast<size_t>(f)], r = e.feet[1].contact[static_cast<size_t>(f)];
+    contact += 0.5 * (l + r);
+    flight += !l && !r;
+  }
+  if (b <= a) return {};
+  return {contact / (b - a), static_cast<double>(flight) / (b - a)};
+}
+
 }  // namespace
 
 Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycleOptions& options) {
@@ -404,16 +421,14 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
             : 2.0 * (s.last_strike - s.first_strike) * dt / std::max(1, s.num_steps);
     s.speed_mps =
         (PelvisAt(e, s.last_strike) - PelvisAt(e, s.first_strike)).norm() / ((s.last_strike - s.first_strike) * dt);
-    double lo = INFINITY, hi = -INFINITY, contact = 0;
-    int frames = 0;
-    for (int f = static_cast<int>(std::ceil(s.first_strike)); f <= static_cast<int>(s.last_strike); ++f) {
+    double lo = INFINITY, hi = -INFINITY;
+    const int f0 = static_cast<int>(std::ceil(s.first_strike)), f1 = static_cast<int>(s.last_strike) + 1;
+    for (int f = f0; f < f1; ++f) {
       lo = std::min(lo, stride_heading[static_cast<size_t>(f)]);
       hi = std::max(hi, stride_heading[static_cast<size_t>(f)]);
-      contact += 0.5 * (e.feet[0].contact[static_cast<size_t>(f)] + e.feet[1].contact[static_cast<size_t>(f)]);
-      ++frames;
     }
-    s.turn_deg = frames > 0 ? (hi - lo) * kRadToDeg : 0.0;
-    s.duty_factor = frames > 0 ? contact / frames : 0.0;
+    s.turn_deg = f1 > f0 ? (hi - lo) * kRadToDeg : 0.0;
+    s.duty_factor = ContactOver(e, f0, f1).duty;
     out.segments.push_back(s);
   }
   // Left-out parts: before, between and after the segments (of the scanned clip).
@@ -579,18 +594,12 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   }
   out.chosen = chosen;
   {
-    // Contact over the gait's frames (a loop's middle play): duty factor and flight.
+    // Contact over the gait's frames (a loop's middle play).
     const int a = loop > 0 ? loop : cut.frames->first;
     const int b = std::min(loop > 0 ? 2 * loop : cut.frames->second, static_cast<int>(e.feet[0].contact.size()));
-    double contact = 0;
-    int flight = 0;
-    for (int f = a; f < b; ++f) {
-      const bool l = e.feet[0].contact[static_cast<size_t>(f)], r = e.feet[1].contact[static_cast<size_t>(f)];
-      contact += 0.5 * (l + r);
-      flight += !l && !r;
-    }
-    out.duty_factor = b > a ? contact / (b - a) : 0.0;
-    out.flight_fraction = b > a ? static_cast<double>(flight) / (b - a) : 0.0;
+    const ContactShare share = ContactOver(e, a, b);
+    out.duty_factor = share.duty;
+    out.flight_fraction = share.flight;
   }
 
   // 4. In place? The stance feet's backward velocity relative to the pelvis: at every frame

@@ -63,6 +63,11 @@ FootPoses PosesOf(const motion::Motion& samples, const FootChain& foot) {
   return out;
 }
 
+// The ball of the foot: the toe joint (a rigid foot with one ends there), else the leaf.
+const std::vector<Eigen::Isometry3d>& Ball(const FootPoses& poses, const FootChain& foot) {
+  return foot.toe >= 0 ? poses.toe : poses.leaf;
+}
+
 // FlatStanceFrame on the poses; `front` holds the toe's poses or the leaf's (a rigid foot).
 int FlatFrame(const FootPoses& poses, const std::vector<Eigen::Isometry3d>& front, double stature_m,
               double frame_time) {
@@ -118,19 +123,6 @@ double ToeBendRange(const FootPoses& poses) {
   return spread * 180.0 / std::numbers::pi;
 }
 
-}  // namespace
-
-int FlatStanceFrame(const motion::Motion& samples, const FootChain& foot, double stature_m) {
-  const FootPoses poses = PosesOf(samples, foot);
-  return FlatFrame(poses, foot.toe >= 0 ? poses.toe : poses.leaf, stature_m, samples.clip.frame_time);
-}
-
-double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot) {
-  return foot.toe < 0 ? 0.0 : ToeBendRange(PosesOf(samples, foot));
-}
-
-namespace {
-
 // Depth of the soles below floor_z in the samples: the kDepthPercentile of the per-frame deepest
 // corner (0 where none is below).
 double SoleDepth(const FootPoses& poses, const FootChain& foot, const FootFit& fit, double floor_z) {
@@ -146,39 +138,14 @@ double SoleDepth(const FootPoses& poses, const FootChain& foot, const FootFit& f
   return Percentile(depth, kDepthPercentile);
 }
 
-FootFit FitBoxes(const FootPoses& poses, const FootChain& foot_chain, bool rigid, const Eigen::Vector3d& forward_W,
-                 double floor_z, double stature_m, double frame_time);
-
-}  // namespace
-
-FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, const Eigen::Vector3d& forward_W,
-                double floor_z, double stature_m) {
-  const FootPoses poses = PosesOf(samples, foot_chain);
-  const double dt = samples.clip.frame_time;
-  // Toes the data never bends are part of a rigid foot (CMU-style rigs carry a toe joint they
-  // do not animate): one box to the ball, or the toe box would dig in as the heel rises.
-  if (foot_chain.toe < 0 || ToeBendRange(poses) < kRigidToeDeg) {
-    return FitBoxes(poses, foot_chain, true, forward_W, floor_z, stature_m, dt);
-  }
-  // Toes that bend, but not with the floor (a toe solved from noisy markers stays straight as
-  // the heel rises, or rotates down through the floor): the rigid foot the data supports.
-  FootFit toes = FitBoxes(poses, foot_chain, false, forward_W, floor_z, stature_m, dt);
-  FootFit rigid = FitBoxes(poses, foot_chain, true, forward_W, floor_z, stature_m, dt);
-  const double d_toes = SoleDepth(poses, foot_chain, toes, floor_z);
-  const double d_rigid = SoleDepth(poses, foot_chain, rigid, floor_z);
-  return d_toes > d_rigid + kToeDepthMargin * stature_m ? rigid : toes;
-}
-
-namespace {
-
-FootFit FitBoxes(const FootPoses& poses, const FootChain& foot_chain, bool rigid, const Eigen::Vector3d& forward_W,
-                 double floor_z, double stature_m, double frame_time) {
+// The soles of one foot fitted in `stance_frame`; `rigid`: one box, even with a toe joint.
+FootFit FitBoxes(const FootPoses& poses, const FootChain& foot_chain, bool rigid, int stance_frame,
+                 const Eigen::Vector3d& forward_W, double floor_z, double stature_m) {
   FootChain foot = foot_chain;
   if (rigid) foot.toe = -1;
-  // The ball: the toe joint (a rigid foot with one ends there), else the leaf.
-  const std::vector<Eigen::Isometry3d>& front = foot_chain.toe >= 0 ? poses.toe : poses.leaf;
+  const std::vector<Eigen::Isometry3d>& front = Ball(poses, foot_chain);
   FootFit fit;
-  fit.stance_frame = FlatFrame(poses, front, stature_m, frame_time);
+  fit.stance_frame = stance_frame;
   const size_t k = U(fit.stance_frame);
   const Eigen::Vector3d p_A = poses.ankle[k].translation();
   const Eigen::Vector3d p_F = front[k].translation();
@@ -221,5 +188,32 @@ FootFit FitBoxes(const FootPoses& poses, const FootChain& foot_chain, bool rigid
 }
 
 }  // namespace
+
+int FlatStanceFrame(const motion::Motion& samples, const FootChain& foot, double stature_m) {
+  const FootPoses poses = PosesOf(samples, foot);
+  return FlatFrame(poses, Ball(poses, foot), stature_m, samples.clip.frame_time);
+}
+
+double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot) {
+  return foot.toe < 0 ? 0.0 : ToeBendRange(PosesOf(samples, foot));
+}
+
+FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, const Eigen::Vector3d& forward_W,
+                double floor_z, double stature_m) {
+  const FootPoses poses = PosesOf(samples, foot_chain);
+  const int k = FlatFrame(poses, Ball(poses, foot_chain), stature_m, samples.clip.frame_time);
+  // Toes the data never bends are part of a rigid foot (CMU-style rigs carry a toe joint they
+  // do not animate): one box to the ball, or the toe box would dig in as the heel rises.
+  if (foot_chain.toe < 0 || ToeBendRange(poses) < kRigidToeDeg) {
+    return FitBoxes(poses, foot_chain, true, k, forward_W, floor_z, stature_m);
+  }
+  // Toes that bend, but not with the floor (a toe solved from noisy markers stays straight as
+  // the heel rises, or rotates down through the floor): the rigid foot the data supports.
+  FootFit toes = FitBoxes(poses, foot_chain, false, k, forward_W, floor_z, stature_m);
+  FootFit rigid = FitBoxes(poses, foot_chain, true, k, forward_W, floor_z, stature_m);
+  const double d_toes = SoleDepth(poses, foot_chain, toes, floor_z);
+  const double d_rigid = SoleDepth(poses, foot_chain, rigid, floor_z);
+  return d_toes > d_rigid + kToeDepthMargin * stature_m ? rigid : toes;
+}
 
 }  // namespace gaitspace::physics
