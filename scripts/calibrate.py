@@ -145,32 +145,34 @@ for m, b in thresholds.items():
             cells.append(f"{caught}/{len(vals)}")
         out.append(f"| {m} | {kind} {t:g} | {worst:.3g} | {margin:+.3g} | " + " | ".join(cells) + " |")
 
-out += ["", "What this says: every real clip passes and every edit fails, each for its own reason: the",
+out += ["",
+        "What this says: every real clip passes and every edit fails, each for its own reason: the",
         "2x-faster and travel edits on the inverse-dynamics residual (contacts cannot supply the",
         "accelerations, or the feet slide), the raised root on floating and airborne, the lowered",
         "root on penetration. Gait models are judged after the foot-contact clean-up any engine",
         "applies to blends (physics/contact_cleanup.h: stance feet planted by leg IK, the root",
         "lowered up to 5 cm where a plant is out of reach). Fitted with 8 PCs and harmonics 1..3",
-        "every input gait and every 50/50 pair is plausible and the strong extrapolations are",
-        "not. In the paper's form (4 PCs, sines 1,1,2,2) the inputs and the blends fail on the",
+        "every input gait and every 50/50 pair is plausible and 5 of the 6 extrapolations to 2.5x",
+        "are not (normal-feminine, the closest pair, stays plausible). In the paper's form (4 PCs,",
+        "sines 1,1,2,2) the inputs and the blends fail on the",
         "residual even so: its stance feet slide at up to 1.3 m/s, more than a clean-up within",
         "the legs' reach can hold (most frames keep no usable contact). The seed paper's 'every",
         "mix is a valid gait' therefore fails in its own form before any extrapolation, at the",
         "feet; in the richer form it holds inside the hull and fails beyond it.",
-        "Cleaning changes no clip edit's verdict: clips are judged as recorded.", "",
+        "Cleaning changes no clip edit's verdict: clips are judged as recorded.",
+        "",
         "Across sources (not tuned on them): the 14 dataset-1 takes are all plausible and their",
         "edits implausible for the same reasons, but one: sad played 2x faster stays plausible",
         "(the slowest take, 0.38 m/s: twice as fast is an ordinary walk, so that edit is not",
         "necessarily implausible). Of their fitted inputs 12 of 14 are plausible: sad's model",
-        "skates (its fit is poor) and tired's plants are beyond the legs' reach. The CMU take is",
-        "implausible as recorded, on its residual's p95 alone: its toes, which the data bends down",
-        "through the floor at push-off, make a rigid foot (penetration 2 cm, was 7.9), but its",
-        "stance feet slide in the data (the ball moves 2-3 cm sideways at push-off; 14 % of its",
-        "frames have every sole point near the floor moving more than 2 cm in 80 ms, the Bandai",
-        "takes at most 0.6 %), where a sliding foot pushes only against its slide. Its rigid feet",
-        "also read 16 % of its frames as flight (the ball lifts before the other heel lands). The",
-        "verdict does not hold on that rig yet (issue 13). The walker re-rigged both ways is",
-        "plausible and its edits are not."]
+        "skates (its fit is poor, R2 0.49) and tired's model accelerates its body where its",
+        "contacts cannot push it (the take itself: 0.016 bw). The CMU take is plausible: its toes,",
+        "which the data bends down through the floor at push-off, make rigid feet (penetration",
+        "2 cm), and its stance feet, which slip 2-3 cm in the data at push-off (faster than a",
+        "sticking contact's 0.25 m/s), are held by static friction while within the slip",
+        "allowance of their plant (2 cm; physics/inverse_dynamics.h; without it, p95 0.46 bw).",
+        "Its rigid feet read 16 % of its frames as flight (the ball lifts before the other heel",
+        "lands). The walker re-rigged both ways is plausible and its edits are not."]
 out += ["", "## Per case", "", "| group | case | verdict | reasons |", "|---|---|---|---|"]
 for g, rows in groups.items():
     for name, r in rows:

@@ -213,12 +213,12 @@ TEST(CheckTest, AGaitModelOfTheWalkerRunIsPlausibleWithEnoughComponents) {
 // played for the strides asked), against the take: one take of each dataset-2 style and two of
 // dataset 1. The in-place version is judged like the take: plausible, its residual within
 // 0.02 bw and its skate within 0.04 m/m of the take's (measured: +0.007 bw, +0.030 m/m at most).
-// The loops are plausible but two whose strides differ most: their crossfade drags the planted
-// foot from where one stride put it to where the previous one did, for 0.05-0.16 s per loop,
-// and a sliding foot can push only against its slide (kinetic friction), which is not the push
-// the body needs there (kDraggedSeams: implausible for their residual's p95; their mean is
-// 0.07-0.10 bw). The CMU take is left out (CmuTakeHasRigidSolesThatDoNotDig: its stance feet
-// slide in the data).
+// The loops are plausible: where strides differ most (exhausted_001, masculinity_002) the
+// crossfade drags the planted foot by a few cm from where one stride put it to where the previous
+// one did, within the slip a planted contact is allowed (inverse_dynamics.h; without it both
+// were implausible on their residual's p95). The CMU take is left out: its one walk curves
+// (28 deg over the segment), and neither a root held in place nor one stride looped keeps a curve
+// (measured: take plausible 0.033 bw, in place 0.175, loop 0.166).
 TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesAgainstTheTake) {
   const std::vector<std::string> clips = gaitspace::testing::SharedClipPaths();
   ASSERT_EQ(clips.size(), 28u);
@@ -230,7 +230,6 @@ TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesAgainstTheTake) {
   ASSERT_GE(others.size(), 14u);
   paths.push_back(others[0]);
   paths.push_back(others[7]);
-  const std::vector<std::string> kDraggedSeams = {"dataset-2_walk_exhausted_001", "dataset-1_walk_masculinity_002"};
   for (const std::string& path : paths) {
     SCOPED_TRACE(path);
     Expected<motion::Motion> m = motion::ReadMotion(path);
@@ -246,14 +245,8 @@ TEST(CheckTest, InPlaceAndLoopVersionsOfRealTakesAgainstTheTake) {
     const int stride = static_cast<int>(std::lround(c->segment.period_s / m->clip.frame_time));
     const int first = c->segment.first_frame + c->segment.num_frames / 2 - stride / 2;
     const CheckResult loop = CheckClipOrDie(gaitspace::testing::AuthoredLoop(*m, first, stride, stride / 4));
-    const bool dragged = std::any_of(kDraggedSeams.begin(), kDraggedSeams.end(),
-                                     [&](const std::string& name) { return path.find(name) != std::string::npos; });
-    if (dragged) {
-      EXPECT_TRUE(HasReason(loop.verdict, "id_residual_p95_bw")) << Reasons(loop.verdict);
-    } else {
-      EXPECT_TRUE(loop.verdict.plausible()) << Reasons(loop.verdict);
-      EXPECT_LE(*loop.metrics.Get("id_residual_mean_bw"), max_residual);
-    }
+    EXPECT_TRUE(loop.verdict.plausible()) << Reasons(loop.verdict);
+    EXPECT_LE(*loop.metrics.Get("id_residual_mean_bw"), max_residual);
     std::printf("[ measured ] %s: skate take %.3f, in place %.3f, loop %.3f m/m; residual %.3f / %.3f / %.3f bw "
                 "(p95 %.2f / %.2f / %.2f); verdicts %s / %s / %s\n",
                 path.substr(path.rfind('/') + 1).c_str(), *take.metrics.Get("skate_m_per_m"),

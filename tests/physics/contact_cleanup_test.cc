@@ -346,8 +346,10 @@ namespace {
 // The clean-up never hurts: the 14 dataset-1 takes fitted as one set (`fit` defaults), each
 // input gait at weight 1 judged cleaned and raw (`check --feet raw`). Wherever raw is
 // plausible, cleaned is too, and its residual is at most 0.01 bw higher. Measured: 12 of 14
-// plausible cleaned against 7 raw; sad (its model's feet skate 0.63 m/m either way) and tired
-// (plants out of the legs' reach, left raw with a reason) are not. Before the knee was held to
+// plausible cleaned against 11 raw (a planted foot may slip within its allowance,
+// inverse_dynamics.h: raw happy's slips go beyond it); sad (its model's feet skate 0.6 m/m
+// either way) and tired (0.130 bw cleaned, 0.156 raw: its model's body accelerates forwards and
+// back where its contacts cannot push it; the take is 0.016) are not. Before the knee was held to
 // its flexion axis in the IK, musical and proud were implausible cleaned only (1.56 / 0.34 bw
 // against 0.05 / 0.003 raw): their ball-joint knees snapped between IK basins.
 TEST(ContactCleanupSets, CleaningTheDatasetOneInputsNeverHurts) {

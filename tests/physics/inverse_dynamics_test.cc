@@ -4,6 +4,7 @@
 // and damping or armature in the model do not count as physics.
 #include "gaitspace/physics/inverse_dynamics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -24,6 +25,7 @@ TEST(InverseDynamicsTest, OptionsNameTheBadField) {
   const std::pair<const char*, InverseDynamicsOptions> bad[] = {
       {"contact_band_m", [] { InverseDynamicsOptions o; o.contact_band_m = 0; return o; }()},
       {"max_slide_mps", [] { InverseDynamicsOptions o; o.max_slide_mps = -1; return o; }()},
+      {"slip_allowance_m", [] { InverseDynamicsOptions o; o.slip_allowance_m = 0.5; return o; }()},
       {"friction", [] { InverseDynamicsOptions o; o.friction = std::nan(""); return o; }()},
       {"pyramid_edges", [] { InverseDynamicsOptions o; o.pyramid_edges = 5; return o; }()},
       {"frame_stride", [] { InverseDynamicsOptions o; o.frame_stride = 0; return o; }()},
@@ -115,6 +117,61 @@ TEST(InverseDynamicsTest, SlidingFeetPushOnlyAgainstTheirSlide) {
       EXPECT_LT(direction * f.contact_force.x(), -0.2 * weight);
     }
   }
+}
+
+// A standing body that slips `distance` forwards and stops: accelerating at `a` to a peak speed
+// of sqrt(a distance), then braking at `a` (rest before and after).
+Reference Slip(const testing::Built& b, const motion::Motion& stand, double distance, double a) {
+  Reference r = HeldReference(b.humanoid, b.model.get(), stand, 0.5);
+  const double half = std::sqrt(distance / a), start = 0.1;
+  for (int t = 0; t < r.num_frames; ++t) {
+    const double s = std::clamp(t * r.dt_s - start, 0.0, 2 * half);
+    const double x = s < half ? 0.5 * a * s * s : distance - 0.5 * a * (2 * half - s) * (2 * half - s);
+    const double v = s < half ? a * s : a * (2 * half - s);
+    const bool moving = s > 0 && s < 2 * half;
+    r.qpos(0, t) += x;
+    r.qvel(0, t) = v;
+    r.qacc(0, t) = moving ? (s < half ? a : -a) : 0.0;
+  }
+  return r;
+}
+
+// A contact that slips a little and stops (a heel settling after heel strike, marker noise)
+// holds static friction even where its speed passes max_slide_mps; with the allowance off the
+// same slip slides. A slip of three allowances at the same acceleration leaves its plant (the
+// slowest frame, the first of equals: the rest before it) and slides where it is fast. Judged by which points slide, not by the residual: the
+// body slips as a whole, so its centre of pressure would have to be ~0.5 m ahead of its feet,
+// and the force part of the wrench fit is not monotone in the columns it is given.
+TEST(InverseDynamicsTest, ASlipWithinTheAllowanceSticksALongerOneSlides) {
+  const motion::Motion stand = StandingWalker();
+  testing::Built b = BuildOrDie(stand);
+  InverseDynamicsOptions o;
+  const double a = 6.0;  // m/s^2, within friction 1
+  const double short_slip = 0.75 * o.slip_allowance_m;
+  ASSERT_GT(std::sqrt(a * short_slip), 1.1 * o.max_slide_mps);  // the peak speed is a slide's
+  auto sliding_frames = [](const InverseDynamicsResult& r) {
+    int n = 0;
+    for (const InverseDynamicsFrame& f : r.frames) n += f.sliding > 0;
+    return n;
+  };
+  const Reference settle = Slip(b, stand, short_slip, a);
+  Expected<InverseDynamicsResult> held = InverseDynamics(b.humanoid, b.model.get(), settle, o);
+  ASSERT_TRUE(held.ok()) << held.error();
+  EXPECT_EQ(sliding_frames(*held), 0);
+
+  InverseDynamicsOptions off = o;
+  off.slip_allowance_m = 0;
+  Expected<InverseDynamicsResult> unheld = InverseDynamics(b.humanoid, b.model.get(), settle, off);
+  ASSERT_TRUE(unheld.ok()) << unheld.error();
+  EXPECT_GT(sliding_frames(*unheld), 5);
+
+  const Reference skid = Slip(b, stand, 3 * o.slip_allowance_m, a);
+  Expected<InverseDynamicsResult> slid = InverseDynamics(b.humanoid, b.model.get(), skid, o);
+  ASSERT_TRUE(slid.ok()) << slid.error();
+  // Beyond the allowance from the start and faster than max_slide_mps: from 0.082 s into the
+  // slip (x = 2 cm) to 0.158 s (braking through 0.25 m/s), 38 frames at 2 ms.
+  EXPECT_GE(sliding_frames(*slid), 35);
+  EXPECT_LE(sliding_frames(*slid), 41);
 }
 
 // DESIGN §4: controller damping and armature are not physics. A walking reference judged on

@@ -22,6 +22,7 @@ constexpr double kMaxStep_m = 0.02;       // IK error clamp per iteration
 constexpr double kMaxStep_rad = 0.1;
 constexpr double kContactSoftness_m = 0.005;  // soft-min length of the contact point's height
 constexpr double kReachMargin_m = 0.01;  // a corrected leg stays this much short of straight
+constexpr double kReachSoftness_m = 0.003;  // how softly the room to lengthen a leg reaches 0
 constexpr double kRootDropSigma_s = 0.04;  // smoothing of the root drop envelope
 constexpr double kSolveTolerance = 1e-8;  // rad: IK step norm at convergence (header)
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
@@ -454,8 +455,12 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
         const double l_in = (p_in[s][static_cast<size_t>(t)] - Eigen::Vector3d(0, 0, root_drop) - h).norm();
         const double l_goal = (p_goal - h).norm();
         if (l_goal > l_in) {
-          const double room = std::max(0.0, f.length_m - kReachMargin_m - l_in);
-          const double l_new = l_in + (room > 0 ? room * std::tanh((l_goal - l_in) / room) : 0.0);
+          // The room left to lengthen, softly positive (softplus over kReachSoftness_m): a
+          // hard max(0, .) turned the limit on in one frame where the input's own leg passes
+          // the margin (0.25 mm of goal in 2 ms: a 1000 rad/s^2 hip spike at heel strike).
+          const double slack = (f.length_m - kReachMargin_m - l_in) / kReachSoftness_m;
+          const double room = kReachSoftness_m * (slack > 30 ? slack : std::log1p(std::exp(slack)));
+          const double l_new = l_in + room * std::tanh((l_goal - l_in) / room);
           const Eigen::Vector3d limited = h + (p_goal - h) * (l_new / l_goal);
           const double given_up = (limited - p_goal).norm();
           if (given_up > pos_tol) {

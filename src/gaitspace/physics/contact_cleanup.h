@@ -33,8 +33,11 @@
 //     the last phase it is held. The correction is C2 in time everywhere: no velocity jump at
 //     the phase edges.
 //  4. Reach limit: the goal may lengthen the leg (hip to ankle) only up to 1 cm short of
-//     straight, softly (tanh), so the IK never passes the stretched knee's singularity (a
-//     folding knee was the source of the residual spikes at heel strike). How far a goal was
+//     straight, softly (tanh of the lengthening over the room left, the room itself a softplus
+//     over 3 mm so that it never switches on in one frame), so the IK never passes the
+//     stretched knee's singularity (a folding knee was the source of the residual spikes at
+//     heel strike; a room clipped at 0 where the input's own leg passed the margin gave hip
+//     spikes of ~1000 rad/s^2, 24 N m/kg torque peaks on dataset-1 not-confident, now 5). How far a goal was
 //     moved is reported (reach_limited_frames, max_reach_shortfall_m); beyond max_unheld_m the
 //     clean-up fails (below).
 //  5. IK per frame and foot with a nonzero correction: Gauss-Newton on |e|^2 + mu |q - q_in|^2,

@@ -1,6 +1,7 @@
 #include "gaitspace/physics/foot_fit.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <limits>
@@ -198,22 +199,55 @@ double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot) {
   return foot.toe < 0 ? 0.0 : ToeBendRange(PosesOf(samples, foot));
 }
 
-FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, const Eigen::Vector3d& forward_W,
-                double floor_z, double stature_m) {
+namespace {
+
+// One foot fitted both ways where its toes bend; `excess` = how much deeper the toe boxes dig
+// than the rigid sole (0 where only the rigid fit applies).
+struct FootChoice {
+  FootFit toes, rigid;
+  bool bends = false;
+  double excess = 0.0;
+};
+
+FootChoice FitBothWays(const motion::Motion& samples, const FootChain& foot_chain, const Eigen::Vector3d& forward_W,
+                       double floor_z, double stature_m) {
   const FootPoses poses = PosesOf(samples, foot_chain);
   const int k = FlatFrame(poses, Ball(poses, foot_chain), stature_m, samples.clip.frame_time);
+  FootChoice c;
+  c.rigid = FitBoxes(poses, foot_chain, true, k, forward_W, floor_z, stature_m);
   // Toes the data never bends are part of a rigid foot (CMU-style rigs carry a toe joint they
   // do not animate): one box to the ball, or the toe box would dig in as the heel rises.
-  if (foot_chain.toe < 0 || ToeBendRange(poses) < kRigidToeDeg) {
-    return FitBoxes(poses, foot_chain, true, k, forward_W, floor_z, stature_m);
-  }
+  c.bends = foot_chain.toe >= 0 && ToeBendRange(poses) >= kRigidToeDeg;
+  if (!c.bends) return c;
   // Toes that bend, but not with the floor (a toe solved from noisy markers stays straight as
   // the heel rises, or rotates down through the floor): the rigid foot the data supports.
-  FootFit toes = FitBoxes(poses, foot_chain, false, k, forward_W, floor_z, stature_m);
-  FootFit rigid = FitBoxes(poses, foot_chain, true, k, forward_W, floor_z, stature_m);
-  const double d_toes = SoleDepth(poses, foot_chain, toes, floor_z);
-  const double d_rigid = SoleDepth(poses, foot_chain, rigid, floor_z);
-  return d_toes > d_rigid + kToeDepthMargin * stature_m ? rigid : toes;
+  c.toes = FitBoxes(poses, foot_chain, false, k, forward_W, floor_z, stature_m);
+  c.excess = SoleDepth(poses, foot_chain, c.toes, floor_z) - SoleDepth(poses, foot_chain, c.rigid, floor_z);
+  return c;
+}
+
+}  // namespace
+
+FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, const Eigen::Vector3d& forward_W,
+                double floor_z, double stature_m) {
+  const FootChoice c = FitBothWays(samples, foot_chain, forward_W, floor_z, stature_m);
+  return c.bends && c.excess <= kToeDepthMargin * stature_m ? c.toes : c.rigid;
+}
+
+std::array<FootFit, 2> FitFeet(const motion::Motion& samples, const std::array<FootChain, 2>& feet,
+                               const Eigen::Vector3d& forward_W, double floor_z, double stature_m) {
+  std::array<FootChoice, 2> c;
+  double excess = 0.0;
+  int bending = 0;
+  for (size_t k = 0; k < 2; ++k) {
+    c[k] = FitBothWays(samples, feet[k], forward_W, floor_z, stature_m);
+    if (c[k].bends) excess += c[k].excess, ++bending;
+  }
+  // One rig, one kind of foot: the toes' excess depth judged over the feet whose toes bend.
+  const bool toes = bending > 0 && excess / bending <= kToeDepthMargin * stature_m;
+  std::array<FootFit, 2> out;
+  for (size_t k = 0; k < 2; ++k) out[k] = c[k].bends && toes ? c[k].toes : c[k].rigid;
+  return out;
 }
 
 }  // namespace gaitspace::physics

@@ -18,7 +18,7 @@
 //    without, its toe joint as its leaf (it sits at the ball). So is a foot whose toes bend
 //    but not with the floor: fitted both ways, the toe boxes' sole depth (the kDepthPercentile
 //    over the samples of the deepest corner below floor_z) exceeds the rigid sole's by more
-//    than kToeDepthMargin of stature (the CMU take's toes turn down through the floor at push-off:
+//    than kToeDepthMargin of stature, on the mean over both feet (FitFeet; the CMU take's toes turn down through the floor at push-off:
 //    5.4 / 4.1 cm against 1.1 / 1.5 cm rigid, margin 2.2 cm; the toe boxes of the 28 + 14
 //    Bandai takes at most 1.3 cm deeper than rigid, margin ~2.0 cm). A foot
 //    without a toe joint is rigid: its one box ends at the farther of the leaf and the ball of
@@ -35,6 +35,7 @@
 //    joint (at least 1 cm each).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -86,5 +87,12 @@ int FlatStanceFrame(const motion::Motion& samples, const FootChain& foot, double
 // the floor; stature_m > 0.
 FootFit FitFoot(const motion::Motion& samples, const FootChain& foot, const Eigen::Vector3d& forward_W,
                 double floor_z, double stature_m);
+
+// Both feet of one rig (left, right), of one kind: where toes bend on both, both get toe boxes
+// or both are rigid, by the mean of their toe boxes' excess depth (one foot's own excess can
+// sit at the margin and flip with how the clip is sampled: a raw blend's right foot read
+// 2.11 cm at 4 strides and 1.90 at 10, margin 2.01, its left 1.85 / 1.80).
+std::array<FootFit, 2> FitFeet(const motion::Motion& samples, const std::array<FootChain, 2>& feet,
+                               const Eigen::Vector3d& forward_W, double floor_z, double stature_m);
 
 }  // namespace gaitspace::physics

@@ -232,9 +232,8 @@ Expected<Humanoid> BuildHumanoid(const motion::Motion& samples, const std::vecto
 
   // Sole boxes.
   std::map<int, std::vector<SoleBox>> boxes;  // joint -> its sole boxes
-  std::array<FootFit, 2> fits;
+  const std::array<FootFit, 2> fits = FitFeet(samples, t.feet, t.forward_W, h.floor_height_m, t.standing_height_m);
   for (int k = 0; k < 2; ++k) {
-    fits[U(k)] = FitFoot(samples, t.feet[U(k)], t.forward_W, h.floor_height_m, t.standing_height_m);
     h.stance_frames[U(k)] = fits[U(k)].stance_frame;
     h.feet[U(k)] = fits[U(k)];
     for (const SoleBox& b : fits[U(k)].boxes) boxes[b.joint].push_back(b);

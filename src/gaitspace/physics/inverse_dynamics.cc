@@ -18,11 +18,62 @@ bool InverseDynamicsOptions::IsValid(std::string* error) const {
   if (!(max_slide_mps > 0 && max_slide_mps <= 10)) return fail("max_slide_mps must be in (0, 10]");
   if (!(friction > 0 && friction <= 10)) return fail("friction must be in (0, 10]");
   if (!(kinetic_friction >= 0 && kinetic_friction <= 10)) return fail("kinetic_friction must be in [0, 10]");
+  if (!(slip_allowance_m >= 0 && slip_allowance_m <= 0.2)) return fail("slip_allowance_m must be in [0, 0.2]");
   if (pyramid_edges != 4 && pyramid_edges != 8) return fail("pyramid_edges must be 4 or 8");
   if (frame_stride < 1) return fail("frame_stride must be >= 1");
   return true;
 }
 
+namespace {
+
+// Per (frame, sole point), frame-major: true where the point is in a contact (consecutive
+// frames within `band` of the floor) that slows to a stick somewhere (its plant, the slowest
+// frame) and is within `allowance` of that plant. Such a point settles or micro-slips and holds
+// static friction whatever its speed; one that leaves its plant, or never plants, is judged by
+// its speed. Positions come from a kinematics pass of its own so that the plant is known before
+// the frame-by-frame solve.
+std::vector<char> WithinSlipAllowance(const mjModel* mi, mjData* d, const Reference& reference,
+                                      const std::vector<const SolePoint*>& points, double floor_m, double band,
+                                      double max_slide, double allowance) {
+  const int n = reference.num_frames;
+  const size_t np = points.size();
+  std::vector<char> ok(static_cast<size_t>(n) * np, 0);
+  if (allowance <= 0 || n == 0) return ok;
+  std::vector<Eigen::Vector3d> p(static_cast<size_t>(n) * np);
+  for (int t = 0; t < n; ++t) {
+    mju_copy(d->qpos, reference.qpos.col(t).data(), mi->nq);
+    mj_kinematics(mi, d);
+    for (size_t i = 0; i < np; ++i) p[static_cast<size_t>(t) * np + i] = SolePointInWorld(d, *points[i]);
+  }
+  auto at = [&](int t, size_t i) -> const Eigen::Vector3d& { return p[static_cast<size_t>(t) * np + i]; };
+  for (size_t i = 0; i < np; ++i) {
+    for (int s = 0; s < n;) {
+      if (at(s, i).z() - floor_m > band) {
+        ++s;
+        continue;
+      }
+      int e = s;
+      while (e + 1 < n && at(e + 1, i).z() - floor_m <= band) ++e;
+      // The plant: where the point is slowest in this contact; none if it never slows to a stick.
+      int a = s;
+      double slowest = 1e300;
+      for (int t = s; t <= e; ++t) {
+        const int t0 = std::max(0, t - 1), t1 = std::min(n - 1, t + 1);
+        const double speed = t1 > t0 ? (at(t1, i) - at(t0, i)).head<2>().norm() / ((t1 - t0) * reference.dt_s) : 0.0;
+        if (speed < slowest) slowest = speed, a = t;
+      }
+      if (slowest <= max_slide) {
+        for (int t = s; t <= e; ++t) {
+          if ((at(t, i) - at(a, i)).head<2>().norm() <= allowance) ok[static_cast<size_t>(t) * np + i] = 1;
+        }
+      }
+      s = e + 1;
+    }
+  }
+  return ok;
+}
+
+}  // namespace
 
 Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
                                                 const InverseDynamicsOptions& options) {
@@ -58,6 +109,9 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
   for (const auto& sole : humanoid.soles) {
     for (const SolePoint& s : sole) points.push_back(&s);
   }
+  const std::vector<char> settled = WithinSlipAllowance(mi.get(), d.get(), reference, points, humanoid.floor_height_m,
+                                                        options.contact_band_m, options.max_slide_mps,
+                                                        options.slip_allowance_m);
 
   NnlsOptions no;
   no.warm_start = false;  // the candidate set changes between frames
@@ -85,13 +139,14 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
     jac_of.clear();
     dirs_of.clear();
     int sliding = 0;
-    for (const SolePoint* s : points) {
+    for (size_t i = 0; i < points.size(); ++i) {
+      const SolePoint* s = points[i];
       Eigen::Vector3d p = SolePointInWorld(d.get(), *s);
       if (p.z() - humanoid.floor_height_m > options.contact_band_m) continue;
       mj_jac(mi.get(), d.get(), jacp.data(), nullptr, p.data(), s->body_id);
       const Eigen::Vector3d v = jacp * reference.qvel.col(t);
       const double slide = v.head<2>().norm();
-      if (slide <= options.max_slide_mps) {
+      if (slide <= options.max_slide_mps || settled[static_cast<size_t>(t) * points.size() + i]) {
         dirs_of.push_back(edge_dirs);
       } else if (options.kinetic_friction > 0) {
         const Eigen::Vector2d t_hat = v.head<2>() / slide;

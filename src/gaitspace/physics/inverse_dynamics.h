@@ -8,7 +8,11 @@
 //     `pyramid_edges` unit edges n + mu t_j. A faster one slides: Coulomb friction lets it push
 //     only along n - mu_k v_hat, against its slide (one column; Stewart & Trinkle 1996), so a
 //     dragged foot can carry load while braking the drag, and a loaded foot skating the wrong
-//     way cannot supply what the body needs.
+//     way cannot supply what the body needs. A point that, in one contact (consecutive frames
+//     in the band), stays within slip_allowance_m of where it is slowest (its plant, if it
+//     slows to a stick there) sticks whatever its speed: a heel settling after heel strike
+//     slips 12.6 +- 10.7 mm forwards (McGorry et al. 2008, Appl. Ergon. 39(6)) and mocap
+//     markers on a planted shoe move as much, while a skating foot leaves its plant.
 //  3. The root's six rows of tau (force and moment the whole body needs) are explained by
 //     non-negative edge coefficients x: min |A x - tau_root|^2, x >= 0, A = the root rows of
 //     J_k^T e_j (nnls.h). What is left, r = tau_root - A x, is the root wrench no contact can
@@ -42,6 +46,7 @@ struct InverseDynamicsOptions {
   double friction = 1.0;         // pyramid half-angle tan, in (0, 10]
   double kinetic_friction = 0.6; // mu_k of a sliding point (shoe on floor 0.6-1.0), in [0, 10];
                                  // 0: a sliding point carries no load
+  double slip_allowance_m = 0.02; // within this of its plant a point sticks at any speed, in [0, 0.2]; 0: off
   int pyramid_edges = 4;         // 4 or 8
   int frame_stride = 1;          // evaluate every k-th frame, >= 1
   bool IsValid(std::string* error) const;
