@@ -6,7 +6,10 @@ Usage: scripts/calibrate.py [BUILD_DIR] [CLIPS_DIR]   (defaults: build, ../share
 the dataset-1 and CMU folders beside CLIPS_DIR and the walker re-rigged by make_test_rigs are
 judged too, with the same edits)
 Edits (tests/support/edits.h, written by build/bin/make_edits): played 2x faster, root raised
-15 cm, root lowered 10 cm, root travel scaled 1.6x with the legs unchanged; and, for each style
+15 cm, root lowered 10 cm, root travel scaled 1.6x with the legs unchanged, one leg played half a
+stride on (the legs swing in phase), both legs frozen at the first frame's pose while the root
+moves as recorded (the body glides; the last two are no gait any more and are judged as whole
+clips); and, for each style
 fitted with `normal` as a pair (the `fit` default: 8 PCs, harmonics 1..3), the extrapolation
 normal=-1.5,STYLE=2.5 (normal + 2.5 x the difference) beside the 50/50 blend (inside the pair's
 hull, expected plausible); the seven styles fitted as one set, each at weight 1 (the inputs);
@@ -37,11 +40,12 @@ def check(*args):
 
 
 groups = {"real clips": [], "2x faster": [], "raised 15 cm": [], "lowered 10 cm": [], "travel 1.6x": [],
+          "legs in phase": [], "legs frozen": [],
           "input gaits": [], "pair blend 50/50": [], "pair extrapolation 2.5x": [],
           "paper form: input gaits": [], "paper form: pair blend 50/50": []}
 paper = ["--pcs", "4", "--harmonics", "0"]
 suffix = {"2x faster": "_fast2x", "raised 15 cm": "_raised15cm", "lowered 10 cm": "_lowered10cm",
-          "travel 1.6x": "_travel1.6x"}
+          "travel 1.6x": "_travel1.6x", "legs in phase": "_inphase", "legs frozen": "_frozenlegs"}
 for c in clips:
     groups["real clips"].append((c.stem, check(c)))
     subprocess.run([str(build / "bin" / "make_edits"), str(c), str(tmp)], check=True)
@@ -49,7 +53,7 @@ for c in clips:
         groups[g].append((c.stem, check(tmp / (c.stem + s + ".bvh"))))
 # Other sources (issue 13: a verdict that holds across rigs): the 14 dataset-1 takes (other
 # styles, same rig family) and the CMU take (31 joints, 120 fps, ZYX, standing and turns), each
-# as recorded and with the same four edits.
+# as recorded and with the same six edits.
 shared = clips_dir.parent
 rigs = tmp / "rigs"  # the procedural walker re-rigged CMU-style (31 joints, ZYX, 120 fps) and toeless (19 joints, 100 fps)
 rigs.mkdir()
@@ -149,7 +153,8 @@ out += ["",
         "What this says: every real clip passes and every edit fails, each for its own reason: the",
         "2x-faster and travel edits on the inverse-dynamics residual (contacts cannot supply the",
         "accelerations, or the feet slide), the raised root on floating and airborne, the lowered",
-        "root on penetration. Gait models are judged after the foot-contact clean-up any engine",
+        "root on penetration, the legs swinging in phase and the legs frozen under a gliding body on",
+        "the residual again (p95 at least 0.55 bw; neither is a gait, so each is judged whole). Gait models are judged after the foot-contact clean-up any engine",
         "applies to blends (physics/contact_cleanup.h: stance feet planted by leg IK, the root",
         "lowered up to 5 cm where a plant is out of reach). Fitted with 8 PCs and harmonics 1..3",
         "every input gait and every 50/50 pair is plausible and 5 of the 6 extrapolations to 2.5x",

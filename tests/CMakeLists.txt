@@ -69,7 +69,7 @@ gaitspace_add_test(controllers_test
 target_link_libraries(controllers_test PRIVATE gaitspace_controllers)
 
 add_executable(make_edits support/make_edits.cc)
-target_link_libraries(make_edits PRIVATE gaitspace_test_support)
+target_link_libraries(make_edits PRIVATE gaitspace_test_support gaitspace_gait)
 gaitspace_target_defaults(make_edits)
 
 add_executable(make_test_rigs support/make_test_rigs.cc)

@@ -128,6 +128,29 @@ TEST(GaitCyclesTest, ClipsWithoutAGaitSayWhatTheyHold) {
   EXPECT_NE(travels.error().find("in place"), std::string::npos) << travels.error();
 }
 
+// To be judged, a clip without a gait is one segment of all its frames, and says why; a walk is
+// what FindGaitCycles finds, and an explicit --segment is not replaced.
+TEST(GaitCyclesTest, AClipWithoutAGaitIsJudgedWhole) {
+  const motion::Motion walk = Walk({}, 4, 30);
+  const motion::Motion still = StandAround(Frames(walk, 0, 1), 90, 0);
+  Expected<GaitCycles> whole = FindGaitCyclesOrWholeClip(still);
+  ASSERT_TRUE(whole.ok()) << whole.error();
+  EXPECT_EQ(whole->segment.first_frame, 0);
+  EXPECT_GE(whole->segment.num_frames, still.clip.num_frames - 1);
+  EXPECT_EQ(whole->segment.num_cycles, 1);
+  EXPECT_NEAR(whole->segment.speed_mps, 0.0, 1e-9);
+  EXPECT_TRUE(whole->rule.starts_with("no gait")) << whole->rule;
+  EXPECT_NE(whole->rule.find("standing"), std::string::npos) << whole->rule;
+  Expected<GaitCycles> gait = FindGaitCycles(walk), same = FindGaitCyclesOrWholeClip(walk);
+  ASSERT_TRUE(gait.ok() && same.ok());
+  EXPECT_EQ(same->segment.first_frame, gait->segment.first_frame);
+  EXPECT_EQ(same->segment.num_frames, gait->segment.num_frames);
+  EXPECT_EQ(same->rule, gait->rule);
+  GaitCycleOptions o;
+  o.segment_index = 2;
+  EXPECT_FALSE(FindGaitCyclesOrWholeClip(still, o).ok());
+}
+
 // Heel strikes by the coordinate method sit near the walker's planned ones (right at k T, left
 // at (k + 1/2) T) and alternate; their spacing is the period at every frame rate.
 TEST(GaitCyclesTest, WalkerStrikesAndPeriodAtEveryFrameRate) {

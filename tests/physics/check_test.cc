@@ -299,6 +299,16 @@ TEST(CheckTest, EditsOfRealClipsAreImplausibleForTheRightReason) {
     EXPECT_TRUE(HasReason(lowered.verdict, "penetration_m")) << Reasons(lowered.verdict);
     const CheckResult travel = CheckClipOrDie(gaitspace::testing::RootTravelScaled(*m, 1.6));
     EXPECT_TRUE(HasReason(travel.verdict, "id_residual_mean_bw")) << Reasons(travel.verdict);
+    // Neither is a gait any more (no steady steps: judged as a whole clip); both ask the
+    // contacts for what they cannot give.
+    Expected<gait::GaitCycles> c = gait::FindGaitCycles(*m);
+    ASSERT_TRUE(c.ok()) << c.error();
+    const int half_stride = static_cast<int>(std::lround(0.5 * c->segment.period_s / m->clip.frame_time));
+    const CheckResult in_phase = CheckClipOrDie(gaitspace::testing::LegShifted(*m, half_stride));
+    EXPECT_TRUE(HasReason(in_phase.verdict, "id_residual_mean_bw")) << Reasons(in_phase.verdict);
+    const CheckResult frozen = CheckClipOrDie(gaitspace::testing::LegsFrozen(*m));
+    EXPECT_TRUE(HasReason(frozen.verdict, "id_residual_mean_bw")) << Reasons(frozen.verdict);
+    EXPECT_TRUE(frozen.gait_rule.starts_with("no gait")) << frozen.gait_rule;
   }
 }
 

@@ -1,6 +1,9 @@
 #include "edits.h"
 
+#include <algorithm>
+#include <array>
 #include <cassert>
+#include <vector>
 
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/euler.h"
@@ -22,7 +25,48 @@ std::array<int, 3> RootPositionColumns(const motion::Motion& m) {
   return cols;
 }
 
+// The clip columns of the rotation channels of each leg: the joints from a foot leaf up to, not
+// including, the pelvis.
+std::array<std::vector<int>, 2> LegRotationColumns(const motion::Motion& m) {
+  const motion::BodyMeasures b = motion::MeasureBody({m.skeleton, m.clip}, m.X_WS());
+  assert(b.pelvis >= 0 && b.feet.size() == 2);
+  std::array<std::vector<int>, 2> cols;
+  for (size_t k = 0; k < 2; ++k) {
+    for (int j = b.feet[k]; j >= 0 && j != b.pelvis; j = m.skeleton.joint(j).parent) {
+      const motion::Joint& joint = m.skeleton.joint(j);
+      for (size_t c = 0; c < joint.channels.size(); ++c) {
+        if (motion::IsRotation(joint.channels[c])) cols[k].push_back(joint.first_channel + static_cast<int>(c));
+      }
+    }
+  }
+  return cols;
+}
+
 }  // namespace
+
+motion::Motion LegShifted(const motion::Motion& m, int frames) {
+  motion::Motion out = m;
+  const int n = m.clip.num_frames;
+  const std::array<std::vector<int>, 2> legs = LegRotationColumns(m);
+  for (int col : legs[1]) {
+    for (int f = 0; f < n; ++f) {
+      const int from = f + frames < n ? f + frames : std::max(0, f - frames);
+      out.clip.values[static_cast<size_t>(f) * m.clip.num_channels + col] = m.clip.at(from, col);
+    }
+  }
+  return out;
+}
+
+motion::Motion LegsFrozen(const motion::Motion& m) {
+  motion::Motion out = m;
+  const std::array<std::vector<int>, 2> legs = LegRotationColumns(m);
+  for (const std::vector<int>& leg : legs) {
+    for (int col : leg) {
+      for (int f = 0; f < m.clip.num_frames; ++f) out.clip.values[static_cast<size_t>(f) * m.clip.num_channels + col] = m.clip.at(0, col);
+    }
+  }
+  return out;
+}
 
 motion::Motion TimeScaled(const motion::Motion& m, double factor) {
   motion::Motion out = m;

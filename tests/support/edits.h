@@ -14,6 +14,14 @@ motion::Motion RootRaised(const motion::Motion& m, double dz_m);
 // unchanged (so the feet skate).
 motion::Motion RootTravelScaled(const motion::Motion& m, double factor);
 
+// One leg's rotations (the second foot MeasureBody finds, from its leaf up to, not including,
+// the pelvis) taken `frames` later, `frames` earlier where that passes the clip's end: with half
+// a stride, the legs swing in phase (both up, both down) while the root moves as recorded.
+motion::Motion LegShifted(const motion::Motion& m, int frames);
+// Both legs' rotations held at the first frame's while the root moves as recorded: the body
+// glides on frozen legs.
+motion::Motion LegsFrozen(const motion::Motion& m);
+
 // Root motion removed, as game engines expect: the body root's horizontal position held at its
 // first frame's (the height and the legs unchanged), so the stance feet slide backward.
 motion::Motion InPlace(const motion::Motion& m);

@@ -192,6 +192,7 @@ int RunCheck(const CheckArgs& args) {
     result = physics::CheckClip(*humanoid, model->get(), *clip, options);
   }
   if (!result) return Fail(args.input + ": " + result.error());
+  if (result->gait_rule.starts_with("no gait")) std::fprintf(stderr, "note: %s: %s\n", args.input.c_str(), result->gait_rule.c_str());
   std::vector<controllers::TraceRow> forward_trace;
   if (forward && result->verdict.kind != physics::VerdictKind::kUnstable) {
     Status st = controllers::AddForwardTier(*humanoid, model->get(), *forward, options.thresholds, &*result,
@@ -213,6 +214,7 @@ int RunCheck(const CheckArgs& args) {
                         {"metrics", metrics}};
     if (!args.weights.empty()) j["weights"] = args.weights;
     j["body"] = BodyJson(*humanoid);
+    if (!result->gait_rule.empty()) j["gait_rule"] = result->gait_rule;
     std::cout << j.dump(2) << "\n";
   } else {
     PrintText(what, *result, options.thresholds);

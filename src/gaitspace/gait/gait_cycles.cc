@@ -825,4 +825,30 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
   return out;
 }
 
+Expected<GaitCycles> FindGaitCyclesOrWholeClip(const motion::Motion& motion, const GaitCycleOptions& options) {
+  Expected<GaitCycles> found = FindGaitCycles(motion, options);
+  if (found || options.segment_index > 0 || options.segment.frames) return found;
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+  Expected<GaitEvents> events = DetectGaitEvents(motion, options.events);
+  if (!events) return std::move(events).take_error();
+  const int n = motion.clip.num_frames;
+  if (n < 2) return found;
+  WalkSegmentOptions whole = options.segment;
+  whole.min_cycles = 1;
+  whole.frames = std::pair{0, n};
+  Expected<WalkSegment> seg = FindWalkSegment(motion, events->body_root, (n - 1) * motion.clip.frame_time, whole);
+  if (!seg) return std::move(seg).take_error();
+  GaitCycles out;
+  out.segment = *seg;
+  for (int side = 0; side < 2; ++side) {
+    out.num_strikes[side] = static_cast<int>(events->feet[static_cast<size_t>(side)].strikes.size());
+  }
+  const ContactShare share = ContactOver(*events, 0, n);
+  out.duty_factor = share.duty;
+  out.flight_fraction = share.flight;
+  out.rule = "no gait: the whole clip as one segment (" + found.error() + ")";
+  return out;
+}
+
 }  // namespace gaitspace::gait

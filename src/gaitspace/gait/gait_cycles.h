@@ -102,4 +102,12 @@ struct GaitCycles {
 // message says what the clip's parts were).
 Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycleOptions& options = {});
 
+// For judging a motion rather than fitting a gait: FindGaitCycles, or where the clip has a body
+// but no gait (standing, legs that do not step, steps too irregular), the whole clip as one
+// segment of one "stride" (its duration), heading and speed from the body root's displacement,
+// `rule` saying why ("no gait: ..."). A clip with no steps can still be judged physically.
+// Errors: those of FindGaitCycles that are not "no gait" (bad options, no pelvis and feet),
+// fewer than 2 frames, or an explicit --segment.
+Expected<GaitCycles> FindGaitCyclesOrWholeClip(const motion::Motion& motion, const GaitCycleOptions& options = {});
+
 }  // namespace gaitspace::gait

@@ -101,7 +101,7 @@ Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidO
                                      const gait::GaitCycleOptions& cycle) {
   const motion::BodyMeasures body = motion::MeasureBody({clip.skeleton, clip.clip}, clip.X_WS());
   if (body.body_root < 0) return Error{"no body root found"};
-  Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(clip, cycle);
+  Expected<gait::GaitCycles> cycles = gait::FindGaitCyclesOrWholeClip(clip, cycle);
   if (!cycles) return std::move(cycles).take_error();
   const gait::WalkSegment* seg = &cycles->segment;
   const motion::Motion& source = cycles->Source(clip);  // straightened, or given its travel
@@ -138,7 +138,9 @@ Expected<CheckResult> CheckClip(const Humanoid& humanoid, const mjModel* m, cons
   if (!options.IsValid(&why)) return Error{why};
   Expected<Reference> r = ReferenceFromClip(humanoid, m, clip, options.reference);
   if (!r) return std::move(r).take_error();
-  return RunTiers(humanoid, m, *r, options);
+  Expected<CheckResult> out = RunTiers(humanoid, m, *r, options);
+  if (out) out->gait_rule = r->gait_rule;
+  return out;
 }
 
 Expected<CheckResult> CheckReference(const Humanoid& humanoid, const mjModel* m, const Reference& reference,

@@ -52,6 +52,7 @@ struct CheckResult {
   // Implausible whatever the thresholds say, e.g. "feet not cleaned: ..." (reasons as given).
   std::vector<std::string> findings;
   std::optional<Reference> reference;  // the reference judged (cleaned if so), with keep_reference
+  std::string gait_rule;  // clips: how the judged frames were chosen ("no gait: ..." for a whole clip)
   double reference_duration_s = 0;
 };
 

@@ -174,7 +174,7 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
   if (!clip.skeleton.SameAs(humanoid.skeleton, 1e-9, &why)) return Error{"the clip's skeleton is not the humanoid's: " + why};
   const motion::BodyMeasures body = motion::MeasureBody({clip.skeleton, clip.clip}, clip.X_WS());
   if (body.body_root < 0) return Error{"no body root found"};
-  Expected<gait::GaitCycles> cycles = gait::FindGaitCycles(clip, options.cycle);
+  Expected<gait::GaitCycles> cycles = gait::FindGaitCyclesOrWholeClip(clip, options.cycle);
   if (!cycles) return std::move(cycles).take_error();
   const gait::WalkSegment* seg = &cycles->segment;
   const motion::Motion& source = cycles->Source(clip);  // straightened, or given its travel
@@ -225,6 +225,7 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
   if (!r) return r;
   r->speed_mps = seg->speed_mps;
   r->frequency_hz = 1.0 / seg->period_s;
+  r->gait_rule = cycles->rule;
   return r;
 }
 

@@ -48,6 +48,7 @@ struct Reference {
   Eigen::MatrixXd qacc;  // (nv x num_frames)
   double speed_mps = 0;  // mean forward speed
   double frequency_hz = 0;  // strides per second
+  std::string gait_rule;    // clips: how the judged frames were chosen (GaitCycles::rule)
   double duration_s() const { return (num_frames - 1) * dt_s; }
   // Frames whose qpos, qvel or qacc hold a NaN or infinity.
   int NonFiniteFrames() const;
@@ -57,7 +58,8 @@ struct Reference {
 Expected<Reference> ReferenceFromGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,
                                       const gait::PostureSpace& space, const ReferenceOptions& options);
 
-// The steady walking segment of a raw clip (SI motion on the humanoid's skeleton).
+// The steady walking segment of a raw clip (SI motion on the humanoid's skeleton); a clip with
+// no gait, the whole clip (gait::FindGaitCyclesOrWholeClip).
 Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
                                       const ReferenceOptions& options);
 
