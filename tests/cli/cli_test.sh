@@ -185,6 +185,13 @@ check "check a set without weights" 2 "$bin" check "$tmp/set.json"
 one_line_error "set without weights message" "needs --weights"
 check "check a set, unknown gait" 2 "$bin" check "$tmp/set.json" --weights tired=1
 check "check weights on a clip" 2 "$bin" check "$good" --weights normal=1
+one_line_error "weights on a clip message" "dataset-2_walk_normal_001.bvh: --weights applies to a gait set"
+check "check weights on /dev/null" 2 "$bin" check /dev/null --weights normal=1
+one_line_error "weights on /dev/null message" "^gaitspace: /dev/null: not a file"
+check "check weights on a directory" 2 "$bin" check "$tmp" --weights normal=1
+one_line_error "weights on a directory message" ": not a file"
+check "check weights far outside" 2 "$bin" check "$tmp/set.json" --weights elderly=1e6
+one_line_error "weights far outside message" "stride frequency .* Hz: not a walk"
 check "check a missing file" 2 "$bin" check "$tmp/missing.bvh"
 one_line_error "missing file message" "missing.bvh"
 check "check nothing" 2 "$bin" check

@@ -125,6 +125,15 @@ TEST(GaitBlendTest, RejectsWrongWeightCountsEmptySetsAndNonPositiveFrequencies) 
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().find("frequency"), std::string::npos) << s.error();
   EXPECT_NE(s.error().find("not a walk"), std::string::npos) << s.error();
+  // The other way, as far: f above any gait's (`check --weights happy=1e6` said "the reference
+  // is shorter than two samples").
+  const double up = (kMaxStrideFrequencyHz + 1.0 - f_avg) / (fb - fs);
+  Expected<PostureSeries> fast = BlendGaits(set, std::vector<double>{0.0, up, -up});
+  ASSERT_FALSE(fast.ok());
+  EXPECT_NE(fast.error().find("not a walk"), std::string::npos) << fast.error();
+  // Half as far, (f_avg + 6) / 2 Hz, is within the bound.
+  ASSERT_LT(f_avg, 4.0);
+  EXPECT_TRUE(BlendGaits(set, std::vector<double>{0.0, 0.5 * up, -0.5 * up}).ok());
 }
 
 TEST(GaitBlendTest, ZeroWeightsGiveTheAverageGait) {

@@ -178,7 +178,13 @@ int RunCheck(const CheckArgs& args) {
     result = physics::CheckGait(*humanoid, model->get(), *blend, *set->space, options);
     what += " " + args.weights;
   } else {
-    if (!args.weights.empty()) return Fail("--weights applies to a gait set (SET.json), not to a clip");
+    if (!args.weights.empty()) {
+      std::error_code ec;
+      if (!std::filesystem::is_regular_file(args.input, ec)) {
+        return Fail(args.input + ": not a file (--weights needs a gait set, SET.json)");
+      }
+      return Fail(args.input + ": --weights applies to a gait set (SET.json), not to a clip");
+    }
     motion::ConventionOptions conv;
     if (!args.conventions.ToOptions(&conv, &why)) return Fail(why);
     Expected<motion::Motion> clip = motion::ReadMotion(args.input, conv);

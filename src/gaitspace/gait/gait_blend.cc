@@ -62,8 +62,9 @@ Expected<PostureSeries> BlendGaits(const GaitSet& set, const std::vector<double>
       out.speed_mps += c * s.speed_mps;
     }
   }
-  if (!(out.frequency_hz > 0.0)) {
-    return Error{"the blend's stride frequency is " + std::to_string(out.frequency_hz) + " Hz: not a walk"};
+  if (!(out.frequency_hz > 0.0 && out.frequency_hz <= kMaxStrideFrequencyHz)) {
+    return Error{"the blend's stride frequency is " + std::to_string(out.frequency_hz) + " Hz: not a walk (a gait's is in (0, " +
+                 std::to_string(static_cast<int>(kMaxStrideFrequencyHz)) + "] Hz; the weights reach too far outside the set)"};
   }
   return out;
 }

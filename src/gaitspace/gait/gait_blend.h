@@ -28,8 +28,12 @@ struct GaitWeight {
 // Parses "normal=0.5,tired=1.2" (names as in the set; weights finite numbers).
 Expected<std::vector<GaitWeight>> ParseWeights(std::string_view text);
 
+// Sprinters reach about 2.5 strides per second (5 steps); a blend at twice that is no gait but
+// weights far outside the set.
+inline constexpr double kMaxStrideFrequencyHz = 5.0;
+
 // Errors: an unknown or repeated name (the message lists the set's names), or a blend whose
-// stride frequency is not positive.
+// stride frequency is not in (0, kMaxStrideFrequencyHz].
 Expected<PostureSeries> BlendGaits(const GaitSet& set, const std::vector<GaitWeight>& weights);
 
 // The same with one weight per gait of the set, in the set's order (weights: (gaits.size())).
