@@ -188,19 +188,6 @@ FootFit FitBoxes(const FootPoses& poses, const FootChain& foot_chain, bool rigid
   return fit;
 }
 
-}  // namespace
-
-int FlatStanceFrame(const motion::Motion& samples, const FootChain& foot, double stature_m) {
-  const FootPoses poses = PosesOf(samples, foot);
-  return FlatFrame(poses, Ball(poses, foot), stature_m, samples.clip.frame_time);
-}
-
-double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot) {
-  return foot.toe < 0 ? 0.0 : ToeBendRange(PosesOf(samples, foot));
-}
-
-namespace {
-
 // One foot fitted both ways where its toes bend; `excess` = how much deeper the toe boxes dig
 // than the rigid sole (0 where only the rigid fit applies).
 struct FootChoice {
@@ -227,6 +214,15 @@ FootChoice FitBothWays(const motion::Motion& samples, const FootChain& foot_chai
 }
 
 }  // namespace
+
+int FlatStanceFrame(const motion::Motion& samples, const FootChain& foot, double stature_m) {
+  const FootPoses poses = PosesOf(samples, foot);
+  return FlatFrame(poses, Ball(poses, foot), stature_m, samples.clip.frame_time);
+}
+
+double ToeBendRangeDeg(const motion::Motion& samples, const FootChain& foot) {
+  return foot.toe < 0 ? 0.0 : ToeBendRange(PosesOf(samples, foot));
+}
 
 FootFit FitFoot(const motion::Motion& samples, const FootChain& foot_chain, const Eigen::Vector3d& forward_W,
                 double floor_z, double stature_m) {
