@@ -313,14 +313,14 @@ std::vector<ShiftBlend> MeasureShiftBlends() {
   return out;
 }
 
-// What two separate fits achieve (measured: root position 2.7-4.3e-6 m, root orientation
-// 5.6-10e-6 rad, joints 4.2-6.0e-5 rad, frequency 1.7-2.1e-4 relative; the segments' heading,
+// What two separate fits achieve (measured: root position 1.0-1.2e-6 m, root orientation
+// 2.1-5.4e-6 rad, joints 1.0-1.3e-5 rad, frequency 1.7-2.1e-5 relative; the segments' heading,
 // origin and speed agree to 1e-9, so both fits see the same postures, circularly shifted). The
-// 1e-6 rad of DESIGN §3 is not reached by the joints: each copy's Fourier fit refines its own
-// frequency, and the paper form leaves harmonics unmodelled whose time-weighted correlation
-// with the model depends on where the samples start, so the fitted frequency (4e-4 apart) and
-// with it the amplitudes and phases differ between the copies. Richer models (K = 8, H = 3;
-// K = 16, H = 6) shrink the frequency gap to 1e-5 but not the joints' (3-14e-5 rad measured).
+// 1e-6 rad of DESIGN §3 is not reached by the joints: each copy's phase comes from its own left
+// heel strikes, read to sub-frame precision off samples that start at different points of the
+// stride, so the strike times (and with them the frequency, 2e-5 apart, and the phase of each
+// frame) differ slightly between the copies. (Before the phase came from the strikes, each fit
+// refined its own frequency: joints 4.2-6.0e-5 rad, frequency 1.7-2.1e-4.)
 // The strict version below is disabled for that reason. (Before commit affa326, in
 // walk_segment.cc and phase_alignment.cc the root was off by ~1 cm and ~4e-4 rad.)
 // The bounds hold the measured values with a ~5x margin, far below the gait's own motion
@@ -330,10 +330,10 @@ TEST(GaitFitTest, BlendingAGaitWithATimeShiftedCopyOfItselfReturnsTheGait) {
   ASSERT_EQ(blends.size(), 3u);
   for (const ShiftBlend& b : blends) {
     SCOPED_TRACE("shift " + std::to_string(b.shift));
-    EXPECT_LT(b.root.position_m, 2e-5);
-    EXPECT_LT(b.root.rotation_rad, 5e-5);
-    EXPECT_LT(b.joints_rad, 3e-4);
-    EXPECT_LT(b.frequency, 1e-3);
+    EXPECT_LT(b.root.position_m, 6e-6);
+    EXPECT_LT(b.root.rotation_rad, 3e-5);
+    EXPECT_LT(b.joints_rad, 7e-5);
+    EXPECT_LT(b.frequency, 1e-4);
     EXPECT_LT(b.speed, 1e-9);
   }
   // Without alignment the copies would not match at all.
@@ -343,11 +343,8 @@ TEST(GaitFitTest, BlendingAGaitWithATimeShiftedCopyOfItselfReturnsTheGait) {
   EXPECT_GT(MaxDifference(a->Series().Shifted(0.2), a->Series()).rotation_rad, 0.1);
 }
 
-// DESIGN §3 as stated, to 1e-6 rad and 1e-6 m. Fails on the joints (4-6e-5 rad) and just
-// misses on the root (3-10e-6): fit noise of two separate fits (see above), not a wrong line. A
-// fix would make the fit shift-equivariant, e.g. fix the frequency to the segment's whole-stride
-// rate (num_cycles / (num_frames dt)), at which the least-squares projection commutes with a
-// circular shift of whole-stride samples.
+// DESIGN §3 as stated, to 1e-6 rad and 1e-6 m. Fails on the joints (1.0-1.3e-5 rad) and just
+// misses on the root (1.0-5.4e-6): fit noise of two separate fits (see above), not a wrong line.
 TEST(GaitFitTest, DISABLED_BlendingAGaitWithATimeShiftedCopyOfItselfReturnsTheGaitTo1e6) {
   for (const ShiftBlend& b : MeasureShiftBlends()) {
     SCOPED_TRACE("shift " + std::to_string(b.shift));

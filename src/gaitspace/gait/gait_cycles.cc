@@ -345,6 +345,7 @@ Expected<GaitCycles> FindGaitCycles(const motion::Motion& motion, const GaitCycl
     out.num_strikes[side] = static_cast<int>(e.feet[static_cast<size_t>(side)].strikes.size());
   }
   std::sort(strikes.begin(), strikes.end(), [](const Strike& a, const Strike& b) { return a.frame < b.frame; });
+  if (loop == 0) out.left_strikes = e.feet[0].strikes;
   const double slow = 0.05 * e.stature_m;  // m/s: speeds below this are "not moving"
   // The hips yaw within each stride: the range is of the heading averaged over a stride (the
   // median of two steps) about each frame.

@@ -83,6 +83,9 @@ struct GaitCycles {
   double seam_jump = 0;         // loop seam pose jump / median frame change
   double feet_speed_mps = 0;    // stance feet's backward speed relative to the pelvis
   int num_strikes[2] = {0, 0};  // left, right
+  // Every left heel strike of the clip (frames, sub-frame, ascending; empty for a loop, whose
+  // frames are one play repeated): a fit puts each stride on its own phase interval with them.
+  std::vector<double> left_strikes;
   // Over the gait's frames (a loop's, one play): the mean fraction each foot is in contact, and
   // the fraction with neither foot in contact (a run's flight; a walk has none).
   double duty_factor = 0, flight_fraction = 0;

@@ -55,7 +55,42 @@ struct ClipData {
   double period_s = 0;    // from the gait events (exact for a loop)
   std::vector<int> feet;  // the two foot leaves (body_measures.h)
   Eigen::MatrixXd P;      // (num_frames x m) postures of the segment
+  // (num_frames) each frame's gait phase from the left heel strikes (StridePhase), or empty.
+  std::vector<double> stride_phase;
+  double stride_frequency_hz = 0;  // strides per second between the first and last of them
 };
+
+// The gait phase of each frame of a segment, in strides, 0 at a left heel strike: linear between
+// consecutive left heel strikes, so that every stride spans one unit however long it took (time
+// normalised to the gait cycle, as gait analysis plots it), and beyond the first and last strike
+// at the rate of the stride next to it. A fit at one frequency instead lets an irregular take
+// drift out of phase: a walk that speeds up from 2.2 to 1.8 s strides ends a third of a stride
+// off (Bandai dataset-1 "sad": R2 0.49 at one frequency). Empty (no phase) with fewer than two
+// strikes in the segment, or where two of them are not one stride apart (outside 0.5-1.5 of the
+// segment's period: a strike missed or doubled).
+std::vector<double> StridePhase(const std::vector<double>& strikes, const WalkSegment& seg, double frame_time,
+                                double* frequency_hz) {
+  const double first = seg.first_frame, last = seg.first_frame + seg.num_frames - 1;
+  const double period = seg.period_s / frame_time;  // frames
+  std::vector<double> anchors;
+  for (double f : strikes) {
+    if (f >= first - 0.5 && f <= last + 0.5) anchors.push_back(f);
+  }
+  if (anchors.size() < 2) return {};
+  for (size_t k = 1; k < anchors.size(); ++k) {
+    const double d = anchors[k] - anchors[k - 1];
+    if (d < 0.5 * period || d > 1.5 * period) return {};
+  }
+  *frequency_hz = static_cast<double>(anchors.size() - 1) / ((anchors.back() - anchors.front()) * frame_time);
+  std::vector<double> phase(static_cast<size_t>(seg.num_frames));
+  size_t k = 0;  // the stride [anchors[k], anchors[k + 1]] that holds (or is nearest to) the frame
+  for (int i = 0; i < seg.num_frames; ++i) {
+    const double f = first + i;
+    while (k + 2 < anchors.size() && f > anchors[k + 1]) ++k;
+    phase[static_cast<size_t>(i)] = static_cast<double>(k) + (f - anchors[k]) / (anchors[k + 1] - anchors[k]);
+  }
+  return phase;
+}
 
 Expected<ClipData> PrepareClip(const motion::Motion& clip, const GaitFitOptions& options,
                                std::shared_ptr<const PostureSpace>* space) {
@@ -84,6 +119,7 @@ Expected<ClipData> PrepareClip(const motion::Motion& clip, const GaitFitOptions&
   c.feet = body.feet;
   c.P = (*space)->FromFrames(motion, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps);
   if (!c.P.allFinite()) return Error{"non-finite posture in the clip"};
+  if (!seg->loop) c.stride_phase = StridePhase(cycles->left_strikes, *seg, motion.clip.frame_time, &c.stride_frequency_hz);
   return c;
 }
 
@@ -102,8 +138,8 @@ Expected<HeelStrikes> AlignToLeftHeelStrike(GaitModel* model) {
   return strikes;
 }
 
-// Squared reconstruction errors of one clip: the model at phase f t - shift (t from the segment
-// start) against the data, every rotation block, and every body joint in the canonical frame.
+// Squared reconstruction errors of one clip: the model at phase[i] - shift (frame i of the
+// segment) against the data, every rotation block, and every body joint in the canonical frame.
 // The model's root advances at the clip's own speed, so that a set fitted on several clips at
 // slightly different speeds is judged on its postures, not on accumulated drift.
 // At the feet (both ankles and both foot leaves): the position error while the data's point
@@ -113,8 +149,8 @@ struct ErrorSums {
   long angle_n = 0, pos_n = 0, stance_n = 0;
   double data_travel = 0, model_travel = 0, walked = 0;  // metres, summed over the foot points
 };
-void AccumulateErrors(const ClipData& c, const PostureSpace& space, const PostureSeries& series, double frequency_hz,
-                      double shift, const HeelStrikes& ankles, ErrorSums* e) {
+void AccumulateErrors(const ClipData& c, const PostureSpace& space, const PostureSeries& series,
+                      const std::vector<double>& phase, double shift, const HeelStrikes& ankles, ErrorSums* e) {
   const motion::Motion& motion = *c.motion;
   const double dt = motion.clip.frame_time;
   std::vector<double> channels(static_cast<size_t>(motion.skeleton.num_channels()));
@@ -131,7 +167,7 @@ void AccumulateErrors(const ClipData& c, const PostureSpace& space, const Postur
   std::vector<Eigen::Matrix3Xd> model_path = data_path;
   for (int i = 0; i < c.segment.num_frames; ++i) {
     const double t = i * dt;
-    const Eigen::VectorXd q = series.Evaluate(t * frequency_hz - shift);
+    const Eigen::VectorXd q = series.Evaluate(phase[static_cast<size_t>(i)] - shift);
     const Eigen::VectorXd p = c.P.row(i).transpose();
     for (const PostureBlock& b : space.blocks()) {
       if (b.kind == PostureBlock::Kind::kRootPosition) continue;
@@ -237,11 +273,20 @@ Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& 
   model.speed_mps = seg.speed_mps;
   model.mean = pca->mean;
   FourierFitSummary fs;
-  if (seg.loop) {
-    // A seamless loop's period is its length: the sines at that frequency are a linear fit.
-    model.frequency_hz = 1.0 / seg.period_s;
-    std::vector<double> phase(static_cast<size_t>(C.rows()));
-    for (long r = 0; r < C.rows(); ++r) phase[static_cast<size_t>(r)] = r * motion.clip.frame_time * model.frequency_hz;
+  std::vector<double> phase = clip->stride_phase;
+  if (seg.loop || !phase.empty()) {
+    // A seamless loop's period is its length, a take's strides are timed by its heel strikes:
+    // with every frame's phase known, the sines are a linear fit.
+    model.frequency_hz = seg.loop ? 1.0 / seg.period_s : clip->stride_frequency_hz;
+    if (seg.loop) {
+      phase.resize(static_cast<size_t>(C.rows()));
+      for (long r = 0; r < C.rows(); ++r) phase[static_cast<size_t>(r)] = r * motion.clip.frame_time * model.frequency_hz;
+    } else {
+      // Phase 0 at the segment's first frame, as for a loop: the alignment below then reports
+      // where the left heel strike falls in the segment.
+      const double u0 = phase.front();
+      for (double& u : phase) u -= u0;
+    }
     double sse = 0, sst = 0;
     if (Status st = FitSinesAtPhase(C, phase, pca->basis, HarmonicSets(options), &model, &sse, &sst); !st) {
       return Error{st.error()};
@@ -263,6 +308,8 @@ Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& 
       const FourierComponent& fc = fit->components[static_cast<size_t>(k)];
       model.components.push_back({pca->basis.col(k), fc.harmonics, fc.amplitude, fc.phase});
     }
+    phase.resize(static_cast<size_t>(C.rows()));
+    for (long r = 0; r < C.rows(); ++r) phase[static_cast<size_t>(r)] = r * motion.clip.frame_time * model.frequency_hz;
   }
   Expected<HeelStrikes> strikes = AlignToLeftHeelStrike(&model);
   if (!strikes) return std::move(strikes).take_error();
@@ -283,7 +330,7 @@ Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& 
     s.fourier = fs;
     s.left_heel_strike_phase = shift;
     ErrorSums e;
-    AccumulateErrors(*clip, *space, model.Series(), model.frequency_hz, shift, *strikes, &e);
+    AccumulateErrors(*clip, *space, model.Series(), phase, shift, *strikes, &e);
     FillErrors(e, &s);
     s.compression_ratio = CompressionRatio(model, static_cast<long>(seg.num_frames) * motion.skeleton.num_channels());
   }
@@ -297,22 +344,33 @@ Expected<GaitModel> FitGait(std::span<const motion::Motion* const> clips, const 
   std::string why;
   if (!options.IsValid(&why)) return Error{why};
 
-  // 1. Each clip alone, in one posture space, gives its segment, frequency and heel strike.
+  // 1. Each clip's segment and the gait phase of its frames, 0 at a left heel strike: from its
+  //    strikes, or (a loop, or strikes that do not time its strides) from a fit of the clip
+  //    alone in the shared posture space, at phase f t - shift.
   std::shared_ptr<const PostureSpace> space = options.space;
   std::vector<ClipData> data;
-  std::vector<double> freq, shift;
+  std::vector<double> freq;
+  std::vector<std::vector<double>> clip_phase;
   GaitFitOptions single = options;
   for (size_t i = 0; i < clips.size(); ++i) {
     const std::string which = "clip " + std::to_string(i + 1) + ": ";
     Expected<ClipData> c = PrepareClip(*clips[i], options, &space);
     if (!c) return Error{which + c.error()};
-    single.space = space;
-    GaitFitSummary one;
-    Expected<GaitModel> alone = FitGait(*clips[i], single, &one);
-    if (!alone) return Error{which + alone.error()};
+    std::vector<double> u = c->stride_phase;
+    double f = c->stride_frequency_hz;
+    if (u.empty()) {
+      single.space = space;
+      GaitFitSummary one;
+      Expected<GaitModel> alone = FitGait(*clips[i], single, &one);
+      if (!alone) return Error{which + alone.error()};
+      f = alone->frequency_hz;
+      const double dt = c->motion->clip.frame_time;
+      u.resize(static_cast<size_t>(c->P.rows()));
+      for (long j = 0; j < c->P.rows(); ++j) u[static_cast<size_t>(j)] = f * j * dt - one.left_heel_strike_phase;
+    }
     data.push_back(std::move(c).value());
-    freq.push_back(alone->frequency_hz);
-    shift.push_back(one.left_heel_strike_phase);
+    freq.push_back(f);
+    clip_phase.push_back(std::move(u));
   }
 
   // 2. Pooled PCA over every clip's postures.
@@ -325,8 +383,7 @@ Expected<GaitModel> FitGait(std::span<const motion::Motion* const> clips, const 
   for (size_t i = 0; i < data.size(); ++i) {
     const ClipData& c = data[i];
     P.middleRows(row, c.P.rows()) = c.P;
-    const double dt = c.motion->clip.frame_time;
-    for (long j = 0; j < c.P.rows(); ++j) phase[static_cast<size_t>(row + j)] = freq[i] * j * dt - shift[i];
+    std::copy(clip_phase[i].begin(), clip_phase[i].end(), phase.begin() + row);
     row += c.P.rows();
     f_sum += freq[i] * static_cast<double>(c.P.rows());
     v_sum += c.segment.speed_mps * static_cast<double>(c.P.rows());
@@ -363,8 +420,8 @@ Expected<GaitModel> FitGait(std::span<const motion::Motion* const> clips, const 
       s.num_frames += c.segment.num_frames;
       s.num_cycles += c.segment.num_cycles;
       channel_values += static_cast<long>(c.segment.num_frames) * c.motion->skeleton.num_channels();
-      // Clip i's frames sit at pooled phase f_i t - shift_i; after re-alignment at that minus realign.
-      AccumulateErrors(c, *space, series, freq[i], shift[i] + realign, *strikes, &e);
+      // Clip i's frames sit at their pooled phase; after re-alignment at that minus realign.
+      AccumulateErrors(c, *space, series, clip_phase[i], realign, *strikes, &e);
     }
     s.frequency_hz = model.frequency_hz;
     s.period_s = 1.0 / model.frequency_hz;

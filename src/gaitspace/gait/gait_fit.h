@@ -1,6 +1,9 @@
 // Fitting a gait model to a clip (DESIGN §3): gait cycles (gait_cycles.h: a seamless loop, or the
 // best segment of steady strides, in place or travelling) -> canonical frame and speed -> posture matrix -> PCA (K components) -> Fourier fit
-// with a shared frequency (Ceres, multi-start) -> phase alignment to the left heel strike.
+// -> phase alignment to the left heel strike. The Fourier fit is linear where each frame's phase
+// is known: a loop's from its length, a take's from its left heel strikes (each stride one
+// period, so an irregular take does not drift out of phase); otherwise the frequency is fitted
+// too (Ceres, multi-start, near the strikes' period).
 #pragma once
 
 #include <memory>
@@ -54,12 +57,12 @@ struct GaitFitSummary {
 Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& options,
                             GaitFitSummary* summary = nullptr);
 
-// Several clips of one style fitted as one gait (all on one skeleton). Each clip is first fitted
-// alone (in one shared posture space) for its segment, stride frequency and left heel strike,
-// which put every frame on the common gait phase u = f_i t - shift_i; the PCA then pools all
-// frames, and the sines of each component are a linear least-squares fit over u (the frequency
-// is known by then). Frequency and speed are the frame-weighted means of the clips'. Errors name
-// the clip ("clip 2: ..."). One clip is FitGait above.
+// Several clips of one style fitted as one gait (all on one skeleton). Each clip's frames are put
+// on the common gait phase u (strides, 0 at a left heel strike): by its own left heel strikes,
+// each stride one unit of u, or, for a loop, by a fit of the clip alone (in the shared posture
+// space) at u = f t - shift; the PCA then pools all frames, and the sines of each component are
+// a linear least-squares fit over u. Frequency and speed are the frame-weighted means of the
+// clips'. Errors name the clip ("clip 2: ..."). One clip is FitGait above.
 Expected<GaitModel> FitGait(std::span<const motion::Motion* const> clips, const GaitFitOptions& options,
                             GaitFitSummary* summary = nullptr);
 
