@@ -398,7 +398,13 @@ TEST_F(GaitSetCalibration, StrongPairExtrapolationsAreImplausibleForTheirResidua
   ASSERT_NE(model_, nullptr);
   for (const gait::GaitModel& g : set_->gaits) {
     if (g.name == "normal") continue;
-    const std::string w = "normal=-1.75," + g.name + "=2.75";
+    // Feminine is the style closest to normal: 2.75x of their difference is plausible (residual
+    // 0.048 / 0.094 bw since the fit stopped turning tired walkers' slow speed-ups into a surge
+    // per stride); 4x is not.
+    const double k = g.name == "feminine" ? 4.0 : 2.75;
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "normal=%g,%s=%g", 1.0 - k, g.name.c_str(), k);
+    const std::string w = buf;
     const CheckResult r = Check(w);
     EXPECT_EQ(r.verdict.kind, VerdictKind::kImplausible) << w;
     EXPECT_TRUE(HasReason(r.verdict, "id_residual_mean_bw")) << w << ": " << Reasons(r.verdict);

@@ -58,6 +58,9 @@ struct ClipData {
   // (num_frames) each frame's gait phase from the left heel strikes (StridePhase), or empty.
   std::vector<double> stride_phase;
   double stride_frequency_hz = 0;  // strides per second between the first and last of them
+  // (2 x num_frames) the slow drift of the root taken out of P's forward and lateral position
+  // (RemoveRootTrend), metres: the model is the steady gait about it.
+  Eigen::Matrix2Xd root_trend;
 };
 
 // The gait phase of each frame of a segment, in strides, 0 at a left heel strike: linear between
@@ -92,6 +95,46 @@ std::vector<double> StridePhase(const std::vector<double>& strikes, const WalkSe
   return phase;
 }
 
+// A take whose walker speeds up or drifts sideways has a root that, relative to v t, follows a
+// slow trend besides its stride-periodic sway; sines fitted to that trend turn it into a surge
+// within every stride that the model's contacts must then push (Bandai dataset-1 "tired",
+// 0.97 -> 1.17 m/s over 7 strides: residual 0.15 bw). Removes from the root's forward and
+// lateral position the linear and quadratic part of a joint fit with harmonics 1..kTrendHarmonics
+// of the gait phase (so the sway is not taken for trend), keeping the mean. phase: (rows of P).
+constexpr int kTrendHarmonics = 6;
+// Returns the trend removed, (2 x rows of P): forward, lateral, in metres (zero where none was).
+Eigen::Matrix2Xd RemoveRootTrend(const PostureSpace& space, const std::vector<double>& phase, Eigen::MatrixXd* P) {
+  const long n = P->rows();
+  Eigen::Matrix2Xd trend = Eigen::Matrix2Xd::Zero(2, n);
+  if (n < 4 * kTrendHarmonics + 3 || static_cast<long>(phase.size()) != n) return trend;
+  int column = -1;
+  for (const PostureBlock& b : space.blocks()) {
+    if (b.kind == PostureBlock::Kind::kRootPosition) column = b.column;
+  }
+  if (column < 0) return trend;
+  const double mid = 0.5 * (phase.front() + phase.back()), half = std::max(1e-9, 0.5 * (phase.back() - phase.front()));
+  Eigen::MatrixXd A(n, 3 + 2 * kTrendHarmonics);
+  for (long r = 0; r < n; ++r) {
+    const double u = phase[static_cast<size_t>(r)];
+    const double x = (u - mid) / half;  // in [-1, 1]: a well-conditioned polynomial
+    A(r, 0) = 1.0;
+    A(r, 1) = x;
+    A(r, 2) = x * x;
+    for (int h = 1; h <= kTrendHarmonics; ++h) {
+      A(r, 1 + 2 * h) = std::sin(2.0 * std::numbers::pi * h * u);
+      A(r, 2 + 2 * h) = std::cos(2.0 * std::numbers::pi * h * u);
+    }
+  }
+  const auto qr = A.colPivHouseholderQr();
+  for (int axis : {1, 2}) {  // forward, lateral (0 is the height)
+    const Eigen::VectorXd c = qr.solve(P->col(column + axis));
+    if (!c.allFinite()) continue;
+    trend.row(axis - 1) = (c[1] * A.col(1) + c[2] * A.col(2)).transpose();
+    P->col(column + axis) -= trend.row(axis - 1).transpose();
+  }
+  return trend;
+}
+
 Expected<ClipData> PrepareClip(const motion::Motion& clip, const GaitFitOptions& options,
                                std::shared_ptr<const PostureSpace>* space) {
   std::string why;
@@ -120,6 +163,7 @@ Expected<ClipData> PrepareClip(const motion::Motion& clip, const GaitFitOptions&
   c.P = (*space)->FromFrames(motion, seg->first_frame, seg->num_frames, seg->frame, seg->speed_mps);
   if (!c.P.allFinite()) return Error{"non-finite posture in the clip"};
   if (!seg->loop) c.stride_phase = StridePhase(cycles->left_strikes, *seg, motion.clip.frame_time, &c.stride_frequency_hz);
+  c.root_trend = RemoveRootTrend(**space, c.stride_phase, &c.P);
   return c;
 }
 
@@ -179,6 +223,10 @@ void AccumulateErrors(const ClipData& c, const PostureSpace& space, const Postur
     motion::ComputeWorldPositions(motion.skeleton, channels, motion.X_WS(), &p_model);
     motion::ComputeWorldPositions(motion.skeleton, motion.clip.frame(c.segment.first_frame + i),
                                   c.segment.frame.X_CW() * motion.X_WS(), &p_data);
+    // Compared with the steady gait the model is: the data without its root's slow drift.
+    if (c.root_trend.cols() == nf) {
+      p_data.topRows<2>().colwise() -= c.root_trend.col(i);
+    }
     for (int j = 0; j < motion.skeleton.num_joints(); ++j) {
       if (!in_body[static_cast<size_t>(j)]) continue;
       e->pos_sq += (p_model.col(j) - p_data.col(j)).squaredNorm();

@@ -41,7 +41,9 @@ struct GaitFitSummary {
   double variance_explained = 0;   // by the K principal components
   double fit_r2 = 0;               // of the Fourier fit on the PC coefficients
   double rms_angle_error_deg = 0;  // model vs data, every joint rotation (root included)
-  double rms_position_error_m = 0;  // model vs data, every body joint, canonical frame
+  // Model vs data, every body joint, canonical frame; the data without the slow drift of its
+  // root (a take that speeds up or drifts sideways: fitted as the steady gait about it).
+  double rms_position_error_m = 0;
   double compression_ratio = 0;     // clip channel values / model numbers
   // At the feet (ankles and foot leaves; contact by height, foot_contact.h): model vs data
   // while the data's point is on the floor, and the skate (horizontal travel on the floor per

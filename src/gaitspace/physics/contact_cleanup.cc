@@ -582,7 +582,7 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
     char buf[320];
     std::snprintf(buf, sizeof(buf),
                   "the planted feet are beyond the legs' reach (root lowered up to %.3f m): the foot cannot be held within "
-                  "%.3f m (worst %.4f m short, %d (frame, foot) pairs more than %.3f m short, first at t = %.3f s; "
+                  "%.3f m (worst %.4f m short, %d (frame, foot) pairs more than %.3f m short, first at t = %.3f s, "
                   "IK %d unconverged)",
                   sum.max_root_drop_m, options.max_unheld_m, sum.max_reach_shortfall_m, sum.reach_limited_frames, pos_tol,
                   first_failure * dt, sum.ik_unconverged_frames);
