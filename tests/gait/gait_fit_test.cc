@@ -1,6 +1,7 @@
 // FitGait (gait_fit.h): invalid options and clips first, then the walker (known period and
 // speed, every preset), the model's structure, phase alignment (blending a gait with a
-// time-shifted copy of itself returns the gait), other rigs and the 28 real clips.
+// time-shifted copy of itself returns the gait), strides of varying length and a walk that speeds
+// up, other rigs and the 28 real clips.
 #include "gaitspace/gait/gait_fit.h"
 
 #include <algorithm>
@@ -420,6 +421,94 @@ TEST(GaitFitTest, TwoTakesOfOneStyleFitTogether) {
   std::printf("[ measured ] two takes vs one: |pooled - alone| <= %.3g rad, %.3g m\n", d.rotation_rad, d.position_m);
   EXPECT_LT(d.rotation_rad, 0.01);
   EXPECT_LT(d.position_m, 0.002);
+}
+
+// What `gaitspace fit` fits by default: 8 components, harmonics 1..3.
+GaitFitOptions CliDefaultOptions() {
+  GaitFitOptions o;
+  o.num_components = 8;
+  o.harmonics = 3;
+  return o;
+}
+
+// A take whose strides vary in length (here +-15 %, as a real sad walk's 1.8-2.2 s) fits like a
+// regular one: each stride is put on its own phase interval by its heel strikes. The walker at
+// 240 fps resampled at 30 fps along a warped time s(t) = t + a sin(2 pi t / (3.3 T)).
+TEST(GaitFitTest, StridesOfVaryingLengthFitLikeRegularOnes) {
+  const motion::WalkStyle style;
+  const double period = motion::StridePeriod(style);
+  const motion::Motion fine = Walk(style, 10, 240);
+  const double warp_period = 3.3 * period, a = 0.15 * warp_period / (2.0 * kPi);
+  motion::Motion warped = fine;
+  warped.clip.frame_time = 1.0 / 30;
+  warped.clip.values.clear();
+  const double end = (fine.clip.num_frames - 1) * fine.clip.frame_time;
+  int n = 0;
+  for (;; ++n) {
+    const double t = n * warped.clip.frame_time;
+    const double src = t + a * std::sin(2.0 * kPi * t / warp_period);
+    if (src > end) break;
+    const std::span<const double> f = fine.clip.frame(static_cast<int>(std::lround(src / fine.clip.frame_time)));
+    warped.clip.values.insert(warped.clip.values.end(), f.begin(), f.end());
+  }
+  warped.clip.num_frames = n;
+  // Cut off its end: whole walker strides resampled end to end would be a seamless loop, whose
+  // period is its length.
+  warped = Frames(warped, 0, n - 17);
+  const motion::Motion regular = Frames(Walk(style, 10, 30), 5, 250);
+  const GaitFitOptions o = CliDefaultOptions();
+  GaitFitSummary sw, sr;
+  Expected<GaitModel> w = FitGait(warped, o, &sw);
+  ASSERT_TRUE(w.ok()) << w.error();
+  Expected<GaitModel> r = FitGait(regular, o, &sr);
+  ASSERT_TRUE(r.ok()) << r.error();
+  const PostureDifference d = MaxDifference(w->Series(), r->Series());
+  std::printf("[ measured ] strides +-15 %%: R2 %.4f (regular %.4f), period %.4f s (walker %.4f), |warped - regular| <= %.3g rad, %.3g m\n",
+              sw.fit_r2, sr.fit_r2, 1.0 / w->frequency_hz, period, d.rotation_rad, d.position_m);
+  // Measured: R2 0.957, 0.076 rad, 0.014 m; at one fitted frequency (before the strikes timed the
+  // strides) R2 0.78, 0.17 rad. What remains is the warp within each stride.
+  EXPECT_GT(sw.fit_r2, 0.94);
+  EXPECT_NEAR(1.0 / w->frequency_hz, period, 0.02 * period);
+  EXPECT_LT(d.rotation_rad, 0.1);
+  EXPECT_LT(d.position_m, 0.02);
+}
+
+// A walker that speeds up by 20 % over the take (the root's travel bent by a quadratic, as Bandai
+// dataset-1 tired's 0.97 -> 1.17 m/s) is fitted as the steady gait about that drift: its model's
+// root moves as the steady walk's, with no surge per stride taken from the trend.
+TEST(GaitFitTest, AWalkThatSpeedsUpIsFittedAsItsSteadyGait) {
+  const motion::Motion steady = Frames(Walk(motion::WalkStyle(), 10, 30), 5, 250);
+  motion::Motion ramped = steady;
+  const int n = ramped.clip.num_frames, nc = ramped.clip.num_channels;
+  // The root's position channels are its first three; D is its displacement over the take.
+  Eigen::Vector3d D;
+  for (int k = 0; k < 3; ++k) D[k] = steady.clip.frame(n - 1)[static_cast<size_t>(k)] - steady.clip.frame(0)[static_cast<size_t>(k)];
+  for (int f = 0; f < n; ++f) {
+    const double x = (f - 0.5 * (n - 1)) / (n - 1);  // in [-0.5, 0.5]
+    for (int k = 0; k < 3; ++k) ramped.clip.values[static_cast<size_t>(f * nc + k)] += 0.1 * D[k] * x * x;
+  }
+  GaitFitOptions o = CliDefaultOptions();
+  GaitFitSummary ss, sr;
+  Expected<GaitModel> s = FitGait(steady, o, &ss);
+  ASSERT_TRUE(s.ok()) << s.error();
+  o.space = s->space;  // one posture space, so the two models compare coordinate by coordinate
+  Expected<GaitModel> r = FitGait(ramped, o, &sr);
+  ASSERT_TRUE(r.ok()) << r.error();
+  // The root's mean position is where the canonical frame puts the take's origin, which the
+  // drift moves: compared about its mean over the stride.
+  const int samples = 500;
+  Eigen::MatrixXd diff(s->space->dimension(), samples);
+  for (int i = 0; i < samples; ++i) diff.col(i) = r->Series().Evaluate(1.0 * i / samples) - s->Series().Evaluate(1.0 * i / samples);
+  PostureDifference d;
+  d.position_m = (diff.topRows<3>().colwise() - diff.topRows<3>().rowwise().mean()).cwiseAbs().maxCoeff();
+  d.rotation_rad = diff.bottomRows(diff.rows() - 3).cwiseAbs().maxCoeff();
+  std::printf("[ measured ] speeding up by 20 %%: |ramped - steady| <= %.3g rad, root %.3g m about its mean; rms position %.1f mm (steady %.1f)\n",
+              d.rotation_rad, d.position_m, 1000 * sr.rms_position_error_m, 1000 * ss.rms_position_error_m);
+  // Measured: 1e-5 rad and m, rms position 5.1 mm as the steady walk's; with the drift left in,
+  // 0.035 rad, 2.3 mm and 68 mm.
+  EXPECT_LT(d.position_m, 0.001);
+  EXPECT_LT(d.rotation_rad, 0.005);
+  EXPECT_LT(sr.rms_position_error_m, ss.rms_position_error_m + 0.003);
 }
 
 // Two styles pooled (not what a user should do, but it shows the rule): frequency and speed are
