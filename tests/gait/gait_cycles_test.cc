@@ -207,14 +207,13 @@ TEST(GaitCyclesTest, WalkerRunsAreGaitsAtEveryFrameRate) {
       ASSERT_TRUE(still.ok()) << still.error();
       EXPECT_TRUE(still->segment.in_place);
       EXPECT_NEAR(still->segment.speed_mps, style.speed_mps, 0.07 * style.speed_mps);
-      // The run's flight is seen (a run); the jog's, shorter, is not: its feet stay within the
-      // contact height through it (a walk by contacts, duty read ~0.53).
-      if (name == "run") {
-        EXPECT_TRUE(cut->IsRun()) << "flight " << cut->flight_fraction;
-      }
-      std::printf("[ measured ] %s at %.0f fps: period %+.2f%%, duty %.3f (true %.2f); in place speed %+.1f%%\n",
+      // Both flights are seen, the jog's too, whose feet stay within the contact height through
+      // it: in flight neither foot is planted (both move).
+      EXPECT_TRUE(cut->IsRun()) << "flight " << cut->flight_fraction;
+      EXPECT_TRUE(still->IsRun()) << "flight " << still->flight_fraction;
+      std::printf("[ measured ] %s at %.0f fps: period %+.2f%%, duty %.3f (true %.2f), flight %.3f; in place speed %+.1f%%\n",
                   name.c_str(), fps, 100 * (cut->segment.period_s / T - 1), cut->segments[0].duty_factor,
-                  style.duty_factor, 100 * (still->segment.speed_mps / style.speed_mps - 1));
+                  style.duty_factor, cut->flight_fraction, 100 * (still->segment.speed_mps / style.speed_mps - 1));
     }
   }
 }
@@ -395,6 +394,7 @@ TEST(GaitCyclesTest, EverySharedRealClipHasAGait) {
     for (const std::string& p : testing::BvhFilesIn(dir)) clips.push_back(p);
   }
   ASSERT_EQ(clips.size(), 28u + 14u + 1u);
+  double worst_flight = 0;
   for (const std::string& path : clips) {
     SCOPED_TRACE(path);
     Expected<motion::Motion> m = motion::ReadMotion(path);
@@ -407,14 +407,18 @@ TEST(GaitCyclesTest, EverySharedRealClipHasAGait) {
     EXPECT_GT(c->segment.speed_mps, 0.3);
     EXPECT_LT(c->segment.speed_mps, 2.0);
     EXPECT_FALSE(c->segment.in_place);
-    EXPECT_FALSE(c->IsRun()) << "flight " << c->flight_fraction;  // walks: no frame without a foot down
-    EXPECT_EQ(c->flight_fraction, 0.0);
+    // Walks: hardly a frame without a planted foot (a sliding or jittering foot at a heel strike
+    // or toe-off; measured at most 0.6 %), half the flight that makes a run.
+    EXPECT_FALSE(c->IsRun()) << "flight " << c->flight_fraction;
+    EXPECT_LT(c->flight_fraction, 0.5 * kRunFlightFraction);
+    worst_flight = std::max(worst_flight, c->flight_fraction);
     if (path.find("dataset-2") != std::string::npos) {
       Expected<StridePeriod> auto_period = EstimateStridePeriod(*m);
       ASSERT_TRUE(auto_period.ok());
       EXPECT_NEAR(c->segment.period_s, auto_period->period_s, 0.05 * auto_period->period_s);
     }
   }
+  std::printf("[ measured ] worst flight fraction of a shared walk: %.4f\n", worst_flight);
 }
 
 }  // namespace

@@ -294,7 +294,7 @@ std::string WhyLeftOut(const GaitEvents& e, const std::vector<Strike>& strikes, 
 }
 
 // Over frames [a, b) of the events: the mean fraction each foot is in contact (duty factor)
-// and the fraction with neither foot in contact (flight); zeros for an empty range.
+// and the fraction with neither foot planted (flight); zeros for an empty range.
 struct ContactShare {
   double duty = 0, flight = 0;
 };
@@ -302,9 +302,9 @@ ContactShare ContactOver(const GaitEvents& e, int a, int b) {
   double contact = 0;
   int flight = 0;
   for (int f = a; f < b; ++f) {
-    const bool l = e.feet[0].contact[static_cast<size_t>(f)], r = e.feet[1].contact[static_cast<size_t>(f)];
-    contact += 0.5 * (l + r);
-    flight += !l && !r;
+    const size_t i = static_cast<size_t>(f);
+    contact += 0.5 * (e.feet[0].contact[i] + e.feet[1].contact[i]);
+    flight += !e.feet[0].planted[i] && !e.feet[1].planted[i];
   }
   if (b <= a) return {};
   return {contact / (b - a), static_cast<double>(flight) / (b - a)};

@@ -87,7 +87,7 @@ struct GaitCycles {
   // frames are one play repeated): a fit puts each stride on its own phase interval with them.
   std::vector<double> left_strikes;
   // Over the gait's frames (a loop's, one play): the mean fraction each foot is in contact, and
-  // the fraction with neither foot in contact (a run's flight; a walk has none).
+  // the fraction with neither foot planted (a run's flight; a walk has none but mocap noise).
   double duty_factor = 0, flight_fraction = 0;
   bool IsRun() const { return flight_fraction >= kRunFlightFraction; }
   // The clip as its gait is read, when that is not the clip itself: carried along a straight

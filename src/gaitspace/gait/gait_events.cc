@@ -21,6 +21,9 @@ bool GaitEventOptions::IsValid(std::string* error) const {
   if (!(contact_height_fraction > 0.0 && contact_height_fraction < 0.5)) {
     return fail("contact_height_fraction must be in (0, 0.5)");
   }
+  if (!(planted_speed_fraction > 0.0 && planted_speed_fraction <= 10.0)) {
+    return fail("planted_speed_fraction must be in (0, 10]");
+  }
   return true;
 }
 
@@ -246,8 +249,12 @@ Expected<GaitEvents> DetectGaitEvents(const motion::Motion& motion, const GaitEv
     const std::vector<double>& z = height[static_cast<size_t>(k)];
     const double low = Percentile(z, 0.05);
     fe.contact.resize(static_cast<size_t>(n));
-    for (int f = 0; f < n; ++f)
-      fe.contact[static_cast<size_t>(f)] = z[static_cast<size_t>(f)] <= low + options.contact_height_fraction * stature;
+    fe.planted.resize(static_cast<size_t>(n));
+    for (int f = 0; f < n; ++f) {
+      const size_t i = static_cast<size_t>(f);
+      fe.contact[i] = z[i] <= low + options.contact_height_fraction * stature;
+      fe.planted[i] = fe.contact[i] && fe.v_WL[i].norm() < options.planted_speed_fraction * stature;
+    }
   }
   return out;
 }

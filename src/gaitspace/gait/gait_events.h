@@ -13,7 +13,13 @@
 //    hysteresis: a real step, not standing sway). The frame of an event is refined to sub-frame
 //    precision by a parabola through three samples.
 //  - Contact: the foot's lowest point (ankle to foot leaf) within `contact_height_fraction` of
-//    stature of its own 5th-percentile height.
+//    stature of its own 5th-percentile height. Planted: in contact and that point slower than
+//    `planted_speed_fraction` statures per second; a frame with neither foot planted is flight.
+//    Height alone misses a jog's flight (its feet stay within a few centimetres of the floor:
+//    the walker's jog read 0 % flight, true 16 %), and no height band separates it from real
+//    walks (at 1 % of stature they read up to 26 % false flight). By speed, at 0.6 statures/s
+//    (about a walk's own pace), the jog reads 11 %, the walker's run 20-23 %, real walks at most
+//    0.6 % (43 shared takes; 1.1 % at 0.4 statures/s, 0.3 % at 0.8, where the jog reads 9 %).
 // Left is the foot whose mean lateral offset from the pelvis is on the left of the heading.
 #pragma once
 
@@ -33,6 +39,7 @@ struct GaitEventOptions {
   double heading_smoothing_s = 0.25;       // Gaussian sigma of the hip-line filter, s
   double min_step_fraction = 0.06;         // reach swing of a step, fraction of stature
   double contact_height_fraction = 0.025;  // foot height above its low level that is contact
+  double planted_speed_fraction = 0.6;     // statures per second below which a contact is planted
   bool IsValid(std::string* error) const;
 };
 
@@ -43,6 +50,7 @@ struct FootEvents {
   std::vector<double> toe_offs;       // toe-off frames (sub-frame), ascending
   std::vector<double> reach_m;        // (num_frames) smoothed forward offset of the ankle from the pelvis
   std::vector<bool> contact;          // (num_frames)
+  std::vector<bool> planted;          // (num_frames) in contact and slow (flight: neither foot)
   std::vector<Eigen::Vector2d> p_WL;  // (num_frames) horizontal world position of the foot's lowest point
   // (num_frames) horizontal world velocity of the joint that is lowest at that frame, m/s: a
   // central difference of that one joint (one-sided at the clip's ends), so that the lowest
