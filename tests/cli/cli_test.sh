@@ -78,6 +78,11 @@ if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); m=d["metrics"]; 
 check "info a run" 0 "$bin" info --json "$tmp/run.bvh"
 if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["run"] and d["flight_fraction"]>0.02 and d["duty_factor"]<0.5, d' "$tmp/out"; then
   passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL info does not see the run's flight"; cat "$tmp/out"; fi
+# A jog's flight is low (its feet stay within the contact height) but neither foot is planted.
+check "synth a jog" 0 "$bin" synth --style jog --cycles 4 -o "$tmp/jog.bvh"
+check "info a jog" 0 "$bin" info --json "$tmp/jog.bvh"
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["run"] and d["flight_fraction"]>0.05, d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL info does not see the jog's flight"; cat "$tmp/out"; fi
 check "info a walk" 0 "$bin" info --json "$tmp/walk.bvh"
 if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert not d["run"] and d["flight_fraction"]==0 and d["duty_factor"]>0.55, d' "$tmp/out"; then
   passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL info sees flight in a walk"; cat "$tmp/out"; fi
