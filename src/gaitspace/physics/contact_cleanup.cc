@@ -24,6 +24,7 @@ constexpr double kContactSoftness_m = 0.005;  // soft-min length of the contact 
 constexpr double kReachMargin_m = 0.01;  // a corrected leg stays this much short of straight
 constexpr double kReachSoftness_m = 0.003;  // how softly the room to lengthen a leg reaches 0
 constexpr double kRootDropSigma_s = 0.04;  // smoothing of the root drop envelope
+constexpr double kRefreshSlack_m = 1e-6;  // error growth that refreshes the IK Jacobian
 constexpr double kSolveTolerance = 1e-8;  // rad: IK step norm at convergence (header)
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
@@ -64,6 +65,37 @@ struct Foot {
   Eigen::Matrix3d knee_weight = Eigen::Matrix3d::Zero();
 };
 
+
+// mj_differentiatePos and mj_integratePos on one leg's joints only (they walk every joint of
+// the body, and ran for every IK iteration: most of its cost after mj_kinematics). `v`: (the
+// leg's dofs, leg_dofs order); b - a, and q moved by v.
+void LegDifference(const Humanoid& humanoid, const std::vector<int>& leg_joints, const double* qa, const double* qb,
+                   Eigen::VectorXd* v) {
+  int c = 0;
+  for (int j : leg_joints) {
+    const HumanoidJoint& hj = humanoid.joints[static_cast<size_t>(j)];
+    const int a = hj.qpos_address;
+    if (hj.kind == JointKind::kBall) {
+      mju_subQuat(v->data() + c, qb + a, qa + a);  // qa * quat(v) = qb
+    } else {
+      for (int k = 0; k < hj.num_dofs; ++k) (*v)[c + k] = qb[a + k] - qa[a + k];
+    }
+    c += hj.num_dofs;
+  }
+}
+void LegIntegrate(const Humanoid& humanoid, const std::vector<int>& leg_joints, const Eigen::VectorXd& v, double* q) {
+  int c = 0;
+  for (int j : leg_joints) {
+    const HumanoidJoint& hj = humanoid.joints[static_cast<size_t>(j)];
+    const int a = hj.qpos_address;
+    if (hj.kind == JointKind::kBall) {
+      mju_quatIntegrate(q + a, v.data() + c, 1.0);
+    } else {
+      for (int k = 0; k < hj.num_dofs; ++k) q[a + k] += v[c + k];
+    }
+    c += hj.num_dofs;
+  }
+}
 
 void AppendJointDofs(const HumanoidJoint& hj, std::vector<int>* dofs) {
   for (int k = 0; k < hj.num_dofs; ++k) dofs->push_back(hj.dof_address + k);
@@ -432,6 +464,21 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
   long correction_n = 0;
   int first_failure = -1;
   std::array<bool, 2> changed_any = {false, false};
+  struct IkScratch {
+    Eigen::MatrixXd J, W;
+    Eigen::VectorXd d0, rhs, dq;
+    Eigen::LDLT<Eigen::MatrixXd> H_ldlt;
+  };
+  std::array<IkScratch, 2> scratch;
+  for (size_t s = 0; s < 2; ++s) {
+    const long k = static_cast<long>(feet[s].leg_dofs.size());
+    scratch[s].J.resize(6, k);
+    scratch[s].W.resize(k, k);
+    scratch[s].d0.resize(k);
+    scratch[s].rhs.resize(k);
+    scratch[s].dq.resize(k);
+    scratch[s].H_ldlt = Eigen::LDLT<Eigen::MatrixXd>(k);
+  }
   for (int t = 0; t < n; ++t) {
     bool any = false;
     q = in.qpos.col(t);
@@ -475,23 +522,21 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
           Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_in[s][static_cast<size_t>(t)].toRotationMatrix();
       // Warm start: this leg as solved at t - 1, moved by the input's change from t - 1 to t.
       if (t > 0) {
-        mj_differentiatePos(m, v.data(), 1.0, in.qpos.col(t - 1).data(), in.qpos.col(t).data());
-        q_before = out.qpos.col(t - 1);
-        stepv.setZero();
-        for (int i : f.leg_dofs) stepv[i] = v[i];
-        mj_integratePos(m, q_before.data(), stepv.data(), 1.0);
+        LegDifference(humanoid, f.leg_joints, in.qpos.col(t - 1).data(), in.qpos.col(t).data(), &scratch[s].dq);
         for (int i = 0; i < nq; ++i) {
-          if (f.qpos_mask[static_cast<size_t>(i)]) q[i] = q_before[i];
+          if (f.qpos_mask[static_cast<size_t>(i)]) q[i] = out.qpos(i, t - 1);
         }
+        LegIntegrate(humanoid, f.leg_joints, scratch[s].dq, q.data());
       }
       const int k = static_cast<int>(f.leg_dofs.size());
-      Eigen::MatrixXd J(6, k);
+      // Per-foot scratch, sized once (this loop runs for every frame and foot).
+      Eigen::MatrixXd& J = scratch[s].J;
+      Eigen::VectorXd& d0 = scratch[s].d0;
+      Eigen::LDLT<Eigen::MatrixXd>& H_ldlt = scratch[s].H_ldlt;
+      Eigen::MatrixXd& W = scratch[s].W;  // the regularisation (mu, the knee's off-axis directions more)
       Eigen::Matrix<double, 6, 1> e;
-      Eigen::VectorXd d0(k);
       const double mu = options.ik_damping * options.ik_damping;
       double pos_err = 0, rot_err = 0, last_err_norm = 0;
-      Eigen::LDLT<Eigen::MatrixXd> H_ldlt(k);
-      Eigen::MatrixXd W(k, k);  // the regularisation (mu, the knee's off-axis directions more)
       for (int it = 0;; ++it) {
         mju_copy(d->qpos, q.data(), nq);
         mj_kinematics(m, d.get());
@@ -503,9 +548,11 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
         // The Jacobian and the factorization once per frame (a chord iteration): within one
         // frame's correction (< 1 mm, warm-started) the leg's Jacobian barely changes, and
         // mj_comPos + mj_jacBody were most of an iteration's cost. Refreshed if a step fails
-        // to reduce the error.
+        // to reduce the error by more than kRefreshSlack_m: near the solution the damped
+        // objective may trade a nanometre of error for the pose, which is no failed step (it
+        // refreshed 0.8 times more per frame and foot for nothing).
         const double err_norm = std::hypot(pos_err, kRotationScale_m * rot_err);
-        if (it == 0 || err_norm > last_err_norm) {
+        if (it == 0 || err_norm > last_err_norm + kRefreshSlack_m) {
           mj_comPos(m, d.get());
           mj_jacBody(m, d.get(), jacp.data(), jacr.data(), f.body);
           for (int c = 0; c < k; ++c) {
@@ -521,20 +568,17 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
         e.head<3>() = e_p.norm() > kMaxStep_m ? Eigen::Vector3d(e_p * (kMaxStep_m / e_p.norm())) : e_p;
         e.tail<3>() = kRotationScale_m * (e_r.norm() > kMaxStep_rad ? Eigen::Vector3d(e_r * (kMaxStep_rad / e_r.norm())) : e_r);
         // d0: from the current leg pose to the input's, in the joints' tangent spaces.
-        mj_differentiatePos(m, v.data(), 1.0, q.data(), in.qpos.col(t).data());
-        for (int c = 0; c < k; ++c) d0[c] = v[f.leg_dofs[static_cast<size_t>(c)]];
+        LegDifference(humanoid, f.leg_joints, q.data(), in.qpos.col(t).data(), &d0);
         // Gauss-Newton step of min |e|^2 + mu |q - q_in|^2: a strictly convex problem near the
         // solution, so the solution is a smooth function of the goal and of the input pose even
         // where the stretched leg is nearly singular (there it gives up a little of the goal
         // instead of swinging the knee), and does not depend on the warm start.
-        const Eigen::VectorXd dq = H_ldlt.solve(J.transpose() * e + W * d0);
-        stepv.setZero();
-        for (int c = 0; c < k; ++c) stepv[f.leg_dofs[static_cast<size_t>(c)]] = dq[c];
-        q_before = q;
-        mj_integratePos(m, q.data(), stepv.data(), 1.0);
-        for (int i = 0; i < nq; ++i) {
-          if (!f.qpos_mask[static_cast<size_t>(i)]) q[i] = q_before[i];
-        }
+        Eigen::VectorXd& rhs = scratch[s].rhs;
+        Eigen::VectorXd& dq = scratch[s].dq;
+        rhs.noalias() = J.transpose() * e;
+        rhs.noalias() += W * d0;
+        dq = H_ldlt.solve(rhs);
+        LegIntegrate(humanoid, f.leg_joints, dq, q.data());
         // qacc is a second difference over dt: converge far below what it would amplify.
         if (dq.norm() <= kSolveTolerance) break;
       }
@@ -556,9 +600,9 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
     ++sum.corrected_frames;
     // How far each leg joint turned.
     for (const Foot& f : feet) {
-      std::vector<int> joints = f.leg_joints;
-      if (f.toe_joint >= 0) joints.push_back(f.toe_joint);
-      for (int j : joints) {
+      for (size_t ji = 0; ji <= f.leg_joints.size(); ++ji) {
+        const int j = ji < f.leg_joints.size() ? f.leg_joints[ji] : f.toe_joint;
+        if (j < 0) continue;
         const HumanoidJoint& hj = humanoid.joints[static_cast<size_t>(j)];
         double change = 0;
         if (hj.kind == JointKind::kBall) {
