@@ -77,9 +77,9 @@ for label, gaits in results:
     lines.append(f"| {label} | {rng3([1000 * g['stance_foot_error_m'] for g in gaits], '{:.0f}')} | "
                  f"{rng3([g['data_skate_m_per_m'] for g in gaits], '{:.3f}')} | "
                  f"{rng3([g['model_skate_m_per_m'] for g in gaits], '{:.3f}')} | {rng3(added, '{:+.3f}')} |")
-lines += ["", "Cells are min / median / max over the 28 clips. The stance error compares positions",
-          "without taking out the root's drift (the model walks a straight line at constant speed, the",
-          "real walker drifts and varies stride to stride).", "",
+lines += ["", "Cells are min / median / max over the 28 clips. The stance error, like the rms position,",
+          "compares with the data without its root's drift; the data's skate is of the data as",
+          "recorded. What remains of the stance error is stride-to-stride variation.", "",
           "## Four takes per style fitted together", "",
           "`gaitspace fit` with the 28 clips and their default names fits each style's four takes as",
           "one gait (`FitGait` over several clips: each take placed on the gait phase by its own left heel strikes,",

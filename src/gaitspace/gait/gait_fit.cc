@@ -208,7 +208,7 @@ void AccumulateErrors(const ClipData& c, const PostureSpace& space, const Postur
   foot_points.insert(foot_points.end(), c.feet.begin(), c.feet.end());
   const long nf = c.segment.num_frames;
   std::vector<Eigen::Matrix3Xd> data_path(foot_points.size(), Eigen::Matrix3Xd(3, nf));
-  std::vector<Eigen::Matrix3Xd> model_path = data_path;
+  std::vector<Eigen::Matrix3Xd> model_path = data_path, steady_path = data_path;
   for (int i = 0; i < c.segment.num_frames; ++i) {
     const double t = i * dt;
     const Eigen::VectorXd q = series.Evaluate(phase[static_cast<size_t>(i)] - shift);
@@ -223,7 +223,9 @@ void AccumulateErrors(const ClipData& c, const PostureSpace& space, const Postur
     motion::ComputeWorldPositions(motion.skeleton, channels, motion.X_WS(), &p_model);
     motion::ComputeWorldPositions(motion.skeleton, motion.clip.frame(c.segment.first_frame + i),
                                   c.segment.frame.X_CW() * motion.X_WS(), &p_data);
-    // Compared with the steady gait the model is: the data without its root's slow drift.
+    // The data's foot paths as recorded (their skate is the data's own), then everything else
+    // compared with the steady gait the model is: the data without its root's slow drift.
+    for (size_t k = 0; k < foot_points.size(); ++k) data_path[k].col(i) = p_data.col(foot_points[k]);
     if (c.root_trend.cols() == nf) {
       p_data.topRows<2>().colwise() -= c.root_trend.col(i);
     }
@@ -233,7 +235,7 @@ void AccumulateErrors(const ClipData& c, const PostureSpace& space, const Postur
       ++e->pos_n;
     }
     for (size_t k = 0; k < foot_points.size(); ++k) {
-      data_path[k].col(i) = p_data.col(foot_points[k]);
+      steady_path[k].col(i) = p_data.col(foot_points[k]);
       model_path[k].col(i) = p_model.col(foot_points[k]);
     }
   }
@@ -241,7 +243,7 @@ void AccumulateErrors(const ClipData& c, const PostureSpace& space, const Postur
     const std::vector<bool> data_contact = FootContacts(data_path[k]);
     for (long i = 0; i < nf; ++i) {
       if (!data_contact[static_cast<size_t>(i)]) continue;
-      e->stance_sq += (model_path[k].col(i) - data_path[k].col(i)).squaredNorm();
+      e->stance_sq += (model_path[k].col(i) - steady_path[k].col(i)).squaredNorm();
       ++e->stance_n;
     }
     e->data_travel += ContactTravel(data_path[k], data_contact);

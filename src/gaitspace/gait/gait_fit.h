@@ -46,7 +46,7 @@ struct GaitFitSummary {
   double rms_position_error_m = 0;
   double compression_ratio = 0;     // clip channel values / model numbers
   // At the feet (ankles and foot leaves; contact by height, foot_contact.h): model vs data
-  // while the data's point is on the floor, and the skate (horizontal travel on the floor per
+  // (without its root's drift, as above) while the data's point is on the floor, and the skate (horizontal travel on the floor per
   // metre walked, mean over the points) of the data and of the model by their own contacts.
   double stance_foot_error_m = 0;
   double data_skate_m_per_m = 0;

@@ -477,7 +477,8 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
     scratch[s].d0.resize(k);
     scratch[s].rhs.resize(k);
     scratch[s].dq.resize(k);
-    scratch[s].H_ldlt = Eigen::LDLT<Eigen::MatrixXd>(k);
+    // H_ldlt sizes itself on its first compute (assigning a size-reserved LDLT copies its
+    // unset ComputationInfo: undefined behaviour UBSan reports).
   }
   for (int t = 0; t < n; ++t) {
     bool any = false;
