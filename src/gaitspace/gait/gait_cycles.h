@@ -70,7 +70,7 @@ struct LeftOutPart {
   std::string why;
 };
 
-// A gait with at least this fraction of frames in flight (neither foot in contact) is a run.
+// A gait with at least this fraction of frames in flight (neither foot planted) is a run.
 inline constexpr double kRunFlightFraction = 0.02;
 
 struct GaitCycles {
