@@ -459,7 +459,7 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
   const double pos_tol = options.ik_position_tolerance_m;
   const double rot_tol = options.ik_orientation_tolerance_deg / kRadToDeg;
   RowJac jacp(3, nv), jacr(3, nv);
-  Eigen::VectorXd q(nq), q_before(nq), v(nv), stepv(nv), q_prev_out(nq);
+  Eigen::VectorXd q(nq);
   double correction_sum = 0;
   long correction_n = 0;
   int first_failure = -1;
@@ -548,8 +548,8 @@ Expected<Reference> CleanFootContacts(const Humanoid& humanoid, const mjModel* m
         if (it == options.ik_iterations) break;
         // The Jacobian and the factorization once per frame (a chord iteration): within one
         // frame's correction (< 1 mm, warm-started) the leg's Jacobian barely changes, and
-        // mj_comPos + mj_jacBody were most of an iteration's cost. Refreshed if a step fails
-        // to reduce the error by more than kRefreshSlack_m: near the solution the damped
+        // mj_comPos + mj_jacBody were most of an iteration's cost. Refreshed if a step makes
+        // the error grow by more than kRefreshSlack_m (a failed step): near the solution the damped
         // objective may trade a nanometre of error for the pose, which is no failed step (it
         // refreshed 0.8 times more per frame and foot for nothing).
         const double err_norm = std::hypot(pos_err, kRotationScale_m * rot_err);
