@@ -95,6 +95,13 @@ std::vector<double> StridePhase(const std::vector<double>& strikes, const WalkSe
   return phase;
 }
 
+// The phase f t - shift of each of n frames (t from the first): one frequency throughout.
+std::vector<double> UniformPhase(long n, double frame_time, double frequency_hz, double shift) {
+  std::vector<double> phase(static_cast<size_t>(n));
+  for (long r = 0; r < n; ++r) phase[static_cast<size_t>(r)] = frequency_hz * r * frame_time - shift;
+  return phase;
+}
+
 // A take whose walker speeds up or drifts sideways has a root that, relative to v t, follows a
 // slow trend besides its stride-periodic sway; sines fitted to that trend turn it into a surge
 // within every stride that the model's contacts must then push (Bandai dataset-1 "tired",
@@ -329,8 +336,7 @@ Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& 
     // with every frame's phase known, the sines are a linear fit.
     model.frequency_hz = seg.loop ? 1.0 / seg.period_s : clip->stride_frequency_hz;
     if (seg.loop) {
-      phase.resize(static_cast<size_t>(C.rows()));
-      for (long r = 0; r < C.rows(); ++r) phase[static_cast<size_t>(r)] = r * motion.clip.frame_time * model.frequency_hz;
+      phase = UniformPhase(C.rows(), motion.clip.frame_time, model.frequency_hz, 0.0);
     } else {
       // Phase 0 at the segment's first frame, as for a loop: the alignment below then reports
       // where the left heel strike falls in the segment.
@@ -358,8 +364,7 @@ Expected<GaitModel> FitGait(const motion::Motion& motion, const GaitFitOptions& 
       const FourierComponent& fc = fit->components[static_cast<size_t>(k)];
       model.components.push_back({pca->basis.col(k), fc.harmonics, fc.amplitude, fc.phase});
     }
-    phase.resize(static_cast<size_t>(C.rows()));
-    for (long r = 0; r < C.rows(); ++r) phase[static_cast<size_t>(r)] = r * motion.clip.frame_time * model.frequency_hz;
+    phase = UniformPhase(C.rows(), motion.clip.frame_time, model.frequency_hz, 0.0);
   }
   Expected<HeelStrikes> strikes = AlignToLeftHeelStrike(&model);
   if (!strikes) return std::move(strikes).take_error();
@@ -414,9 +419,7 @@ Expected<GaitModel> FitGait(std::span<const motion::Motion* const> clips, const 
       Expected<GaitModel> alone = FitGait(*clips[i], single, &one);
       if (!alone) return Error{which + alone.error()};
       f = alone->frequency_hz;
-      const double dt = c->motion->clip.frame_time;
-      u.resize(static_cast<size_t>(c->P.rows()));
-      for (long j = 0; j < c->P.rows(); ++j) u[static_cast<size_t>(j)] = f * j * dt - one.left_heel_strike_phase;
+      u = UniformPhase(c->P.rows(), c->motion->clip.frame_time, f, one.left_heel_strike_phase);
     }
     data.push_back(std::move(c).value());
     freq.push_back(f);
