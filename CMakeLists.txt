@@ -23,6 +23,11 @@ endif()
 if(GAITSPACE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # The crowd evaluator asks clang to vectorise its lane loops; instrumented code cannot be,
+    # and clang warns that the hint was not followed.
+    add_compile_options(-Wno-pass-failed)
+  endif()
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

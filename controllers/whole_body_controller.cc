@@ -184,11 +184,14 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
   }
   const Eigen::MatrixXd MP = M_.bottomRows(nv - 6) * P_;  // (nv - 6 x 6)
   const Eigen::VectorXd tau0 = M_.bottomRows(nv - 6) * (a_u_ - P_ * b) + c_.tail(nv - 6);
-  Tx_ = MP * A - G_.bottomRows(nv - 6);  // (nv - 6 x nb)
+  // (nv - 6 x nb). Without contacts G_ (and, with no other unknowns, A_ls_) has no storage, and
+  // a block of it would offset a null pointer (undefined, though harmless, inside Eigen).
+  Tx_ = MP * A;
+  if (nb > 0) Tx_ -= G_.bottomRows(nv - 6);
   if (torque_rows) {
     // Effort: w_t tau_i / L_i -> 0 (picks the contact-force distribution within the limits).
     const Eigen::VectorXd s_t = options_.torque_weight * limit_inv_.tail(nv - 6);
-    A_ls_.block(row, 0, nv - 6, nb) = s_t.asDiagonal() * Tx_;
+    if (nb > 0) A_ls_.block(row, 0, nv - 6, nb) = s_t.asDiagonal() * Tx_;
     if (assist) A_ls_.block(row, nbounded, nv - 6, 6) = s_t.asDiagonal() * MP;
     b_ls_.segment(row, nv - 6) = -s_t.cwiseProduct(tau0);
     row += nv - 6;
@@ -201,7 +204,7 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
     const double L = kLimitMargin / limit_inv_[i + 6];
     for (int side = 0; side < 2; ++side) {
       const double sign = side == 0 ? 1.0 : -1.0;
-      A_ls_.block(row, 0, 1, nb) = w * Tx_.row(i);
+      if (nb > 0) A_ls_.block(row, 0, 1, nb) = w * Tx_.row(i);
       if (assist) A_ls_.block(row, nbounded, 1, 6) = w * MP.row(i);
       A_ls_(row, nb + 2 * j + side) = w * sign;
       b_ls_[row] = w * (sign * L - tau0[i]);

@@ -32,7 +32,6 @@ Expected<int> Column(const ResultsCsvContents& csv, const std::string& name, con
 }
 
 Expected<Selection> Select(const ResultsCsvContents& csv, const PlotRequest& r) {
-  Selection s;
   auto pair = [&](const std::string& text, char sep, const std::string& what, Shape shape) -> Expected<Selection> {
     const size_t at = text.find(sep);
     if (at == std::string::npos) return Error{what + ": '" + text + "' is not A" + sep + "B"};

@@ -12,7 +12,14 @@ check() { run "$@"; }  # check NAME EXPECTED_EXIT COMMAND...
 [[ -d $clips ]] || { echo "shared clips missing: $clips"; exit 1; }
 
 check "top help" 0 "$bin" --help
-for sub in info convert synth demo fit blend check sweep plot export merge experiment report render view; do check "$sub --help" 0 "$bin" "$sub" --help; done
+for sub in info convert synth demo fit blend check sweep plot export merge experiment report render; do check "$sub --help" 0 "$bin" "$sub" --help; done
+# `view` runs the viewer binary beside gaitspace; a build without it (the sanitized one) says so.
+if [[ -x $(dirname "$bin")/gaitspace-viewer ]]; then
+  check "view --help" 0 "$bin" view --help
+else
+  check "view --help without the viewer" 2 "$bin" view --help
+  one_line_error "view without the viewer" "gaitspace-viewer.*GAITSPACE_BUILD_VIEWER=ON"
+fi
 check "no subcommand" 2 "$bin"
 check "unknown subcommand" 2 "$bin" frobnicate
 check "info without clip" 2 "$bin" info

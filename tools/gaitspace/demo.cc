@@ -88,12 +88,10 @@ int RunDemo(const DemoArgs& args) {
   std::printf("%-13s %-24s %8s %8s %8s\n", "blend", "weights", "period", "speed", "stride");
   std::vector<std::pair<std::string, gait::PostureSeries>> judged;
   for (const auto& [label, text] : blends) {
+    Expected<std::vector<gait::GaitWeight>> w = gait::ParseWeights(text);
+    if (!text.empty() && !w) return Fail(label + ": " + w.error());
     Expected<gait::PostureSeries> blend = text.empty() ? gait::BlendGaits(set, std::vector<double>(set.gaits.size(), 0.0))
-                                                       : [&]() -> Expected<gait::PostureSeries> {
-      Expected<std::vector<gait::GaitWeight>> w = gait::ParseWeights(text);
-      if (!w) return std::move(w).take_error();
-      return gait::BlendGaits(set, *w);
-    }();
+                                                       : gait::BlendGaits(set, *w);
     if (!blend) return Fail(label + ": " + blend.error());
     Expected<motion::Motion> m = gait::SampleGait(*blend, *set.space, {});
     if (!m) return Fail(label + ": " + m.error());
