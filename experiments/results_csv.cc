@@ -156,13 +156,10 @@ Expected<std::vector<std::string>> GaitNamesFromHeader(std::string_view header) 
 
 namespace {
 
-// Reads the file; with `names` null the gait names come from its header.
-Expected<ResultsCsvContents> ReadCsv(const std::string& path, const std::vector<std::string>* names) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path + ": cannot read"};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+// With `names` null the gait names come from the header.
+Expected<ResultsCsvContents> ParseCsv(std::string_view text, std::string_view source,
+                                      const std::vector<std::string>* names) {
+  const std::string where(source);
   ResultsCsvContents out;
   std::string header;
   size_t pos = 0;
@@ -171,42 +168,54 @@ Expected<ResultsCsvContents> ReadCsv(const std::string& path, const std::vector<
   while (pos < text.size()) {
     const size_t nl = text.find('\n', pos);
     ++line_no;
-    if (nl == std::string::npos) {  // the row being written when the writer died
+    if (nl == std::string_view::npos) {  // the row being written when the writer died
       out.dropped_partial_line = true;
       break;
     }
-    const std::string_view line(text.data() + pos, nl - pos);
+    const std::string_view line = text.substr(pos, nl - pos);
     if (line_no == 1 && line.rfind(kMetadataPrefix, 0) == 0) {
       Expected<SweepMetadata> m = ParseMetadataLine(line);
-      if (!m) return Error{path + ":1: " + m.error()};
+      if (!m) return Error{where + ":1: " + m.error()};
       out.metadata = std::move(m).value();
     } else if (!have_header) {
       if (names) {
         out.gait_names = *names;
       } else {
         Expected<std::vector<std::string>> n = GaitNamesFromHeader(line);
-        if (!n) return Error{path + ":" + std::to_string(line_no) + ": " + n.error()};
+        if (!n) return Error{where + ":" + std::to_string(line_no) + ": " + n.error()};
         out.gait_names = std::move(n).value();
       }
       header = ResultsCsvHeader(out.gait_names);
       if (line != header) {
-        return Error{path + ":" + std::to_string(line_no) +
+        return Error{where + ":" + std::to_string(line_no) +
                      ": the header does not match this sweep's gait set (expected '" + header + "')"};
       }
       have_header = true;
     } else {
       Expected<PointResult> row = ParseResultRow(line, out.gait_names.size());
-      if (!row) return Error{path + ":" + std::to_string(line_no) + ": " + row.error()};
+      if (!row) return Error{where + ":" + std::to_string(line_no) + ": " + row.error()};
       out.rows.push_back(std::move(row).value());
     }
     pos = nl + 1;
     out.valid_bytes = pos;
   }
-  if (!have_header) return Error{path + ":" + std::to_string(std::max(line_no, 1)) + ": no header (not a sweep's CSV)"};
+  if (!have_header) return Error{where + ":" + std::to_string(std::max(line_no, 1)) + ": no header (not a sweep's CSV)"};
   return out;
 }
 
+Expected<ResultsCsvContents> ReadCsv(const std::string& path, const std::vector<std::string>* names) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Error{path + ": cannot read"};
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ParseCsv(ss.str(), path, names);
+}
+
 }  // namespace
+
+Expected<ResultsCsvContents> ParseResultsCsv(std::string_view text, std::string_view source) {
+  return ParseCsv(text, source, nullptr);
+}
 
 Expected<ResultsCsvContents> ReadResultsCsv(const std::string& path, std::span<const std::string> gait_names) {
   const std::vector<std::string> names(gait_names.begin(), gait_names.end());

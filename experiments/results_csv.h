@@ -44,6 +44,9 @@ struct ResultsCsvContents {
   bool dropped_partial_line = false;  // an unterminated last line was dropped
 };
 
+// Parses the text of a results CSV (the names taken from its header); errors name `source` and
+// the line, as ReadResultsCsv's name the file.
+Expected<ResultsCsvContents> ParseResultsCsv(std::string_view text, std::string_view source);
 // Reads a results CSV written for these gait names. Errors (naming the file and line): the
 // header differs from ResultsCsvHeader(gait_names), a complete row does not parse.
 Expected<ResultsCsvContents> ReadResultsCsv(const std::string& path, std::span<const std::string> gait_names);

@@ -115,5 +115,26 @@ TEST(ResultsCsvTest, ErrorsNameTheFileAndLine) {
   EXPECT_NE(c.error().find(p + ":3: expected"), std::string::npos) << c.error();
 }
 
+// The text parser reads what the file reader reads, and its errors name the given source.
+TEST(ResultsCsvTest, ParsedTextEqualsTheFileRead) {
+  const std::string p = testing::FreshPath("parsed.csv");
+  {
+    Expected<ResultsCsvWriter> w = ResultsCsvWriter::Create(p, kNames);
+    ASSERT_TRUE(w.ok()) << w.error();
+    for (int id = 0; id < 3; ++id) ASSERT_TRUE(w->Write(Row(id, 0.25 * id)).ok());
+  }
+  Expected<ResultsCsvContents> file = ReadResultsCsv(p);
+  Expected<ResultsCsvContents> text = ParseResultsCsv(testing::FileBytes(p), "in memory");
+  ASSERT_TRUE(file.ok()) << file.error();
+  ASSERT_TRUE(text.ok()) << text.error();
+  EXPECT_EQ(text->gait_names, file->gait_names);
+  ASSERT_EQ(text->rows.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(FormatResultRow(text->rows[i]), FormatResultRow(file->rows[i]));
+  EXPECT_EQ(text->valid_bytes, file->valid_bytes);
+  Expected<ResultsCsvContents> bad = ParseResultsCsv(testing::FileBytes(p) + "1,garbage\n", "in memory");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().rfind("in memory:5: ", 0), 0u) << bad.error();
+}
+
 }  // namespace
 }  // namespace gaitspace::experiments
