@@ -18,11 +18,14 @@ struct ParallelRun {
   int count = 0;
   int jobs = 1;                               // threads, >= 1 (1 runs on the calling thread)
   std::function<Result(int index)> evaluate;  // must be safe to call from several threads at once
-  std::function<void(int index, Result&& result)> deliver;  // in index order, one at a time
+  // In index order, one at a time. Returning false stops the run as `stop` does, and nothing
+  // after that result is delivered (e.g. it could not be saved: the disk is full).
+  std::function<bool(int index, Result&& result)> deliver;
   const std::atomic<bool>* stop = nullptr;    // optional
 };
 
-// Returns how many results were delivered (count unless stopped).
+// Returns how many results were delivered (count unless stopped), counting one whose
+// delivery returned false.
 template <class Result>
 int RunInOrder(const ParallelRun<Result>& run);
 

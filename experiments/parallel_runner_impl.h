@@ -16,7 +16,10 @@ int RunInOrder(const ParallelRun<Result>& run) {
   std::mutex mu;
   std::map<int, Result> waiting;  // finished, not yet delivered (guarded by mu)
   int delivered = 0;              // guarded by mu
-  auto stopped = [&] { return run.stop != nullptr && run.stop->load(std::memory_order_relaxed); };
+  std::atomic<bool> halted{false};  // a delivery returned false (set under mu)
+  auto stopped = [&] {
+    return halted.load(std::memory_order_relaxed) || (run.stop != nullptr && run.stop->load(std::memory_order_relaxed));
+  };
   auto work = [&] {
     while (!stopped()) {
       const int i = next.fetch_add(1);
@@ -24,8 +27,8 @@ int RunInOrder(const ParallelRun<Result>& run) {
       Result r = run.evaluate(i);
       std::lock_guard<std::mutex> lock(mu);
       waiting.emplace(i, std::move(r));
-      for (auto it = waiting.begin(); it != waiting.end() && it->first == delivered; it = waiting.erase(it)) {
-        run.deliver(it->first, std::move(it->second));
+      for (auto it = waiting.begin(); !halted && it != waiting.end() && it->first == delivered; it = waiting.erase(it)) {
+        if (!run.deliver(it->first, std::move(it->second))) halted = true;
         ++delivered;
       }
     }

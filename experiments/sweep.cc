@@ -168,7 +168,7 @@ Expected<Sweep::Outcome> Sweep::Run(const std::vector<std::vector<double>>& weig
     const size_t k = static_cast<size_t>(i);
     return from_file[k] ? *from_file[k] : evaluate_(points[k]);
   };
-  run.deliver = [&](int i, PointResult&& r) {
+  run.deliver = [&](int i, PointResult&& r) -> bool {
     const size_t k = static_cast<size_t>(i);
     if (from_file[k]) {
       ++counts_.resumed;
@@ -182,6 +182,7 @@ Expected<Sweep::Outcome> Sweep::Run(const std::vector<std::vector<double>>& weig
       options_.progress({static_cast<int>(out.results.size()), run.count, counts_.rollouts, counts_.resumed,
                          elapsed_s()});
     }
+    return write_status.ok();  // a row that cannot be saved stops the sweep (disk full)
   };
   const int delivered = RunInOrder(run);
   out.stopped = delivered < run.count;

@@ -88,6 +88,7 @@ gaitspace_add_test(experiments_test
   experiments/filtered_export_test.cc
   experiments/html_report_test.cc
   experiments/limit_search_test.cc
+  experiments/parallel_runner_test.cc
   experiments/plausible_region_test.cc
   experiments/plot_test.cc
   experiments/presets_test.cc

@@ -61,6 +61,15 @@ else
   bad "the run to interrupt never wrote a row"
 fi
 
+# A full disk (here a 4 KiB file-size limit: the write fails with EFBIG): the sweep stops at the
+# first row it cannot save with one line naming the file, and --resume completes it.
+run "file-size limit" 2 bash -c 'ulimit -f 4; exec "$@"' _ "${sweep[@]}" --jobs 2 -o "$tmp/full_disk.csv"
+one_line_error "file-size limit" "full_disk.csv: cannot write: File too large"
+n=$(rows "$tmp/full_disk.csv")
+((n > 0 && n < 21)) && ok || bad "file-size limit: $n rows saved, expected some but not all"
+run "resume after the disk filled" "0|1" "${sweep[@]}" --jobs 2 -o "$tmp/full_disk.csv" --resume
+cmp -s "$tmp/full.csv" "$tmp/full_disk.csv" && ok || bad "disk full + --resume differs from the uninterrupted run"
+
 # A finished file resumed again evaluates nothing and is unchanged.
 cp "$tmp/full.csv" "$tmp/again.csv"
 run "resume a finished sweep" "0|1" "${sweep[@]}" -o "$tmp/again.csv" --resume --summary "$tmp/again.json"

@@ -54,6 +54,9 @@ void InstallSignalHandlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A file-size limit (ulimit -f) then fails the write with EFBIG, reported like a full disk,
+  // instead of killing the sweep.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 struct SweepArgs {
