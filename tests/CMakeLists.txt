@@ -154,9 +154,14 @@ add_test(NAME cli.sweep_outputs
 set_tests_properties(cli.sweep_outputs PROPERTIES TIMEOUT 600)
 
 if(GAITSPACE_MPI)
-  # Two ranks on localhost: one shard each, rank 0 merges; equals a one-process run.
+  # Two ranks on localhost: one shard each, rank 0 merges; equals a one-process run, also after a
+  # rank was killed and the sweep resumed.
   add_test(NAME cli.sweep_mpi
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_mpi_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data
             ${MPIEXEC_EXECUTABLE})
   set_tests_properties(cli.sweep_mpi PROPERTIES TIMEOUT 600)
+  if(GAITSPACE_SANITIZE)
+    # OpenMPI keeps its allocations to process exit, which LeakSanitizer reports; not ours.
+    set_tests_properties(cli.sweep_mpi PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
 endif()
