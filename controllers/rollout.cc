@@ -2,12 +2,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 
 #include "controllers/forward_metrics.h"
 
 namespace gaitspace::controllers {
+
+namespace {
+
+// MuJoCo 2.2.2's mju_warningText formats into one static buffer: rollouts on parallel sweep
+// workers take turns and copy the text out before the next may write it.
+std::string WarningText(int warning, int info) {
+  static std::mutex mutex;
+  const std::lock_guard<std::mutex> lock(mutex);
+  return mju_warningText(warning, info);
+}
+
+}  // namespace
 
 bool RolloutOptions::IsValid(std::string* error) const {
   auto fail = [&](const char* m) {
@@ -193,7 +206,7 @@ Expected<RolloutResult> Rollout(const physics::Humanoid& humanoid, const mjModel
     }
     for (int i = 0; i < mjNWARNING; ++i) {
       if (d->warning[i].number != warnings_before[static_cast<size_t>(i)]) {
-        out.instabilities.push_back(std::string("MuJoCo warning: ") + mju_warningText(i, d->warning[i].lastinfo) +
+        out.instabilities.push_back("MuJoCo warning: " + WarningText(i, d->warning[i].lastinfo) +
                                     At(t));
         warnings_before[static_cast<size_t>(i)] = d->warning[i].number;
       }

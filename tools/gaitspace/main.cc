@@ -13,7 +13,8 @@ namespace {
 
 // MuJoCo's default warning handler appends to MUJOCO_LOG.TXT in the working directory; the
 // check reports warnings itself (as "unstable" reasons), so one line on stderr is enough.
-void MuJoCoWarning(const char* message) { std::cerr << "gaitspace: MuJoCo warning: " << message << "\n"; }
+// One insertion per warning, so that warnings of parallel workers do not interleave mid-line.
+void MuJoCoWarning(const char* message) { std::cerr << ("gaitspace: MuJoCo warning: " + std::string(message) + "\n"); }
 
 }  // namespace
 

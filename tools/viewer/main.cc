@@ -1,6 +1,7 @@
 // gaitspace-viewer (also `gaitspace view`): the interactive viewer of a gait set's blends or a
 // clip on the physics check's humanoid. Parsing only; the App does the rest.
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 #include <mujoco/mujoco.h>
@@ -11,7 +12,8 @@ namespace {
 
 constexpr int kExitBadInput = 2;
 
-void MuJoCoWarning(const char* message) { std::cerr << "gaitspace: MuJoCo warning: " << message << "\n"; }
+// One insertion per warning, so that warnings of parallel workers do not interleave mid-line.
+void MuJoCoWarning(const char* message) { std::cerr << ("gaitspace: MuJoCo warning: " + std::string(message) + "\n"); }
 
 }  // namespace
 
