@@ -12,8 +12,10 @@ namespace gaitspace::render {
 
 namespace {
 
-// A clip gives at most its steady segment: ask for more strides than any clip holds.
-constexpr int kMaxClipCycles = 1000;
+// A clip's strides are asked for by time: a take gives at most its steady segment, but a loop
+// is played for every stride asked (1000 strides of a one-stride loop took 20 s to sample).
+// No walk or run strides faster than this (sprinters: about 2.5 strides per second).
+constexpr double kShortestStride_s = 0.4;
 
 bool IsJson(const std::string& path) { return std::filesystem::path(path).extension() == ".json"; }
 
@@ -72,9 +74,9 @@ Expected<WalkReference> BuildWalkReference(const WalkInput& input, const std::ve
                                            double min_seconds, bool clean_feet) {
   physics::ReferenceOptions ro;
   ro.dt_s = input.model->opt.timestep;
-  ro.cycles = kMaxClipCycles;
   WalkReference out;
   if (!input.set) {
+    ro.cycles = std::max(2, static_cast<int>(std::ceil(min_seconds / kShortestStride_s)) + 1);
     Expected<physics::Reference> r = physics::ReferenceFromClip(input.humanoid, input.model.get(), *input.clip, ro);
     if (!r) return Error{input.path + ": " + r.error()};
     out.reference = std::move(r).value();

@@ -45,8 +45,8 @@ struct WalkReference {
 
 // The kinematic reference of the blend `weights` (set inputs; one per gait) or of the clip
 // (weights ignored), sampled at the model's timestep: whole strides covering at least
-// `min_seconds` (> 0) for a blend, the steady segment for a clip. clean_feet: gait sets only,
-// as physics::CheckOptions does.
+// `min_seconds` (> 0), for a clip no more than its steady segment (a loop is played on).
+// clean_feet: gait sets only, as physics::CheckOptions does.
 Expected<WalkReference> BuildWalkReference(const WalkInput& input, const std::vector<double>& weights,
                                            double min_seconds, bool clean_feet = true);
 
