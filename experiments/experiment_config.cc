@@ -1,8 +1,10 @@
 #include "experiments/experiment_config.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include <toml++/toml.h>
@@ -72,7 +74,10 @@ class TableReader {
     const toml::node* n = t_.get(key);
     if (!n) return Status::Ok();
     if (!n->is_integer()) return Bad(n, key, "a whole number");
-    *out = static_cast<int>(n->as_integer()->get());
+    const int64_t v = n->as_integer()->get();
+    // Not wrapped into an int: 4294967297 cycles is an error, not 1.
+    if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) return Bad(n, key, "a whole number in int range");
+    *out = static_cast<int>(v);
     return Status::Ok();
   }
   Status Pair(const char* key, std::optional<std::pair<double, double>>* out) const {

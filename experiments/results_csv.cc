@@ -6,7 +6,9 @@
 #include <cassert>
 #include <cerrno>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -120,7 +122,10 @@ Expected<PointResult> ParseResultRow(std::string_view line, size_t num_gaits) {
   if (f.size() != want) return Error{"expected " + std::to_string(want) + " fields, found " + std::to_string(f.size())};
   PointResult r;
   double id = 0;
-  if (!ParseExact(f[0], &id) || id < 0 || id != static_cast<int>(id)) return Error{"id '" + f[0] + "' is not a whole number"};
+  // Range first: converting a double beyond int (or NaN) to int is undefined (found by fuzzing).
+  if (!ParseExact(f[0], &id) || !(id >= 0 && id <= std::numeric_limits<int>::max()) || id != std::floor(id)) {
+    return Error{"id '" + f[0] + "' is not a whole number from 0 to " + std::to_string(std::numeric_limits<int>::max())};
+  }
   r.id = static_cast<int>(id);
   r.key = f[1];
   for (size_t i = 0; i < num_gaits; ++i) {

@@ -26,6 +26,9 @@ TEST(ExperimentConfigTest, BadConfigsAreRefusedNamingFileLineAndKey) {
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "cycle = 3\n").find("e.toml:6: unknown key 'sweep.cycle'"), std::string::npos);
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "cycles = \"3\"\n").find("e.toml:6: sweep.cycles: expected a whole number"),
             std::string::npos);
+  // Beyond an int it is refused, not wrapped (2^32 + 1 would read as 1).
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "cycles = 4294967297\n").find("e.toml:6: sweep.cycles: expected a whole number in int range"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"grid\"\ngaits = [\"a\"]\n").find("needs 2 gaits"),
             std::string::npos);
   EXPECT_NE(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"spiral\"\n").find("sweep.mode"), std::string::npos);

@@ -134,6 +134,12 @@ TEST(ResultsCsvTest, ParsedTextEqualsTheFileRead) {
   Expected<ResultsCsvContents> bad = ParseResultsCsv(testing::FileBytes(p) + "1,garbage\n", "in memory");
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.error().rfind("in memory:5: ", 0), 0u) << bad.error();
+  // An id beyond int (found by fuzzing: its conversion was undefined) is an error.
+  std::string huge = FormatResultRow(Row(3, 0.75));
+  huge.replace(0, 1, "2.2e85");
+  bad = ParseResultsCsv(testing::FileBytes(p) + huge + "\n", "in memory");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("in memory:5: id '2.2e85' is not a whole number"), std::string::npos) << bad.error();
 }
 
 }  // namespace
