@@ -1,5 +1,5 @@
-// libFuzzer target for the BVH parser: any input must parse or fail with a message, never
-// crash, hang or allocate without bound. Build with the `fuzz` preset (clang).
+// libFuzzer target for the BVH parser: any input must parse or fail with a message naming the
+// source and line, never crash, hang or allocate without bound (tests/fuzz/run_fuzzers.sh).
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
@@ -14,8 +14,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // What parses must also write and parse again.
     const std::string again = gaitspace::motion::FormatBvh(*doc);
     if (!gaitspace::motion::ParseBvh(again, "fuzz-rewrite").ok()) __builtin_trap();
-  } else if (doc.error().empty()) {
-    __builtin_trap();
+  } else if (doc.error().rfind("fuzz:", 0) != 0) {
+    __builtin_trap();  // every rejection names the file and line
   }
   return 0;
 }

@@ -30,9 +30,9 @@ mkdir -p "$gen"
 "$gaitspace" fit "$root/data/walk_normal.bvh" --pcs 2 --harmonics 1 -o "$gen/one_small.json" >/dev/null
 "$gaitspace" fit "$root/data/walk_normal.bvh" "$root/data/walk_tired.bvh" -o "$gen/pair.json" >/dev/null
 "$gaitspace" sweep "$gen/pair.json" --line normal:tired --range 0:1 --step 0.5 --cycles 2 --jobs 1 --quiet \
-  -o "$gen/line.csv" >/dev/null || true  # implausible points exit 1; the CSV is what is wanted
+  -o "$gen/line.csv" >/dev/null || (($? == 1))  # implausible points exit 1; the CSV is what is wanted
 "$gaitspace" sweep "$gen/pair.json" --presets "$here/corpus/config_toml/presets.toml" --cycles 2 --jobs 1 --quiet \
-  --junit "$gen/presets.xml" >/dev/null || true
+  --junit "$gen/presets.xml" >/dev/null || (($? == 1))
 head -c 4096 "$gen/line.csv" > "$gen/line_head.csv"
 
 shared_clips=()
