@@ -25,7 +25,12 @@ std::string Where(std::string_view source, const toml::source_region& r) {
 
 std::string Resolve(const std::string& path, const std::string& dir, const std::string& shared) {
   constexpr std::string_view kShared = "{shared}";
-  if (path.rfind(kShared, 0) == 0) return (fs::path(shared) / path.substr(kShared.size() + 1)).lexically_normal().string();
+  if (path.rfind(kShared, 0) == 0) {
+    // "{shared}", "{shared}/x" and "{shared}x" (found by fuzzing: "{shared}" alone threw).
+    std::string rest = path.substr(kShared.size());
+    while (!rest.empty() && rest.front() == '/') rest.erase(0, 1);
+    return (fs::path(shared) / rest).lexically_normal().string();
+  }
   return fs::path(path).is_absolute() ? path : (fs::path(dir) / path).lexically_normal().string();
 }
 

@@ -49,6 +49,16 @@ TEST(ExperimentConfigTest, TheShippedConfigsParse) {
   }
 }
 
+// "{shared}" alone (found by fuzzing: it threw out of a substring) is the shared folder itself.
+TEST(ExperimentConfigTest, TheSharedPlaceholderAloneOrWithASlashResolves) {
+  for (const char* clip : {"{shared}", "{shared}/", "{shared}//w.bvh", "{shared}w.bvh"}) {
+    Expected<ExperimentConfig> c = Parse(std::string("name = \"g\"\n[set]\nclips = [\"") + clip +
+                                         "\"]\n[sweep]\nmode = \"limits\"\n");
+    ASSERT_TRUE(c.ok()) << clip << ": " << c.error();
+    EXPECT_EQ(c->clip_globs[0].rfind("/shared", 0), 0u) << clip << " -> " << c->clip_globs[0];
+  }
+}
+
 TEST(ExperimentConfigTest, StepsAreTheCommandsAUserWouldType) {
   Expected<ExperimentConfig> c = Parse(
       "name = \"g\"\n[set]\nclips = [\"{shared}/w/*.bvh\"]\n[sweep]\nmode = \"grid\"\ngaits = [\"a\", \"b\"]\n"
