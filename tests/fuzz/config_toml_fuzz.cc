@@ -1,7 +1,7 @@
 // libFuzzer target for the three TOML schemas users write: thresholds (`--thresholds`), weight
 // presets (`--presets`) and experiment configs (`experiment`). Each input goes to all three
 // parsers: each must accept or reject with a message naming the source, never crash or hang.
-// A threshold table that parses must format and parse again to the same table.
+// A threshold table that parses must format and parse again to the same bounds.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -27,8 +27,17 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   Expected<physics::ThresholdTable> t = physics::ParseThresholds(text, "fuzz.toml");
   Check(t.ok(), t.ok() ? "" : t.error());
   if (t.ok()) {
-    Expected<physics::ThresholdTable> again = physics::ParseThresholds(physics::FormatThresholds(*t), "fuzz.toml");
-    if (!again.ok() || again->rows.size() != t->rows.size()) __builtin_trap();
+    // The same bounds, metric by metric (a row without bounds, e.g. an empty [metric] table,
+    // is not written back, and means the same as no row).
+    Expected<physics::ThresholdTable> again =
+        physics::ParseThresholds(physics::FormatThresholds(*t), "fuzz.toml", physics::ThresholdTable{});
+    if (!again.ok()) __builtin_trap();
+    for (const physics::Threshold& row : t->rows) {
+      const physics::Threshold* back = again->Find(row.metric);
+      const bool bounded = row.min || row.max;
+      if (bounded != (back != nullptr && (back->min || back->max))) __builtin_trap();
+      if (bounded && (back->min != row.min || back->max != row.max)) __builtin_trap();
+    }
   }
 
   const std::vector<std::string> names = {"normal", "tired", "happy"};

@@ -52,11 +52,11 @@ TEST(VerdictTest, OverrideErrorsNameFileLineAndKey) {
 
 TEST(VerdictTest, OverridesReplaceAddAndRemoveBoundsAndRoundTrip) {
   Expected<ThresholdTable> t = ParseThresholds(
-      "[id_residual_mean_bw]\nmax = 0.5\n[tracking_error_deg]\nmax = 7\n[float_m]\nmax = \"off\"\nmin = -0.01\n",
+      "[id_residual_mean_bw]\nmax = 0.5\n[tracking_error_deg]\nmax = 7.123456789\n[float_m]\nmax = \"off\"\nmin = -0.01\n",
       "t.toml");
   ASSERT_TRUE(t.ok()) << t.error();
   EXPECT_EQ(*t->Find("id_residual_mean_bw")->max, 0.5);
-  EXPECT_EQ(*t->Find("tracking_error_deg")->max, 7.0);
+  EXPECT_EQ(*t->Find("tracking_error_deg")->max, 7.123456789);  // written back exactly (was 4 digits)
   EXPECT_FALSE(t->Find("float_m")->max.has_value());
   EXPECT_EQ(*t->Find("float_m")->min, -0.01);
   Expected<ThresholdTable> back = ParseThresholds(FormatThresholds(*t), "again.toml", ThresholdTable{});

@@ -1,5 +1,6 @@
 #include "gaitspace/physics/verdict.h"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -97,12 +98,18 @@ Expected<ThresholdTable> ReadThresholds(const std::string& path, ThresholdTable 
 }
 
 std::string FormatThresholds(const ThresholdTable& table) {
+  // The shortest text that reads back to the same double (4 digits lost a user's 0.123456).
+  auto exact = [](double v) {
+    char buf[64];
+    const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+  };
   std::ostringstream out;
   for (const Threshold& t : table.rows) {
     if (!t.min && !t.max) continue;
     out << "[" << t.metric << "]\n";
-    if (t.min) out << "min = " << Num(*t.min) << "\n";
-    if (t.max) out << "max = " << Num(*t.max) << "\n";
+    if (t.min) out << "min = " << exact(*t.min) << "\n";
+    if (t.max) out << "max = " << exact(*t.max) << "\n";
   }
   return out.str();
 }

@@ -42,7 +42,7 @@ ThresholdTable DefaultThresholds();
 Expected<ThresholdTable> ReadThresholds(const std::string& path, ThresholdTable base = DefaultThresholds());
 Expected<ThresholdTable> ParseThresholds(std::string_view text, std::string_view source_name,
                                          ThresholdTable base = DefaultThresholds());
-// The table as TOML (readable back by ParseThresholds).
+// The table as TOML, exact: ParseThresholds of it over an empty base gives the same bounds.
 std::string FormatThresholds(const ThresholdTable& table);
 
 enum class VerdictKind { kPlausible, kImplausible, kUnstable };
