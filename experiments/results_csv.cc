@@ -3,9 +3,9 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cassert>
 #include <cerrno>
-#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -118,7 +118,11 @@ Expected<PointResult> ParseResultRow(std::string_view line, size_t num_gaits) {
   const size_t num_metrics = physics::AllMetrics().size();
   const size_t want = kLeadingColumns + num_gaits + num_metrics + kTrailingColumns;
   std::vector<std::string> f;
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // CRLF (a file saved on Windows)
   if (!SplitFields(line, &f)) return Error{"unterminated quote"};
+  // What Field() writes: a carriage return inside a field reads as a space, so a row read back
+  // formats to what it reads (found by fuzzing: "a;\r" was written "a; ", then read as "a").
+  for (std::string& field : f) std::replace(field.begin(), field.end(), '\r', ' ');
   if (f.size() != want) return Error{"expected " + std::to_string(want) + " fields, found " + std::to_string(f.size())};
   PointResult r;
   double id = 0;
@@ -177,7 +181,8 @@ Expected<ResultsCsvContents> ParseCsv(std::string_view text, std::string_view so
       out.dropped_partial_line = true;
       break;
     }
-    const std::string_view line = text.substr(pos, nl - pos);
+    std::string_view line = text.substr(pos, nl - pos);
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // CRLF line ends read as LF
     if (line_no == 1 && line.rfind(kMetadataPrefix, 0) == 0) {
       Expected<SweepMetadata> m = ParseMetadataLine(line);
       if (!m) return Error{where + ":1: " + m.error()};

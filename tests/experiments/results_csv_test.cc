@@ -142,5 +142,37 @@ TEST(ResultsCsvTest, ParsedTextEqualsTheFileRead) {
   EXPECT_NE(bad.error().find("in memory:5: id '2.2e85' is not a whole number"), std::string::npos) << bad.error();
 }
 
+// A file saved with CRLF line ends (a spreadsheet on Windows) reads as the LF file does, and a
+// carriage return inside a field reads as the space it is written as (found by fuzzing: a
+// reason ending in ";\r" was written as "; " and then read back as a different reason).
+TEST(ResultsCsvTest, CarriageReturnsReadAsTheyAreWritten) {
+  const std::string p = testing::FreshPath("crlf.csv");
+  {
+    Expected<ResultsCsvWriter> w = ResultsCsvWriter::Create(p, kNames);
+    ASSERT_TRUE(w.ok()) << w.error();
+    for (int id = 0; id < 3; ++id) ASSERT_TRUE(w->Write(Row(id, 0.25 * id)).ok());
+  }
+  const std::string lf = testing::FileBytes(p);
+  std::string crlf;
+  for (char c : lf) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  Expected<ResultsCsvContents> a = ParseResultsCsv(lf, "lf");
+  Expected<ResultsCsvContents> b = ParseResultsCsv(crlf, "crlf");
+  ASSERT_TRUE(a.ok()) << a.error();
+  ASSERT_TRUE(b.ok()) << b.error();
+  ASSERT_EQ(b->rows.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) EXPECT_EQ(FormatResultRow(b->rows[i]), FormatResultRow(a->rows[i]));
+
+  PointResult r = Row(1, 0.5);
+  r.reasons = {"first", "ends;"};
+  std::string line = FormatResultRow(r) + "\r";
+  line.insert(line.size() - 1, "\r");  // "...ends;\r\r": one in the field, one CRLF
+  Expected<PointResult> once = ParseResultRow(line, kNames.size());
+  ASSERT_TRUE(once.ok()) << once.error();
+  EXPECT_EQ(once->reasons, (std::vector<std::string>{"first", "ends"}));
+  Expected<PointResult> twice = ParseResultRow(FormatResultRow(*once), kNames.size());
+  ASSERT_TRUE(twice.ok()) << twice.error();
+  EXPECT_EQ(FormatResultRow(*twice), FormatResultRow(*once));
+}
+
 }  // namespace
 }  // namespace gaitspace::experiments
