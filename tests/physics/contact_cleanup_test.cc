@@ -18,34 +18,15 @@
 #include "gaitspace/physics/check.h"
 #include "gaitspace/physics/inverse_dynamics.h"
 #include "gaitspace/physics/kinematic_metrics.h"
+#include "mujoco_warning_test.h"
 #include "physics_fixtures.h"
 #include "test_paths.h"
 
 namespace gaitspace::physics {
 namespace {
 
-std::vector<std::string>& Warnings() {
-  static std::vector<std::string> w;
-  return w;
-}
-void RecordWarning(const char* msg) { Warnings().emplace_back(msg); }
-
-// Fails the test on any MuJoCo warning (mju_user_warning sees every mjData's warnings).
-class ContactCleanupTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    Warnings().clear();
-    previous_ = mju_user_warning;
-    mju_user_warning = RecordWarning;
-  }
-  void TearDown() override {
-    mju_user_warning = previous_;
-    for (const std::string& w : Warnings()) ADD_FAILURE() << "MuJoCo warning: " << w;
-  }
-
- private:
-  void (*previous_)(const char*) = nullptr;
-};
+// Fails the test on any MuJoCo warning.
+class ContactCleanupTest : public gaitspace::testing::MujocoWarningTest {};
 
 std::string ClipPath(const std::string& stem) {
   for (const std::string& p : gaitspace::testing::SharedClipPaths()) {
