@@ -144,6 +144,7 @@ Status BalanceFeedbackController::Compute(const mjModel* m, const mjData* d, con
     const Eigen::Vector3d tau_hip =
         BodyRotation(d, hip_body_[static_cast<size_t>(stance)]).transpose() * (-T_world);
     out->joint_torque.segment<3>(hip_dof_[static_cast<size_t>(stance)]) += tau_hip;
+    out->planned_qacc.resize(0);  // the added torque is outside the tracker's plan
   }
   return {};
 }

@@ -39,6 +39,9 @@ struct ControlOutput {
   // model contact) and the sum of their planned forces (N, world).
   int planned_contacts = 0;
   Eigen::Vector3d planned_contact_force = Eigen::Vector3d::Zero();
+  // The accelerations the controller planned for this step (nv), or empty if it plans none:
+  // the rollout compares them with what MuJoCo then simulates (RolloutResult::plan_gap_rms).
+  Eigen::VectorXd planned_qacc;
 };
 
 class Controller {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <sstream>
@@ -130,6 +131,8 @@ Expected<RolloutResult> Rollout(const physics::Humanoid& humanoid, const mjModel
   if (!initial_finite) out.instabilities.push_back("reference not finite" + At(0));
 
   double fall_time = -1;
+  double gap_sq = 0;
+  long gap_steps = 0;
   for (long s = 0; s < steps && out.instabilities.empty(); ++s) {
     const double t = static_cast<double>(s) * h;
     mj_step1(mc.get(), d.get());
@@ -152,6 +155,7 @@ Expected<RolloutResult> Rollout(const physics::Humanoid& humanoid, const mjModel
     ctrl.root_wrench.setZero();
     ctrl.planned_contacts = 0;
     ctrl.planned_contact_force.setZero();
+    ctrl.planned_qacc.resize(0);
     if (Status st = controller.Compute(mc.get(), d.get(), sample, &ctrl); !st) {
       out.instabilities.push_back("controller " + out.controller + ": " + st.error() + At(t));
       break;
@@ -193,9 +197,19 @@ Expected<RolloutResult> Rollout(const physics::Humanoid& humanoid, const mjModel
       row.assist_torque = ctrl.root_wrench.tail<3>();
       row.max_abs_torque_nm = tau.tail(nv - 6).cwiseAbs().maxCoeff();
       row.saturated = saturated;
+      for (int side = 0; side < 2; ++side) {
+        double lowest = std::numeric_limits<double>::infinity();
+        for (const physics::SolePoint& sp : humanoid.soles[static_cast<size_t>(side)])
+          lowest = std::min(lowest, physics::SolePointInWorld(d.get(), sp).z() - floor_z);
+        row.lowest_sole_m[static_cast<size_t>(side)] = lowest;
+      }
     }
     mj_step2(mc.get(), d.get());
     out.steps = static_cast<int>(s + 1);
+    if (ctrl.planned_qacc.size() == nv) {
+      gap_sq += (Eigen::Map<const Eigen::VectorXd>(d->qacc, nv) - ctrl.planned_qacc).squaredNorm();
+      ++gap_steps;
+    }
     if (tracing) {
       for (int c = 0; c < d->ncon; ++c) {
         mjtNum f[6];
@@ -216,6 +230,7 @@ Expected<RolloutResult> Rollout(const physics::Humanoid& humanoid, const mjModel
     }
   }
   out.simulated_s = out.steps * h;
+  if (gap_steps > 0) out.plan_gap_rms = std::sqrt(gap_sq / static_cast<double>(gap_steps * nv));
   const double end_time = out.fell ? fall_time : out.simulated_s;
   out.metrics = acc.Finish(out.fell, end_time, reference.speed_mps);
   return out;

@@ -21,6 +21,8 @@
 //    moves ~5 cm), the tilt test catches a body that topples on its feet.
 #pragma once
 
+#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -57,6 +59,7 @@ struct TraceRow {
   Eigen::Vector3d assist_torque = Eigen::Vector3d::Zero();   // N m, root frame
   double max_abs_torque_nm = 0;                              // over joint dofs, as applied
   int saturated = 0;                                         // joint dofs clamped this step
+  std::array<double, 2> lowest_sole_m = {0, 0};              // left, right: lowest sole point above the floor, m
 };
 
 struct RolloutResult {
@@ -68,6 +71,10 @@ struct RolloutResult {
   double simulated_s = 0;                 // steps x h
   double duration_s = 0;                  // what was asked for
   bool fell = false;
+  // Root mean square over steps and dofs of MuJoCo's qacc minus the controller's planned one
+  // (rad/s^2 or m/s^2), for controllers that plan accelerations; NaN otherwise. A plan consistent
+  // with MuJoCo's dynamics, contacts and the torque clamp gives ~0.
+  double plan_gap_rms = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Errors (no simulation run): invalid options, a model or reference that is not the humanoid's,

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <Eigen/Cholesky>
 
@@ -10,6 +11,8 @@ namespace gaitspace::controllers {
 namespace {
 // The planned torques of limited dofs stay this fraction inside the limits.
 constexpr double kLimitMargin = 0.95;
+// kMuJoCo: a dof the plan drives to its limit is held this fraction inside it.
+constexpr double kClampFraction = 0.999;
 }  // namespace
 
 bool WholeBodyOptions::IsValid(std::string* error) const {
@@ -31,6 +34,11 @@ bool WholeBodyOptions::IsValid(std::string* error) const {
   if (!(release_height_m > 0)) return fail("WholeBodyOptions.release_height_m must be > 0");
   if (!(limit_weight >= 0 && std::isfinite(limit_weight))) return fail("WholeBodyOptions.limit_weight must be >= 0");
   if (!(torque_weight >= 0 && std::isfinite(torque_weight))) return fail("WholeBodyOptions.torque_weight must be >= 0");
+  if (!(law_weight > 0 && std::isfinite(law_weight))) return fail("WholeBodyOptions.law_weight must be > 0");
+  if (!(law_residual_weight > 0 && std::isfinite(law_residual_weight)))
+    return fail("WholeBodyOptions.law_residual_weight must be > 0");
+  if (!(root_weight > 0 && std::isfinite(root_weight))) return fail("WholeBodyOptions.root_weight must be > 0");
+  if (law_passes < 1) return fail("WholeBodyOptions.law_passes must be >= 1");
   return true;
 }
 
@@ -39,6 +47,8 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
   std::string why;
   if (!options_.IsValid(&why)) return Error{why};
   if (m->nv < 6 || m->jnt_type[0] != mjJNT_FREE) return Error{"whole-body tracking needs a free-floating root"};
+  if (options_.contact_law == ContactLaw::kMuJoCo && m->opt.cone != mjCONE_PYRAMIDAL)
+    return Error{"whole-body tracking: MuJoCo's contact law is planned for pyramidal friction cones only"};
   is_sole_body_.assign(static_cast<size_t>(m->nbody), 0);
   for (int side = 0; side < 2; ++side) {
     for (const physics::SolePoint& p : humanoid.soles[static_cast<size_t>(side)]) {
@@ -82,6 +92,7 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
   a_des_ = reference.qacc + kp * err_ + kd * (reference.qvel - v);
   c_ = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, nv) - Eigen::Map<const Eigen::VectorXd>(d->qfrc_passive, nv);
   w_inv_ = M_.diagonal().cwiseMax(options_.inertia_floor).cwiseInverse();
+  if (options_.contact_law == ContactLaw::kMuJoCo) return ComputeLaw(m, d, out);
 
   // Sole contacts MuJoCo has.
   edges_.clear();
@@ -223,9 +234,165 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
   out->joint_torque = tau_;
   out->joint_torque.head<6>().setZero();
   out->root_wrench = r;
+  out->planned_qacc = qacc_;
   out->planned_contacts = k;
   out->planned_contact_force.setZero();
   for (int c = 0; c < k; ++c) out->planned_contact_force += edges_[static_cast<size_t>(c)] * x.segment<4>(4 * c);
+  return {};
+}
+
+Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, ControlOutput* out) {
+  const int nv = m->nv;
+  // Every constraint row MuJoCo has: contact pyramid edges (only the soles collide, but any
+  // contact is planned with, between whichever bodies it joins).
+  int ne = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& con = d->contact[i];
+    if (con.efc_address < 0) continue;
+    if (con.dim != 1 && con.dim != 3)
+      return Error{"whole-body tracking: contact dimension " + std::to_string(con.dim) + " is not planned (1 or 3)"};
+    ne += con.dim == 1 ? 1 : 4;
+  }
+  if (ne != d->nefc) return Error{"whole-body tracking: constraints other than contacts are not planned"};
+  Je_.resize(ne, nv);
+  R_.resize(ne);
+  aref_.resize(ne);
+  edge_dir_.resize(static_cast<size_t>(ne));
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> j1(3, nv), j2(3, nv);
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& con = d->contact[i];
+    if (con.efc_address < 0) continue;
+    const int b1 = m->geom_bodyid[con.geom1], b2 = m->geom_bodyid[con.geom2];
+    // The relative velocity of body 2 against body 1 at the contact point; the contact frame's
+    // normal points from geom1 to geom2, so an edge's force acts on body 2 along it.
+    mj_jac(m, d, j1.data(), nullptr, con.pos, b1);
+    mj_jac(m, d, j2.data(), nullptr, con.pos, b2);
+    const Eigen::Matrix<double, 3, Eigen::Dynamic> jd = j2 - j1;
+    const Eigen::Map<const Eigen::Vector3d> n(con.frame), t1(con.frame + 3), t2(con.frame + 6);
+    // MuJoCo's pyramid edge order: n + mu_1 t_1, n - mu_1 t_1, n + mu_2 t_2, n - mu_2 t_2.
+    Eigen::Matrix<double, 3, 4> e;
+    int rows = 1;
+    e.col(0) = n;
+    if (con.dim == 3) {
+      rows = 4;
+      e.col(0) = n + con.friction[0] * t1;
+      e.col(1) = n - con.friction[0] * t1;
+      e.col(2) = n + con.friction[1] * t2;
+      e.col(3) = n - con.friction[1] * t2;
+    }
+    const bool world_is_1 = b1 == 0;
+    for (int j = 0; j < rows; ++j) {
+      const int row = con.efc_address + j;
+      Je_.row(row) = e.col(j).transpose() * jd;
+      R_[row] = d->efc_R[row];
+      aref_[row] = d->efc_aref[row];
+      edge_dir_[static_cast<size_t>(row)] = world_is_1 ? Eigen::Vector3d(e.col(j)) : Eigen::Vector3d(-e.col(j));
+    }
+  }
+  const Eigen::VectorXd sqrt_w = w_inv_.cwiseInverse().cwiseSqrt();
+  const Eigen::Matrix<double, 6, 1> wr = w_inv_.head<6>().cwiseSqrt();  // W_r^-1/2
+  const bool assist = options_.assist;
+  const double root_scale = assist ? std::sqrt(options_.law_residual_weight) : options_.root_weight;
+  const bool torque_rows = options_.torque_weight > 0;
+  const Eigen::VectorXd s_t = options_.torque_weight * limit_inv_.tail(nv - 6);
+  const auto Mr = M_.topRows<6>();
+  const auto Mj = M_.bottomRows(nv - 6);
+  const double kw = options_.law_weight;
+
+  // Active set: every edge starts loaded; an edge the plan leaves unloaded and separating is
+  // dropped, one MuJoCo would load is taken back (complementarity of MuJoCo's law, below).
+  active_.assign(static_cast<size_t>(ne), 1);
+  clamped_.clear();
+  x_.setZero(ne);
+  y_.setZero(ne);
+  passes_ = 0;
+  for (int pass = 0; pass < options_.law_passes; ++pass) {
+    ++passes_;
+    act_.clear();
+    for (int i = 0; i < ne; ++i)
+      if (active_[static_cast<size_t>(i)]) act_.push_back(i);
+    const int na = static_cast<int>(act_.size());
+    const int nz = na + nv;
+    const int nclamped = static_cast<int>(clamped_.size());
+    const int rows = nv + na + 6 + (torque_rows ? nv - 6 : 0) + nclamped;
+    A_ls_.setZero(rows, nz);
+    b_ls_.setZero(rows);
+    // Tracking: W^1/2 (qacc - a_des).
+    A_ls_.block(0, na, nv, nv).diagonal() = sqrt_w;
+    b_ls_.head(nv) = sqrt_w.cwiseProduct(a_des_);
+    // MuJoCo's law on a loaded edge e: J_e qacc = aref_e - R_e x_e.
+    for (int k = 0; k < na; ++k) {
+      const int e = act_[static_cast<size_t>(k)];
+      A_ls_.block(nv + k, na, 1, nv) = kw * Je_.row(e);
+      A_ls_(nv + k, k) = kw * R_[e];
+      b_ls_[nv + k] = kw * aref_[e];
+    }
+    int row = nv + na;
+    // Root rows of the equations of motion, r = M_r qacc + c_r - J_r^T x: the residual's cost
+    // (assist on) or held to zero (assist off).
+    A_ls_.block(row, na, 6, nv) = root_scale * wr.asDiagonal() * Mr;
+    for (int k = 0; k < na; ++k)
+      A_ls_.block(row, k, 6, 1) = -root_scale * wr.cwiseProduct(Je_.row(act_[static_cast<size_t>(k)]).head<6>().transpose());
+    b_ls_.segment<6>(row) = -root_scale * wr.cwiseProduct(c_.head<6>());
+    row += 6;
+    if (torque_rows) {
+      // Effort: tau_j = M_j qacc + c_j - J_j^T x, w_t tau_i / L_i -> 0.
+      A_ls_.block(row, na, nv - 6, nv) = s_t.asDiagonal() * Mj;
+      for (int k = 0; k < na; ++k)
+        A_ls_.block(row, k, nv - 6, 1) = -s_t.cwiseProduct(Je_.row(act_[static_cast<size_t>(k)]).tail(nv - 6).transpose());
+      b_ls_.segment(row, nv - 6) = -s_t.cwiseProduct(c_.tail(nv - 6));
+      row += nv - 6;
+    }
+    // Torque limits the plan reached: tau_i = +-kClampFraction L_i, held by rows 100x the root
+    // weight (so the rollout's clamp never changes what was planned; at 1x they traded against
+    // the law rows and 1/3 of the steps still clamped).
+    for (const auto& [i, sign] : clamped_) {
+      const double w = 100.0 * options_.root_weight * limit_inv_[i];
+      A_ls_.block(row, na, 1, nv) = w * M_.row(i);
+      for (int k = 0; k < na; ++k) A_ls_(row, k) = -w * Je_(act_[static_cast<size_t>(k)], i);
+      b_ls_[row] = w * (sign * kClampFraction / limit_inv_[i] - c_[i]);
+      ++row;
+    }
+    if (Status st = solver_.Solve(A_ls_, b_ls_, na, &z_, &summary_); !st) {
+      return Error{"whole-body tracking: " + st.error()};
+    }
+    qacc_ = z_.segment(na, nv);
+    x_.setZero(ne);
+    for (int k = 0; k < na; ++k) x_[act_[static_cast<size_t>(k)]] = z_[k];
+    // Law residual y = J qacc + R x - aref: MuJoCo loads an edge exactly when J qacc < aref.
+    y_ = Je_ * qacc_ + R_.cwiseProduct(x_) - aref_;
+    bool changed = false;
+    for (int e = 0; e < ne; ++e) {
+      const double tol = 1e-9 * (1.0 + std::abs(aref_[e]));
+      char& a = active_[static_cast<size_t>(e)];
+      if (a && x_[e] <= 0 && y_[e] > tol) {
+        a = 0;  // unloaded and separating: MuJoCo gives it no force
+        changed = true;
+      } else if (!a && y_[e] < -tol) {
+        a = 1;  // penetrating faster than the law allows: MuJoCo would load it
+        changed = true;
+      }
+    }
+    tau_ = M_ * qacc_ + c_ - Je_.transpose() * x_;
+    for (int i = 6; i < nv; ++i) {
+      if (limit_inv_[i] > 0 && std::abs(tau_[i]) * limit_inv_[i] > 1.0 &&
+          std::none_of(clamped_.begin(), clamped_.end(), [&](const auto& c) { return c.first == i; })) {
+        clamped_.emplace_back(i, tau_[i] > 0 ? 1.0 : -1.0);
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  active_edges_ = static_cast<int>(std::count(active_.begin(), active_.end(), 1));
+  tau_ = M_ * qacc_ + c_ - Je_.transpose() * x_;
+  out->joint_torque = tau_;
+  out->joint_torque.head<6>().setZero();
+  out->root_wrench.setZero();
+  if (assist) out->root_wrench = tau_.head<6>();
+  out->planned_qacc = qacc_;
+  out->planned_contacts = d->ncon;
+  out->planned_contact_force.setZero();
+  for (int e = 0; e < ne; ++e) out->planned_contact_force += x_[e] * edge_dir_[static_cast<size_t>(e)];
   return {};
 }
 

@@ -74,9 +74,44 @@
 //   k_c: 0 or 50 s^-1 no better (normal_001 12.6 deg / 0.27; 19.5 deg / 0.51).
 //   w_t = 0.1 (0: 12.8 deg on normal_001 vs 11.8; 1: assist 0.43), w_l = 0 (above).
 //   lambda = 1e-8 (negligible next to the tracking cost of 1 N of root error, ~1e-2).
+//
+// ContactLaw::kMuJoCo (issue 14; opt-in, WholeBodyOptions::contact_law). The steps above plan
+// with a contact model of their own (hold J qacc = -k_c v, a release rule) that MuJoCo does not
+// share: planned and simulated accelerations differ by 20-30 rad/s^2 rms (feet and toes far
+// more), so the torques are right for a motion MuJoCo does not produce. kMuJoCo plans with the
+// law MuJoCo then applies. For a pyramidal cone each edge e of every contact MuJoCo has (its
+// efc rows, no release rule) is one-sided and soft: its force is
+//   x_e = max(0, (aref_e - J_e qacc) / R_e),
+// with MuJoCo's own efc_aref and efc_R of this step (mj_step1 made them). Per control step one
+// bounded least-squares problem over z = [x_A >= 0; qacc free] (A: the edges planned loaded):
+//   |W^1/2 (qacc - a_des)|^2                                   tracking (as above)
+// + w_law^2 sum_{e in A} (J_e qacc + R_e x_e - aref_e)^2          MuJoCo's law, loaded edges
+// + rho |W_r^-1/2 (M_r qacc + c_r - J_r^T x)|^2                 the root residual r (assist on;
+//     assist off: weight root_weight^2, so r ~ 0 and nothing is applied at the root)
+// + w_t^2 sum_i (tau_i / L_i)^2,  tau = M qacc + c - J^T x         effort (as above)
+// + (100 root_weight / L_i)^2 (tau_i -+ 0.999 L_i)^2, i in C       torque limits the plan reached
+// and an active set makes it complementary: every edge starts loaded; an edge solved at x_e = 0
+// with J_e qacc > aref_e (separating) leaves A, one outside A with J_e qacc < aref_e (MuJoCo
+// would push) returns, a joint whose |tau_i| exceeds its limit L_i joins C; repeat (law_passes;
+// 2.3 passes per step on normal_001). MuJoCo's forward dynamics with these torques then gives
+// the planned qacc (known-answer tests in whole_body_controller_test.cc: 0.002-0.003 rad/s^2
+// rms over 0.5 s of normal_001 with the real torque limits, against 28 for kHold).
+// Residual weight (law_residual_weight, rho = 3): a soft-contact force changes only with the
+// foot's acceleration into the floor (R ~ 0.1-0.4 m/s^2 per N), so with a cheap residual (the
+// kHold default 0.01) the plan buys contact force and cancels it with assist. Tracking the
+// simulator's own unassisted 0.8 s of normal_001 took, at rho 0.01, 1.34 body weights of assist
+// and 14.7 deg; at rho 1 0.016 bw and 0.04 deg; at rho 3 0.0047 bw and 0.013 deg. Much dearer
+// (10-100) the body falls on real clips (5 of 6 at rho 10 within 2.5 s).
+// Tried and dropped: lifting the root target by the depth the reference's lowest sole point
+// sinks below the floor (43 shared clips, 2.5 s: assist median 0.579 vs 0.585 bw without,
+// tracking 14.1 vs 14.0 deg); on six clips at rho 1, omega 15 (median assist 0.56 bw) none of
+// these lowered the median by more than 0.04 bw: also lowering it onto the floor within 2-5 cm,
+// a residual 10-100x dearer in flight, stiffer contacts (solimp 0.99, 0.999: 0.69 on five). The targets of issue 14 are not met on the
+// shared Bandai clips: docs/contact_law.md has the table and the cause found so far.
 #pragma once
 
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "controllers/controller.h"
@@ -86,7 +121,18 @@ namespace gaitspace::controllers {
 
 inline constexpr double kNoRelease = 1e300;
 
+// How the plan models the floor's contact forces.
+enum class ContactLaw {
+  kHold,    // the first version's hold J qacc = -k_c v with the release rule (steps 2-3 above; the default)
+  kMuJoCo,  // MuJoCo's own soft-contact law per pyramid edge (below the steps above; opt-in)
+};
+
 struct WholeBodyOptions {
+  ContactLaw contact_law = ContactLaw::kHold;
+  double law_weight = 100.0;       // kMuJoCo: weight of the contact-law rows, sqrt(kg), > 0
+  double law_residual_weight = 3.0;  // kMuJoCo, assist on: rho of the residual, > 0 (kHold: residual_weight)
+  double root_weight = 1000.0;     // kMuJoCo, assist off: weight of the root equations of motion, > 0
+  int law_passes = 8;              // kMuJoCo: active-set passes (edges leave or return, limits bind), >= 1
   PdGains gains{10.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
   bool assist = true;              // apply the root residual (false: `assist off`)
   double residual_weight = 0.01;   // rho > 0
@@ -106,6 +152,9 @@ class WholeBodyController : public Controller {
   std::string_view name() const override { return options_.assist ? "whole_body" : "whole_body_unassisted"; }
   Status Reset(const physics::Humanoid& humanoid, mjModel* m, const mjData* d) override;
   Status Compute(const mjModel* m, const mjData* d, const ReferenceSample& reference, ControlOutput* out) override;
+  // The last solve's active-set passes and the edges it planned with (kMuJoCo).
+  int last_passes() const { return passes_; }
+  int last_active_edges() const { return active_edges_; }
   // The last solve's report (for tests and the benchmark).
   const physics::NnlsSummary& last_summary() const { return summary_; }
   const Eigen::VectorXd& last_desired_qacc() const { return a_des_; }  // (nv) step 1
@@ -115,6 +164,7 @@ class WholeBodyController : public Controller {
   WholeBodyOptions options_;
   physics::NnlsSolver solver_;
   physics::NnlsSummary summary_;
+  int passes_ = 0, active_edges_ = 0;
   std::vector<char> is_sole_body_;  // (nbody) 0, or 1 + side (0 left, 1 right) of a sole box's body
   std::array<std::vector<physics::SolePoint>, 2> soles_;
   // Workspace (sizes per step).
@@ -132,6 +182,14 @@ class WholeBodyController : public Controller {
   Eigen::MatrixXd A_ls_;                                        // rows x cols of the least-squares problem
   Eigen::VectorXd b_ls_, z_;
   std::vector<Eigen::Matrix<double, 3, 4>> edges_;  // per contact, world
+  // kMuJoCo workspace: per constraint row (pyramid edge) of the sole contacts.
+  Eigen::MatrixXd Je_;                  // (ne x nv) edge Jacobians
+  Eigen::VectorXd R_, aref_, x_, y_;    // (ne) MuJoCo's efc_R, efc_aref; planned force; law residual
+  std::vector<char> active_;            // (ne) the edge is planned as loaded
+  std::vector<int> act_;                // indices of the active edges
+  std::vector<std::pair<int, double>> clamped_;  // dofs held at a torque limit, and the limit's sign
+  std::vector<Eigen::Vector3d> edge_dir_;  // (ne) world force direction of the edge on the foot
+  Status ComputeLaw(const mjModel* m, const mjData* d, ControlOutput* out);
 };
 
 }  // namespace gaitspace::controllers

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +22,7 @@
 #include "controllers/stable_pd_controller.h"
 #include "controllers/whole_body_controller.h"
 #include "gaitspace/physics/check.h"
+#include "mujoco_warning_test.h"
 #include "test_paths.h"
 
 namespace gaitspace::controllers {
@@ -28,11 +31,6 @@ namespace {
 using physics::Humanoid;
 using physics::MjModelPtr;
 using physics::Reference;
-
-std::vector<std::string>* g_mujoco_warnings = nullptr;
-void RecordWarning(const char* msg) {
-  if (g_mujoco_warnings != nullptr) g_mujoco_warnings->push_back(msg);
-}
 
 struct Scene {
   Humanoid humanoid;
@@ -63,7 +61,7 @@ std::unique_ptr<Scene> LoadScene(const std::string& path) {
 
 std::string ClipPath(const std::string& name) { return testing::SharedClipsDir() + "/" + name; }
 
-class RolloutTest : public ::testing::Test {
+class RolloutTest : public testing::MujocoWarningTest {
  protected:
   static void SetUpTestSuite() { scene_ = LoadScene(ClipPath("dataset-2_walk_normal_001.bvh")).release(); }
   static void TearDownTestSuite() {
@@ -71,15 +69,8 @@ class RolloutTest : public ::testing::Test {
     scene_ = nullptr;
   }
   void SetUp() override {
+    MujocoWarningTest::SetUp();
     ASSERT_NE(scene_, nullptr);
-    warnings_.clear();
-    g_mujoco_warnings = &warnings_;
-    mju_user_warning = RecordWarning;
-  }
-  void TearDown() override {
-    mju_user_warning = nullptr;
-    g_mujoco_warnings = nullptr;
-    for (const std::string& w : warnings_) ADD_FAILURE() << "MuJoCo warning: " << w;
   }
   // Runs and checks that the rollout itself succeeded; `frames` reference frames (0: all).
   static RolloutResult Run(Controller& c, int frames, RolloutOptions o = {}) {
@@ -94,7 +85,6 @@ class RolloutTest : public ::testing::Test {
   static int Frames(double seconds) { return static_cast<int>(seconds / scene_->reference.dt_s) + 1; }
 
   static Scene* scene_;
-  std::vector<std::string> warnings_;
 };
 Scene* RolloutTest::scene_ = nullptr;
 
@@ -322,8 +312,9 @@ TEST_F(RolloutTest, DefaultControllerTracksARealWalkWithLessAssistThanPdRootAssi
   const RolloutResult b = Run(baseline, Frames(2.5));
   EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.5 * Metric(b, "assist_force_mean_bw"));
   // Known gap: the DESIGN targets (<= 3 deg, <= 3 cm, assist mean <= 0.1 and p95 <= 0.3 body
-  // weights) are NOT met. Measured here (Release, this machine): 11.8 deg, 0.019 m, assist mean
-  // 0.28, p95 1.20 (the first version: 26.1 deg, 0.132 m, 0.30, 1.36). Over all 28 shared clips
+  // weights) are NOT met. Measured here (Release, this machine) at e92fac7: 9.87 deg, 0.037 m,
+  // assist mean 0.270, p95 1.10 (when this tracker landed: 11.8 deg, 0.019 m, 0.28, 1.20; the
+  // first version: 26.1 deg, 0.132 m, 0.30, 1.36). Over all 28 shared clips
   // the median went 31.1 -> 22.2 deg and 0.132 -> 0.056 m, but the median assist rose 0.39 ->
   // 0.54 body weights (normal_001 is one of the better clips). The bounds below are
   // those measurements with margin, to catch regressions, not the targets; the feet and toes
@@ -492,6 +483,124 @@ TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
                   g("tracking_error_m"), g("foot_slip_m_per_m"), g("torque_rms_nm_per_kg"), g("torque_peak_ratio"),
                   g("saturation_frac"), g("cost_of_transport"), r->instabilities.size());
       std::fflush(stdout);
+    }
+  }
+}
+
+// The two contact laws side by side (slow: --gtest_also_run_disabled_tests). GS_DIAG_CLIPS
+// names clips (comma-separated, under the shared data folder), GS_DIAG_SECONDS the duration.
+TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
+  const char* env_clips = std::getenv("GS_DIAG_CLIPS");
+  const char* env_s = std::getenv("GS_DIAG_SECONDS");
+  const double seconds = env_s != nullptr ? std::atof(env_s) : 2.5;
+  std::vector<std::string> clips;
+  std::string list = env_clips != nullptr ? env_clips : "bandai-namco-walk/dataset-2_walk_normal_001.bvh";
+  if (list == "all") {
+    list.clear();
+    for (const char* dir : {"bandai-namco-walk", "bandai-namco-walk-dataset-1", "cmu-142"})
+      for (const std::string& f : testing::BvhFilesIn(testing::SharedDataDir() + "/" + dir))
+        clips.push_back(f);
+  }
+  for (size_t p = 0; p <= list.size();) {
+    const size_t q = std::min(list.find(',', p), list.size());
+    if (q > p) clips.push_back(testing::SharedDataDir() + "/" + list.substr(p, q - p));
+    p = q + 1;
+  }
+  for (const std::string& path : clips) {
+    std::unique_ptr<Scene> s = LoadScene(path);
+    if (!s) continue;
+    if (const char* lim = std::getenv("GS_DIAG_TOE_SCALE"))
+      for (auto& dof : s->humanoid.dofs)
+        if (dof.joint_class == physics::JointClass::kToe) dof.torque_limit_nm *= std::atof(lim);
+    if (const char* lim = std::getenv("GS_DIAG_LIMIT_SCALE"))
+      for (auto& dof : s->humanoid.dofs) dof.torque_limit_nm *= std::atof(lim);
+    const bool only_law = std::getenv("GS_DIAG_ONLY_LAW") != nullptr;
+    if (const char* v = std::getenv("GS_DIAG_SOLIMP")) {
+      for (int g = 0; g < s->model->ngeom; ++g) {
+        s->model->geom_solimp[mjNIMP * g] = std::atof(v);
+        s->model->geom_solimp[mjNIMP * g + 1] = std::atof(v);
+      }
+    }
+    if (const char* v = std::getenv("GS_DIAG_TIMECONST"))
+      for (int g = 0; g < s->model->ngeom; ++g) s->model->geom_solref[mjNREF * g] = std::atof(v);
+    if (std::getenv("GS_DIAG_SOLES")) {
+      physics::MjDataPtr dr(mj_makeData(s->model.get()));
+      for (int side = 0; side < 2; ++side) {
+        std::vector<double> lows, spreads;
+        for (int f = 0; f < s->reference.num_frames; f += 10) {
+          mju_copy(dr->qpos, s->reference.qpos.col(f).data(), s->model->nq);
+          mj_kinematics(s->model.get(), dr.get());
+          std::vector<double> z;
+          for (const physics::SolePoint& sp : s->humanoid.soles[static_cast<size_t>(side)])
+            z.push_back(physics::SolePointInWorld(dr.get(), sp).z() - s->humanoid.floor_height_m);
+          std::sort(z.begin(), z.end());
+          if (z.front() < 0.01) {
+            lows.push_back(z.front());
+            // spread of the lowest 3 points (a flat foot has 3+ points at one height)
+            spreads.push_back(z[std::min<size_t>(2, z.size() - 1)] - z.front());
+          }
+        }
+        std::sort(lows.begin(), lows.end());
+        std::sort(spreads.begin(), spreads.end());
+        if (!lows.empty())
+          std::printf("  side %d: %zu sole points, stance frames %zu, lowest point median %.1f mm (p5 %.1f), "
+                      "3rd-lowest minus lowest median %.1f mm\n", side, s->humanoid.soles[static_cast<size_t>(side)].size(),
+                      lows.size(), 1e3 * lows[lows.size() / 2], 1e3 * lows[lows.size() / 20],
+                      1e3 * spreads[spreads.size() / 2]);
+      }
+    }
+    for (ContactLaw law : {ContactLaw::kHold, ContactLaw::kMuJoCo}) {
+      for (bool assist : {true, false}) {
+        if (only_law && (law == ContactLaw::kHold || !assist)) continue;
+        WholeBodyOptions o;
+        o.contact_law = law;
+        o.assist = assist;
+        if (const char* v = std::getenv("GS_DIAG_RHO")) o.law_residual_weight = std::atof(v);
+        if (const char* v = std::getenv("GS_DIAG_WT")) o.torque_weight = std::atof(v);
+        if (const char* v = std::getenv("GS_DIAG_OMEGA")) o.gains.omega = std::atof(v);
+        if (const char* v = std::getenv("GS_DIAG_FLOOR")) o.inertia_floor = std::atof(v);
+        if (const char* v = std::getenv("GS_DIAG_PASSES")) o.law_passes = std::atoi(v);
+        WholeBodyController c(o);
+        RolloutOptions ro;
+        ro.max_frames = static_cast<int>(seconds / s->reference.dt_s) + 1;
+        const bool trace = std::getenv("GS_DIAG_TRACE") != nullptr;
+        ro.trace = trace;
+        ro.trace_stride = 20;
+        const auto t0 = std::chrono::steady_clock::now();
+        Expected<RolloutResult> r = Rollout(s->humanoid, s->model.get(), s->reference, c, ro);
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ASSERT_TRUE(r.ok()) << r.error();
+        auto g = [&](const char* n) { return r->metrics.Get(n).value_or(-1); };
+        std::printf("%s %s %s: fell %d at %.2f s, assist %.3f p95 %.3f bw, tracking %.2f deg %.3f m, gap %.3g, "
+                    "sat %.4f, %.1f s wall%s\n",
+                    path.substr(path.rfind('/') + 1).c_str(), law == ContactLaw::kHold ? "hold" : "mujoco",
+                    assist ? "on" : "off", r->fell ? 1 : 0, r->simulated_s, g("assist_force_mean_bw"),
+                    g("assist_force_p95_bw"), g("tracking_error_deg"), g("tracking_error_m"), r->plan_gap_rms,
+                    g("saturation_frac"), wall, r->instabilities.empty() ? "" : (" " + r->instabilities[0]).c_str());
+        {
+          physics::MjDataPtr dr(mj_makeData(s->model.get()));
+          for (const TraceRow& row : r->trace) {
+            mju_copy(dr->qpos, s->reference.qpos.col(static_cast<int>(row.time_s / s->reference.dt_s + 0.5)).data(), s->model->nq);
+            mj_kinematics(s->model.get(), dr.get());
+            double lo[2];
+            for (int side = 0; side < 2; ++side) {
+              lo[side] = 1e9;
+              for (const physics::SolePoint& sp : s->humanoid.soles[static_cast<size_t>(side)])
+                lo[side] = std::min(lo[side], physics::SolePointInWorld(dr.get(), sp).z() - s->humanoid.floor_height_m);
+            }
+            std::printf("  soles t %.3f con %d sim %.1f %.1f ref %.1f %.1f mm\n", row.time_s, row.contacts,
+                        1e3 * row.lowest_sole_m[0], 1e3 * row.lowest_sole_m[1], 1e3 * lo[0], 1e3 * lo[1]);
+          }
+        }
+        for (const TraceRow& row : r->trace)
+          std::printf("  t %.3f con %d fn %.0f assist %.0f %.0f %.0f root %.3f %.3f %.3f ref %.3f %.3f %.3f maxtau %.0f\n",
+                      row.time_s, row.contacts, row.contact_normal_force_n, row.assist_force.x(), row.assist_force.y(),
+                      row.assist_force.z(), row.p_WRoot.x(), row.p_WRoot.y(), row.p_WRoot.z(),
+                      s->reference.qpos(0, static_cast<int>(row.time_s / s->reference.dt_s + 0.5)),
+                      s->reference.qpos(1, static_cast<int>(row.time_s / s->reference.dt_s + 0.5)),
+                      s->reference.qpos(2, static_cast<int>(row.time_s / s->reference.dt_s + 0.5)), row.max_abs_torque_nm);
+        std::fflush(stdout);
+      }
     }
   }
 }

@@ -17,6 +17,7 @@
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/bvh_writer.h"
 #include "controllers/forward_check.h"
+#include "controllers/whole_body_controller.h"
 #include "gaitspace/physics/check.h"
 
 namespace gaitspace::cli {
@@ -38,6 +39,7 @@ struct CheckArgs {
   std::string controller = "none";
   std::string presets, junit;
   std::string assist = "on";
+  std::string contact_law = "hold";
   ConventionFlags conventions;
   int segment = 0;   // clips: the K-th walking segment (0: the rule's)
   double speed = 0;  // clips walking in place: their speed (0: the stance feet's)
@@ -155,6 +157,8 @@ int RunCheck(const CheckArgs& args) {
     forward.emplace();
     forward->controller = *controllers::ParseControllerKind(args.controller);  // checked by the parser
     forward->assist = args.assist == "on";
+    forward->whole_body.contact_law =
+        args.contact_law == "mujoco" ? controllers::ContactLaw::kMuJoCo : controllers::ContactLaw::kHold;
     options.keep_reference = true;
   }
 
@@ -263,6 +267,11 @@ void RegisterCheck(CLI::App& app, Runner* run) {
                   "whole_body, balance_feedback: apply the root residual (on) or not (off: survival is the metric)")
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--contact-law", a->contact_law,
+                  "whole_body, balance_feedback: plan contacts as held still ('hold') or with MuJoCo's own "
+                  "soft-contact law, so that MuJoCo simulates what was planned ('mujoco'; see docs/contact_law.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"hold", "mujoco"}));
   sub->add_option("--presets", a->presets,
                   "SET.json only: judge the named weight presets of PRESETS.toml (as `sweep --presets`)");
   sub->add_option("--junit", a->junit, "With --presets: write JUnit XML, one test case per preset");
