@@ -10,6 +10,7 @@
 //                         4 root_torque_assist). A rollout that falls stops early; steps
 //                         actually run are counted. Target: >= 0.9x BM_BareStep for the cheap
 //                         controllers (1-4).
+//  BM_RolloutLaw          BM_Rollout/0 with --contact-law mujoco; BM_ReplayStep/2 its baseline.
 //  BM_RolloutZero         Rollout with a controller that applies nothing (no fall stop): the
 //                         rollout's own overhead on exactly BM_BareStep's physics.
 //  BM_ReplayStep/kind     The fair baseline of BM_Rollout/kind: bare mj_step from each state the
@@ -103,6 +104,29 @@ void BM_Rollout(benchmark::State& state) {
 }
 BENCHMARK(BM_Rollout)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
+// whole_body with --contact-law mujoco (docs/contact_law.md).
+void BM_RolloutLaw(benchmark::State& state) {
+  const Scene* s = GetScene();
+  if (s == nullptr) {
+    state.SkipWithError("cannot load the shared clip");
+    return;
+  }
+  controllers::ForwardOptions o;
+  o.whole_body.contact_law = controllers::ContactLaw::kMuJoCo;
+  long steps = 0;
+  for (auto _ : state) {
+    Expected<controllers::ForwardResult> r = controllers::RunForward(s->humanoid, s->model.get(), s->reference, o);
+    if (!r) {
+      state.SkipWithError(r.error().c_str());
+      return;
+    }
+    steps += r->steps;
+  }
+  state.SetItemsProcessed(steps);
+  state.SetLabel("whole_body, mujoco law");
+}
+BENCHMARK(BM_RolloutLaw)->Unit(benchmark::kMillisecond);
+
 // A controller that applies nothing: the rollout's own overhead on the same physics as
 // BM_BareStep (fall detection off: the unactuated body collapses).
 class ZeroController : public controllers::Controller {
@@ -175,12 +199,14 @@ void BM_ReplayStep(benchmark::State& state) {
     state.SkipWithError("cannot load the shared clip");
     return;
   }
-  const auto kind = static_cast<controllers::ControllerKind>(state.range(0));
-  controllers::WholeBodyController whole_body;
+  // 0 whole_body, 1 pd (ControllerKind order), 2 whole_body with the MuJoCo law.
+  const int which = static_cast<int>(state.range(0));
+  controllers::WholeBodyOptions law;
+  law.contact_law = controllers::ContactLaw::kMuJoCo;
+  controllers::WholeBodyController whole_body(which == 2 ? law : controllers::WholeBodyOptions{});
   controllers::PdController pd;
-  controllers::Controller* inner = kind == controllers::ControllerKind::kWholeBody
-                                       ? static_cast<controllers::Controller*>(&whole_body)
-                                       : static_cast<controllers::Controller*>(&pd);
+  controllers::Controller* inner = which == 1 ? static_cast<controllers::Controller*>(&pd)
+                                              : static_cast<controllers::Controller*>(&whole_body);
   RecordingController rec(inner, &s->humanoid);
   Expected<controllers::RolloutResult> r = controllers::Rollout(s->humanoid, s->model.get(), s->reference, rec, {});
   if (!r) {
@@ -203,8 +229,8 @@ void BM_ReplayStep(benchmark::State& state) {
   state.SetItemsProcessed(steps);
   state.SetLabel(std::string(inner->name()));
 }
-// 0 whole_body, 1 pd (ControllerKind order), the two BM_Rollout rows they are the baseline of.
-BENCHMARK(BM_ReplayStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+// The baselines of BM_Rollout/0 (whole_body), BM_Rollout/1 (pd) and BM_RolloutLaw.
+BENCHMARK(BM_ReplayStep)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
