@@ -106,7 +106,8 @@
 // sinks below the floor (43 shared clips, 2.5 s: assist median 0.579 vs 0.585 bw without,
 // tracking 14.1 vs 14.0 deg); on six clips at rho 1, omega 15 (median assist 0.56 bw) none of
 // these lowered the median by more than 0.04 bw: also lowering it onto the floor within 2-5 cm,
-// a residual 10-100x dearer in flight, stiffer contacts (solimp 0.99, 0.999: 0.69 on five). The targets of issue 14 are not met on the
+// a residual 10-100x dearer in flight, stiffer contacts (solimp 0.99, 0.999: 0.69 on five),
+// stiffer friction (impratio 10, 100). The targets of issue 14 are not met on the
 // shared Bandai clips: docs/contact_law.md has the table and the cause found so far.
 #pragma once
 

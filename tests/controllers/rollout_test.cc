@@ -487,8 +487,13 @@ TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
   }
 }
 
-// The two contact laws side by side (slow: --gtest_also_run_disabled_tests). GS_DIAG_CLIPS
-// names clips (comma-separated, under the shared data folder), GS_DIAG_SECONDS the duration.
+// The two contact laws side by side (slow: --gtest_also_run_disabled_tests; docs/contact_law.md).
+// Environment: GS_DIAG_CLIPS clips under the shared data folder, comma-separated, or "all";
+// GS_DIAG_SECONDS the duration (2.5); GS_DIAG_ONLY_LAW only the MuJoCo law, assist on;
+// GS_DIAG_RHO (law_residual_weight), GS_DIAG_WT (torque_weight), GS_DIAG_OMEGA, GS_DIAG_FLOOR
+// (inertia_floor), GS_DIAG_PASSES (law_passes); model edits GS_DIAG_LIMIT_SCALE and
+// GS_DIAG_TOE_SCALE (torque limits x), GS_DIAG_SOLIMP, GS_DIAG_TIMECONST, GS_DIAG_IMPRATIO;
+// GS_DIAG_SOLES the reference's sole heights in stance, GS_DIAG_TRACE a trace every 20 ms.
 TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
   const char* env_clips = std::getenv("GS_DIAG_CLIPS");
   const char* env_s = std::getenv("GS_DIAG_SECONDS");
@@ -521,6 +526,7 @@ TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
         s->model->geom_solimp[mjNIMP * g + 1] = std::atof(v);
       }
     }
+    if (const char* v = std::getenv("GS_DIAG_IMPRATIO")) s->model->opt.impratio = std::atof(v);
     if (const char* v = std::getenv("GS_DIAG_TIMECONST"))
       for (int g = 0; g < s->model->ngeom; ++g) s->model->geom_solref[mjNREF * g] = std::atof(v);
     if (std::getenv("GS_DIAG_SOLES")) {
