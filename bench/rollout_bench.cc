@@ -112,7 +112,7 @@ void BM_RolloutLaw(benchmark::State& state) {
     return;
   }
   controllers::ForwardOptions o;
-  o.whole_body.contact_law = controllers::ContactLaw::kMuJoCo;
+  o.whole_body = controllers::WholeBodyOptions::MuJoCoLaw();
   long steps = 0;
   for (auto _ : state) {
     Expected<controllers::ForwardResult> r = controllers::RunForward(s->humanoid, s->model.get(), s->reference, o);
@@ -201,9 +201,8 @@ void BM_ReplayStep(benchmark::State& state) {
   }
   // 0 whole_body, 1 pd (ControllerKind order), 2 whole_body with the MuJoCo law.
   const int which = static_cast<int>(state.range(0));
-  controllers::WholeBodyOptions law;
-  law.contact_law = controllers::ContactLaw::kMuJoCo;
-  controllers::WholeBodyController whole_body(which == 2 ? law : controllers::WholeBodyOptions{});
+  controllers::WholeBodyController whole_body(which == 2 ? controllers::WholeBodyOptions::MuJoCoLaw()
+                                                         : controllers::WholeBodyOptions{});
   controllers::PdController pd;
   controllers::Controller* inner = which == 1 ? static_cast<controllers::Controller*>(&pd)
                                               : static_cast<controllers::Controller*>(&whole_body);

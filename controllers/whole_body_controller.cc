@@ -39,7 +39,16 @@ bool WholeBodyOptions::IsValid(std::string* error) const {
     return fail("WholeBodyOptions.law_residual_weight must be > 0");
   if (!(root_weight > 0 && std::isfinite(root_weight))) return fail("WholeBodyOptions.root_weight must be > 0");
   if (law_passes < 1) return fail("WholeBodyOptions.law_passes must be >= 1");
+  if (!(stance_leg_weight > 0 && stance_leg_weight <= 1))
+    return fail("WholeBodyOptions.stance_leg_weight must be in (0, 1]");
   return true;
+}
+
+WholeBodyOptions WholeBodyOptions::MuJoCoLaw() {
+  WholeBodyOptions o;
+  o.contact_law = ContactLaw::kMuJoCo;
+  o.gains.omega = 20.0;
+  return o;
 }
 
 Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m, const mjData* d) {
@@ -68,6 +77,18 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
         (jc == physics::JointClass::kAnkle || jc == physics::JointClass::kToe)) {
       limited_.push_back(i);
     }
+  }
+  // Each leg: the dofs of the bodies from a sole body up to (not including) the root body.
+  for (int side = 0; side < 2; ++side) {
+    std::vector<char> in(static_cast<size_t>(m->nv), 0);
+    for (const physics::SolePoint& p : humanoid.soles[static_cast<size_t>(side)]) {
+      for (int b = p.body_id; b > 1 && b < m->nbody; b = m->body_parentid[b]) {
+        for (int k = 0; k < m->body_dofnum[b]; ++k) in[static_cast<size_t>(m->body_dofadr[b] + k)] = 1;
+      }
+    }
+    leg_dofs_[static_cast<size_t>(side)].clear();
+    for (int i = 6; i < m->nv; ++i)
+      if (in[static_cast<size_t>(i)]) leg_dofs_[static_cast<size_t>(side)].push_back(i);
   }
   d_ref_.reset(mj_makeData(m));
   if (!d_ref_) return Error{"whole-body tracking: cannot allocate MuJoCo data"};
@@ -289,7 +310,24 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, Contro
       edge_dir_[static_cast<size_t>(row)] = world_is_1 ? Eigen::Vector3d(e.col(j)) : Eigen::Vector3d(-e.col(j));
     }
   }
-  const Eigen::VectorXd sqrt_w = w_inv_.cwiseInverse().cwiseSqrt();
+  Eigen::VectorXd sqrt_w = w_inv_.cwiseInverse().cwiseSqrt();
+  if (options_.stance_leg_weight < 1) {
+    // A leg whose foot touches the floor is posed by the root and the contact: its own joint
+    // targets are tracked at a fraction of the weight, so the foot may accelerate as the
+    // contact law needs (friction comes only with the foot's acceleration along the floor).
+    bool touches[2] = {false, false};
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& con = d->contact[i];
+      for (int g : {con.geom1, con.geom2}) {
+        const int b = m->geom_bodyid[g];
+        if (b > 0 && is_sole_body_[static_cast<size_t>(b)]) touches[is_sole_body_[static_cast<size_t>(b)] - 1] = true;
+      }
+    }
+    const double f = std::sqrt(options_.stance_leg_weight);
+    for (int side = 0; side < 2; ++side)
+      if (touches[side])
+        for (int i : leg_dofs_[static_cast<size_t>(side)]) sqrt_w[i] *= f;
+  }
   const Eigen::Matrix<double, 6, 1> wr = w_inv_.head<6>().cwiseSqrt();  // W_r^-1/2
   const bool assist = options_.assist;
   const double root_scale = assist ? std::sqrt(options_.law_residual_weight) : options_.root_weight;

@@ -75,7 +75,7 @@
 //   w_t = 0.1 (0: 12.8 deg on normal_001 vs 11.8; 1: assist 0.43), w_l = 0 (above).
 //   lambda = 1e-8 (negligible next to the tracking cost of 1 N of root error, ~1e-2).
 //
-// ContactLaw::kMuJoCo (issue 14; opt-in, WholeBodyOptions::contact_law). The steps above plan
+// ContactLaw::kMuJoCo (issue 14; opt-in: WholeBodyOptions::MuJoCoLaw()). The steps above plan
 // with a contact model of their own (hold J qacc = -k_c v, a release rule) that MuJoCo does not
 // share: planned and simulated accelerations differ by 20-30 rad/s^2 rms (feet and toes far
 // more), so the torques are right for a motion MuJoCo does not produce. kMuJoCo plans with the
@@ -84,7 +84,7 @@
 //   x_e = max(0, (aref_e - J_e qacc) / R_e),
 // with MuJoCo's own efc_aref and efc_R of this step (mj_step1 made them). Per control step one
 // bounded least-squares problem over z = [x_A >= 0; qacc free] (A: the edges planned loaded):
-//   |W^1/2 (qacc - a_des)|^2                                   tracking (as above)
+//   |W_s^1/2 (qacc - a_des)|^2        tracking (as above; W_s: W with stance legs scaled, below)
 // + w_law^2 sum_{e in A} (J_e qacc + R_e x_e - aref_e)^2          MuJoCo's law, loaded edges
 // + rho |W_r^-1/2 (M_r qacc + c_r - J_r^T x)|^2                 the root residual r (assist on;
 //     assist off: weight root_weight^2, so r ~ 0 and nothing is applied at the root)
@@ -93,22 +93,19 @@
 // and an active set makes it complementary: every edge starts loaded; an edge solved at x_e = 0
 // with J_e qacc > aref_e (separating) leaves A, one outside A with J_e qacc < aref_e (MuJoCo
 // would push) returns, a joint whose |tau_i| exceeds its limit L_i joins C; repeat (law_passes;
-// 2.3 passes per step on normal_001). MuJoCo's forward dynamics with these torques then gives
-// the planned qacc (known-answer tests in whole_body_controller_test.cc: 0.002-0.003 rad/s^2
-// rms over 0.5 s of normal_001 with the real torque limits, against 28 for kHold).
-// Residual weight (law_residual_weight, rho = 3): a soft-contact force changes only with the
-// foot's acceleration into the floor (R ~ 0.1-0.4 m/s^2 per N), so with a cheap residual (the
-// kHold default 0.01) the plan buys contact force and cancels it with assist. Tracking the
-// simulator's own unassisted 0.8 s of normal_001 took, at rho 0.01, 1.34 body weights of assist
-// and 14.7 deg; at rho 1 0.016 bw and 0.04 deg; at rho 3 0.0047 bw and 0.013 deg. Much dearer
-// (10-100) the body falls on real clips (5 of 6 at rho 10 within 2.5 s).
-// Tried and dropped: lifting the root target by the depth the reference's lowest sole point
-// sinks below the floor (43 shared clips, 2.5 s: assist median 0.579 vs 0.585 bw without,
-// tracking 14.1 vs 14.0 deg); on six clips at rho 1, omega 15 (median assist 0.56 bw) none of
-// these lowered the median by more than 0.04 bw: also lowering it onto the floor within 2-5 cm,
-// a residual 10-100x dearer in flight, stiffer contacts (solimp 0.99, 0.999: 0.69 on five),
-// stiffer friction (impratio 10, 100). The targets of issue 14 are not met on the
-// shared Bandai clips: docs/contact_law.md has the table and the cause found so far.
+// law_passes). MuJoCo's forward dynamics with these torques then gives the planned qacc
+// (known-answer tests in whole_body_controller_test.cc: 0.05 rad/s^2 rms over 0.5 s of
+// normal_001 with the real torque limits, 0.0007 unassisted, against 28 for kHold).
+// stance_leg_weight (0.01): a leg whose foot MuJoCo touches tracks its own joint targets at that
+// fraction of W (the root and the contact pose it). A soft contact's friction comes only with
+// the foot's acceleration along the floor, which joint-space tracking priced above the residual:
+// on six shared clips at omega 20, rho 1 the assist went 0.29-0.83 -> 0.13-0.54 bw on the five
+// Bandai ones (CMU 0.29 -> 0.40). Gains (MuJoCoLaw(): omega 20) and rho (law_residual_weight 1)
+// were chosen on the same runs. With a cheap residual (rho 0.01, as kHold) the plan buys contact
+// force and cancels it with assist: tracking the simulator's own unassisted 0.8 s of normal_001
+// then took 1.34 body weights of assist and 14.7 deg (stance legs at full weight, omega 10).
+// The 43 shared clips, the knobs tried and dropped, and the distance to issue 14's targets:
+// docs/contact_law.md.
 #pragma once
 
 #include <array>
@@ -131,9 +128,10 @@ enum class ContactLaw {
 struct WholeBodyOptions {
   ContactLaw contact_law = ContactLaw::kHold;
   double law_weight = 100.0;       // kMuJoCo: weight of the contact-law rows, sqrt(kg), > 0
-  double law_residual_weight = 3.0;  // kMuJoCo, assist on: rho of the residual, > 0 (kHold: residual_weight)
-  double root_weight = 1000.0;     // kMuJoCo, assist off: weight of the root equations of motion, > 0
+  double law_residual_weight = 1.0;  // kMuJoCo, assist on: rho of the residual, > 0 (kHold: residual_weight)
+  double root_weight = 1000.0;     // kMuJoCo, assist off: weight of the root equations of motion (x100: limits), > 0
   int law_passes = 8;              // kMuJoCo: active-set passes (edges leave or return, limits bind), >= 1
+  double stance_leg_weight = 0.01;  // kMuJoCo: tracking weight factor of a leg whose foot MuJoCo touches, in (0, 1]
   PdGains gains{10.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
   bool assist = true;              // apply the root residual (false: `assist off`)
   double residual_weight = 0.01;   // rho > 0
@@ -145,6 +143,8 @@ struct WholeBodyOptions {
   double torque_weight = 0.1;      // w_t >= 0 on |tau_i / limit_i|
   double release_height_m = 0.01;  // > 0; kNoRelease: plan with every sole contact MuJoCo has
   bool IsValid(std::string* error) const;
+  // kMuJoCo with the gains it tracks the shared clips best at (omega 20; docs/contact_law.md).
+  static WholeBodyOptions MuJoCoLaw();
 };
 
 class WholeBodyController : public Controller {
@@ -189,6 +189,7 @@ class WholeBodyController : public Controller {
   std::vector<char> active_;            // (ne) the edge is planned as loaded
   std::vector<int> act_;                // indices of the active edges
   std::vector<std::pair<int, double>> clamped_;  // dofs held at a torque limit, and the limit's sign
+  std::array<std::vector<int>, 2> leg_dofs_;     // per side, the dofs from the root to the sole bodies
   std::vector<Eigen::Vector3d> edge_dir_;  // (ne) world force direction of the edge on the foot
   Status ComputeLaw(const mjModel* m, const mjData* d, ControlOutput* out);
 };

@@ -558,12 +558,12 @@ TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
     for (ContactLaw law : {ContactLaw::kHold, ContactLaw::kMuJoCo}) {
       for (bool assist : {true, false}) {
         if (only_law && (law == ContactLaw::kHold || !assist)) continue;
-        WholeBodyOptions o;
-        o.contact_law = law;
+        WholeBodyOptions o = law == ContactLaw::kMuJoCo ? WholeBodyOptions::MuJoCoLaw() : WholeBodyOptions{};
         o.assist = assist;
         if (const char* v = std::getenv("GS_DIAG_RHO")) o.law_residual_weight = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_WT")) o.torque_weight = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_OMEGA")) o.gains.omega = std::atof(v);
+        if (const char* v = std::getenv("GS_DIAG_STANCE")) o.stance_leg_weight = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_FLOOR")) o.inertia_floor = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_PASSES")) o.law_passes = std::atoi(v);
         WholeBodyController c(o);

@@ -57,8 +57,7 @@ class WholeBodyLawTest : public testing::MujocoWarningTest {
     return r.metrics.Get(name).value_or(std::numeric_limits<double>::quiet_NaN());
   }
   static WholeBodyOptions Law(bool assist) {
-    WholeBodyOptions o;
-    o.contact_law = ContactLaw::kMuJoCo;
+    WholeBodyOptions o = WholeBodyOptions::MuJoCoLaw();
     o.assist = assist;
     return o;
   }
@@ -85,6 +84,13 @@ TEST_F(WholeBodyLawTest, OptionsOfTheLawAreValidated) {
   o.law_passes = 0;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("law_passes"), std::string::npos) << why;
+  for (double w : {0.0, 1.5}) {
+    o = {};
+    o.stance_leg_weight = w;
+    EXPECT_FALSE(o.IsValid(&why));
+    EXPECT_NE(why.find("stance_leg_weight"), std::string::npos) << why;
+  }
+  EXPECT_TRUE(WholeBodyOptions::MuJoCoLaw().IsValid(&why)) << why;
 }
 
 // The plan's accelerations are MuJoCo's: its contact forces obey MuJoCo's law per pyramid edge

@@ -157,8 +157,7 @@ int RunCheck(const CheckArgs& args) {
     forward.emplace();
     forward->controller = *controllers::ParseControllerKind(args.controller);  // checked by the parser
     forward->assist = args.assist == "on";
-    forward->whole_body.contact_law =
-        args.contact_law == "mujoco" ? controllers::ContactLaw::kMuJoCo : controllers::ContactLaw::kHold;
+    if (args.contact_law == "mujoco") forward->whole_body = controllers::WholeBodyOptions::MuJoCoLaw();
     options.keep_reference = true;
   }
 
