@@ -68,6 +68,17 @@ TEST(VerdictTest, OverridesReplaceAddAndRemoveBoundsAndRoundTrip) {
     EXPECT_EQ(b->min, row.min) << row.metric;
     EXPECT_EQ(b->max, row.max) << row.metric;
   }
+  // Whole numbers are written as TOML floats: beyond 2^53 an integer would not read back.
+  ThresholdTable whole;
+  whole.rows.push_back({"fall_time_s", std::nullopt, -1.1111111111111008e17});
+  whole.rows.push_back({"skate_m_per_m", 3.0, 9.0});
+  const std::string whole_text = FormatThresholds(whole);
+  EXPECT_TRUE(Contains(whole_text, "max = -111111111111110080.0\n")) << whole_text;
+  EXPECT_TRUE(Contains(whole_text, "min = 3.0\nmax = 9.0\n")) << whole_text;
+  Expected<ThresholdTable> whole_back = ParseThresholds(whole_text, "whole.toml", ThresholdTable{});
+  ASSERT_TRUE(whole_back.ok()) << whole_back.error();
+  EXPECT_EQ(whole_back->Find("fall_time_s")->max, -1.1111111111111008e17);
+  EXPECT_EQ(whole_back->Find("skate_m_per_m")->min, 3.0);
   // From a file.
   const std::string path = (std::filesystem::path(testing::TempDir()) / "thresholds.toml").string();
   std::ofstream(path) << "[skate_m_per_m]\nmax = 9\n";

@@ -98,11 +98,15 @@ Expected<ThresholdTable> ReadThresholds(const std::string& path, ThresholdTable 
 }
 
 std::string FormatThresholds(const ThresholdTable& table) {
-  // The shortest text that reads back to the same double (4 digits lost a user's 0.123456).
+  // The shortest text that reads back to the same double (4 digits lost a user's 0.123456),
+  // always a TOML float: a whole number written as an integer is read back only up to 2^53
+  // (found by fuzzing: -1.1111111111111008e17 was written -111111111111110080 and rejected).
   auto exact = [](double v) {
     char buf[64];
     const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
+    std::string text(buf, r.ptr);
+    if (text.find_first_of(".en") == std::string::npos) text += ".0";
+    return text;
   };
   std::ostringstream out;
   for (const Threshold& t : table.rows) {
