@@ -48,6 +48,9 @@ WholeBodyOptions WholeBodyOptions::MuJoCoLaw() {
   WholeBodyOptions o;
   o.contact_law = ContactLaw::kMuJoCo;
   o.gains.omega = 20.0;
+  // The law fixes each loaded edge's force by qacc, so the effort rows have nothing to choose
+  // (six shared clips: the same assist and tracking to 3 digits) and cost 15 % of the time.
+  o.torque_weight = 0.0;
   return o;
 }
 

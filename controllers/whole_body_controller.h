@@ -143,7 +143,8 @@ struct WholeBodyOptions {
   double torque_weight = 0.1;      // w_t >= 0 on |tau_i / limit_i|
   double release_height_m = 0.01;  // > 0; kNoRelease: plan with every sole contact MuJoCo has
   bool IsValid(std::string* error) const;
-  // kMuJoCo with the gains it tracks the shared clips best at (omega 20; docs/contact_law.md).
+  // kMuJoCo with the gains it tracks the shared clips best at (omega 20; docs/contact_law.md),
+  // without the effort rows (torque_weight 0: the law leaves them nothing to choose).
   static WholeBodyOptions MuJoCoLaw();
 };
 
