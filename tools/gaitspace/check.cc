@@ -82,13 +82,16 @@ Status WriteTrace(const std::string& path, const physics::CheckResult& r) {
 
 Status WriteForwardTrace(const std::string& path, const std::vector<controllers::TraceRow>& rows) {
   std::string text = "time_s,root_x,root_y,root_z,com_x,com_y,com_z,contacts,contact_normal_force_n,assist_fx,"
-                     "assist_fy,assist_fz,assist_tx,assist_ty,assist_tz,max_abs_torque_nm,saturated_dofs\n";
+                     "assist_fy,assist_fz,assist_tx,assist_ty,assist_tz,max_abs_torque_nm,saturated_dofs,"
+                     "lowest_sole_left_m,lowest_sole_right_m\n";
   char buf[512];
   for (const controllers::TraceRow& r : rows) {
-    std::snprintf(buf, sizeof buf, "%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n",
+    std::snprintf(buf, sizeof buf,
+                  "%.6f,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%.6g\n",
                   r.time_s, r.p_WRoot.x(), r.p_WRoot.y(), r.p_WRoot.z(), r.p_WCom.x(), r.p_WCom.y(), r.p_WCom.z(),
                   r.contacts, r.contact_normal_force_n, r.assist_force.x(), r.assist_force.y(), r.assist_force.z(),
-                  r.assist_torque.x(), r.assist_torque.y(), r.assist_torque.z(), r.max_abs_torque_nm, r.saturated);
+                  r.assist_torque.x(), r.assist_torque.y(), r.assist_torque.z(), r.max_abs_torque_nm, r.saturated,
+                  r.lowest_sole_m[0], r.lowest_sole_m[1]);
     text += buf;
   }
   return motion::WriteTextFile(path, text);
@@ -249,7 +252,7 @@ void RegisterCheck(CLI::App& app, Runner* run) {
   sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
   sub->add_option("--trace", a->trace,
                   "Write detail as CSV: per reference frame (contacts, residual, forces, torques), or with "
-                  "--controller per simulation step (root, CoM, contacts, contact force, assist, torques)");
+                  "--controller per simulation step (root, CoM, contacts, contact force, assist, torques, sole heights)");
   sub->add_option("--feet", a->feet,
                   "Gait sets: 'clean' plants the blend's feet by leg IK before judging (as an engine would), "
                   "'raw' judges the blend's own feet")
