@@ -80,16 +80,13 @@ void BM_BareStep(benchmark::State& state) {
 }
 BENCHMARK(BM_BareStep)->Unit(benchmark::kMillisecond);
 
-void BM_Rollout(benchmark::State& state) {
+// Whole-reference rollouts with `o` (setup: model copy, two mj_makeData, amortised).
+void RunRollouts(benchmark::State& state, const controllers::ForwardOptions& o, const std::string& label) {
   const Scene* s = GetScene();
   if (s == nullptr) {
     state.SkipWithError("cannot load the shared clip");
     return;
   }
-  const auto kind = static_cast<controllers::ControllerKind>(state.range(0));
-  controllers::ForwardOptions o;
-  o.controller = kind;
-  o.rollout.max_frames = 0;  // the whole reference: setup (model copy, two mj_makeData) amortised
   long steps = 0;
   for (auto _ : state) {
     Expected<controllers::ForwardResult> r = controllers::RunForward(s->humanoid, s->model.get(), s->reference, o);
@@ -100,30 +97,22 @@ void BM_Rollout(benchmark::State& state) {
     steps += r->steps;
   }
   state.SetItemsProcessed(steps);
-  state.SetLabel(std::string(controllers::ControllerKindName(kind)));
+  state.SetLabel(label);
+}
+
+void BM_Rollout(benchmark::State& state) {
+  controllers::ForwardOptions o;
+  o.controller = static_cast<controllers::ControllerKind>(state.range(0));
+  o.rollout.max_frames = 0;  // the whole reference
+  RunRollouts(state, o, std::string(controllers::ControllerKindName(o.controller)));
 }
 BENCHMARK(BM_Rollout)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 // whole_body with --contact-law mujoco (docs/contact_law.md).
 void BM_RolloutLaw(benchmark::State& state) {
-  const Scene* s = GetScene();
-  if (s == nullptr) {
-    state.SkipWithError("cannot load the shared clip");
-    return;
-  }
   controllers::ForwardOptions o;
   o.whole_body = controllers::WholeBodyOptions::MuJoCoLaw();
-  long steps = 0;
-  for (auto _ : state) {
-    Expected<controllers::ForwardResult> r = controllers::RunForward(s->humanoid, s->model.get(), s->reference, o);
-    if (!r) {
-      state.SkipWithError(r.error().c_str());
-      return;
-    }
-    steps += r->steps;
-  }
-  state.SetItemsProcessed(steps);
-  state.SetLabel("whole_body, mujoco law");
+  RunRollouts(state, o, "whole_body, mujoco law");
 }
 BENCHMARK(BM_RolloutLaw)->Unit(benchmark::kMillisecond);
 

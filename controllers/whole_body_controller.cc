@@ -270,8 +270,13 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, Contro
   // Every constraint row MuJoCo has: contact pyramid edges (only the soles collide, but any
   // contact is planned with, between whichever bodies it joins).
   int ne = 0;
+  bool touches[2] = {false, false};  // the foot of this side has a contact (stance_leg_weight)
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& con = d->contact[i];
+    for (int g : {con.geom1, con.geom2}) {
+      const int b = m->geom_bodyid[g];
+      if (b > 0 && is_sole_body_[static_cast<size_t>(b)]) touches[is_sole_body_[static_cast<size_t>(b)] - 1] = true;
+    }
     if (con.efc_address < 0) continue;
     if (con.dim != 1 && con.dim != 3)
       return Error{"whole-body tracking: contact dimension " + std::to_string(con.dim) + " is not planned (1 or 3)"};
@@ -318,14 +323,6 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, Contro
     // A leg whose foot touches the floor is posed by the root and the contact: its own joint
     // targets are tracked at a fraction of the weight, so the foot may accelerate as the
     // contact law needs (friction comes only with the foot's acceleration along the floor).
-    bool touches[2] = {false, false};
-    for (int i = 0; i < d->ncon; ++i) {
-      const mjContact& con = d->contact[i];
-      for (int g : {con.geom1, con.geom2}) {
-        const int b = m->geom_bodyid[g];
-        if (b > 0 && is_sole_body_[static_cast<size_t>(b)]) touches[is_sole_body_[static_cast<size_t>(b)] - 1] = true;
-      }
-    }
     const double f = std::sqrt(options_.stance_leg_weight);
     for (int side = 0; side < 2; ++side)
       if (touches[side])
