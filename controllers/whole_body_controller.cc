@@ -39,6 +39,8 @@ bool WholeBodyOptions::IsValid(std::string* error) const {
     return fail("WholeBodyOptions.law_residual_weight must be > 0");
   if (!(root_weight > 0 && std::isfinite(root_weight))) return fail("WholeBodyOptions.root_weight must be > 0");
   if (law_passes < 1) return fail("WholeBodyOptions.law_passes must be >= 1");
+  if (!(support_anchor_s >= 0 && std::isfinite(support_anchor_s)))
+    return fail("WholeBodyOptions.support_anchor_s must be >= 0");
   if (!(stance_leg_weight > 0 && stance_leg_weight <= 1))
     return fail("WholeBodyOptions.stance_leg_weight must be in (0, 1]");
   return true;
@@ -70,6 +72,14 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
   }
   floor_z_ = humanoid.floor_height_m;
   soles_ = humanoid.soles;
+  anchor_.setZero();
+  for (int side = 0; side < 2; ++side) {
+    std::vector<int>& bodies = sole_bodies_[static_cast<size_t>(side)];
+    bodies.clear();
+    for (const physics::SolePoint& p : humanoid.soles[static_cast<size_t>(side)])
+      if (p.body_id > 0 && p.body_id < m->nbody && std::find(bodies.begin(), bodies.end(), p.body_id) == bodies.end())
+        bodies.push_back(p.body_id);
+  }
   limit_inv_.setZero(m->nv);
   limited_.clear();
   for (int i = 6; i < m->nv; ++i) {
@@ -116,7 +126,7 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
   a_des_ = reference.qacc + kp * err_ + kd * (reference.qvel - v);
   c_ = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, nv) - Eigen::Map<const Eigen::VectorXd>(d->qfrc_passive, nv);
   w_inv_ = M_.diagonal().cwiseMax(options_.inertia_floor).cwiseInverse();
-  if (options_.contact_law == ContactLaw::kMuJoCo) return ComputeLaw(m, d, out);
+  if (options_.contact_law == ContactLaw::kMuJoCo) return ComputeLaw(m, d, reference, out);
 
   // Sole contacts MuJoCo has.
   edges_.clear();
@@ -265,7 +275,8 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
   return {};
 }
 
-Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, ControlOutput* out) {
+Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const ReferenceSample& reference,
+                                       ControlOutput* out) {
   const int nv = m->nv;
   // Every constraint row MuJoCo has: contact pyramid edges (only the soles collide, but any
   // contact is planned with, between whichever bodies it joins).
@@ -281,6 +292,36 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, Contro
     if (con.dim != 1 && con.dim != 3)
       return Error{"whole-body tracking: contact dimension " + std::to_string(con.dim) + " is not planned (1 or 3)"};
     ne += con.dim == 1 ? 1 : 4;
+  }
+  if (options_.support_anchor_s > 0 && (touches[0] || touches[1])) {
+    // Support anchor: the root's horizontal target moves with where the touching feet really
+    // are against where the reference has them (low-passed), so the root is not pulled towards
+    // a place the feet cannot carry it.
+    mju_copy(d_ref_->qpos, reference.qpos.data(), m->nq);
+    mj_kinematics(m, d_ref_.get());
+    Eigen::Vector2d off = Eigen::Vector2d::Zero();
+    int n = 0;
+    for (int side = 0; side < 2; ++side) {
+      if (!touches[side]) continue;
+      // Only a foot the reference has on the floor too (its swing would drag the anchor).
+      double low = 1e300;
+      for (const physics::SolePoint& sp : soles_[static_cast<size_t>(side)])
+        low = std::min(low, physics::SolePointInWorld(d_ref_.get(), sp).z());
+      if (low - floor_z_ > 0.02) continue;
+      for (int b : sole_bodies_[static_cast<size_t>(side)]) {
+        off.x() += d->xpos[3 * b] - d_ref_->xpos[3 * b];
+        off.y() += d->xpos[3 * b + 1] - d_ref_->xpos[3 * b + 1];
+        ++n;
+      }
+    }
+    if (n > 0) {
+      const double a = std::min(1.0, m->opt.timestep / options_.support_anchor_s);
+      anchor_ += a * (off / n - anchor_);
+    }
+  }
+  if (options_.support_anchor_s > 0) {
+    const double kp = options_.gains.omega * options_.gains.omega;
+    a_des_.head<2>() += kp * anchor_;
   }
   if (ne != d->nefc) return Error{"whole-body tracking: constraints other than contacts are not planned"};
   Je_.resize(ne, nv);

@@ -493,7 +493,8 @@ TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
 // GS_DIAG_RHO (law_residual_weight), GS_DIAG_WT (torque_weight), GS_DIAG_OMEGA, GS_DIAG_FLOOR
 // (inertia_floor), GS_DIAG_PASSES (law_passes); model edits GS_DIAG_LIMIT_SCALE and
 // GS_DIAG_TOE_SCALE (torque limits x), GS_DIAG_SOLIMP, GS_DIAG_TIMECONST, GS_DIAG_IMPRATIO;
-// GS_DIAG_SOLES the reference's sole heights in stance, GS_DIAG_TRACE a trace every 20 ms.
+// GS_DIAG_ANCHOR (support_anchor_s); GS_DIAG_SOLES the reference's sole heights in stance, GS_DIAG_TRACE a
+// trace every 20 ms.
 TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
   const char* env_clips = std::getenv("GS_DIAG_CLIPS");
   const char* env_s = std::getenv("GS_DIAG_SECONDS");
@@ -566,6 +567,7 @@ TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
         if (const char* v = std::getenv("GS_DIAG_STANCE")) o.stance_leg_weight = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_FLOOR")) o.inertia_floor = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_PASSES")) o.law_passes = std::atoi(v);
+        if (const char* v = std::getenv("GS_DIAG_ANCHOR")) o.support_anchor_s = std::atof(v);
         WholeBodyController c(o);
         RolloutOptions ro;
         ro.max_frames = static_cast<int>(seconds / s->reference.dt_s) + 1;

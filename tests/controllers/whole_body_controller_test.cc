@@ -90,6 +90,12 @@ TEST_F(WholeBodyLawTest, OptionsOfTheLawAreValidated) {
     EXPECT_FALSE(o.IsValid(&why));
     EXPECT_NE(why.find("stance_leg_weight"), std::string::npos) << why;
   }
+  for (double a : {-0.1, std::numeric_limits<double>::quiet_NaN()}) {
+    o = {};
+    o.support_anchor_s = a;
+    EXPECT_FALSE(o.IsValid(&why));
+    EXPECT_NE(why.find("support_anchor_s"), std::string::npos) << why;
+  }
   EXPECT_TRUE(WholeBodyOptions::MuJoCoLaw().IsValid(&why)) << why;
 }
 
@@ -111,6 +117,29 @@ TEST_F(WholeBodyLawTest, PlannedAccelerationsAreSimulated) {
   const RolloutResult f = Run(first, model_, *reference_, Frames(0.5));
   std::printf("first law, 0.5 s: plan gap %.3g\n", f.plan_gap_rms);
   EXPECT_GT(f.plan_gap_rms, 5.0);  // measured 22 (1 s)
+}
+
+// The support anchor moves the root's horizontal target with the stance feet (where they landed
+// against where the reference has them), so the residual no longer pays to pull the body
+// towards a place its feet cannot carry it: less assist, closer joints, the plan still what
+// MuJoCo simulates; the body's world position drifts instead (tracking_error_m).
+TEST_F(WholeBodyLawTest, TheSupportAnchorLowersTheAssist) {
+  WholeBodyController plain(Law(true));
+  const RolloutResult p = Run(plain, model_, *reference_, Frames(2.5));
+  WholeBodyOptions o = Law(true);
+  o.support_anchor_s = 0.05;
+  WholeBodyController anchored(o);
+  const RolloutResult a = Run(anchored, model_, *reference_, Frames(2.5));
+  std::printf("2.5 s: assist %.3f -> %.3f bw (p95 %.3f -> %.3f), tracking %.2f -> %.2f deg, %.3f -> %.3f m, gap %.3g\n",
+              Metric(p, "assist_force_mean_bw"), Metric(a, "assist_force_mean_bw"), Metric(p, "assist_force_p95_bw"),
+              Metric(a, "assist_force_p95_bw"), Metric(p, "tracking_error_deg"), Metric(a, "tracking_error_deg"),
+              Metric(p, "tracking_error_m"), Metric(a, "tracking_error_m"), a.plan_gap_rms);
+  EXPECT_FALSE(a.fell);
+  // Measured 0.36 -> 0.27 bw, 9.5 -> 7.3 deg (the first second is alike: 0.13 bw either way; on
+  // the 43 shared clips the median went 0.39 -> 0.17 bw, docs/contact_law.md).
+  EXPECT_LT(Metric(a, "assist_force_mean_bw"), 0.85 * Metric(p, "assist_force_mean_bw"));
+  EXPECT_LT(Metric(a, "tracking_error_deg"), Metric(p, "tracking_error_deg"));
+  EXPECT_LT(a.plan_gap_rms, 1.0);
 }
 
 // Without a floor nothing but the residual holds the body: with the residual nearly free
