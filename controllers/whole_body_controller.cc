@@ -13,6 +13,8 @@ namespace {
 constexpr double kLimitMargin = 0.95;
 // kMuJoCo: a dof the plan drives to its limit is held this fraction inside it.
 constexpr double kClampFraction = 0.999;
+// kMuJoCo: a reference foot body this fast swings (stance feet < 0.1 m/s, swing 2-5 m/s).
+constexpr double kSwingSpeed_mps = 1.0;
 }  // namespace
 
 bool WholeBodyOptions::IsValid(std::string* error) const {
@@ -39,8 +41,9 @@ bool WholeBodyOptions::IsValid(std::string* error) const {
     return fail("WholeBodyOptions.law_residual_weight must be > 0");
   if (!(root_weight > 0 && std::isfinite(root_weight))) return fail("WholeBodyOptions.root_weight must be > 0");
   if (law_passes < 1) return fail("WholeBodyOptions.law_passes must be >= 1");
-  if (!(support_anchor_s >= 0 && std::isfinite(support_anchor_s)))
-    return fail("WholeBodyOptions.support_anchor_s must be >= 0");
+  if (!(swing_clearance_m >= 0 && swing_clearance_m <= 0.1))
+    return fail("WholeBodyOptions.swing_clearance_m must be in [0, 0.1]");
+  if (!(swing_weight > 0 && std::isfinite(swing_weight))) return fail("WholeBodyOptions.swing_weight must be > 0");
   if (!(stance_leg_weight > 0 && stance_leg_weight <= 1))
     return fail("WholeBodyOptions.stance_leg_weight must be in (0, 1]");
   return true;
@@ -53,6 +56,9 @@ WholeBodyOptions WholeBodyOptions::MuJoCoLaw() {
   // The law fixes each loaded edge's force by qacc, so the effort rows have nothing to choose
   // (six shared clips: the same assist and tracking to 3 digits) and cost 15 % of the time.
   o.torque_weight = 0.0;
+  // The references' swing toes clear the floor by millimetres (docs/contact_law.md): 43 shared
+  // clips, 9.5 -> 2.5 deg and 0.13 -> 0.015 m (medians), assist 0.39 -> 0.16 bw.
+  o.swing_clearance_m = 0.01;
   return o;
 }
 
@@ -72,7 +78,6 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
   }
   floor_z_ = humanoid.floor_height_m;
   soles_ = humanoid.soles;
-  anchor_.setZero();
   for (int side = 0; side < 2; ++side) {
     std::vector<int>& bodies = sole_bodies_[static_cast<size_t>(side)];
     bodies.clear();
@@ -293,36 +298,6 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
       return Error{"whole-body tracking: contact dimension " + std::to_string(con.dim) + " is not planned (1 or 3)"};
     ne += con.dim == 1 ? 1 : 4;
   }
-  if (options_.support_anchor_s > 0 && (touches[0] || touches[1])) {
-    // Support anchor: the root's horizontal target moves with where the touching feet really
-    // are against where the reference has them (low-passed), so the root is not pulled towards
-    // a place the feet cannot carry it.
-    mju_copy(d_ref_->qpos, reference.qpos.data(), m->nq);
-    mj_kinematics(m, d_ref_.get());
-    Eigen::Vector2d off = Eigen::Vector2d::Zero();
-    int n = 0;
-    for (int side = 0; side < 2; ++side) {
-      if (!touches[side]) continue;
-      // Only a foot the reference has on the floor too (its swing would drag the anchor).
-      double low = 1e300;
-      for (const physics::SolePoint& sp : soles_[static_cast<size_t>(side)])
-        low = std::min(low, physics::SolePointInWorld(d_ref_.get(), sp).z());
-      if (low - floor_z_ > 0.02) continue;
-      for (int b : sole_bodies_[static_cast<size_t>(side)]) {
-        off.x() += d->xpos[3 * b] - d_ref_->xpos[3 * b];
-        off.y() += d->xpos[3 * b + 1] - d_ref_->xpos[3 * b + 1];
-        ++n;
-      }
-    }
-    if (n > 0) {
-      const double a = std::min(1.0, m->opt.timestep / options_.support_anchor_s);
-      anchor_ += a * (off / n - anchor_);
-    }
-  }
-  if (options_.support_anchor_s > 0) {
-    const double kp = options_.gains.omega * options_.gains.omega;
-    a_des_.head<2>() += kp * anchor_;
-  }
   if (ne != d->nefc) return Error{"whole-body tracking: constraints other than contacts are not planned"};
   Je_.resize(ne, nv);
   R_.resize(ne);
@@ -378,6 +353,39 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
   const auto Mj = M_.bottomRows(nv - 6);
   const double kw = options_.law_weight;
 
+  // Swing clearance: a foot the reference swings whose lowest simulated sole point is below
+  // swing_clearance_m gets a row lifting that point (header).
+  swing_rows_.clear();
+  swing_rhs_.clear();
+  if (options_.swing_clearance_m > 0) {
+    mju_copy(d_ref_->qpos, reference.qpos.data(), m->nq);
+    mj_kinematics(m, d_ref_.get());
+    mj_comPos(m, d_ref_.get());
+    const Eigen::Map<const Eigen::VectorXd> v(d->qvel, nv);
+    const double omega = options_.gains.omega, w = options_.swing_weight;
+    jac_.resize(3, nv);
+    for (int side = 0; side < 2; ++side) {
+      if (sole_bodies_[static_cast<size_t>(side)].empty()) continue;
+      mj_jacBody(m, d_ref_.get(), jac_.data(), nullptr, sole_bodies_[static_cast<size_t>(side)].front());
+      if ((jac_ * reference.qvel).head<2>().norm() < kSwingSpeed_mps) continue;
+      const physics::SolePoint* lowest = nullptr;
+      Eigen::Vector3d p_low(0, 0, 1e300);
+      for (const physics::SolePoint& sp : soles_[static_cast<size_t>(side)]) {
+        const Eigen::Vector3d p = physics::SolePointInWorld(d, sp);
+        if (p.z() < p_low.z()) {
+          p_low = p;
+          lowest = &sp;
+        }
+      }
+      const double z = p_low.z() - floor_z_;
+      if (lowest == nullptr || z >= options_.swing_clearance_m) continue;
+      mj_jac(m, d, jac_.data(), nullptr, p_low.data(), lowest->body_id);
+      swing_rows_.push_back(w * jac_.row(2));
+      swing_rhs_.push_back(w * (omega * omega * (options_.swing_clearance_m - z) - 2.0 * omega * jac_.row(2).dot(v)));
+    }
+  }
+  const int nsw = static_cast<int>(swing_rows_.size());
+
   // Active set: every edge starts loaded; an edge the plan leaves unloaded and separating is
   // dropped, one MuJoCo would load is taken back (complementarity of MuJoCo's law, below).
   active_.assign(static_cast<size_t>(ne), 1);
@@ -393,7 +401,7 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
     const int na = static_cast<int>(act_.size());
     const int nz = na + nv;
     const int nclamped = static_cast<int>(clamped_.size());
-    const int rows = nv + na + 6 + (torque_rows ? nv - 6 : 0) + nclamped;
+    const int rows = nv + na + 6 + (torque_rows ? nv - 6 : 0) + nclamped + nsw;
     A_ls_.setZero(rows, nz);
     b_ls_.setZero(rows);
     // Tracking: W^1/2 (qacc - a_des).
@@ -430,6 +438,12 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
       A_ls_.block(row, na, 1, nv) = w * M_.row(i);
       for (int k = 0; k < na; ++k) A_ls_(row, k) = -w * Je_(act_[static_cast<size_t>(k)], i);
       b_ls_[row] = w * (sign * kClampFraction / limit_inv_[i] - c_[i]);
+      ++row;
+    }
+    // Swing clearance rows: w_s J_z qacc = w_s (omega^2 (c - z) - 2 omega v_z).
+    for (int k = 0; k < nsw; ++k) {
+      A_ls_.block(row, na, 1, nv) = swing_rows_[static_cast<size_t>(k)];
+      b_ls_[row] = swing_rhs_[static_cast<size_t>(k)];
       ++row;
     }
     if (Status st = solver_.Solve(A_ls_, b_ls_, na, &z_, &summary_); !st) {

@@ -104,13 +104,15 @@
 // were chosen on the same runs. With a cheap residual (rho 0.01, as kHold) the plan buys contact
 // force and cancels it with assist: tracking the simulator's own unassisted 0.8 s of normal_001
 // then took 1.34 body weights of assist and 14.7 deg (stance legs at full weight, omega 10).
-// support_anchor_s (opt-in, 0 off): the root's horizontal target moves by where the touching
-// feet are against where the reference has them (mean over the sole bodies of each foot MuJoCo
-// touches and the reference has within 2 cm of the floor), low-passed with this time constant.
-// With omega 20 a root 1 cm off its target costs 0.4 bw of residual when the feet cannot carry
-// it there; anchored, the root is tracked relative to its support. The 43 shared clips: assist
-// median 0.39 -> 0.17 bw, joints 9.5 -> 4.8 deg, world position 0.13 -> 0.43 m (the body drifts
-// with its steps instead of being pulled back).
+// swing_clearance_m (MuJoCoLaw(): 0.01): a foot the reference swings (its foot body moving faster
+// than 1 m/s) whose lowest simulated sole point k is below the clearance c gets one row
+//   w_s J_k,z qacc = w_s (omega^2 (c - z_k) - 2 omega v_k,z)          (w_s = swing_weight)
+// (J_k,z the vertical row of the point's Jacobian; dJ/dt v omitted as above). The Bandai
+// references' swing toes clear the floor by a few mm and pass up to 4 mm below it; the simulated
+// toe caught the floor, that leg (at stance_leg_weight while it touches) went limp and the step
+// was lost (normal_001: the toe held at x = 1.1 m while the reference swung it to 1.7 m; the body
+// then fell 0.5 m behind). The 43 shared clips: tracking 9.5 -> 2.5 deg, 0.13 -> 0.015 m, assist
+// 0.39 -> 0.16 bw (medians; docs/contact_law.md).
 // The 43 shared clips, the knobs tried and dropped, and the distance to issue 14's targets:
 // docs/contact_law.md.
 #pragma once
@@ -139,7 +141,8 @@ struct WholeBodyOptions {
   double root_weight = 1000.0;     // kMuJoCo, assist off: weight of the root equations of motion (x100: limits), > 0
   int law_passes = 8;              // kMuJoCo: active-set passes (edges leave or return, limits bind), >= 1
   double stance_leg_weight = 0.01;  // kMuJoCo: tracking weight factor of a leg whose foot MuJoCo touches, in (0, 1]
-  double support_anchor_s = 0.0;   // kMuJoCo: root target follows the touching feet, filter time s, >= 0 (0: off)
+  double swing_clearance_m = 0.0;  // kMuJoCo: a swinging foot's lowest sole point is lifted to this, m, in [0, 0.1] (0: off)
+  double swing_weight = 10.0;      // kMuJoCo: weight of the swing clearance rows, sqrt(kg), > 0
   PdGains gains{10.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
   bool assist = true;              // apply the root residual (false: `assist off`)
   double residual_weight = 0.01;   // rho > 0
@@ -200,8 +203,10 @@ class WholeBodyController : public Controller {
   std::vector<std::pair<int, double>> clamped_;  // dofs held at a torque limit, and the limit's sign
   std::array<std::vector<int>, 2> leg_dofs_;     // per side, the dofs from the root to the sole bodies
   std::vector<Eigen::Vector3d> edge_dir_;  // (ne) world force direction of the edge on the foot
-  Eigen::Vector2d anchor_ = Eigen::Vector2d::Zero();  // support anchor: simulated minus reference feet, world xy
-  std::array<std::vector<int>, 2> sole_bodies_;      // per side, the bodies of its sole points
+  std::array<std::vector<int>, 2> sole_bodies_;      // per side, the bodies of its sole points (foot first)
+  Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac_;  // (3 x nv) a point's or body's Jacobian
+  std::vector<Eigen::RowVectorXd> swing_rows_;       // swing clearance rows (1 x nv each), weighted
+  std::vector<double> swing_rhs_;
   Status ComputeLaw(const mjModel* m, const mjData* d, const ReferenceSample& reference, ControlOutput* out);
 };
 

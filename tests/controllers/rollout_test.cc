@@ -489,11 +489,12 @@ TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
 
 // The two contact laws side by side (slow: --gtest_also_run_disabled_tests; docs/contact_law.md).
 // Environment: GS_DIAG_CLIPS clips under the shared data folder, comma-separated, or "all";
-// GS_DIAG_SECONDS the duration (2.5); GS_DIAG_ONLY_LAW only the MuJoCo law, assist on;
+// GS_DIAG_SECONDS the duration (2.5); GS_DIAG_ONLY_LAW only the MuJoCo law, assist on ("off": off);
 // GS_DIAG_RHO (law_residual_weight), GS_DIAG_WT (torque_weight), GS_DIAG_OMEGA, GS_DIAG_FLOOR
 // (inertia_floor), GS_DIAG_PASSES (law_passes); model edits GS_DIAG_LIMIT_SCALE and
 // GS_DIAG_TOE_SCALE (torque limits x), GS_DIAG_SOLIMP, GS_DIAG_TIMECONST, GS_DIAG_IMPRATIO;
-// GS_DIAG_ANCHOR (support_anchor_s); GS_DIAG_SOLES the reference's sole heights in stance, GS_DIAG_TRACE a
+// GS_DIAG_CLEARANCE (swing_clearance_m), GS_DIAG_SWING_W
+// (swing_weight); GS_DIAG_SOLES the reference's sole heights in stance, GS_DIAG_TRACE a
 // trace every 20 ms.
 TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
   const char* env_clips = std::getenv("GS_DIAG_CLIPS");
@@ -521,6 +522,7 @@ TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
     if (const char* lim = std::getenv("GS_DIAG_LIMIT_SCALE"))
       for (auto& dof : s->humanoid.dofs) dof.torque_limit_nm *= std::atof(lim);
     const bool only_law = std::getenv("GS_DIAG_ONLY_LAW") != nullptr;
+    const bool law_assist = !only_law || std::string(std::getenv("GS_DIAG_ONLY_LAW")) != "off";
     if (const char* v = std::getenv("GS_DIAG_SOLIMP")) {
       for (int g = 0; g < s->model->ngeom; ++g) {
         s->model->geom_solimp[mjNIMP * g] = std::atof(v);
@@ -558,7 +560,7 @@ TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
     }
     for (ContactLaw law : {ContactLaw::kHold, ContactLaw::kMuJoCo}) {
       for (bool assist : {true, false}) {
-        if (only_law && (law == ContactLaw::kHold || !assist)) continue;
+        if (only_law && (law == ContactLaw::kHold || assist != law_assist)) continue;
         WholeBodyOptions o = law == ContactLaw::kMuJoCo ? WholeBodyOptions::MuJoCoLaw() : WholeBodyOptions{};
         o.assist = assist;
         if (const char* v = std::getenv("GS_DIAG_RHO")) o.law_residual_weight = std::atof(v);
@@ -567,7 +569,8 @@ TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
         if (const char* v = std::getenv("GS_DIAG_STANCE")) o.stance_leg_weight = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_FLOOR")) o.inertia_floor = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_PASSES")) o.law_passes = std::atoi(v);
-        if (const char* v = std::getenv("GS_DIAG_ANCHOR")) o.support_anchor_s = std::atof(v);
+        if (const char* v = std::getenv("GS_DIAG_CLEARANCE")) o.swing_clearance_m = std::atof(v);
+        if (const char* v = std::getenv("GS_DIAG_SWING_W")) o.swing_weight = std::atof(v);
         WholeBodyController c(o);
         RolloutOptions ro;
         ro.max_frames = static_cast<int>(seconds / s->reference.dt_s) + 1;

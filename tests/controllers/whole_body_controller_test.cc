@@ -90,12 +90,16 @@ TEST_F(WholeBodyLawTest, OptionsOfTheLawAreValidated) {
     EXPECT_FALSE(o.IsValid(&why));
     EXPECT_NE(why.find("stance_leg_weight"), std::string::npos) << why;
   }
-  for (double a : {-0.1, std::numeric_limits<double>::quiet_NaN()}) {
+  for (double c : {-0.01, 0.2, std::numeric_limits<double>::quiet_NaN()}) {
     o = {};
-    o.support_anchor_s = a;
+    o.swing_clearance_m = c;
     EXPECT_FALSE(o.IsValid(&why));
-    EXPECT_NE(why.find("support_anchor_s"), std::string::npos) << why;
+    EXPECT_NE(why.find("swing_clearance_m"), std::string::npos) << why;
   }
+  o = {};
+  o.swing_weight = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("swing_weight"), std::string::npos) << why;
   EXPECT_TRUE(WholeBodyOptions::MuJoCoLaw().IsValid(&why)) << why;
 }
 
@@ -119,27 +123,26 @@ TEST_F(WholeBodyLawTest, PlannedAccelerationsAreSimulated) {
   EXPECT_GT(f.plan_gap_rms, 5.0);  // measured 22 (1 s)
 }
 
-// The support anchor moves the root's horizontal target with the stance feet (where they landed
-// against where the reference has them), so the residual no longer pays to pull the body
-// towards a place its feet cannot carry it: less assist, closer joints, the plan still what
-// MuJoCo simulates; the body's world position drifts instead (tracking_error_m).
-TEST_F(WholeBodyLawTest, TheSupportAnchorLowersTheAssist) {
-  WholeBodyController plain(Law(true));
-  const RolloutResult p = Run(plain, model_, *reference_, Frames(2.5));
+// The reference's swing toe clears the floor by millimetres (and passes below it); the simulated
+// swing foot then catches the floor, its leg (at the stance weight while it touches) goes limp
+// and the step is lost. Lifting a swinging foot's lowest sole point to 1 cm keeps every step.
+TEST_F(WholeBodyLawTest, SwingClearanceKeepsEveryStep) {
+  WholeBodyController lifted(Law(true));
+  const RolloutResult c = Run(lifted, model_, *reference_, Frames(2.5));
   WholeBodyOptions o = Law(true);
-  o.support_anchor_s = 0.05;
-  WholeBodyController anchored(o);
-  const RolloutResult a = Run(anchored, model_, *reference_, Frames(2.5));
-  std::printf("2.5 s: assist %.3f -> %.3f bw (p95 %.3f -> %.3f), tracking %.2f -> %.2f deg, %.3f -> %.3f m, gap %.3g\n",
-              Metric(p, "assist_force_mean_bw"), Metric(a, "assist_force_mean_bw"), Metric(p, "assist_force_p95_bw"),
-              Metric(a, "assist_force_p95_bw"), Metric(p, "tracking_error_deg"), Metric(a, "tracking_error_deg"),
-              Metric(p, "tracking_error_m"), Metric(a, "tracking_error_m"), a.plan_gap_rms);
-  EXPECT_FALSE(a.fell);
-  // Measured 0.36 -> 0.27 bw, 9.5 -> 7.3 deg (the first second is alike: 0.13 bw either way; on
-  // the 43 shared clips the median went 0.39 -> 0.17 bw, docs/contact_law.md).
-  EXPECT_LT(Metric(a, "assist_force_mean_bw"), 0.85 * Metric(p, "assist_force_mean_bw"));
-  EXPECT_LT(Metric(a, "tracking_error_deg"), Metric(p, "tracking_error_deg"));
-  EXPECT_LT(a.plan_gap_rms, 1.0);
+  o.swing_clearance_m = 0;
+  WholeBodyController plain(o);
+  const RolloutResult p = Run(plain, model_, *reference_, Frames(2.5));
+  std::printf("2.5 s: clearance 0 -> 1 cm: tracking %.2f -> %.2f deg, %.3f -> %.3f m, assist %.3f -> %.3f bw, gap %.3g\n",
+              Metric(p, "tracking_error_deg"), Metric(c, "tracking_error_deg"), Metric(p, "tracking_error_m"),
+              Metric(c, "tracking_error_m"), Metric(p, "assist_force_mean_bw"), Metric(c, "assist_force_mean_bw"),
+              c.plan_gap_rms);
+  // Measured 9.5 -> 2.9 deg, 0.141 -> 0.015 m, 0.36 -> 0.19 bw.
+  EXPECT_FALSE(c.fell);
+  EXPECT_LT(Metric(c, "tracking_error_deg"), 0.5 * Metric(p, "tracking_error_deg"));
+  EXPECT_LT(Metric(c, "tracking_error_m"), 0.03);
+  EXPECT_LT(Metric(c, "assist_force_mean_bw"), Metric(p, "assist_force_mean_bw"));
+  EXPECT_LT(c.plan_gap_rms, 1.0);
 }
 
 // Without a floor nothing but the residual holds the body: with the residual nearly free
@@ -151,6 +154,7 @@ TEST_F(WholeBodyLawTest, WithoutTheFloorTrackingIsExact) {
   m->opt.disableflags |= mjDSBL_CONTACT;
   WholeBodyOptions o = Law(true);
   o.law_residual_weight = 1e-4;
+  o.swing_clearance_m = 0;  // no floor to clear
   WholeBodyController law(o);
   const RolloutResult r = Run(law, m.get(), *reference_, Frames(1.0));
   std::printf("no floor, 1 s: tracking %.4f deg %.4f m, assist %.3f bw\n", Metric(r, "tracking_error_deg"),
