@@ -10,7 +10,7 @@
 //                         4 root_torque_assist). A rollout that falls stops early; steps
 //                         actually run are counted. Target: >= 0.9x BM_BareStep for the cheap
 //                         controllers (1-4).
-//  BM_RolloutLaw          BM_Rollout/0 with --contact-law mujoco; BM_ReplayStep/2 its baseline.
+//  BM_RolloutHold         BM_Rollout/0 with --contact-law hold; BM_ReplayStep/2 its baseline.
 //  BM_RolloutZero         Rollout with a controller that applies nothing (no fall stop): the
 //                         rollout's own overhead on exactly BM_BareStep's physics.
 //  BM_ReplayStep/kind     The fair baseline of BM_Rollout/kind: bare mj_step from each state the
@@ -108,13 +108,13 @@ void BM_Rollout(benchmark::State& state) {
 }
 BENCHMARK(BM_Rollout)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
-// whole_body with --contact-law mujoco (docs/contact_law.md).
-void BM_RolloutLaw(benchmark::State& state) {
+// whole_body with --contact-law hold, the first version (docs/contact_law.md).
+void BM_RolloutHold(benchmark::State& state) {
   controllers::ForwardOptions o;
-  o.whole_body = controllers::WholeBodyOptions::MuJoCoLaw();
-  RunRollouts(state, o, "whole_body, mujoco law");
+  o.whole_body = controllers::WholeBodyOptions::Hold();
+  RunRollouts(state, o, "whole_body, hold");
 }
-BENCHMARK(BM_RolloutLaw)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RolloutHold)->Unit(benchmark::kMillisecond);
 
 // A controller that applies nothing: the rollout's own overhead on the same physics as
 // BM_BareStep (fall detection off: the unactuated body collapses).
@@ -188,9 +188,9 @@ void BM_ReplayStep(benchmark::State& state) {
     state.SkipWithError("cannot load the shared clip");
     return;
   }
-  // 0 whole_body, 1 pd (ControllerKind order), 2 whole_body with the MuJoCo law.
+  // 0 whole_body, 1 pd (ControllerKind order), 2 whole_body with the first version's hold.
   const int which = static_cast<int>(state.range(0));
-  controllers::WholeBodyController whole_body(which == 2 ? controllers::WholeBodyOptions::MuJoCoLaw()
+  controllers::WholeBodyController whole_body(which == 2 ? controllers::WholeBodyOptions::Hold()
                                                          : controllers::WholeBodyOptions{});
   controllers::PdController pd;
   controllers::Controller* inner = which == 1 ? static_cast<controllers::Controller*>(&pd)
@@ -217,7 +217,7 @@ void BM_ReplayStep(benchmark::State& state) {
   state.SetItemsProcessed(steps);
   state.SetLabel(std::string(inner->name()));
 }
-// The baselines of BM_Rollout/0 (whole_body), BM_Rollout/1 (pd) and BM_RolloutLaw.
+// The baselines of BM_Rollout/0 (whole_body), BM_Rollout/1 (pd) and BM_RolloutHold.
 BENCHMARK(BM_ReplayStep)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace

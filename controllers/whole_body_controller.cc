@@ -49,16 +49,12 @@ bool WholeBodyOptions::IsValid(std::string* error) const {
   return true;
 }
 
-WholeBodyOptions WholeBodyOptions::MuJoCoLaw() {
+WholeBodyOptions WholeBodyOptions::Hold() {
   WholeBodyOptions o;
-  o.contact_law = ContactLaw::kMuJoCo;
-  o.gains.omega = 20.0;
-  // The law fixes each loaded edge's force by qacc, so the effort rows have nothing to choose
-  // (six shared clips: the same assist and tracking to 3 digits) and cost 15 % of the time.
-  o.torque_weight = 0.0;
-  // The references' swing toes clear the floor by millimetres (docs/contact_law.md): 43 shared
-  // clips, 9.5 -> 2.5 deg and 0.13 -> 0.015 m (medians), assist 0.39 -> 0.16 bw.
-  o.swing_clearance_m = 0.01;
+  o.contact_law = ContactLaw::kHold;
+  o.gains.omega = 10.0;
+  o.torque_weight = 0.1;
+  o.swing_clearance_m = 0.0;  // planned for the law only
   return o;
 }
 

@@ -53,7 +53,7 @@
 //    assist from 0.28 to 0.76 body weights and left the feet at 45-54 deg (the residual then
 //    pays for what a toe stance cannot, and the plan leaned on it).
 //
-// Gains and weights (defaults), measured on the shared clips (2.5 s, assist on; notes in the
+// Gains and weights of kHold (WholeBodyOptions::Hold()), measured on the shared clips (2.5 s, assist on; notes in the
 // report of this change: tests/controllers/rollout_test.cc Diag.WholeBody reproduces them):
 //   omega = 10 rad/s, zeta = 1 (K_p = 100 s^-2, K_d = 20 s^-1): the acceleration-level gains of
 //     Macchietto et al. 2009 (K_t 20-200, D = 2 sqrt K). Higher gains are not reliably better:
@@ -75,7 +75,7 @@
 //   w_t = 0.1 (0: 12.8 deg on normal_001 vs 11.8; 1: assist 0.43), w_l = 0 (above).
 //   lambda = 1e-8 (negligible next to the tracking cost of 1 N of root error, ~1e-2).
 //
-// ContactLaw::kMuJoCo (issue 14; opt-in: WholeBodyOptions::MuJoCoLaw()). The steps above plan
+// ContactLaw::kMuJoCo (issue 14; the default since the swing clearance below). The steps above plan
 // with a contact model of their own (hold J qacc = -k_c v, a release rule) that MuJoCo does not
 // share: planned and simulated accelerations differ by 20-30 rad/s^2 rms (feet and toes far
 // more), so the torques are right for a motion MuJoCo does not produce. kMuJoCo plans with the
@@ -100,11 +100,11 @@
 // fraction of W (the root and the contact pose it). A soft contact's friction comes only with
 // the foot's acceleration along the floor, which joint-space tracking priced above the residual:
 // on six shared clips at omega 20, rho 1 the assist went 0.29-0.83 -> 0.13-0.54 bw on the five
-// Bandai ones (CMU 0.29 -> 0.40). Gains (MuJoCoLaw(): omega 20) and rho (law_residual_weight 1)
+// Bandai ones (CMU 0.29 -> 0.40). Gains (the default: omega 20) and rho (law_residual_weight 1)
 // were chosen on the same runs. With a cheap residual (rho 0.01, as kHold) the plan buys contact
 // force and cancels it with assist: tracking the simulator's own unassisted 0.8 s of normal_001
 // then took 1.34 body weights of assist and 14.7 deg (stance legs at full weight, omega 10).
-// swing_clearance_m (MuJoCoLaw(): 0.01): a foot the reference swings (its foot body moving faster
+// swing_clearance_m (default 0.01): a foot the reference swings (its foot body moving faster
 // than 1 m/s) whose lowest simulated sole point k is below the clearance c gets one row
 //   w_s J_k,z qacc = w_s (omega^2 (c - z_k) - 2 omega v_k,z)          (w_s = swing_weight)
 // (J_k,z the vertical row of the point's Jacobian; dJ/dt v omitted as above). The Bandai
@@ -130,33 +130,35 @@ inline constexpr double kNoRelease = 1e300;
 
 // How the plan models the floor's contact forces.
 enum class ContactLaw {
-  kHold,    // the first version's hold J qacc = -k_c v with the release rule (steps 2-3 above; the default)
-  kMuJoCo,  // MuJoCo's own soft-contact law per pyramid edge (below the steps above; opt-in)
+  kHold,    // the first version's hold J qacc = -k_c v with the release rule (steps 2-3 above; Hold())
+  kMuJoCo,  // MuJoCo's own soft-contact law per pyramid edge (below the steps above; the default)
 };
 
 struct WholeBodyOptions {
-  ContactLaw contact_law = ContactLaw::kHold;
+  // Defaults: the law with the gains it tracks the shared clips best at (docs/contact_law.md).
+  ContactLaw contact_law = ContactLaw::kMuJoCo;
   double law_weight = 100.0;       // kMuJoCo: weight of the contact-law rows, sqrt(kg), > 0
   double law_residual_weight = 1.0;  // kMuJoCo, assist on: rho of the residual, > 0 (kHold: residual_weight)
   double root_weight = 1000.0;     // kMuJoCo, assist off: weight of the root equations of motion (x100: limits), > 0
   int law_passes = 8;              // kMuJoCo: active-set passes (edges leave or return, limits bind), >= 1
   double stance_leg_weight = 0.01;  // kMuJoCo: tracking weight factor of a leg whose foot MuJoCo touches, in (0, 1]
-  double swing_clearance_m = 0.0;  // kMuJoCo: a swinging foot's lowest sole point is lifted to this, m, in [0, 0.1] (0: off)
+  double swing_clearance_m = 0.01;  // kMuJoCo: a swinging foot's lowest sole point is lifted to this, m, in [0, 0.1] (0: off)
   double swing_weight = 10.0;      // kMuJoCo: weight of the swing clearance rows, sqrt(kg), > 0
-  PdGains gains{10.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
+  PdGains gains{20.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
   bool assist = true;              // apply the root residual (false: `assist off`)
-  double residual_weight = 0.01;   // rho > 0
+  double residual_weight = 0.01;   // kHold: rho > 0
   double inertia_floor = 1.0;      // kg m^2 on the tracking weight diag(M), > 0
-  double contact_weight = 1.0;     // w_c >= 0, sqrt(kg)
-  double contact_damping = 20.0;   // k_c >= 0, 1/s
+  double contact_weight = 1.0;     // kHold: w_c >= 0, sqrt(kg)
+  double contact_damping = 20.0;   // kHold: k_c >= 0, 1/s
   double regularization = 1e-8;    // lambda >= 0
-  double limit_weight = 0.0;       // w_l >= 0 on the ankle and toe torque limits (0: none, see above)
-  double torque_weight = 0.1;      // w_t >= 0 on |tau_i / limit_i|
-  double release_height_m = 0.01;  // > 0; kNoRelease: plan with every sole contact MuJoCo has
+  double limit_weight = 0.0;       // kHold: w_l >= 0 on the ankle and toe torque limits (0: none, see above)
+  // w_t >= 0 on |tau_i / limit_i|; 0 for the law: it fixes each loaded edge's force by qacc, so the
+  // effort rows have nothing to choose (six shared clips: the same results to 3 digits, 15 % of the time).
+  double torque_weight = 0.0;
+  double release_height_m = 0.01;  // kHold: > 0; kNoRelease: plan with every sole contact MuJoCo has
   bool IsValid(std::string* error) const;
-  // kMuJoCo with the gains it tracks the shared clips best at (omega 20; docs/contact_law.md),
-  // without the effort rows (torque_weight 0: the law leaves them nothing to choose).
-  static WholeBodyOptions MuJoCoLaw();
+  // The first version (kHold) with its own gains: omega 10, torque_weight 0.1, no clearance.
+  static WholeBodyOptions Hold();
 };
 
 class WholeBodyController : public Controller {

@@ -215,13 +215,13 @@ python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "cleanup_foo
   && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL --feet raw still cleaned"; }
 check "check bad --feet" 2 "$bin" check "$tmp/set.json" --weights normal=1 --feet maybe
 check "check with a controller" 0 "$bin" check "$good" --cycles 2 --controller whole_body --json --trace "$tmp/ftrace.csv"
-python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "forward simulation" in d["tiers"] and d["metrics"]["fell"]==0 and d["metrics"]["assist_force_mean_bw"]>0, d' "$tmp/out" \
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "forward simulation" in d["tiers"] and d["metrics"]["fell"]==0 and d["metrics"]["assist_force_mean_bw"]>0 and d["metrics"]["saturation_frac"]<1e-3, d' "$tmp/out" \
   && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL forward tier json"; cat "$tmp/out"; }
 [[ $(head -1 "$tmp/ftrace.csv") == time_s,root_x,root_y,root_z,com_x,*,lowest_sole_left_m,lowest_sole_right_m && $(wc -l <"$tmp/ftrace.csv") -gt 1000 ]] && passed=$((passed + 1)) \
   || { failed=$((failed + 1)); echo "FAIL forward trace"; head -2 "$tmp/ftrace.csv"; }
-check "check with MuJoCo's contact law" 0 "$bin" check "$good" --cycles 2 --controller whole_body --contact-law mujoco --json
-python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "forward simulation" in d["tiers"] and d["metrics"]["saturation_frac"]<1e-3 and d["metrics"]["assist_force_mean_bw"]>0, d' "$tmp/out" \
-  && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL contact law json"; cat "$tmp/out"; }
+check "check with the first contact law" 0 "$bin" check "$good" --cycles 2 --controller whole_body --contact-law hold --json
+python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert "forward simulation" in d["tiers"] and d["metrics"]["assist_force_mean_bw"]>0, d' "$tmp/out" \
+  && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL hold contact law json"; cat "$tmp/out"; }
 check "check unknown contact law" 2 "$bin" check "$good" --controller whole_body --contact-law rigid
 one_line_error "unknown contact law message" "contact-law"
 check "check unassisted" 0 "$bin" check "$good" --cycles 2 --controller balance_feedback --assist off --json

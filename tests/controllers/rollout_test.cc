@@ -311,18 +311,16 @@ TEST_F(RolloutTest, DefaultControllerTracksARealWalkWithLessAssistThanPdRootAssi
   RootAssistController baseline;
   const RolloutResult b = Run(baseline, Frames(2.5));
   EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.5 * Metric(b, "assist_force_mean_bw"));
-  // Known gap: the DESIGN targets (<= 3 deg, <= 3 cm, assist mean <= 0.1 and p95 <= 0.3 body
-  // weights) are NOT met. Measured here (Release, this machine) at e92fac7: 9.87 deg, 0.037 m,
-  // assist mean 0.270, p95 1.10 (when this tracker landed: 11.8 deg, 0.019 m, 0.28, 1.20; the
-  // first version: 26.1 deg, 0.132 m, 0.30, 1.36). Over all 28 shared clips
-  // the median went 31.1 -> 22.2 deg and 0.132 -> 0.056 m, but the median assist rose 0.39 ->
-  // 0.54 body weights (normal_001 is one of the better clips). The bounds below are
-  // those measurements with margin, to catch regressions, not the targets; the feet and toes
-  // still carry most of the angle error (whole_body_controller.h).
-  EXPECT_LT(Metric(r, "tracking_error_deg"), 16.0);
-  EXPECT_LT(Metric(r, "tracking_error_m"), 0.04);
-  EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.4);
-  EXPECT_LT(Metric(r, "assist_force_p95_bw"), 1.6);
+  // Known gap: the issue 14 targets are met for tracking (<= 3 deg, <= 3 cm) but not for the
+  // assist (mean <= 0.1, p95 <= 0.3 body weights). Measured here (Release, this machine) with
+  // MuJoCo's contact law and the swing clearance: 2.93 deg, 0.015 m, assist mean 0.194, p95
+  // 0.465 (the first version, kHold, at e92fac7: 9.87 deg, 0.037 m, 0.270, 1.10). Over the 43
+  // shared clips the medians are 2.5 deg, 0.015 m, 0.16 and 0.34 bw (docs/contact_law.md). The
+  // bounds below are those measurements with margin, to catch regressions, not the targets.
+  EXPECT_LT(Metric(r, "tracking_error_deg"), 4.0);
+  EXPECT_LT(Metric(r, "tracking_error_m"), 0.03);
+  EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.25);
+  EXPECT_LT(Metric(r, "assist_force_p95_bw"), 0.6);
 }
 
 TEST_F(RolloutTest, UnassistedRunsReportSurvivalTime) {
@@ -335,9 +333,10 @@ TEST_F(RolloutTest, UnassistedRunsReportSurvivalTime) {
   EXPECT_GT(Metric(r, "fall_time_s"), 0.0);
   EXPECT_EQ(Metric(r, "fell") == 1.0, r.fell);
   std::printf("normal_001 whole_body assist off: fell %d at %.2f s\n", r.fell ? 1 : 0, Metric(r, "fall_time_s"));
-  // Measured 1.36 s (the first version 1.56 s; all 28 clips 0.68-2.90 s, median 1.23): far from
-  // the DESIGN stretch goal of 10 unassisted cycles (no balance feedback yet). Regression guard.
-  EXPECT_GT(Metric(r, "fall_time_s"), 1.0);
+  // Measured 2.23 s with the contact law and swing clearance (kHold: 1.36 s; 7 of the 43 shared
+  // clips walk the 2.5 s unassisted, median 1.72 s: docs/contact_law.md): far from the DESIGN
+  // stretch goal of 10 unassisted cycles. Regression guard.
+  EXPECT_GT(Metric(r, "fall_time_s"), 1.8);
 }
 
 TEST(BalanceFeedbackOptionsTest, InvalidOptionsAreRejected) {
@@ -421,9 +420,9 @@ TEST_F(RolloutTest, BalanceFeedbackUnassistedReportsSurvival) {
   EXPECT_TRUE(r.instabilities.empty());
   EXPECT_EQ(Metric(r, "assist_force_mean_bw"), 0.0);
   std::printf("normal_001 balance_feedback assist off: fell %d at %.2f s\n", r.fell ? 1 : 0, Metric(r, "fall_time_s"));
-  // Measured 1.43 s (whole_body alone 1.36 s): foot placement alone does not keep it up
-  // (docs/controllers.md). Regression guard.
-  EXPECT_GT(Metric(r, "fall_time_s"), 1.0);
+  // Measured 2.30 s around the contact law (whole_body alone 2.23 s; around kHold 1.43 s against
+  // 1.36): foot placement alone does not keep it up (docs/controllers.md). Regression guard.
+  EXPECT_GT(Metric(r, "fall_time_s"), 1.8);
 }
 
 // The forward tier joins a check: its metrics and tier name are added and the verdict judged
@@ -455,7 +454,7 @@ TEST_F(RolloutTest, ForwardTierJoinsACheck) {
 
 // The measurement table of the report (slow: run with --gtest_also_run_disabled_tests).
 TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
-  const char* kinds[] = {"whole_body",  "whole_body_off",     "pd",
+  const char* kinds[] = {"whole_body",  "whole_body_off",     "whole_body_hold", "pd",
                          "stable_pd",   "root_assist",        "root_torque_assist",
                          "balance_feedback_off"};
   std::printf(
@@ -467,10 +466,11 @@ TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
     for (const char* k : kinds) {
       ForwardOptions o;
       const std::string kind = k;
-      o.controller = kind == "whole_body_off"         ? ControllerKind::kWholeBody
+      o.controller = kind == "whole_body_off" || kind == "whole_body_hold" ? ControllerKind::kWholeBody
                      : kind == "balance_feedback_off" ? ControllerKind::kBalanceFeedback
                                                       : *ParseControllerKind(kind);
       o.assist = kind != "whole_body_off" && kind != "balance_feedback_off";
+      if (kind == "whole_body_hold") o.whole_body = WholeBodyOptions::Hold();  // the first version
       Expected<ForwardResult> r = RunForward(s->humanoid, s->model.get(), s->reference, o);
       if (!r) {
         std::printf("%s,%s,error %s\n", path.c_str(), k, r.error().c_str());
@@ -561,7 +561,7 @@ TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
     for (ContactLaw law : {ContactLaw::kHold, ContactLaw::kMuJoCo}) {
       for (bool assist : {true, false}) {
         if (only_law && (law == ContactLaw::kHold || assist != law_assist)) continue;
-        WholeBodyOptions o = law == ContactLaw::kMuJoCo ? WholeBodyOptions::MuJoCoLaw() : WholeBodyOptions{};
+        WholeBodyOptions o = law == ContactLaw::kMuJoCo ? WholeBodyOptions{} : WholeBodyOptions::Hold();
         o.assist = assist;
         if (const char* v = std::getenv("GS_DIAG_RHO")) o.law_residual_weight = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_WT")) o.torque_weight = std::atof(v);

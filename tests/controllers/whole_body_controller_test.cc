@@ -57,7 +57,7 @@ class WholeBodyLawTest : public testing::MujocoWarningTest {
     return r.metrics.Get(name).value_or(std::numeric_limits<double>::quiet_NaN());
   }
   static WholeBodyOptions Law(bool assist) {
-    WholeBodyOptions o = WholeBodyOptions::MuJoCoLaw();
+    WholeBodyOptions o;
     o.assist = assist;
     return o;
   }
@@ -100,7 +100,8 @@ TEST_F(WholeBodyLawTest, OptionsOfTheLawAreValidated) {
   o.swing_weight = 0;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("swing_weight"), std::string::npos) << why;
-  EXPECT_TRUE(WholeBodyOptions::MuJoCoLaw().IsValid(&why)) << why;
+  EXPECT_TRUE(WholeBodyOptions().IsValid(&why)) << why;
+  EXPECT_TRUE(WholeBodyOptions::Hold().IsValid(&why)) << why;
 }
 
 // The plan's accelerations are MuJoCo's: its contact forces obey MuJoCo's law per pyramid edge
@@ -115,9 +116,7 @@ TEST_F(WholeBodyLawTest, PlannedAccelerationsAreSimulated) {
     EXPECT_LT(r.plan_gap_rms, 1.0) << "assist " << assist;  // rad/s^2, m/s^2; measured 0.01-0.07 (2.5 s)
     EXPECT_EQ(Metric(r, "saturation_frac"), 0.0) << "assist " << assist;
   }
-  WholeBodyOptions hold;
-  hold.contact_law = ContactLaw::kHold;
-  WholeBodyController first(hold);
+  WholeBodyController first(WholeBodyOptions::Hold());
   const RolloutResult f = Run(first, model_, *reference_, Frames(0.5));
   std::printf("first law, 0.5 s: plan gap %.3g\n", f.plan_gap_rms);
   EXPECT_GT(f.plan_gap_rms, 5.0);  // measured 22 (1 s)
@@ -210,7 +209,7 @@ TEST_F(WholeBodyLawTest, TheSimulatorsOwnTrajectoryIsTrackedWithoutAssist) {
   EXPECT_LT(Metric(r, "tracking_error_m"), 0.005);
   EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.02);
   // The first law on the same trajectory, for contrast.
-  WholeBodyController hold;
+  WholeBodyController hold(WholeBodyOptions::Hold());
   const RolloutResult h = Run(hold, model_, own, own.num_frames);
   std::printf("own trajectory, first law: tracking %.3f deg %.4f m, assist mean %.4f bw\n",
               Metric(h, "tracking_error_deg"), Metric(h, "tracking_error_m"), Metric(h, "assist_force_mean_bw"));

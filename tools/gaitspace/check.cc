@@ -39,7 +39,7 @@ struct CheckArgs {
   std::string controller = "none";
   std::string presets, junit;
   std::string assist = "on";
-  std::string contact_law = "hold";
+  std::string contact_law = "mujoco";
   ConventionFlags conventions;
   int segment = 0;   // clips: the K-th walking segment (0: the rule's)
   double speed = 0;  // clips walking in place: their speed (0: the stance feet's)
@@ -160,7 +160,7 @@ int RunCheck(const CheckArgs& args) {
     forward.emplace();
     forward->controller = *controllers::ParseControllerKind(args.controller);  // checked by the parser
     forward->assist = args.assist == "on";
-    if (args.contact_law == "mujoco") forward->whole_body = controllers::WholeBodyOptions::MuJoCoLaw();
+    if (args.contact_law == "hold") forward->whole_body = controllers::WholeBodyOptions::Hold();
     options.keep_reference = true;
   }
 
@@ -270,8 +270,9 @@ void RegisterCheck(CLI::App& app, Runner* run) {
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--contact-law", a->contact_law,
-                  "whole_body, balance_feedback: plan contacts as held still ('hold') or with MuJoCo's own "
-                  "soft-contact law, so that MuJoCo simulates what was planned ('mujoco'; see docs/contact_law.md)")
+                  "whole_body, balance_feedback: plan contacts with MuJoCo's own soft-contact law, so that MuJoCo "
+                  "simulates what was planned ('mujoco'), or as held still, the first version ('hold'; see "
+                  "docs/contact_law.md)")
       ->capture_default_str()
       ->check(CLI::IsMember({"hold", "mujoco"}));
   sub->add_option("--presets", a->presets,
