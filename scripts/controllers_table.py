@@ -34,9 +34,10 @@ out = ["# Controllers on the 28 shared clips (forward-simulation tier)", "",
        "--gtest_filter=ForwardTable.*` and `scripts/controllers_table.py` (each clip's whole steady",
        "segment, 5.7-10.9 s, 1 ms steps; the humanoid, reference and metrics of `gaitspace check",
        "--controller`). Cells: min / median / max over the clips. `whole_body` is the default",
-       "contact-consistent tracker with its root residual applied (assist on); `_off` without the",
-       "residual; `balance_feedback` SIMBICON-style swing-hip foot placement around it; `root_assist`",
-       "a PD root force + torque assist; `root_torque_assist` torque only.", "",
+       "tracker (MuJoCo's own contact law with the swing clearance, docs/contact_law.md) with its root",
+       "residual applied (assist on); `_off` without the residual; `whole_body_hold` its first version",
+       "(`--contact-law hold`); `balance_feedback` SIMBICON-style swing-hip foot placement around",
+       "`whole_body`; `root_assist` a PD root force + torque assist; `root_torque_assist` torque only.", "",
        "| controller | fell | survival (s) | assist force mean (bw) | assist force p95 (bw) | tracking (deg) | tracking (m) | saturation |",
        "|---|---|---|---|---|---|---|---|"]
 for k in kinds:
@@ -44,16 +45,14 @@ for k in kinds:
     out.append(f"| {k} | {fell}/{len(by[k])} | {cell(k, 'fall_time_s', '{:.2f}')} | {cell(k, 'assist_mean', '{:.2f}')} | "
                f"{cell(k, 'assist_p95', '{:.2f}')} | {cell(k, 'tracking_deg', '{:.1f}')} | {cell(k, 'tracking_m', '{:.3f}')} | "
                f"{cell(k, 'saturation', '{:.4f}')} |")
-out += ["", "Targets for the default controller on real walks (issue 4): assist mean <= 0.1 and p95 <= 0.3",
-        "body weights, tracking <= 3 deg and <= 3 cm. **Not met.** With assist the tracker keeps every",
-        "clip up but pays for drift with the residual and tracks at 15-28 deg rms, mostly at the feet",
-        "and toes: when a single toe corner is the only contact, the toe's torque limit cannot carry",
-        "the body and the foot flops (raising the toe limit to the ankle's 2 N m/kg, as a test, left",
-        "normal_001 at 0.74 bw of assist: the toe limit is not the whole story). Without assist every",
-        "controller falls within a few seconds (DESIGN §4.1 prototypes: 1.1-3.5 s); SIMBICON-style foot",
-        "placement does not change that (its torso torque through the stance hip made it worse and",
-        "is off). So the forward tier is reported, not judged: it measures the controller, not the",
-        "motion (the DESIGN's lesson from the naive-PD prototype).", "",
+out += ["", "Targets for the default controller on real walks (issues 4 and 14): assist mean <= 0.1 and",
+        "p95 <= 0.3 body weights, tracking <= 3 deg and <= 3 cm. **Tracking met at the median, assist not.** The",
+        "law keeps every clip up and tracks within 3 cm on all 28 clips and within 3 deg on 20, but",
+        "still needs 0.05-0.24 bw of assist (mean within 0.1 on 4 clips, p95 above 0.3 on 17); its first version needed",
+        "0.46-4.8 bw and tracked at 15-29 deg. Without assist every controller falls within a few",
+        "seconds (DESIGN §4.1 prototypes: 1.1-3.5 s); SIMBICON-style foot placement does not change",
+        "that. So the forward tier is reported, not judged: until the assist is near zero it measures",
+        "the controller as much as the motion (the DESIGN's lesson from the naive-PD prototype).", "",
         "## Per clip", "",
         "| clip | " + " | ".join(f"{k}: assist mean / p95 (bw), tracking (deg)" if not k.endswith("_off") else f"{k}: survival (s)" for k in kinds if k in ("whole_body", "whole_body_off", "balance_feedback_off")) + " |",
         "|---|" + "---|" * 3]
