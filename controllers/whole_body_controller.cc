@@ -75,11 +75,8 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
   floor_z_ = humanoid.floor_height_m;
   soles_ = humanoid.soles;
   for (int side = 0; side < 2; ++side) {
-    std::vector<int>& bodies = sole_bodies_[static_cast<size_t>(side)];
-    bodies.clear();
-    for (const physics::SolePoint& p : humanoid.soles[static_cast<size_t>(side)])
-      if (p.body_id > 0 && p.body_id < m->nbody && std::find(bodies.begin(), bodies.end(), p.body_id) == bodies.end())
-        bodies.push_back(p.body_id);
+    const std::vector<physics::SolePoint>& s = humanoid.soles[static_cast<size_t>(side)];
+    foot_body_[static_cast<size_t>(side)] = !s.empty() && s.front().body_id > 0 && s.front().body_id < m->nbody ? s.front().body_id : -1;
   }
   limit_inv_.setZero(m->nv);
   limited_.clear();
@@ -350,32 +347,39 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
   const double kw = options_.law_weight;
 
   // Swing clearance: a foot the reference swings whose lowest simulated sole point is below
-  // swing_clearance_m gets a row lifting that point (header).
+  // swing_clearance_m gets a row lifting that point (header). The reference's kinematics are
+  // made only when a foot is that low.
   swing_rows_.clear();
   swing_rhs_.clear();
   if (options_.swing_clearance_m > 0) {
-    mju_copy(d_ref_->qpos, reference.qpos.data(), m->nq);
-    mj_kinematics(m, d_ref_.get());
-    mj_comPos(m, d_ref_.get());
+    const physics::SolePoint* lowest[2] = {nullptr, nullptr};
+    Eigen::Vector3d p_low[2];
+    for (int side = 0; side < 2; ++side) {
+      p_low[side] = Eigen::Vector3d(0, 0, 1e300);
+      if (foot_body_[static_cast<size_t>(side)] < 0) continue;
+      for (const physics::SolePoint& sp : soles_[static_cast<size_t>(side)]) {
+        const Eigen::Vector3d p = physics::SolePointInWorld(d, sp);
+        if (p.z() < p_low[side].z()) {
+          p_low[side] = p;
+          lowest[side] = &sp;
+        }
+      }
+      if (p_low[side].z() - floor_z_ >= options_.swing_clearance_m) lowest[side] = nullptr;
+    }
+    if (lowest[0] != nullptr || lowest[1] != nullptr) {
+      mju_copy(d_ref_->qpos, reference.qpos.data(), m->nq);
+      mj_kinematics(m, d_ref_.get());
+      mj_comPos(m, d_ref_.get());
+    }
     const Eigen::Map<const Eigen::VectorXd> v(d->qvel, nv);
     const double omega = options_.gains.omega, w = options_.swing_weight;
     jac_.resize(3, nv);
     for (int side = 0; side < 2; ++side) {
-      if (sole_bodies_[static_cast<size_t>(side)].empty()) continue;
-      mj_jacBody(m, d_ref_.get(), jac_.data(), nullptr, sole_bodies_[static_cast<size_t>(side)].front());
-      if ((jac_ * reference.qvel).head<2>().norm() < kSwingSpeed_mps) continue;
-      const physics::SolePoint* lowest = nullptr;
-      Eigen::Vector3d p_low(0, 0, 1e300);
-      for (const physics::SolePoint& sp : soles_[static_cast<size_t>(side)]) {
-        const Eigen::Vector3d p = physics::SolePointInWorld(d, sp);
-        if (p.z() < p_low.z()) {
-          p_low = p;
-          lowest = &sp;
-        }
-      }
-      const double z = p_low.z() - floor_z_;
-      if (lowest == nullptr || z >= options_.swing_clearance_m) continue;
-      mj_jac(m, d, jac_.data(), nullptr, p_low.data(), lowest->body_id);
+      if (lowest[side] == nullptr) continue;
+      mj_jacBody(m, d_ref_.get(), jac_.data(), nullptr, foot_body_[static_cast<size_t>(side)]);
+      if ((jac_ * reference.qvel).head<2>().norm() < kSwingSpeed_mps) continue;  // a stance foot
+      const double z = p_low[side].z() - floor_z_;
+      mj_jac(m, d, jac_.data(), nullptr, p_low[side].data(), lowest[side]->body_id);
       swing_rows_.push_back(w * jac_.row(2));
       swing_rhs_.push_back(w * (omega * omega * (options_.swing_clearance_m - z) - 2.0 * omega * jac_.row(2).dot(v)));
     }

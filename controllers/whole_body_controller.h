@@ -100,8 +100,9 @@
 // fraction of W (the root and the contact pose it). A soft contact's friction comes only with
 // the foot's acceleration along the floor, which joint-space tracking priced above the residual:
 // on six shared clips at omega 20, rho 1 the assist went 0.29-0.83 -> 0.13-0.54 bw on the five
-// Bandai ones (CMU 0.29 -> 0.40). Gains (the default: omega 20) and rho (law_residual_weight 1)
-// were chosen on the same runs. With a cheap residual (rho 0.01, as kHold) the plan buys contact
+// Bandai ones (CMU 0.29 -> 0.40). Gains (omega 20) and rho (law_residual_weight 1) were chosen
+// on the same runs; with the swing clearance below, omega 25 and rho 2 (the defaults) were best
+// on the 43 shared clips (docs/contact_law.md). With a cheap residual (rho 0.01, as kHold) the plan buys contact
 // force and cancels it with assist: tracking the simulator's own unassisted 0.8 s of normal_001
 // then took 1.34 body weights of assist and 14.7 deg (stance legs at full weight, omega 10).
 // swing_clearance_m (default 0.01): a foot the reference swings (its foot body moving faster
@@ -111,8 +112,8 @@
 // references' swing toes clear the floor by a few mm and pass up to 4 mm below it; the simulated
 // toe caught the floor, that leg (at stance_leg_weight while it touches) went limp and the step
 // was lost (normal_001: the toe held at x = 1.1 m while the reference swung it to 1.7 m; the body
-// then fell 0.5 m behind). The 43 shared clips: tracking 9.5 -> 2.5 deg, 0.13 -> 0.015 m, assist
-// 0.39 -> 0.16 bw (medians; docs/contact_law.md).
+// then fell 0.5 m behind). The 43 shared clips at omega 20, rho 1: tracking 9.5 -> 2.5 deg,
+// 0.13 -> 0.015 m, assist 0.39 -> 0.16 bw (medians; docs/contact_law.md).
 // The 43 shared clips, the knobs tried and dropped, and the distance to issue 14's targets:
 // docs/contact_law.md.
 #pragma once
@@ -138,13 +139,13 @@ struct WholeBodyOptions {
   // Defaults: the law with the gains it tracks the shared clips best at (docs/contact_law.md).
   ContactLaw contact_law = ContactLaw::kMuJoCo;
   double law_weight = 100.0;       // kMuJoCo: weight of the contact-law rows, sqrt(kg), > 0
-  double law_residual_weight = 1.0;  // kMuJoCo, assist on: rho of the residual, > 0 (kHold: residual_weight)
+  double law_residual_weight = 2.0;  // kMuJoCo, assist on: rho of the residual, > 0 (kHold: residual_weight)
   double root_weight = 1000.0;     // kMuJoCo, assist off: weight of the root equations of motion (x100: limits), > 0
   int law_passes = 8;              // kMuJoCo: active-set passes (edges leave or return, limits bind), >= 1
   double stance_leg_weight = 0.01;  // kMuJoCo: tracking weight factor of a leg whose foot MuJoCo touches, in (0, 1]
   double swing_clearance_m = 0.01;  // kMuJoCo: a swinging foot's lowest sole point is lifted to this, m, in [0, 0.1] (0: off)
   double swing_weight = 10.0;      // kMuJoCo: weight of the swing clearance rows, sqrt(kg), > 0
-  PdGains gains{20.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
+  PdGains gains{25.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
   bool assist = true;              // apply the root residual (false: `assist off`)
   double residual_weight = 0.01;   // kHold: rho > 0
   double inertia_floor = 1.0;      // kg m^2 on the tracking weight diag(M), > 0
@@ -205,7 +206,7 @@ class WholeBodyController : public Controller {
   std::vector<std::pair<int, double>> clamped_;  // dofs held at a torque limit, and the limit's sign
   std::array<std::vector<int>, 2> leg_dofs_;     // per side, the dofs from the root to the sole bodies
   std::vector<Eigen::Vector3d> edge_dir_;  // (ne) world force direction of the edge on the foot
-  std::array<std::vector<int>, 2> sole_bodies_;      // per side, the bodies of its sole points (foot first)
+  std::array<int, 2> foot_body_ = {-1, -1};          // per side, the foot box's body (soles: foot box first)
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac_;  // (3 x nv) a point's or body's Jacobian
   std::vector<Eigen::RowVectorXd> swing_rows_;       // swing clearance rows (1 x nv each), weighted
   std::vector<double> swing_rhs_;

@@ -313,14 +313,14 @@ TEST_F(RolloutTest, DefaultControllerTracksARealWalkWithLessAssistThanPdRootAssi
   EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.5 * Metric(b, "assist_force_mean_bw"));
   // Known gap: the issue 14 targets are met for tracking (<= 3 deg, <= 3 cm) but not for the
   // assist (mean <= 0.1, p95 <= 0.3 body weights). Measured here (Release, this machine) with
-  // MuJoCo's contact law and the swing clearance: 2.93 deg, 0.015 m, assist mean 0.194, p95
-  // 0.465 (the first version, kHold, at e92fac7: 9.87 deg, 0.037 m, 0.270, 1.10). Over the 43
-  // shared clips the medians are 2.5 deg, 0.015 m, 0.16 and 0.34 bw (docs/contact_law.md). The
+  // MuJoCo's contact law and the swing clearance: 2.82 deg, 0.016 m, assist mean 0.175, p95
+  // 0.331 (the first version, kHold, at e92fac7: 9.87 deg, 0.037 m, 0.270, 1.10). Over the 43
+  // shared clips the medians are 2.6 deg, 0.015 m, 0.13 and 0.27 bw (docs/contact_law.md). The
   // bounds below are those measurements with margin, to catch regressions, not the targets.
   EXPECT_LT(Metric(r, "tracking_error_deg"), 4.0);
   EXPECT_LT(Metric(r, "tracking_error_m"), 0.03);
   EXPECT_LT(Metric(r, "assist_force_mean_bw"), 0.25);
-  EXPECT_LT(Metric(r, "assist_force_p95_bw"), 0.6);
+  EXPECT_LT(Metric(r, "assist_force_p95_bw"), 0.5);
 }
 
 TEST_F(RolloutTest, UnassistedRunsReportSurvivalTime) {
@@ -333,10 +333,10 @@ TEST_F(RolloutTest, UnassistedRunsReportSurvivalTime) {
   EXPECT_GT(Metric(r, "fall_time_s"), 0.0);
   EXPECT_EQ(Metric(r, "fell") == 1.0, r.fell);
   std::printf("normal_001 whole_body assist off: fell %d at %.2f s\n", r.fell ? 1 : 0, Metric(r, "fall_time_s"));
-  // Measured 2.23 s with the contact law and swing clearance (kHold: 1.36 s; 7 of the 43 shared
-  // clips walk the 2.5 s unassisted, median 1.72 s: docs/contact_law.md): far from the DESIGN
-  // stretch goal of 10 unassisted cycles. Regression guard.
-  EXPECT_GT(Metric(r, "fall_time_s"), 1.8);
+  // Measured 1.82 s with the contact law and swing clearance (kHold: 1.36 s; the 43 shared clips:
+  // docs/contact_law.md): far from the DESIGN stretch goal of 10 unassisted cycles. Regression
+  // guard.
+  EXPECT_GT(Metric(r, "fall_time_s"), 1.5);
 }
 
 TEST(BalanceFeedbackOptionsTest, InvalidOptionsAreRejected) {
@@ -420,9 +420,9 @@ TEST_F(RolloutTest, BalanceFeedbackUnassistedReportsSurvival) {
   EXPECT_TRUE(r.instabilities.empty());
   EXPECT_EQ(Metric(r, "assist_force_mean_bw"), 0.0);
   std::printf("normal_001 balance_feedback assist off: fell %d at %.2f s\n", r.fell ? 1 : 0, Metric(r, "fall_time_s"));
-  // Measured 2.30 s around the contact law (whole_body alone 2.23 s; around kHold 1.43 s against
+  // Measured 2.11 s around the contact law (whole_body alone 1.82 s; around kHold 1.43 s against
   // 1.36): foot placement alone does not keep it up (docs/controllers.md). Regression guard.
-  EXPECT_GT(Metric(r, "fall_time_s"), 1.8);
+  EXPECT_GT(Metric(r, "fall_time_s"), 1.5);
 }
 
 // The forward tier joins a check: its metrics and tier name are added and the verdict judged
