@@ -76,7 +76,8 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
   soles_ = humanoid.soles;
   for (int side = 0; side < 2; ++side) {
     const std::vector<physics::SolePoint>& s = humanoid.soles[static_cast<size_t>(side)];
-    foot_body_[static_cast<size_t>(side)] = !s.empty() && s.front().body_id > 0 && s.front().body_id < m->nbody ? s.front().body_id : -1;
+    const bool ok = !s.empty() && s.front().body_id > 0 && s.front().body_id < m->nbody;
+    foot_body_[static_cast<size_t>(side)] = ok ? s.front().body_id : -1;
   }
   limit_inv_.setZero(m->nv);
   limited_.clear();

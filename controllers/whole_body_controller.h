@@ -53,8 +53,9 @@
 //    assist from 0.28 to 0.76 body weights and left the feet at 45-54 deg (the residual then
 //    pays for what a toe stance cannot, and the plan leaned on it).
 //
-// Gains and weights of kHold (WholeBodyOptions::Hold()), measured on the shared clips (2.5 s, assist on; notes in the
-// report of this change: tests/controllers/rollout_test.cc Diag.WholeBody reproduces them):
+// Gains and weights of kHold (WholeBodyOptions::Hold()), measured on the shared clips (2.5 s,
+// assist on; notes in the report of this change: tests/controllers/rollout_test.cc Diag.WholeBody
+// reproduces them):
 //   omega = 10 rad/s, zeta = 1 (K_p = 100 s^-2, K_d = 20 s^-1): the acceleration-level gains of
 //     Macchietto et al. 2009 (K_t 20-200, D = 2 sqrt K). Higher gains are not reliably better:
 //     results swing with intermittent foot flops rather than with the gain (normal_001 / active_001:
@@ -102,9 +103,10 @@
 // on six shared clips at omega 20, rho 1 the assist went 0.29-0.83 -> 0.13-0.54 bw on the five
 // Bandai ones (CMU 0.29 -> 0.40). Gains (omega 20) and rho (law_residual_weight 1) were chosen
 // on the same runs; with the swing clearance below, omega 25 and rho 2 (the defaults) were best
-// on the 43 shared clips (docs/contact_law.md). With a cheap residual (rho 0.01, as kHold) the plan buys contact
-// force and cancels it with assist: tracking the simulator's own unassisted 0.8 s of normal_001
-// then took 1.34 body weights of assist and 14.7 deg (stance legs at full weight, omega 10).
+// on the 43 shared clips (docs/contact_law.md). With a cheap residual (rho 0.01, as kHold) the
+// plan buys contact force and cancels it with assist: tracking the simulator's own unassisted
+// 0.8 s of normal_001 then took 1.34 body weights of assist and 14.7 deg (stance legs at full
+// weight, omega 10).
 // swing_clearance_m (default 0.01): a foot the reference swings (its foot body moving faster
 // than 1 m/s) whose lowest simulated sole point k is below the clearance c gets one row
 //   w_s J_k,z qacc = w_s (omega^2 (c - z_k) - 2 omega v_k,z)          (w_s = swing_weight)
@@ -143,7 +145,8 @@ struct WholeBodyOptions {
   double root_weight = 1000.0;     // kMuJoCo, assist off: weight of the root equations of motion (x100: limits), > 0
   int law_passes = 8;              // kMuJoCo: active-set passes (edges leave or return, limits bind), >= 1
   double stance_leg_weight = 0.01;  // kMuJoCo: tracking weight factor of a leg whose foot MuJoCo touches, in (0, 1]
-  double swing_clearance_m = 0.01;  // kMuJoCo: a swinging foot's lowest sole point is lifted to this, m, in [0, 0.1] (0: off)
+  double swing_clearance_m = 0.01;  // kMuJoCo: a swinging foot's lowest sole point is lifted to this, m,
+                                    // in [0, 0.1] (0: off)
   double swing_weight = 10.0;      // kMuJoCo: weight of the swing clearance rows, sqrt(kg), > 0
   PdGains gains{25.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
   bool assist = true;              // apply the root residual (false: `assist off`)

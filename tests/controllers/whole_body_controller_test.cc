@@ -132,7 +132,8 @@ TEST_F(WholeBodyLawTest, SwingClearanceKeepsEveryStep) {
   o.swing_clearance_m = 0;
   WholeBodyController plain(o);
   const RolloutResult p = Run(plain, model_, *reference_, Frames(2.5));
-  std::printf("2.5 s: clearance 0 -> 1 cm: tracking %.2f -> %.2f deg, %.3f -> %.3f m, assist %.3f -> %.3f bw, gap %.3g\n",
+  std::printf("2.5 s: clearance 0 -> 1 cm: tracking %.2f -> %.2f deg, %.3f -> %.3f m, assist %.3f -> %.3f bw, "
+              "gap %.3g\n",
               Metric(p, "tracking_error_deg"), Metric(c, "tracking_error_deg"), Metric(p, "tracking_error_m"),
               Metric(c, "tracking_error_m"), Metric(p, "assist_force_mean_bw"), Metric(c, "assist_force_mean_bw"),
               c.plan_gap_rms);
