@@ -350,8 +350,8 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
   // Swing clearance: a foot the reference swings whose lowest simulated sole point is below
   // swing_clearance_m gets a row lifting that point (header). The reference's kinematics are
   // made only when a foot is that low.
-  swing_rows_.clear();
-  swing_rhs_.clear();
+  nswing_ = 0;
+  swing_rows_.resize(2, nv);
   if (options_.swing_clearance_m > 0) {
     const physics::SolePoint* lowest[2] = {nullptr, nullptr};
     Eigen::Vector3d p_low[2];
@@ -381,11 +381,12 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
       if ((jac_ * reference.qvel).head<2>().norm() < kSwingSpeed_mps) continue;  // a stance foot
       const double z = p_low[side].z() - floor_z_;
       mj_jac(m, d, jac_.data(), nullptr, p_low[side].data(), lowest[side]->body_id);
-      swing_rows_.push_back(w * jac_.row(2));
-      swing_rhs_.push_back(w * (omega * omega * (options_.swing_clearance_m - z) - 2.0 * omega * jac_.row(2).dot(v)));
+      swing_rows_.row(nswing_) = w * jac_.row(2);
+      swing_rhs_[nswing_] = w * (omega * omega * (options_.swing_clearance_m - z) - 2.0 * omega * jac_.row(2).dot(v));
+      ++nswing_;
     }
   }
-  const int nsw = static_cast<int>(swing_rows_.size());
+  const int nsw = nswing_;
 
   // Active set: every edge starts loaded; an edge the plan leaves unloaded and separating is
   // dropped, one MuJoCo would load is taken back (complementarity of MuJoCo's law, below).
@@ -442,10 +443,10 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
       ++row;
     }
     // Swing clearance rows: w_s J_z qacc = w_s (omega^2 (c - z) - 2 omega v_z).
-    for (int k = 0; k < nsw; ++k) {
-      A_ls_.block(row, na, 1, nv) = swing_rows_[static_cast<size_t>(k)];
-      b_ls_[row] = swing_rhs_[static_cast<size_t>(k)];
-      ++row;
+    if (nsw > 0) {
+      A_ls_.block(row, na, nsw, nv) = swing_rows_.topRows(nsw);
+      b_ls_.segment(row, nsw) = swing_rhs_.head(nsw);
+      row += nsw;
     }
     if (Status st = solver_.Solve(A_ls_, b_ls_, na, &z_, &summary_); !st) {
       return Error{"whole-body tracking: " + st.error()};

@@ -211,8 +211,9 @@ class WholeBodyController : public Controller {
   std::vector<Eigen::Vector3d> edge_dir_;  // (ne) world force direction of the edge on the foot
   std::array<int, 2> foot_body_ = {-1, -1};          // per side, the foot box's body (soles: foot box first)
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jac_;  // (3 x nv) a point's or body's Jacobian
-  std::vector<Eigen::RowVectorXd> swing_rows_;       // swing clearance rows (1 x nv each), weighted
-  std::vector<double> swing_rhs_;
+  Eigen::Matrix<double, 2, Eigen::Dynamic> swing_rows_;  // (2 x nv) swing clearance rows, weighted; nswing_ used
+  Eigen::Vector2d swing_rhs_ = Eigen::Vector2d::Zero();
+  int nswing_ = 0;
   Status ComputeLaw(const mjModel* m, const mjData* d, const ReferenceSample& reference, ControlOutput* out);
 };
 

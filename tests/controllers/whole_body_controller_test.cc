@@ -71,35 +71,22 @@ mjModel* WholeBodyLawTest::model_ = nullptr;
 physics::Reference* WholeBodyLawTest::reference_ = nullptr;
 
 TEST_F(WholeBodyLawTest, OptionsOfTheLawAreValidated) {
+  // Each edit alone makes the options invalid, with an error that names the field.
+  auto rejects = [](const char* field, auto edit) {
+    WholeBodyOptions o;
+    edit(o);
+    std::string why;
+    EXPECT_FALSE(o.IsValid(&why)) << field;
+    EXPECT_NE(why.find(field), std::string::npos) << why;
+  };
+  rejects("law_weight", [](WholeBodyOptions& o) { o.law_weight = 0; });
+  rejects("root_weight", [](WholeBodyOptions& o) { o.root_weight = -1; });
+  rejects("law_passes", [](WholeBodyOptions& o) { o.law_passes = 0; });
+  for (double w : {0.0, 1.5}) rejects("stance_leg_weight", [w](WholeBodyOptions& o) { o.stance_leg_weight = w; });
+  for (double c : {-0.01, 0.2, std::numeric_limits<double>::quiet_NaN()})
+    rejects("swing_clearance_m", [c](WholeBodyOptions& o) { o.swing_clearance_m = c; });
+  rejects("swing_weight", [](WholeBodyOptions& o) { o.swing_weight = 0; });
   std::string why;
-  WholeBodyOptions o;
-  o.law_weight = 0;
-  EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("law_weight"), std::string::npos) << why;
-  o = {};
-  o.root_weight = -1;
-  EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("root_weight"), std::string::npos) << why;
-  o = {};
-  o.law_passes = 0;
-  EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("law_passes"), std::string::npos) << why;
-  for (double w : {0.0, 1.5}) {
-    o = {};
-    o.stance_leg_weight = w;
-    EXPECT_FALSE(o.IsValid(&why));
-    EXPECT_NE(why.find("stance_leg_weight"), std::string::npos) << why;
-  }
-  for (double c : {-0.01, 0.2, std::numeric_limits<double>::quiet_NaN()}) {
-    o = {};
-    o.swing_clearance_m = c;
-    EXPECT_FALSE(o.IsValid(&why));
-    EXPECT_NE(why.find("swing_clearance_m"), std::string::npos) << why;
-  }
-  o = {};
-  o.swing_weight = 0;
-  EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_NE(why.find("swing_weight"), std::string::npos) << why;
   EXPECT_TRUE(WholeBodyOptions().IsValid(&why)) << why;
   EXPECT_TRUE(WholeBodyOptions::Hold().IsValid(&why)) << why;
 }
