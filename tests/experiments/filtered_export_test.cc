@@ -25,13 +25,13 @@ size_t MetricIndex(std::string_view name) {
   return static_cast<size_t>(physics::FindMetric(name) - physics::AllMetrics().data());
 }
 
-PointResult Row(int id, std::vector<double> w, double skate, const std::string& verdict) {
+PointResult Row(int id, std::vector<double> w, double slide, const std::string& verdict) {
   PointResult r;
   r.id = id;
   r.key = PointKey(std::vector<std::string>{"normal", "tired"}, w);
   r.weights = std::move(w);
   r.metrics.resize(physics::AllMetrics().size());
-  r.metrics[MetricIndex("skate_m_per_m")] = skate;
+  r.metrics[MetricIndex("id_loaded_slide_m_per_m")] = slide;
   r.metrics[MetricIndex("penetration_m")] = 0.01;
   r.verdict = verdict;
   return r;
@@ -51,8 +51,8 @@ TEST(FilteredExportTest, InvalidOptionsAreRefused) {
 
 TEST(FilteredExportTest, MarginIsTheLeastRelativeRoomToAnyBound) {
   const physics::ThresholdTable t = physics::DefaultThresholds();
-  // skate 0.36 of max 0.45: 0.2; penetration 0.01 of max 0.05: 0.8 -> 0.2.
-  EXPECT_NEAR(*PlausibleMargin(Row(0, {1, 0}, 0.36, "plausible"), t), 0.2, 1e-12);
+  // loaded slide 0.24 of max 0.3: 0.2; penetration 0.01 of max 0.05: 0.8 -> 0.2.
+  EXPECT_NEAR(*PlausibleMargin(Row(0, {1, 0}, 0.24, "plausible"), t), 0.2, 1e-12);
   EXPECT_LT(*PlausibleMargin(Row(0, {1, 0}, 0.9, "implausible"), t), 0);
   PointResult none = Row(0, {1, 0}, 0, "plausible");
   none.metrics.assign(none.metrics.size(), std::nullopt);
@@ -65,7 +65,7 @@ TEST(FilteredExportTest, PlausibleRowsBecomeBvhAndASetWithTheirWeightsAndMetrics
   ResultsCsvContents csv;
   csv.gait_names = {"normal", "tired"};
   csv.metadata = MakeSweepMetadata(2, bytes, physics::DefaultThresholds());
-  csv.rows = {Row(0, {1, 0}, 0.1, "plausible"), Row(1, {0.5, 0.5}, 0.4, "plausible"),
+  csv.rows = {Row(0, {1, 0}, 0.06, "plausible"), Row(1, {0.5, 0.5}, 0.27, "plausible"),
               Row(2, {0, 1}, 0.5, "implausible")};
   ExportOptions o;
   o.csv_path = "sweep.csv";
@@ -73,7 +73,7 @@ TEST(FilteredExportTest, PlausibleRowsBecomeBvhAndASetWithTheirWeightsAndMetrics
   o.out_dir = gaitspace::testing::TempDir() + "/export";
   std::filesystem::remove_all(o.out_dir);
   o.cycles = 2;
-  o.min_margin = 0.5;  // row 1's margin is 0.11: left out
+  o.min_margin = 0.5;  // row 1's margin is 0.1: left out
   Expected<std::vector<ExportedBlend>> out = ExportPlausible(csv, set, bytes, o);
   ASSERT_TRUE(out.ok()) << out.error();
   ASSERT_EQ(out->size(), 1u);
@@ -88,7 +88,7 @@ TEST(FilteredExportTest, PlausibleRowsBecomeBvhAndASetWithTheirWeightsAndMetrics
   EXPECT_EQ(sel["exported"], 1);
   EXPECT_EQ(sel["min_margin"], 0.5);
   EXPECT_EQ(sel["blends"][0]["weights"]["normal"], 1.0);
-  EXPECT_EQ(sel["blends"][0]["metrics"]["skate_m_per_m"], 0.1);
+  EXPECT_EQ(sel["blends"][0]["metrics"]["id_loaded_slide_m_per_m"], 0.06);
   EXPECT_EQ(sel["blends"][0]["bvh"], "blend_0.bvh");
   // The file holds the motion the sweep judged: the blend with its feet cleaned.
   EXPECT_EQ(sel["blends"][0]["feet"], "cleaned");

@@ -15,6 +15,7 @@ namespace gaitspace::experiments {
 namespace {
 
 const std::vector<std::string> kNames = {"a", "b", "c"};
+constexpr const char* kMetric = "id_loaded_slide_m_per_m";  // a judged metric (default max 0.3)
 
 PointResult Row(int id, std::vector<double> w, bool plausible) {
   PointResult r;
@@ -22,7 +23,7 @@ PointResult Row(int id, std::vector<double> w, bool plausible) {
   r.weights = w;
   r.key = PointKey(kNames, w);
   r.metrics.resize(physics::AllMetrics().size());
-  r.metrics[3] = 0.1 + w[1];  // skate_m_per_m
+  r.metrics[static_cast<size_t>(physics::FindMetric(kMetric) - physics::AllMetrics().data())] = 0.1 + w[1];
   r.verdict = plausible ? "plausible" : "implausible";
   return r;
 }
@@ -46,15 +47,15 @@ ResultsCsvContents Csv(std::vector<PointResult> rows) {
 TEST(PlotTest, BadRequestsAreRefused) {
   const ResultsCsvContents line = Csv({Row(0, {1, 0, 0}, true), Row(1, {0.5, 0.5, 0}, false)});
   EXPECT_FALSE(PlotResults(line, Req("no_metric")).ok());
-  Expected<PlotOutcome> unknown = PlotResults(line, Req("skate_m_per_m", "a:zz"));
+  Expected<PlotOutcome> unknown = PlotResults(line, Req(kMetric, "a:zz"));
   ASSERT_FALSE(unknown.ok());
   EXPECT_NE(unknown.error().find("x.csv: --line: unknown gait 'zz'"), std::string::npos) << unknown.error();
-  EXPECT_FALSE(PlotResults(Csv({}), Req("skate_m_per_m")).ok());
+  EXPECT_FALSE(PlotResults(Csv({}), Req(kMetric)).ok());
   const ResultsCsvContents halton = Csv({Row(0, {0.1, 0.2, 0.3}, true), Row(1, {0.4, 0.5, 0.6}, true)});
-  Expected<PlotOutcome> three = PlotResults(halton, Req("skate_m_per_m"));
+  Expected<PlotOutcome> three = PlotResults(halton, Req(kMetric));
   ASSERT_FALSE(three.ok());
   EXPECT_NE(three.error().find("3 weight columns vary"), std::string::npos) << three.error();
-  EXPECT_FALSE(PlotResults(halton, Req("skate_m_per_m", "", "a,b")).ok());  // no row has c = 0
+  EXPECT_FALSE(PlotResults(halton, Req(kMetric, "", "a,b")).ok());  // no row has c = 0
   EXPECT_FALSE(PlotCanvas(10, 10).Write(testing::FreshPath("plot.jpg")).ok());
 }
 
@@ -64,17 +65,17 @@ TEST(PlotTest, OneOrTwoVaryingWeightsGiveACurveOrAHeatMap) {
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j) grid.push_back(Row(3 * i + j, {0.5 * i, 0.5 * j, 0}, i + j < 3));
   }
-  Expected<PlotOutcome> curve = PlotResults(Csv(line), Req("skate_m_per_m"));
+  Expected<PlotOutcome> curve = PlotResults(Csv(line), Req(kMetric));
   ASSERT_TRUE(curve.ok()) << curve.error();
   EXPECT_EQ(curve->description, "curve along w_b, 5 points");
   const std::string svg = curve->canvas.ToSvg();
-  EXPECT_NE(svg.find("skate_m_per_m (m/m)"), std::string::npos);  // the metric's unit
-  EXPECT_NE(svg.find("max 0.45"), std::string::npos);             // the default threshold
+  EXPECT_NE(svg.find("id_loaded_slide_m_per_m (m/m)"), std::string::npos);  // the metric's unit
+  EXPECT_NE(svg.find("max 0.3"), std::string::npos);                        // the default threshold
   EXPECT_NE(svg.find("limit ~0.625"), std::string::npos);         // between t = 0.5 and 0.75
-  Expected<PlotOutcome> chosen = PlotResults(Csv(line), Req("skate_m_per_m", "a:b"));
+  Expected<PlotOutcome> chosen = PlotResults(Csv(line), Req(kMetric, "a:b"));
   ASSERT_TRUE(chosen.ok()) << chosen.error();
   EXPECT_EQ(chosen->description, "curve along line a:b, 5 points");
-  Expected<PlotOutcome> map = PlotResults(Csv(grid), Req("skate_m_per_m"));
+  Expected<PlotOutcome> map = PlotResults(Csv(grid), Req(kMetric));
   ASSERT_TRUE(map.ok()) << map.error();
   EXPECT_EQ(map->description, "heat map over grid a,b, 9 points");
   EXPECT_NE(map->canvas.ToSvg().find("6 of 9 plausible"), std::string::npos);

@@ -40,7 +40,7 @@ TEST(SweepMetadataTest, DifferencesAreNamedByField) {
   EXPECT_EQ(FirstMetadataDifference(a, MakeSweepMetadata(2, "set", t)), "cycles");
   EXPECT_EQ(FirstMetadataDifference(a, MakeSweepMetadata(10, "other set", t)), "set");
   physics::ThresholdTable off = t;
-  off.Find("skate_m_per_m")->max.reset();
+  off.Find("id_loaded_slide_m_per_m")->max.reset();
   EXPECT_EQ(FirstMetadataDifference(a, MakeSweepMetadata(10, "set", off)), "thresholds");
   EXPECT_EQ(FirstMetadataDifference(a, MakeSweepMetadata(10, "set", t, 0, 2)), "shard");
   EXPECT_FALSE(FirstMetadataDifference(a, MakeSweepMetadata(10, "set", t, 0, 2), "shard"));

@@ -325,14 +325,14 @@ namespace gaitspace::physics {
 namespace {
 
 // The clean-up never hurts: the 14 dataset-1 takes fitted as one set (`fit` defaults), each
-// input gait at weight 1 judged cleaned and raw (`check --feet raw`). Wherever raw is
-// plausible, cleaned is too, and its residual is at most 0.01 bw higher. Measured: 12 of 14
-// plausible cleaned against 11 raw (a planted foot may slip within its allowance,
-// inverse_dynamics.h: raw happy's slips go beyond it); sad (its model's feet skate 0.6 m/m
-// either way) and tired (0.130 bw cleaned, 0.156 raw: its model's body accelerates forwards and
-// back where its contacts cannot push it; the take is 0.016) are not. Before the knee was held to
-// its flexion axis in the IK, musical and proud were implausible cleaned only (1.56 / 0.34 bw
-// against 0.05 / 0.003 raw): their ball-joint knees snapped between IK basins.
+// input gait at weight 1 judged cleaned and raw (`check --feet raw`). Every input is plausible
+// cleaned (issue 13), wherever raw is plausible cleaned is too, and the cleaned residual is at
+// most 0.01 bw higher. Measured: 14 of 14 plausible cleaned against 12 raw (raw happy 0.10 bw:
+// its planted feet slip beyond the allowance, inverse_dynamics.h; raw tired's stance feet slide
+// under load). Sad's model failed the kinematic skate bound (0.47 m/m, a swing foot skimming
+// the floor) until slip was judged by its load (loaded slide 0.017 m/m). Before the knee was
+// held to its flexion axis in the IK, musical and proud were implausible cleaned only (1.56 /
+// 0.34 bw against 0.05 / 0.003 raw): their ball-joint knees snapped between IK basins.
 TEST(ContactCleanupSets, CleaningTheDatasetOneInputsNeverHurts) {
   const std::vector<std::string> paths =
       gaitspace::testing::BvhFilesIn(gaitspace::testing::SharedDataDir() + "/bandai-namco-walk-dataset-1");
@@ -366,9 +366,11 @@ TEST(ContactCleanupSets, CleaningTheDatasetOneInputsNeverHurts) {
       EXPECT_TRUE(c->verdict.plausible()) << (c->verdict.reasons.empty() ? "" : c->verdict.reasons.front());
     }
     EXPECT_LE(*c->metrics.Get("id_residual_mean_bw"), *r->metrics.Get("id_residual_mean_bw") + 0.01);
-    std::printf("[ measured ] dataset-1 %-14s cleaned %s %.3f bw, raw %s %.3f bw\n", set.gaits[i].name.c_str(),
+    EXPECT_TRUE(c->verdict.plausible()) << (c->verdict.reasons.empty() ? "" : c->verdict.reasons.front());
+    std::printf("[ measured ] dataset-1 %-14s cleaned %s %.3f bw, raw %s %.3f bw %s\n", set.gaits[i].name.c_str(),
                 VerdictName(c->verdict.kind).data(), *c->metrics.Get("id_residual_mean_bw"),
-                VerdictName(r->verdict.kind).data(), *r->metrics.Get("id_residual_mean_bw"));
+                VerdictName(r->verdict.kind).data(), *r->metrics.Get("id_residual_mean_bw"),
+                r->verdict.reasons.empty() ? "" : r->verdict.reasons.front().c_str());
   }
   EXPECT_GE(plausible_cleaned, plausible_raw);
 }

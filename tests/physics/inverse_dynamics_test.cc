@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -29,6 +30,7 @@ TEST(InverseDynamicsTest, OptionsNameTheBadField) {
       {"friction", [] { InverseDynamicsOptions o; o.friction = std::nan(""); return o; }()},
       {"pyramid_edges", [] { InverseDynamicsOptions o; o.pyramid_edges = 5; return o; }()},
       {"frame_stride", [] { InverseDynamicsOptions o; o.frame_stride = 0; return o; }()},
+      {"slide_cost_s_per_m", [] { InverseDynamicsOptions o; o.slide_cost_s_per_m = -0.1; return o; }()},
   };
   for (const auto& [field, o] : bad) {
     std::string e;
@@ -88,6 +90,7 @@ TEST(InverseDynamicsTest, SlidingFeetPushOnlyAgainstTheirSlide) {
   const motion::Motion stand = StandingWalker();
   testing::Built b = BuildOrDie(stand);
   InverseDynamicsOptions o;
+  o.slide_cost_s_per_m = 0;  // Coulomb's answers exactly: no price on loading a moving point
   const Reference slow = HeldReference(b.humanoid, b.model.get(), stand, 0.2, Eigen::Vector3d(0.5 * o.max_slide_mps, 0, 0));
   Expected<InverseDynamicsResult> stick = InverseDynamics(b.humanoid, b.model.get(), slow, o);
   ASSERT_TRUE(stick.ok()) << stick.error();
@@ -117,6 +120,44 @@ TEST(InverseDynamicsTest, SlidingFeetPushOnlyAgainstTheirSlide) {
       EXPECT_LT(direction * f.contact_force.x(), -0.2 * weight);
     }
   }
+}
+
+// The loaded slide is how far the body's weight slides per metre walked: 0 standing, ~1 when
+// both feet slide with the body (101 frames of 0.002 s over 0.2 s: 1.01). The slide price
+// changes neither where no other contact can carry the load. Where one foot's points move and
+// the other's stand, it loads the points that move least among the forces that still balance
+// the body (the centre of mass is between the feet, so the moving foot keeps part of the load):
+// measured 0.50 -> 0.37, the residual unchanged (< 1e-6 bw).
+TEST(InverseDynamicsTest, LoadedSlideIsHowFarTheWeightSlides) {
+  const motion::Motion stand = StandingWalker();
+  testing::Built b = BuildOrDie(stand);
+  InverseDynamicsOptions unpriced;
+  unpriced.slide_cost_s_per_m = 0;
+  const Reference still = HeldReference(b.humanoid, b.model.get(), stand, 0.2);
+  const Reference sliding = HeldReference(b.humanoid, b.model.get(), stand, 0.2, Eigen::Vector3d(0.1, 0, 0));
+  for (const InverseDynamicsOptions& o : {InverseDynamicsOptions(), unpriced}) {
+    Expected<InverseDynamicsResult> a = InverseDynamics(b.humanoid, b.model.get(), still, o);
+    Expected<InverseDynamicsResult> s = InverseDynamics(b.humanoid, b.model.get(), sliding, o);
+    ASSERT_TRUE(a.ok() && s.ok());
+    EXPECT_EQ(*a->metrics.Get("id_loaded_slide_m_per_m"), 0.0);
+    EXPECT_NEAR(*s->metrics.Get("id_loaded_slide_m_per_m"), 1.01, 0.01);
+    EXPECT_LT(*s->metrics.Get("id_residual_mean_bw"), 1e-4);
+  }
+  // The left ankle turns (velocity only, the pose held): its sole points move, the right's do not.
+  Reference one = still;
+  const int ankle = b.model->body_dofadr[b.humanoid.soles[0].front().body_id];
+  ASSERT_GE(ankle, 6);
+  one.qvel.row(ankle).setConstant(1.0);
+  Expected<InverseDynamicsResult> free_choice = InverseDynamics(b.humanoid, b.model.get(), one, unpriced);
+  Expected<InverseDynamicsResult> priced = InverseDynamics(b.humanoid, b.model.get(), one);
+  ASSERT_TRUE(free_choice.ok() && priced.ok());
+  const double before = *free_choice->metrics.Get("id_loaded_slide_m_per_m");
+  const double after = *priced->metrics.Get("id_loaded_slide_m_per_m");
+  std::printf("[ measured ] one foot moving: loaded slide %.4f unpriced, %.4f priced; residual %.2g -> %.2g bw\n", before,
+              after, *free_choice->metrics.Get("id_residual_mean_bw"), *priced->metrics.Get("id_residual_mean_bw"));
+  EXPECT_GT(before, 0.0);
+  EXPECT_LT(after, 0.85 * before);
+  EXPECT_LT(*priced->metrics.Get("id_residual_mean_bw"), *free_choice->metrics.Get("id_residual_mean_bw") + 1e-5);
 }
 
 // A standing body that slips `distance` forwards and stops: accelerating at `a` to a peak speed

@@ -343,6 +343,69 @@ TEST(NnlsSolverTest, TikhonovEqualsAugmentedRows) {
   }
 }
 
+TEST(NnlsSolverTest, PerVariableWeightsEqualAugmentedRows) {
+  // |A x - b|^2 + sum_j (lambda + w_j) x_j^2 is the plain problem for [A; diag(sqrt(lambda + w))].
+  Rng rng(16);
+  for (int trial = 0; trial < 20; ++trial) {
+    Problem p = RandomProblem(rng, 12, 10, trial % 5);
+    p.lambda = trial % 2 ? 0.3 : 0.0;
+    const int m = static_cast<int>(p.a.rows());
+    const int n = static_cast<int>(p.a.cols());
+    std::vector<double> w(static_cast<size_t>(n));
+    for (int j = 0; j < n; ++j) w[static_cast<size_t>(j)] = j % 3 == 0 ? 0.0 : 2.0 * std::abs(rng.Vector(1)(0));
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m + n, n);
+    a.topRows(m) = p.a;
+    for (int j = 0; j < n; ++j) a(m + j, j) = std::sqrt(p.lambda + w[static_cast<size_t>(j)]);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(m + n);
+    b.head(m) = p.b;
+    NnlsSolver weighted(WithLambda(p.lambda)), plain;
+    Eigen::VectorXd x1, x2;
+    NnlsSummary s1, s2;
+    ASSERT_TRUE(weighted.Solve(p.a, p.b, p.num_bounded, w, &x1, &s1).ok());
+    ASSERT_TRUE(plain.Solve(a, b, p.num_bounded, &x2, &s2).ok());
+    EXPECT_LT((x1 - x2).norm(), 1e-9 * (1 + x2.norm())) << "trial " << trial;
+    EXPECT_NEAR(s1.cost, s2.cost, 1e-10 * (1 + s2.cost));
+    EXPECT_LT(s1.kkt_violation, 1e-8) << "trial " << trial;
+  }
+}
+
+TEST(NnlsSolverTest, AWeightShiftsLoadToTheCheaperOfTwoEqualColumns) {
+  // Two identical columns explain b equally; a price on the first moves it all to the second.
+  const Eigen::MatrixXd a = (Eigen::MatrixXd(2, 2) << 1, 1, 2, 2).finished();
+  const Eigen::VectorXd b = (Eigen::VectorXd(2) << 1, 2).finished();
+  const std::vector<double> w = {1e-3, 0.0};
+  NnlsSolver solver;
+  Eigen::VectorXd x;
+  NnlsSummary summary;
+  ASSERT_TRUE(solver.Solve(a, b, 2, w, &x, &summary).ok());
+  EXPECT_EQ(x(0), 0.0);
+  EXPECT_NEAR(x(1), 1.0, 1e-9);
+}
+
+TEST(NnlsSolverTest, RejectsAWrongWeightCountOrABadWeightByIndex) {
+  Rng rng(17);
+  const Eigen::MatrixXd a = rng.Matrix(5, 3);
+  const Eigen::VectorXd b = rng.Vector(5);
+  struct Case {
+    std::vector<double> w;
+    std::string expect;
+  };
+  const std::vector<Case> cases = {
+      {{1.0, 2.0}, "3 columns but 2 weights"},
+      {{1.0, -1.0, 0.0}, "weight 1"},
+      {{0.0, 0.0, kNaN}, "weight 2"},
+  };
+  NnlsSolver solver;
+  for (const Case& c : cases) {
+    Eigen::VectorXd x = Eigen::VectorXd::Constant(3, 7.0);
+    NnlsSummary summary;
+    const Status status = solver.Solve(a, b, 3, c.w, &x, &summary);
+    ASSERT_FALSE(status.ok()) << c.expect;
+    EXPECT_NE(status.error().find(c.expect), std::string::npos) << status.error();
+    EXPECT_EQ(x, Eigen::VectorXd::Constant(3, 7.0));
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Properties on random problems.
 

@@ -103,18 +103,18 @@ int RunDemo(const DemoArgs& args) {
   }
 
   std::printf("\n4. physics check (kinematic + inverse-dynamics tiers, 70 kg humanoid from the rig; blends' feet cleaned)\n");
-  std::printf("%-13s %-12s %9s %9s %8s %8s  %s\n", "motion", "verdict", "residual", "res. p95", "skate", "penetr.",
-              "reasons");
+  std::printf("%-13s %-12s %9s %9s %8s %8s %8s  %s\n", "motion", "verdict", "residual", "res. p95", "slide", "skate",
+              "penetr.", "reasons");
   physics::CheckOptions check;
   check.reference.cycles = 4;
   auto report = [](const std::string& label, const physics::CheckResult& r) {
     std::string reasons;
     for (const std::string& why : r.verdict.reasons) reasons += (reasons.empty() ? "" : "; ") + why;
     if (!reasons.empty()) reasons = "  " + reasons;
-    std::printf("%-13s %-12s %7.3fbw %7.3fbw %6.3f/m %6.1fcm%s\n", label.c_str(),
+    std::printf("%-13s %-12s %7.3fbw %7.3fbw %6.3f/m %6.3f/m %6.1fcm%s\n", label.c_str(),
                 std::string(physics::VerdictName(r.verdict.kind)).c_str(), *r.metrics.Get("id_residual_mean_bw"),
-                *r.metrics.Get("id_residual_p95_bw"), *r.metrics.Get("skate_m_per_m"),
-                100 * *r.metrics.Get("penetration_m"), reasons.c_str());
+                *r.metrics.Get("id_residual_p95_bw"), *r.metrics.Get("id_loaded_slide_m_per_m"),
+                *r.metrics.Get("skate_m_per_m"), 100 * *r.metrics.Get("penetration_m"), reasons.c_str());
   };
   int implausible_walks = 0;
   for (const std::string& name : motion::WalkStyleNames()) {

@@ -10,9 +10,9 @@ namespace gaitspace::viewer {
 namespace {
 
 // The metrics worth a glance (every metric is in the check's output).
-constexpr std::array<const char*, 7> kMainMetrics = {"penetration_m",      "float_m",          "airborne_frac",
-                                                      "skate_m_per_m",      "id_residual_mean_bw",
-                                                      "id_residual_p95_bw", "id_torque_rms_nm_per_kg"};
+constexpr std::array<const char*, 8> kMainMetrics = {
+    "penetration_m",      "float_m",           "airborne_frac",           "skate_m_per_m", "id_residual_mean_bw",
+    "id_residual_p95_bw", "id_loaded_slide_m_per_m", "id_torque_rms_nm_per_kg"};
 
 // A titled separator (ImGui 1.86 has no SeparatorText).
 void Section(const char* title) {

@@ -5,6 +5,7 @@
 #include <memory>
 #include <numbers>
 
+#include "gaitspace/physics/kinematic_metrics.h"
 #include "gaitspace/physics/nnls.h"
 
 namespace gaitspace::physics {
@@ -19,6 +20,7 @@ bool InverseDynamicsOptions::IsValid(std::string* error) const {
   if (!(friction > 0 && friction <= 10)) return fail("friction must be in (0, 10]");
   if (!(kinetic_friction >= 0 && kinetic_friction <= 10)) return fail("kinetic_friction must be in [0, 10]");
   if (!(slip_allowance_m >= 0 && slip_allowance_m <= 0.2)) return fail("slip_allowance_m must be in [0, 0.2]");
+  if (!(slide_cost_s_per_m >= 0 && slide_cost_s_per_m <= 10)) return fail("slide_cost_s_per_m must be in [0, 10]");
   if (pyramid_edges != 4 && pyramid_edges != 8) return fail("pyramid_edges must be 4 or 8");
   if (frame_stride < 1) return fail("frame_stride must be >= 1");
   return true;
@@ -120,11 +122,14 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
   Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor> jacp(3, nv);
   std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::RowMajor>> jac_of;  // per candidate
   std::vector<std::vector<Eigen::Vector3d>> dirs_of;                              // per candidate
+  std::vector<double> slide_of;                                                   // per candidate, m/s
+  std::vector<double> slide_price;                                                // per column
   Eigen::MatrixXd A;
   Eigen::VectorXd x, joint_tau(nv - 6);
   InverseDynamicsResult out;
   std::vector<double> residuals;
   double tau_sq = 0, tau_peak = 0;
+  double loaded_slide = 0;  // sum over frames and candidates of (f_z / m g) |v_xy| dt, m
   long tau_n = 0;
   for (int t = 0; t < reference.num_frames; t += options.frame_stride) {
     mju_copy(d->qpos, reference.qpos.col(t).data(), mi->nq);
@@ -138,6 +143,7 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
     // a sliding point can push in), as columns on the root rows.
     jac_of.clear();
     dirs_of.clear();
+    slide_of.clear();
     int sliding = 0;
     for (size_t i = 0; i < points.size(); ++i) {
       const SolePoint* s = points[i];
@@ -157,14 +163,19 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
         continue;
       }
       jac_of.push_back(jacp);
+      slide_of.push_back(slide);
     }
     const int k = static_cast<int>(jac_of.size());
     int columns = 0;
     for (const std::vector<Eigen::Vector3d>& dirs : dirs_of) columns += static_cast<int>(dirs.size());
     A.resize(6, columns);
+    slide_price.clear();
     for (int c = 0, col = 0; c < k; ++c) {
+      // A unit of load on a point sliding at s costs as much as a residual of slide_cost s.
+      const double price = options.slide_cost_s_per_m * slide_of[static_cast<size_t>(c)];
       for (const Eigen::Vector3d& e : dirs_of[static_cast<size_t>(c)]) {
         A.col(col++) = jac_of[static_cast<size_t>(c)].leftCols(6).transpose() * e;
+        slide_price.push_back(price * e.z() * price * e.z());
       }
     }
     const Eigen::VectorXd b = tau.head<6>();
@@ -173,7 +184,7 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
     joint_tau = tau.tail(nv - 6);
     if (k > 0) {
       NnlsSummary summary;
-      if (Status st = solver.Solve(A, b, columns, &x, &summary); !st) {
+      if (Status st = solver.Solve(A, b, columns, slide_price, &x, &summary); !st) {
         return Error{"contact forces at t = " + std::to_string(t * reference.dt_s) + " s: " + st.error()};
       }
       f_root = A * x;
@@ -181,6 +192,8 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
         Eigen::Vector3d f = Eigen::Vector3d::Zero();
         for (const Eigen::Vector3d& e : dirs_of[static_cast<size_t>(c)]) f += x[col++] * e;
         contact_force += f;
+        loaded_slide += std::max(0.0, f.z()) / weight * slide_of[static_cast<size_t>(c)] * reference.dt_s *
+                        options.frame_stride;
         joint_tau -= jac_of[static_cast<size_t>(c)].rightCols(nv - 6).transpose() * f;
       }
     }
@@ -207,6 +220,8 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
   out.metrics.Set("id_residual_p95_bw", Percentile(residuals, 0.95));
   out.metrics.Set("id_torque_rms_nm_per_kg", std::sqrt(tau_sq / static_cast<double>(std::max(1L, tau_n))) / mass);
   out.metrics.Set("id_torque_peak_nm_per_kg", tau_peak / mass);
+  const double walked = std::max(std::abs(reference.speed_mps), kMinSkateSpeed_mps) * reference.duration_s();
+  out.metrics.Set("id_loaded_slide_m_per_m", walked > 0 ? loaded_slide / walked : std::nan(""));
   return out;
 }
 

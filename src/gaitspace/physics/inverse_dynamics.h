@@ -24,6 +24,11 @@
 //   id_residual_mean_bw / id_residual_p95_bw = mean / 95th percentile over frames of |r_force| / (m g)
 //   id_torque_rms_nm_per_kg  = rms over frames and joint dofs of the joint torque / m
 //   id_torque_peak_nm_per_kg = max over frames and joint dofs of |joint torque| / m
+//   id_loaded_slide_m_per_m  = sum over frames and candidates k of (f_z,k / m g) |v_xy,k| dt,
+//                              per metre walked (as skate_m_per_m, kinematic_metrics.h): how far
+//                              the body's weight slides. A stance foot carrying the body and
+//                              skating 1 cm per metre gives 0.01; a swing foot skimming the
+//                              floor unloaded, or a dragged foot braking lightly, gives ~0.
 // A frame without candidates (airborne) leaves the whole root wrench as residual.
 #pragma once
 
@@ -47,6 +52,11 @@ struct InverseDynamicsOptions {
   double kinetic_friction = 0.6; // mu_k of a sliding point (shoe on floor 0.6-1.0), in [0, 10];
                                  // 0: a sliding point carries no load
   double slip_allowance_m = 0.02; // within this of its plant a point sticks at any speed, in [0, 0.2]; 0: off
+  // Price of loading a moving point, in [0, 10]: a load f on a point sliding at s costs as much
+  // as a residual force of slide_cost_s_per_m x s x f (the contact forces are not unique; this
+  // picks, among the forces that explain the motion about as well, those that load the points
+  // that slide least). 0: off.
+  double slide_cost_s_per_m = 0.01;
   int pyramid_edges = 4;         // 4 or 8
   int frame_stride = 1;          // evaluate every k-th frame, >= 1
   bool IsValid(std::string* error) const;

@@ -18,6 +18,7 @@ constexpr MetricInfo kMetrics[] = {
     {"cleanup_root_drop_m", "m", Tier::kKinematic, "most the root was lowered so the legs reach (gait models)"},
     {"id_residual_mean_bw", "bw", Tier::kInverseDynamics, "root force contacts cannot supply, mean"},
     {"id_residual_p95_bw", "bw", Tier::kInverseDynamics, "root force contacts cannot supply, 95th percentile"},
+    {"id_loaded_slide_m_per_m", "m/m", Tier::kInverseDynamics, "sole slide weighted by the load it carries, per metre walked"},
     {"id_torque_rms_nm_per_kg", "N m/kg", Tier::kInverseDynamics, "joint torque rms per kg"},
     {"id_torque_peak_nm_per_kg", "N m/kg", Tier::kInverseDynamics, "joint torque peak per kg"},
     {"fell", "1", Tier::kForward, "1 if the humanoid fell"},

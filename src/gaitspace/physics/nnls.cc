@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <string>
 
 #include <Eigen/Core>
@@ -147,6 +148,11 @@ void NnlsSolver::ComputeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A, con
 
 Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
                          int num_bounded, Eigen::VectorXd* x, NnlsSummary* summary) {
+  return Solve(A, b, num_bounded, {}, x, summary);
+}
+
+Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+                         int num_bounded, std::span<const double> weights, Eigen::VectorXd* x, NnlsSummary* summary) {
   assert(x != nullptr && summary != nullptr);
   *summary = NnlsSummary{};
   std::string why;
@@ -170,8 +176,18 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   for (int i = 0; i < m; ++i) {
     if (!std::isfinite(b(i))) return Error{"b(" + std::to_string(i) + ") is not finite: " + Num(b(i))};
   }
+  if (!weights.empty() && weights.size() != static_cast<size_t>(n)) {
+    return Error{"A has " + std::to_string(n) + " columns but " + std::to_string(weights.size()) + " weights"};
+  }
+  for (size_t j = 0; j < weights.size(); ++j) {
+    if (!std::isfinite(weights[j]) || !(weights[j] >= 0)) {
+      return Error{"weight " + std::to_string(j) + " must be finite and >= 0, got " + Num(weights[j])};
+    }
+  }
   Reserve(m, n);
-  const double lambda = options_.regularization;
+  const double lambda_all = options_.regularization;
+  // lambda_j: the options' weight on every variable plus this solve's own weight on j.
+  auto lambda = [&](int j) { return lambda_all + (weights.empty() ? 0.0 : weights[static_cast<size_t>(j)]); };
   const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : 3 * n + 10;
 
   // Scaled normal equations. Only the lower triangle is computed, then mirrored.
@@ -180,7 +196,7 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   // (Eigen's products do not accept empty operands backed by null data.)
   if (m > 0 && n > 0) gram.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
   for (int j = 0; j < n; ++j) {
-    const double g = gram(j, j) + lambda;
+    const double g = gram(j, j) + lambda(j);
     if (!std::isfinite(g)) return Error{"A^T A overflows at column " + std::to_string(j) + ": rescale the problem"};
     scale_(j) = g > 0 ? 1 / std::sqrt(g) : 1.0;
     gram(j, j) = g;
@@ -314,12 +330,13 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   double kkt = 0;
   for (int j = 0; j < n; ++j) {
     const double xj = scale_(j) * y_(j);
-    const double g = -scale_(j) * (A.col(j).dot(residual_.head(m)) - lambda * xj);
+    const double g = -scale_(j) * (A.col(j).dot(residual_.head(m)) - lambda(j) * xj);
     kkt = std::max(kkt, j < num_bounded && !(y_(j) > 0) ? std::max(0.0, -g) : std::abs(g));
   }
   const double residual_norm = residual_.head(m).norm();
-  const double y_x_norm2 = scale_.head(n).cwiseProduct(y_.head(n)).squaredNorm();
-  if (!std::isfinite(residual_norm) || !std::isfinite(y_x_norm2) || !y_.head(n).allFinite()) {
+  double penalty = 0;  // sum_j lambda_j x_j^2
+  for (int j = 0; j < n; ++j) penalty += lambda(j) * (scale_(j) * y_(j)) * (scale_(j) * y_(j));
+  if (!std::isfinite(residual_norm) || !std::isfinite(penalty) || !y_.head(n).allFinite()) {
     return Error{"NNLS numerical failure: non-finite iterate after " + std::to_string(iterations) + " iterations"};
   }
   summary->termination = termination;
@@ -328,7 +345,7 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   summary->num_bounded = num_bounded;
   for (int j = 0; j < num_bounded; ++j) summary->num_positive += y_(j) > 0 ? 1 : 0;
   summary->residual_norm = residual_norm;
-  summary->cost = residual_norm * residual_norm + lambda * y_x_norm2;
+  summary->cost = residual_norm * residual_norm + penalty;
   summary->kkt_violation = b_norm > 0 ? kkt / b_norm : kkt;
 
   x->resize(n);

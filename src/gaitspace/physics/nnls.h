@@ -1,11 +1,12 @@
 // Bounded linear least squares: non-negative least squares with free (signed) variables.
 //
 // Problem (DESIGN §4, contact-consistent inverse dynamics and whole-body tracking), for A
-// (m x n), b (m), lambda >= 0 and the first num_bounded variables bounded:
+// (m x n), b (m), weights lambda_j >= 0 and the first num_bounded variables bounded:
 //
-//   minimise |A x - b|^2 + lambda |x|^2   subject to x_i >= 0 for i < num_bounded,
+//   minimise |A x - b|^2 + sum_j lambda_j x_j^2   subject to x_i >= 0 for i < num_bounded,
 //
-// the other n - num_bounded variables free. The bounded variables are friction-pyramid edge
+// the other n - num_bounded variables free; lambda_j = options.regularization + the solve's own
+// weight on variable j (none by default). The bounded variables are friction-pyramid edge
 // coefficients (non-negative combinations of the edges stay inside the friction cone), the free
 // ones signed residual wrench columns. Callers order their columns bounded first.
 //
@@ -20,20 +21,20 @@
 // anti-cycling rule), and an iteration cap stops the rest (summary.converged is then false and x
 // is the last feasible iterate).
 //
-// Subproblems: Cholesky factor of the Jacobi-scaled normal matrix D (A^T A + lambda I) D
-// (D = diag(1 / sqrt(|a_j|^2 + lambda))) restricted to P, updated in place: a variable is added
-// by one triangular solve, one is removed by shifting the factor and a rank-one update of the
-// trailing block, both O(|P|^2), so an iteration costs O(m n + |P|^2) after the O(m n^2)
-// normal matrix. A jitter of 1e-12 is added to the unit diagonal of the scaled matrix: it bounds
-// the condition number of every factored block by about 1e12, so linearly dependent columns
+// Subproblems: Cholesky factor of the Jacobi-scaled normal matrix D (A^T A + Lambda) D (Lambda =
+// diag(lambda_j), D = diag(1 / sqrt(|a_j|^2 + lambda_j))) restricted to P, updated in place: a
+// variable is added by one triangular solve, one is removed by shifting the factor and a rank-one
+// update of the trailing block, both O(|P|^2), so an iteration costs O(m n + |P|^2) after the
+// O(m n^2) normal matrix. A jitter of 1e-12 is added to the unit diagonal of the scaled matrix: it
+// bounds the condition number of every factored block by about 1e12, so linearly dependent columns
 // (contact edges often are; free columns may be) give a finite, near-minimum-norm subproblem
 // solution instead of a breakdown. One step of iterative refinement against the matrix without
-// jitter follows each solve; it shrinks the jitter's bias by jitter / (eigenvalue + jitter) in
-// each eigendirection (so it vanishes where the subproblem is well determined) and leaves the
-// null directions of dependent columns alone. (In exact arithmetic a column enters only with a
-// positive gradient, so it is independent of the passive ones; the jitter matters for rounding
-// and for dependent free columns.) Gradients are computed from the
-// residual b - A x, not from the normal matrix, to avoid squaring its rounding error.
+// jitter follows each solve; it shrinks the jitter's bias by jitter / (eigenvalue + jitter) in each
+// eigendirection (so it vanishes where the subproblem is well determined) and leaves the null
+// directions of dependent columns alone. (In exact arithmetic a column enters only with a positive
+// gradient, so it is independent of the passive ones; the jitter matters for rounding and for
+// dependent free columns.) Gradients are computed from the residual b - A x, not from the normal
+// matrix, to avoid squaring its rounding error.
 //
 // Warm start: consecutive frames / control steps give similar problems. With
 // options.warm_start, a solve starts from the final passive set of the previous solve on the same
@@ -45,6 +46,7 @@
 // the largest seen do not allocate.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -59,7 +61,7 @@ struct NnlsOptions {
   // iteration limit of 3 n; the 10 covers the initial and warm-start solves of tiny problems).
   int max_iterations = 0;
   // In (0, 1). A bounded variable at zero enters the passive set only when its scaled negative
-  // gradient (a_j^T r - lambda x_j) / sqrt(|a_j|^2 + lambda), r = b - A x, exceeds tolerance |b|;
+  // gradient (a_j^T r - lambda_j x_j) / sqrt(|a_j|^2 + lambda_j), r = b - A x, exceeds tolerance |b|;
   // the solve has converged when none does.
   double tolerance = 1e-10;
   double regularization = 0;  // lambda >= 0, Tikhonov weight on |x|^2 (all variables)
@@ -81,10 +83,10 @@ struct NnlsSummary {
   int num_bounded = 0;        // bounded variables
   int num_positive = 0;       // bounded variables > 0 in x (the passive bounded set)
   double residual_norm = 0;   // |A x - b|
-  double cost = 0;            // |A x - b|^2 + lambda |x|^2
+  double cost = 0;            // |A x - b|^2 + sum_j lambda_j x_j^2
   // Largest KKT violation, relative to |b| (0 when b = 0): over free and positive variables
   // |g_j|, over bounded variables at zero max(0, -g_j), with g_j the scaled gradient
-  // (A^T (A x - b) + lambda x)_j / sqrt(|a_j|^2 + lambda).
+  // (A^T (A x - b) + Lambda x)_j / sqrt(|a_j|^2 + lambda_j).
   double kkt_violation = 0;
   std::string BriefReport() const;  // one line
 };
@@ -107,6 +109,11 @@ class NnlsSolver {
   // non-finite entry of A or b, A^T A overflowing, or a non-finite result.
   Status Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b, int num_bounded,
                Eigen::VectorXd* x, NnlsSummary* summary);
+  // The same with a Tikhonov weight of its own on each variable (`weights`: n entries, finite,
+  // >= 0, added to options.regularization), e.g. a price on loading a sliding contact. Errors
+  // also for a wrong count or a bad weight (named by index).
+  Status Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b, int num_bounded,
+               std::span<const double> weights, Eigen::VectorXd* x, NnlsSummary* summary);
 
  private:
   void Reserve(int m, int n);
@@ -118,7 +125,7 @@ class NnlsSolver {
 
   NnlsOptions options_;
   // Workspace, capacity >= the largest problem seen; only the leading (n x n), n or m part is used.
-  Eigen::MatrixXd gram_;        // (n x n) D (A^T A + lambda I) D, both triangles
+  Eigen::MatrixXd gram_;        // (n x n) D (A^T A + Lambda) D, both triangles
   Eigen::MatrixXd factor_;      // (p x p) lower Cholesky factor of gram_(P, P) + jitter I, P in order_
   Eigen::VectorXd scale_;       // (n) D
   Eigen::VectorXd rhs_;         // (n) D A^T b
