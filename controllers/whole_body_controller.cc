@@ -107,6 +107,9 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
   physics::NnlsOptions no;
   no.regularization = options_.regularization;
   no.warm_start = true;  // consecutive steps give similar problems; same answer as a cold start
+  // nv free accelerations against 4 edges per contact: the active-set iterations then factor
+  // only the loaded edges.
+  no.eliminate_free = true;
   solver_.set_options(no);
   solver_.ForgetWarmStart();
   return {};

@@ -4,6 +4,7 @@
 #include "gaitspace/physics/nnls.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <numbers>
@@ -429,6 +430,41 @@ TEST(NnlsSolverTest, KktConditionsHoldOnRandomProblemsIncludingRankDeficientAndD
     with_active += summary.num_positive < p.num_bounded ? 1 : 0;
   }
   EXPECT_GT(with_active, 300);  // the bounds do bind in many of them
+}
+
+// options.eliminate_free: the free variables solved out first give the same optimum (cost, and
+// x where the problem has one minimiser), with the KKT conditions held, on every kind of random
+// problem; rank-deficient or duplicated free columns take the plain path.
+TEST(NnlsSolverTest, EliminatingTheFreeVariablesGivesTheSameOptimum) {
+  Rng rng(18);
+  NnlsSolver plain, eliminated;
+  int compared_x = 0, taken = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    const int kind = trial % 5;
+    const Problem p = RandomProblem(rng, trial % 2 ? 70 : 12, trial % 2 ? 70 : 12, kind);
+    NnlsOptions o = WithLambda(p.lambda);
+    plain.set_options(o);
+    o.eliminate_free = true;
+    eliminated.set_options(o);
+    Eigen::VectorXd x1, x2;
+    NnlsSummary s1, s2;
+    ASSERT_TRUE(plain.Solve(p.a, p.b, p.num_bounded, &x1, &s1).ok());
+    ASSERT_TRUE(eliminated.Solve(p.a, p.b, p.num_bounded, &x2, &s2).ok());
+    ASSERT_TRUE(s2.converged) << "trial " << trial << ": " << s2.BriefReport();
+    ASSERT_TRUE(SatisfiesKkt(p, x2, 1e-8)) << "trial " << trial << " kind " << kind << ", " << s2.BriefReport();
+    EXPECT_NEAR(s2.cost, s1.cost, 1e-9 * (1 + s1.cost)) << "trial " << trial;
+    EXPECT_FALSE(s1.free_eliminated);
+    taken += s2.free_eliminated;
+    // One minimiser: full column rank or Tikhonov.
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(p.a);
+    if (p.lambda > 0 || qr.rank() == p.a.cols()) {
+      EXPECT_LT((x2 - x1).norm(), 1e-6 * (1 + x1.norm())) << "trial " << trial << " kind " << kind;
+      ++compared_x;
+    }
+  }
+  EXPECT_GT(compared_x, 300);
+  EXPECT_GT(taken, 300);
+  std::printf("[ measured ] free variables eliminated in %d of 1000 problems\n", taken);
 }
 
 TEST(NnlsSolverTest, AgreesWithBruteForceEnumerationOfActiveSets) {

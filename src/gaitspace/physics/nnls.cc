@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 namespace gaitspace::physics {
@@ -14,6 +15,9 @@ namespace {
 
 // Added to the unit diagonal of the scaled normal matrix; see the top of nnls.h.
 constexpr double kJitter = 1e-12;
+// Smallest pivot of the free block's factor (scaled, unit diagonal) for which the free variables
+// are eliminated (options.eliminate_free): its condition number stays below about 1e6.
+constexpr double kMinFreePivot = 1e-3;
 
 std::string Num(double v) {
   char buf[32];
@@ -139,6 +143,36 @@ void NnlsSolver::SolvePassive() {
   for (int k = 0; k < p; ++k) z_(order_[k]) = work_(k) + correction_(k);
 }
 
+bool NnlsSolver::EliminateFree(int nb, int n) {
+  const int nf = n - nb;
+  if (free_factor_.rows() < nf || free_t_.cols() < nb) {
+    free_factor_.resize(std::max<Eigen::Index>(free_factor_.rows(), nf), std::max<Eigen::Index>(free_factor_.cols(), nf));
+    free_t_.resize(std::max<Eigen::Index>(free_t_.rows(), nf), std::max<Eigen::Index>(free_t_.cols(), nb));
+    free_u_.resize(std::max<Eigen::Index>(free_u_.size(), nf));
+  }
+  // L_FF: Cholesky factor of the free block (unit diagonal after scaling) plus the jitter.
+  auto l = free_factor_.topLeftCorner(nf, nf);
+  l = gram_.block(nb, nb, nf, nf);
+  l.diagonal().array() += kJitter;
+  Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(l);
+  if (llt.info() != Eigen::Success) return false;
+  // An ill-conditioned free block would make S = G_BB - T^T T lose digits to cancellation: the
+  // plain path (free variables inside the passive factor) is kept for it.
+  if (l.diagonal().minCoeff() < kMinFreePivot) return false;
+  const auto lower = l.triangularView<Eigen::Lower>();
+  auto t = free_t_.topLeftCorner(nf, nb);
+  t = gram_.block(nb, 0, nf, nb);
+  lower.solveInPlace(t);
+  free_u_.head(nf) = rhs_.segment(nb, nf);
+  lower.solveInPlace(free_u_.head(nf));
+  // Reduced problem over the bounded variables: S = G_BB - T^T T, s = rhs_B - T^T u (both
+  // triangles of S, as the passive factor and the refinement read either).
+  auto g = gram_.topLeftCorner(nb, nb);
+  g.noalias() -= t.transpose() * t;
+  rhs_.head(nb).noalias() -= t.transpose() * free_u_.head(nf);
+  return true;
+}
+
 void NnlsSolver::ComputeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
                                  int n) {
   work_.head(n) = scale_.head(n).cwiseProduct(y_.head(n));
@@ -212,12 +246,16 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   rhs_.head(n).array() *= scale_.head(n).array();
   const double b_norm = b.norm();
   const double threshold = options_.tolerance * b_norm;
+  const int nb = num_bounded;
+  const bool reduced = options_.eliminate_free && nb > 0 && nb < n && EliminateFree(nb, n);
 
   p_ = 0;
   y_.head(n).setZero();
   std::fill_n(passive_.begin(), n, 0);
   std::fill_n(rejected_.begin(), n, 0);
-  for (int j = num_bounded; j < n; ++j) AddToFactor(j);
+  if (!reduced) {
+    for (int j = num_bounded; j < n; ++j) AddToFactor(j);
+  }
   summary->warm_started = options_.warm_start && last_n_ == n && last_num_bounded_ == num_bounded;
   if (summary->warm_started) {
     for (int j = 0; j < num_bounded; ++j) {
@@ -255,13 +293,18 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
 
   bool limit_hit = !feasible_z;
   while (!limit_hit) {
-    // Scaled negative gradient w_j = D_j a_j^T r for bounded variables at zero (x_j = 0 there).
-    ComputeResidual(A, b, n);
+    // Scaled negative gradient w_j = D_j a_j^T r for bounded variables at zero (x_j = 0 there);
+    // with the free variables eliminated, w_B = s - S y_B (the free part is optimal for y_B).
+    if (reduced) {
+      work_.head(nb).noalias() = gram_.topLeftCorner(nb, nb).selfadjointView<Eigen::Lower>() * y_.head(nb);
+    } else {
+      ComputeResidual(A, b, n);
+    }
     int enter = -1;
     double best = threshold;
     for (int j = 0; j < num_bounded; ++j) {
       if (passive_[j] || rejected_[j]) continue;
-      const double w = scale_(j) * A.col(j).dot(residual_.head(m));
+      const double w = reduced ? rhs_(j) - work_(j) : scale_(j) * A.col(j).dot(residual_.head(m));
       if (w > best) {
         best = w;
         enter = j;
@@ -325,6 +368,14 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
     }
   }
 
+  // The free variables of the final iterate: y_F = L_FF^-T (u - T y_B).
+  if (reduced) {
+    work_.head(n - nb) = free_u_.head(n - nb);
+    work_.head(n - nb).noalias() -= free_t_.topLeftCorner(n - nb, nb) * y_.head(nb);
+    free_factor_.topLeftCorner(n - nb, n - nb).triangularView<Eigen::Lower>().adjoint().solveInPlace(work_.head(n - nb));
+    y_.segment(nb, n - nb) = work_.head(n - nb);
+  }
+
   // Report on the final iterate.
   ComputeResidual(A, b, n);
   double kkt = 0;
@@ -340,6 +391,7 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
     return Error{"NNLS numerical failure: non-finite iterate after " + std::to_string(iterations) + " iterations"};
   }
   summary->termination = termination;
+  summary->free_eliminated = reduced;
   summary->converged = termination == NnlsSummary::Termination::kConverged;
   summary->iterations = iterations;
   summary->num_bounded = num_bounded;

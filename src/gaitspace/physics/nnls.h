@@ -42,6 +42,14 @@
 // subproblem value is <= 0 are dropped first, then the usual iterations run. The answer is the
 // same as from a cold start (up to rounding, and exactly the same solution set when it is unique).
 //
+// Eliminating the free variables (options.eliminate_free): the free variables F are always in
+// P, and for any y_B their optimum is affine in it, so they can be solved out first. With
+// L_FF L_FF^T = G_FF + jitter I, T = L_FF^-1 G_FB and u = L_FF^-1 rhs_F, the bounded variables
+// solve the reduced problem S = G_BB - T^T T, s = rhs_B - T^T u by the same iterations (the
+// gradients then come from S: w_B = s - S y_B), and y_F = L_FF^-T (u - T y_B) at the end. Each
+// iteration then costs O(|P_B|^2) instead of O((|F| + |P_B|)^2). A free block whose factor has
+// a pivot below 1e-3 (condition above ~1e6) is not eliminated: the plain path is taken.
+//
 // Workspace is kept in the solver and only grows, so repeated solves of problems no larger than
 // the largest seen do not allocate.
 #pragma once
@@ -66,6 +74,10 @@ struct NnlsOptions {
   double tolerance = 1e-10;
   double regularization = 0;  // lambda >= 0, Tikhonov weight on |x|^2 (all variables)
   bool warm_start = false;    // start from the previous solve's passive set (see top of file)
+  // Eliminate the free variables before the active-set iterations (see top of file): the
+  // iterations then factor only the bounded passive variables. The same answer up to rounding;
+  // worth it when the free variables are many (the whole-body tracker's accelerations).
+  bool eliminate_free = false;
   // False, with a message naming the bad field, when a field is out of range.
   bool IsValid(std::string* error) const;
 };
@@ -79,6 +91,7 @@ struct NnlsSummary {
   Termination termination = Termination::kIterationLimit;
   bool converged = false;     // termination == kConverged
   bool warm_started = false;  // the previous passive set was used
+  bool free_eliminated = false;  // options.eliminate_free took effect (not ill-conditioned)
   int iterations = 0;         // subproblem solves (each one add or one removal step)
   int num_bounded = 0;        // bounded variables
   int num_positive = 0;       // bounded variables > 0 in x (the passive bounded set)
@@ -122,6 +135,9 @@ class NnlsSolver {
   void SolvePassive();           // z_ on the passive set from the factor
   void ComputeResidual(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
                        int n);  // residual_ = b - A D y_
+  // Replaces gram_ and rhs_ on the bounded variables [0, nb) by the reduced problem with the
+  // free ones [nb, n) eliminated; false (nothing changed) if the free block is ill-conditioned.
+  bool EliminateFree(int nb, int n);
 
   NnlsOptions options_;
   // Workspace, capacity >= the largest problem seen; only the leading (n x n), n or m part is used.
@@ -134,6 +150,9 @@ class NnlsSolver {
   Eigen::VectorXd work_;        // (n) scratch
   Eigen::VectorXd correction_;  // (n) iterative refinement step
   Eigen::VectorXd residual_;    // (m) b - A x
+  Eigen::MatrixXd free_factor_;  // (nf x nf) L_FF, Cholesky factor of the free block + jitter I
+  Eigen::MatrixXd free_t_;       // (nf x nb) T = L_FF^-1 G_FB
+  Eigen::VectorXd free_u_;       // (nf) u = L_FF^-1 rhs_F
   std::vector<int> order_;      // (n) passive variables in factor order, first p_ used
   std::vector<char> passive_;   // (n) 1 when in P
   std::vector<char> rejected_;  // (n) 1 when rejected by the anti-cycling rule until P changes

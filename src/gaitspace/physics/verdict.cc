@@ -27,11 +27,11 @@ ThresholdTable DefaultThresholds() {
   // Calibrated on the 28 + 14 shared Bandai clips, the CMU take, the walker re-rigged and six
   // edits of each (docs/calibration.md, from scripts/calibrate.py): each bound sits between the
   // worst real clip and the edits it must catch. Worst real / edits: penetration 0.034 / lowered
-  // 10 cm >= 0.073; float -0.001 / raised 15 cm >= 0.073; airborne 0 / raised >= 0.93;
-  // loaded slide 0.18 (the toeless walker; CMU 0.16, Bandai <= 0.052; fitted inputs <= 0.19) /
-  // travel 1.6x >= 0.29; residual mean 0.046 / 2x faster >= 0.076, raised and travel >= 0.23;
-  // p95 0.15 / raised and travel >= 0.76. The torque metrics are reported, not judged: real
-  // walks reach 7 N m/kg peak and 2x faster starts at 3.4, so they do not separate. Skate
+  // 10 cm >= 0.073; float 0.002 / raised 15 cm >= 0.073; airborne 0 / raised >= 0.93; residual
+  // mean 0.046 / 2x faster >= 0.12 (dataset-2), raised and travel 1.6x >= 0.23; p95 0.15 /
+  // raised and travel >= 0.75; loaded slide 0.07 (Bandai; CMU 0.16, the walker re-rigged 0.20,
+  // fitted inputs <= 0.22) / travel 1.6x >= 0.30. The torque metrics are reported, not judged:
+  // real walks reach 6.2 N m/kg peak and 2x faster starts at 2.5, so they do not separate. Skate
   // (kinematic: any sole travel near the floor) is reported, not judged: a swing foot skimming
   // the floor or a dragged foot counts in it without carrying the body (sad's fitted model 0.47,
   // real limps of another rig 0.51-0.53), and the loaded slide judges what slides under load.
