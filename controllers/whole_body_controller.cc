@@ -406,20 +406,25 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
     const int na = static_cast<int>(act_.size());
     const int nz = na + nv;
     const int nclamped = static_cast<int>(clamped_.size());
-    const int rows = nv + na + 6 + (torque_rows ? nv - 6 : 0) + nclamped + nsw;
+    const int rows = na + 6 + (torque_rows ? nv - 6 : 0) + nclamped + nsw;
     A_ls_.setZero(rows, nz);
     b_ls_.setZero(rows);
-    // Tracking: W^1/2 (qacc - a_des).
-    A_ls_.block(0, na, nv, nv).diagonal() = sqrt_w;
-    b_ls_.head(nv) = sqrt_w.cwiseProduct(a_des_);
+    // Tracking, |W^1/2 (qacc - a_des)|^2: diagonal, so the solver's weights pulling qacc to
+    // a_des rather than rows of A (the same problem without them in the normal matrix).
+    track_w_.assign(static_cast<size_t>(nz), 0.0);
+    track_t_.assign(static_cast<size_t>(nz), 0.0);
+    for (int i = 0; i < nv; ++i) {
+      track_w_[static_cast<size_t>(na + i)] = sqrt_w[i] * sqrt_w[i];
+      track_t_[static_cast<size_t>(na + i)] = a_des_[i];
+    }
     // MuJoCo's law on a loaded edge e: J_e qacc = aref_e - R_e x_e.
     for (int k = 0; k < na; ++k) {
       const int e = act_[static_cast<size_t>(k)];
-      A_ls_.block(nv + k, na, 1, nv) = kw * Je_.row(e);
-      A_ls_(nv + k, k) = kw * R_[e];
-      b_ls_[nv + k] = kw * aref_[e];
+      A_ls_.block(k, na, 1, nv) = kw * Je_.row(e);
+      A_ls_(k, k) = kw * R_[e];
+      b_ls_[k] = kw * aref_[e];
     }
-    int row = nv + na;
+    int row = na;
     // Root rows of the equations of motion, r = M_r qacc + c_r - J_r^T x: the residual's cost
     // (assist on) or held to zero (assist off).
     A_ls_.block(row, na, 6, nv) = root_scale * wr.asDiagonal() * Mr;
@@ -451,7 +456,7 @@ Status WholeBodyController::ComputeLaw(const mjModel* m, const mjData* d, const 
       b_ls_.segment(row, nsw) = swing_rhs_.head(nsw);
       row += nsw;
     }
-    if (Status st = solver_.Solve(A_ls_, b_ls_, na, &z_, &summary_); !st) {
+    if (Status st = solver_.Solve(A_ls_, b_ls_, na, track_w_, track_t_, &z_, &summary_); !st) {
       return Error{"whole-body tracking: " + st.error()};
     }
     qacc_ = z_.segment(na, nv);

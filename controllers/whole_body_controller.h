@@ -206,6 +206,7 @@ class WholeBodyController : public Controller {
   Eigen::VectorXd R_, aref_, x_, y_;    // (ne) MuJoCo's efc_R, efc_aref; planned force; law residual
   std::vector<char> active_;            // (ne) the edge is planned as loaded
   std::vector<int> act_;                // indices of the active edges
+  std::vector<double> track_w_, track_t_;  // (na + nv) the solver's weights and targets: W on qacc, a_des
   std::vector<std::pair<int, double>> clamped_;  // dofs held at a torque limit, and the limit's sign
   std::array<std::vector<int>, 2> leg_dofs_;     // per side, the dofs from the root to the sole bodies
   std::vector<Eigen::Vector3d> edge_dir_;  // (ne) world force direction of the edge on the foot

@@ -344,30 +344,61 @@ TEST(NnlsSolverTest, TikhonovEqualsAugmentedRows) {
   }
 }
 
-TEST(NnlsSolverTest, PerVariableWeightsEqualAugmentedRows) {
-  // |A x - b|^2 + sum_j (lambda + w_j) x_j^2 is the plain problem for [A; diag(sqrt(lambda + w))].
-  Rng rng(16);
-  for (int trial = 0; trial < 20; ++trial) {
+TEST(NnlsSolverTest, WeightsAndTargetsEqualAugmentedRows) {
+  // |A x - b|^2 + lambda |x|^2 + sum_j w_j (x_j - t_j)^2 is the plain problem for
+  // [A; sqrt(lambda) I; diag(sqrt w)], [b; 0; sqrt(w) t], with and without the elimination;
+  // every 4th trial has no targets (t = 0, the weights-only overload).
+  Rng rng(19);
+  for (int trial = 0; trial < 40; ++trial) {
     Problem p = RandomProblem(rng, 12, 10, trial % 5);
     p.lambda = trial % 2 ? 0.3 : 0.0;
     const int m = static_cast<int>(p.a.rows());
     const int n = static_cast<int>(p.a.cols());
-    std::vector<double> w(static_cast<size_t>(n));
-    for (int j = 0; j < n; ++j) w[static_cast<size_t>(j)] = j % 3 == 0 ? 0.0 : 2.0 * std::abs(rng.Vector(1)(0));
-    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m + n, n);
+    std::vector<double> w(static_cast<size_t>(n)), t(static_cast<size_t>(n));
+    for (int j = 0; j < n; ++j) {
+      w[static_cast<size_t>(j)] = j % 3 == 0 ? 0.0 : 2.0 * std::abs(rng.Vector(1)(0));
+      t[static_cast<size_t>(j)] = trial % 4 == 0 ? 0.0 : rng.Vector(1)(0);
+    }
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(m + 2 * n, n);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(m + 2 * n);
     a.topRows(m) = p.a;
-    for (int j = 0; j < n; ++j) a(m + j, j) = std::sqrt(p.lambda + w[static_cast<size_t>(j)]);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(m + n);
     b.head(m) = p.b;
-    NnlsSolver weighted(WithLambda(p.lambda)), plain;
-    Eigen::VectorXd x1, x2;
-    NnlsSummary s1, s2;
-    ASSERT_TRUE(weighted.Solve(p.a, p.b, p.num_bounded, w, &x1, &s1).ok());
-    ASSERT_TRUE(plain.Solve(a, b, p.num_bounded, &x2, &s2).ok());
-    EXPECT_LT((x1 - x2).norm(), 1e-9 * (1 + x2.norm())) << "trial " << trial;
-    EXPECT_NEAR(s1.cost, s2.cost, 1e-10 * (1 + s2.cost));
-    EXPECT_LT(s1.kkt_violation, 1e-8) << "trial " << trial;
+    for (int j = 0; j < n; ++j) {
+      a(m + j, j) = std::sqrt(p.lambda);
+      a(m + n + j, j) = std::sqrt(w[static_cast<size_t>(j)]);
+      b(m + n + j) = std::sqrt(w[static_cast<size_t>(j)]) * t[static_cast<size_t>(j)];
+    }
+    NnlsSolver plain;
+    Eigen::VectorXd x_rows;
+    NnlsSummary s_rows;
+    ASSERT_TRUE(plain.Solve(a, b, p.num_bounded, &x_rows, &s_rows).ok());
+    for (const bool eliminate : {false, true}) {
+      NnlsOptions o = WithLambda(p.lambda);
+      o.eliminate_free = eliminate;
+      NnlsSolver solver(o);
+      Eigen::VectorXd x;
+      NnlsSummary s;
+      ASSERT_TRUE((trial % 4 == 0 ? solver.Solve(p.a, p.b, p.num_bounded, w, &x, &s)
+                                  : solver.Solve(p.a, p.b, p.num_bounded, w, t, &x, &s))
+                      .ok());
+      if (Eigen::ColPivHouseholderQR<Eigen::MatrixXd>(a).rank() == n) {  // one minimiser
+        EXPECT_LT((x - x_rows).norm(), 1e-8 * (1 + x_rows.norm())) << "trial " << trial << " eliminate " << eliminate;
+      }
+      EXPECT_NEAR(s.cost, s_rows.cost, 1e-9 * (1 + s_rows.cost)) << "trial " << trial;
+      EXPECT_NEAR(s.residual_norm, (p.a * x - p.b).norm(), 1e-9 * (1 + s.residual_norm));
+      EXPECT_LT(s.kkt_violation, 1e-8) << "trial " << trial << ": " << s.BriefReport();
+      EXPECT_TRUE(s.converged);
+    }
   }
+  NnlsSolver solver;
+  Eigen::VectorXd x;
+  NnlsSummary s;
+  const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(2, 2);
+  const Eigen::VectorXd b = Eigen::VectorXd::Zero(2);
+  const std::vector<double> w = {1, 1}, short_t = {1}, bad_t = {1, kNaN};
+  EXPECT_NE(solver.Solve(a, b, 0, w, short_t, &x, &s).error().find("1 targets"), std::string::npos);
+  EXPECT_NE(solver.Solve(a, b, 0, w, bad_t, &x, &s).error().find("target 1"), std::string::npos);
+  EXPECT_NE(solver.Solve(a, b, 0, {}, w, &x, &s).error().find("targets need weights"), std::string::npos);
 }
 
 TEST(NnlsSolverTest, AWeightShiftsLoadToTheCheaperOfTwoEqualColumns) {

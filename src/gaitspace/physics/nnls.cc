@@ -187,6 +187,12 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
 
 Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
                          int num_bounded, std::span<const double> weights, Eigen::VectorXd* x, NnlsSummary* summary) {
+  return Solve(A, b, num_bounded, weights, {}, x, summary);
+}
+
+Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+                         int num_bounded, std::span<const double> weights, std::span<const double> targets,
+                         Eigen::VectorXd* x, NnlsSummary* summary) {
   assert(x != nullptr && summary != nullptr);
   *summary = NnlsSummary{};
   std::string why;
@@ -218,8 +224,19 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
       return Error{"weight " + std::to_string(j) + " must be finite and >= 0, got " + Num(weights[j])};
     }
   }
+  if (!targets.empty() && (weights.empty() || targets.size() != static_cast<size_t>(n))) {
+    return Error{"A has " + std::to_string(n) + " columns but " + std::to_string(targets.size()) +
+                 " targets (targets need weights)"};
+  }
+  for (size_t j = 0; j < targets.size(); ++j) {
+    if (!std::isfinite(targets[j])) return Error{"target " + std::to_string(j) + " is not finite: " + Num(targets[j])};
+  }
   Reserve(m, n);
   const double lambda_all = options_.regularization;
+  // t_j: where the solve's own weight on j pulls it (0 without targets).
+  auto target = [&](int j) { return targets.empty() ? 0.0 : targets[static_cast<size_t>(j)]; };
+  // lambda_j' t_j, the target term of the normal equations (the options' weight pulls to 0).
+  auto pull = [&](int j) { return targets.empty() ? 0.0 : weights[static_cast<size_t>(j)] * targets[static_cast<size_t>(j)]; };
   // lambda_j: the options' weight on every variable plus this solve's own weight on j.
   auto lambda = [&](int j) { return lambda_all + (weights.empty() ? 0.0 : weights[static_cast<size_t>(j)]); };
   const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : 3 * n + 10;
@@ -243,8 +260,12 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   }
   rhs_.head(n).setZero();
   if (m > 0 && n > 0) rhs_.head(n).noalias() = A.transpose() * b;
+  for (int j = 0; j < n && !targets.empty(); ++j) rhs_(j) += pull(j);
   rhs_.head(n).array() *= scale_.head(n).array();
-  const double b_norm = b.norm();
+  // |b| of the problem with the targets as rows: [A; diag(sqrt w)] x ~ [b; sqrt(w) t].
+  double b_norm2 = b.squaredNorm();
+  for (int j = 0; j < n && !targets.empty(); ++j) b_norm2 += pull(j) * target(j);
+  const double b_norm = std::sqrt(b_norm2);
   const double threshold = options_.tolerance * b_norm;
   const int nb = num_bounded;
   const bool reduced = options_.eliminate_free && nb > 0 && nb < n && EliminateFree(nb, n);
@@ -304,7 +325,7 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
     double best = threshold;
     for (int j = 0; j < num_bounded; ++j) {
       if (passive_[j] || rejected_[j]) continue;
-      const double w = reduced ? rhs_(j) - work_(j) : scale_(j) * A.col(j).dot(residual_.head(m));
+      const double w = reduced ? rhs_(j) - work_(j) : scale_(j) * (A.col(j).dot(residual_.head(m)) + pull(j));
       if (w > best) {
         best = w;
         enter = j;
@@ -381,12 +402,16 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   double kkt = 0;
   for (int j = 0; j < n; ++j) {
     const double xj = scale_(j) * y_(j);
-    const double g = -scale_(j) * (A.col(j).dot(residual_.head(m)) - lambda(j) * xj);
+    const double g = -scale_(j) * (A.col(j).dot(residual_.head(m)) - lambda(j) * xj + pull(j));
     kkt = std::max(kkt, j < num_bounded && !(y_(j) > 0) ? std::max(0.0, -g) : std::abs(g));
   }
   const double residual_norm = residual_.head(m).norm();
   double penalty = 0;  // sum_j lambda_j x_j^2
-  for (int j = 0; j < n; ++j) penalty += lambda(j) * (scale_(j) * y_(j)) * (scale_(j) * y_(j));
+  for (int j = 0; j < n; ++j) {
+    const double xj = scale_(j) * y_(j);
+    penalty += lambda_all * xj * xj;
+    if (!weights.empty()) penalty += weights[static_cast<size_t>(j)] * (xj - target(j)) * (xj - target(j));
+  }
   if (!std::isfinite(residual_norm) || !std::isfinite(penalty) || !y_.head(n).allFinite()) {
     return Error{"NNLS numerical failure: non-finite iterate after " + std::to_string(iterations) + " iterations"};
   }

@@ -96,7 +96,7 @@ struct NnlsSummary {
   int num_bounded = 0;        // bounded variables
   int num_positive = 0;       // bounded variables > 0 in x (the passive bounded set)
   double residual_norm = 0;   // |A x - b|
-  double cost = 0;            // |A x - b|^2 + sum_j lambda_j x_j^2
+  double cost = 0;            // |A x - b|^2 + sum_j lambda_j x_j^2 (targets: lambda_j (x_j - t_j)^2)
   // Largest KKT violation, relative to |b| (0 when b = 0): over free and positive variables
   // |g_j|, over bounded variables at zero max(0, -g_j), with g_j the scaled gradient
   // (A^T (A x - b) + Lambda x)_j / sqrt(|a_j|^2 + lambda_j).
@@ -127,6 +127,14 @@ class NnlsSolver {
   // also for a wrong count or a bad weight (named by index).
   Status Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b, int num_bounded,
                std::span<const double> weights, Eigen::VectorXd* x, NnlsSummary* summary);
+  // The same with each weight pulling its variable to a target instead of 0: the cost term is
+  // w_j (x_j - t_j)^2 (`targets`: n finite entries, or empty for 0). Equal to appending the rows
+  // sqrt(w_j) x_j ~ sqrt(w_j) t_j to A and b, without their cost in the normal matrix: the
+  // whole-body tracker's diagonal tracking rows. summary.residual_norm is |A x - b| alone; cost,
+  // tolerance and KKT use the problem with those rows.
+  Status Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b, int num_bounded,
+               std::span<const double> weights, std::span<const double> targets, Eigen::VectorXd* x,
+               NnlsSummary* summary);
 
  private:
   void Reserve(int m, int n);
