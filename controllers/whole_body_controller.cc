@@ -41,6 +41,7 @@ bool WholeBodyOptions::IsValid(std::string* error) const {
     return fail("WholeBodyOptions.law_residual_weight must be > 0");
   if (!(root_weight > 0 && std::isfinite(root_weight))) return fail("WholeBodyOptions.root_weight must be > 0");
   if (law_passes < 1) return fail("WholeBodyOptions.law_passes must be >= 1");
+  if (!(root_xy_omega > 0 && root_xy_omega <= 100)) return fail("WholeBodyOptions.root_xy_omega must be in (0, 100]");
   if (!(swing_clearance_m >= 0 && swing_clearance_m <= 0.1))
     return fail("WholeBodyOptions.swing_clearance_m must be in [0, 0.1]");
   if (!(swing_weight > 0 && std::isfinite(swing_weight))) return fail("WholeBodyOptions.swing_weight must be > 0");
@@ -53,6 +54,7 @@ WholeBodyOptions WholeBodyOptions::Hold() {
   WholeBodyOptions o;
   o.contact_law = ContactLaw::kHold;
   o.gains.omega = 10.0;
+  o.root_xy_omega = 10.0;  // the root as every other coordinate
   o.torque_weight = 0.1;
   o.swing_clearance_m = 0.0;  // planned for the law only
   return o;
@@ -126,6 +128,9 @@ Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const Ref
   const double kp = options_.gains.omega * options_.gains.omega;
   const double kd = 2.0 * options_.gains.zeta * options_.gains.omega;
   a_des_ = reference.qacc + kp * err_ + kd * (reference.qvel - v);
+  // The root's horizontal position has gains of its own (header: root_xy_omega).
+  const double wr = options_.root_xy_omega;
+  for (int i = 0; i < 2; ++i) a_des_[i] = reference.qacc[i] + wr * wr * err_[i] + 2.0 * wr * (reference.qvel[i] - v[i]);
   c_ = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, nv) - Eigen::Map<const Eigen::VectorXd>(d->qfrc_passive, nv);
   w_inv_ = M_.diagonal().cwiseMax(options_.inertia_floor).cwiseInverse();
   if (options_.contact_law == ContactLaw::kMuJoCo) return ComputeLaw(m, d, reference, out);

@@ -149,6 +149,11 @@ struct WholeBodyOptions {
                                     // in [0, 0.1] (0: off)
   double swing_weight = 10.0;      // kMuJoCo: weight of the swing clearance rows, sqrt(kg), > 0
   PdGains gains{25.0, 1.0, 0.0};   // acceleration gains: K_p = omega^2, K_d = 2 zeta omega (no inertia scaling)
+  // The root's horizontal position (x, y) tracks at its own omega, rad/s (zeta 1), in (0, 100]:
+  // at 25 a root 1 cm off asks 6 m/s^2 (0.64 bw) that the feet cannot supply within a step, so
+  // the residual pays it; at 7 it asks 0.05 bw. 43 shared clips (2.5 s): assist 0.134 -> 0.088
+  // bw, p95 0.27 -> 0.18, 2.55 -> 2.39 deg, 1.5 -> 1.9 cm (docs/contact_law.md).
+  double root_xy_omega = 7.0;
   bool assist = true;              // apply the root residual (false: `assist off`)
   double residual_weight = 0.01;   // kHold: rho > 0
   double inertia_floor = 1.0;      // kg m^2 on the tracking weight diag(M), > 0

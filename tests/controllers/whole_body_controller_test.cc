@@ -124,7 +124,7 @@ TEST_F(WholeBodyLawTest, SwingClearanceKeepsEveryStep) {
               Metric(p, "tracking_error_deg"), Metric(c, "tracking_error_deg"), Metric(p, "tracking_error_m"),
               Metric(c, "tracking_error_m"), Metric(p, "assist_force_mean_bw"), Metric(c, "assist_force_mean_bw"),
               c.plan_gap_rms);
-  // Measured 10.4 -> 2.8 deg, 0.143 -> 0.016 m, 0.39 -> 0.18 bw.
+  // Measured 10.6 -> 2.75 deg, 0.152 -> 0.020 m, 0.31 -> 0.11 bw.
   EXPECT_FALSE(c.fell);
   EXPECT_LT(Metric(c, "tracking_error_deg"), 0.5 * Metric(p, "tracking_error_deg"));
   EXPECT_LT(Metric(c, "tracking_error_m"), 0.03);
