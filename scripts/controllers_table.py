@@ -10,6 +10,7 @@ import pathlib
 import statistics
 import subprocess
 import sys
+import textwrap
 
 rows = [r for r in csv.reader(open(sys.argv[1])) if r and r[0].startswith("dataset")]
 kinds = []
@@ -45,15 +46,26 @@ for k in kinds:
     out.append(f"| {k} | {fell}/{len(by[k])} | {cell(k, 'fall_time_s', '{:.2f}')} | {cell(k, 'assist_mean', '{:.2f}')} | "
                f"{cell(k, 'assist_p95', '{:.2f}')} | {cell(k, 'tracking_deg', '{:.1f}')} | {cell(k, 'tracking_m', '{:.3f}')} | "
                f"{cell(k, 'saturation', '{:.4f}')} |")
-out += ["", "Targets for the default controller on real walks (issues 4 and 14): assist mean <= 0.1 and",
-        "p95 <= 0.3 body weights, tracking <= 3 deg and <= 3 cm. **At the median, all but the assist",
-        "mean are met** (0.15 bw; whole segments here, 2.5 s of 43 clips in docs/contact_law.md). The",
-        "law keeps every clip up and tracks within 3 cm on 27 of the 28 clips and within 3 deg on 20,",
-        "but still needs 0.04-0.22 bw of assist (mean within 0.1 on 6 clips, p95 within 0.3 on 19);",
-        "its first version needed 0.46-4.8 bw and tracked at 15-29 deg. Without assist every",
-        "controller falls within a few seconds (DESIGN §4.1 prototypes: 1.1-3.5 s); SIMBICON-style",
-        "foot placement does not change that. So the forward tier is reported, not judged: until the assist is near zero it measures",
-        "the controller as much as the motion (the DESIGN's lesson from the naive-PD prototype).", "",
+wb = list(by["whole_body"].values())
+med = {n: statistics.median(x[cols.index(n)] for x in wb) for n in ("assist_mean", "assist_p95", "tracking_deg", "tracking_m")}
+met = {"assist_mean": 0.1, "assist_p95": 0.3, "tracking_deg": 3.0, "tracking_m": 0.03}
+count = {n: sum(1 for x in wb if x[cols.index(n)] <= t) for n, t in met.items()}
+every = sum(1 for x in wb if all(x[cols.index(n)] <= t for n, t in met.items()))
+held = {k: sum(1 for x in by[k].values() if x[0] == 0) for k in ("whole_body_off", "balance_feedback_off")}
+held_clips = {k: ", ".join(c for c, x in by[k].items() if x[0] == 0) or "none" for k in held}
+summary = (
+    "Targets for the default controller on real walks (issues 4 and 14): assist mean <= 0.1 and p95 <= 0.3 body "
+    "weights, tracking <= 3 deg and <= 3 cm. At the median of these whole segments: assist mean "
+    f"{med['assist_mean']:.3f} bw, p95 {med['assist_p95']:.2f}, {med['tracking_deg']:.1f} deg, "
+    f"{100 * med['tracking_m']:.1f} cm (2.5 s of 43 clips: docs/contact_law.md). Clips within each target: assist "
+    f"mean {count['assist_mean']}, p95 {count['assist_p95']}, degrees {count['tracking_deg']}, centimetres "
+    f"{count['tracking_m']} of {len(wb)}; all four {every}. Without assist, {held['whole_body_off']} of {len(wb)} stay "
+    f"up their whole segment ({held_clips['whole_body_off']}), with SIMBICON-style foot placement "
+    f"{held['balance_feedback_off']} ({held_clips['balance_feedback_off']}); the others fall within a few seconds "
+    "(DESIGN §4.1 prototypes: 1.1-3.5 s). The forward tier is reported, not judged: it does not yet hold every clip "
+    "within the targets, and unassisted nearly every clip falls, so it still measures the controller as much as the "
+    "motion (the DESIGN's lesson from the naive-PD prototype).")
+out += ["", *textwrap.wrap(summary, 96), "",
         "## Per clip", "",
         "| clip | " + " | ".join(f"{k}: assist mean / p95 (bw), tracking (deg)" if not k.endswith("_off") else f"{k}: survival (s)" for k in kinds if k in ("whole_body", "whole_body_off", "balance_feedback_off")) + " |",
         "|---|" + "---|" * 3]
