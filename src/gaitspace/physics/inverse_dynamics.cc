@@ -220,7 +220,7 @@ Expected<InverseDynamicsResult> InverseDynamics(const Humanoid& humanoid, const 
   out.metrics.Set("id_residual_p95_bw", Percentile(residuals, 0.95));
   out.metrics.Set("id_torque_rms_nm_per_kg", std::sqrt(tau_sq / static_cast<double>(std::max(1L, tau_n))) / mass);
   out.metrics.Set("id_torque_peak_nm_per_kg", tau_peak / mass);
-  const double walked = std::max(std::abs(reference.speed_mps), kMinSkateSpeed_mps) * reference.duration_s();
+  const double walked = WalkedDistance(reference);
   out.metrics.Set("id_loaded_slide_m_per_m", walked > 0 ? loaded_slide / walked : std::nan(""));
   return out;
 }

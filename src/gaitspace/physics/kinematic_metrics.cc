@@ -52,7 +52,7 @@ MetricSet KinematicMetrics(const Humanoid& humanoid, const mjModel* m, mjData* d
     previous = p;
   }
   const double frames = std::max(1, reference.num_frames);
-  const double walked = std::max(std::abs(reference.speed_mps), kMinSkateSpeed_mps) * reference.duration_s();
+  const double walked = WalkedDistance(reference);
   MetricSet out;
   out.Set("penetration_m", deepest);
   out.Set("float_m", z_min_sum / frames);

@@ -17,6 +17,8 @@
 // band = contact_band_m: a point within it of the floor counts as touching.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -29,6 +31,12 @@
 namespace gaitspace::physics {
 
 inline constexpr double kMinSkateSpeed_mps = 0.1;
+
+// The distance walked that the slide metrics divide by (skate_m_per_m above, the inverse
+// dynamics' id_loaded_slide_m_per_m): max(|speed|, kMinSkateSpeed_mps) x duration.
+inline double WalkedDistance(const Reference& reference) {
+  return std::max(std::abs(reference.speed_mps), kMinSkateSpeed_mps) * reference.duration_s();
+}
 
 struct KinematicOptions {
   double contact_band_m = 0.01;  // in (0, 0.1]

@@ -235,7 +235,7 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   const double lambda_all = options_.regularization;
   // t_j: where the solve's own weight on j pulls it (0 without targets).
   auto target = [&](int j) { return targets.empty() ? 0.0 : targets[static_cast<size_t>(j)]; };
-  // lambda_j' t_j, the target term of the normal equations (the options' weight pulls to 0).
+  // w_j t_j, the target term of the normal equations (the options' weight pulls to 0).
   auto pull = [&](int j) { return targets.empty() ? 0.0 : weights[static_cast<size_t>(j)] * targets[static_cast<size_t>(j)]; };
   // lambda_j: the options' weight on every variable plus this solve's own weight on j.
   auto lambda = [&](int j) { return lambda_all + (weights.empty() ? 0.0 : weights[static_cast<size_t>(j)]); };
