@@ -5,11 +5,13 @@
 // efficiency rate(2) / (2 rate(1)) against the 1-job run before it. On a shared machine the
 // wall-clock rate also measures the other processes, so each run reports the CPU seconds of
 // the whole process (every thread) per rollout too: equal at 1 and 2 jobs means the engine adds
-// no work when it runs in parallel.
+// no work when it runs in parallel. Each is measured with the default verdict (the forward
+// tier's rollout after the inverse dynamics) and without it (`--controller none`).
 #include <benchmark/benchmark.h>
 
 #include <ctime>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,8 +25,9 @@ using namespace gaitspace;
 
 const std::string kClips = GAITSPACE_SHARED_CLIPS_DIR;
 
-const experiments::BlendEvaluator& Evaluator() {
-  static const experiments::BlendEvaluator ev = [] {
+// The default verdict (forward tier on) or the kinematic and inverse-dynamics tiers only.
+const experiments::BlendEvaluator& Evaluator(bool forward) {
+  static const auto make = [](bool with_forward) {
     gait::GaitSet set;
     for (const char* style : {"normal", "exhausted", "active"}) {
       const motion::Motion clip = *motion::ReadMotion(kClips + "/dataset-2_walk_" + style + "_001.bvh");
@@ -35,9 +38,12 @@ const experiments::BlendEvaluator& Evaluator() {
     }
     physics::CheckOptions check;
     check.reference.cycles = 10;
-    return std::move(experiments::BlendEvaluator::Create(std::move(set), check).value());
-  }();
-  return ev;
+    std::optional<controllers::ForwardOptions> f;
+    if (with_forward) f.emplace();
+    return std::move(experiments::BlendEvaluator::Create(std::move(set), check, f).value());
+  };
+  static const experiments::BlendEvaluator with = make(true), without = make(false);
+  return forward ? with : without;
 }
 
 std::vector<std::vector<double>> Points() {
@@ -49,7 +55,7 @@ std::vector<std::vector<double>> Points() {
   return w;
 }
 
-double g_rate_one_job = 0;  // rollouts per second of the 1-job run
+double g_rate_one_job[2] = {0, 0};  // rollouts per second of the 1-job run, without / with the forward tier
 
 double ProcessCpuSeconds() {
   timespec ts{};
@@ -58,7 +64,8 @@ double ProcessCpuSeconds() {
 }
 
 void BM_SweepRolloutsPerMinute(benchmark::State& state) {
-  const experiments::BlendEvaluator& ev = Evaluator();
+  const bool forward = state.range(1) != 0;
+  const experiments::BlendEvaluator& ev = Evaluator(forward);
   const std::vector<std::vector<double>> points = Points();
   const std::string path = (std::filesystem::temp_directory_path() / "gaitspace_sweep_bench.csv").string();
   const int jobs = static_cast<int>(state.range(0));
@@ -83,10 +90,19 @@ void BM_SweepRolloutsPerMinute(benchmark::State& state) {
   const double rate = rollouts / seconds;
   state.counters["rollouts_per_min"] = rate * 60.0;
   state.counters["cpu_s_per_rollout"] = cpu / rollouts;
-  if (jobs == 1) g_rate_one_job = rate;
-  if (jobs == 2 && g_rate_one_job > 0) state.counters["efficiency"] = rate / (2.0 * g_rate_one_job);
+  if (jobs == 1) g_rate_one_job[forward] = rate;
+  if (jobs == 2 && g_rate_one_job[forward] > 0) state.counters["efficiency"] = rate / (2.0 * g_rate_one_job[forward]);
 }
-BENCHMARK(BM_SweepRolloutsPerMinute)->Arg(1)->Arg(2)->Iterations(2)->UseRealTime()->Unit(benchmark::kSecond);
+// Args: jobs, forward tier (1: the default verdict, 0: `--controller none`).
+BENCHMARK(BM_SweepRolloutsPerMinute)
+    ->ArgNames({"jobs", "forward"})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Iterations(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 

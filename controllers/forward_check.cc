@@ -1,8 +1,24 @@
 #include "controllers/forward_check.h"
 
+#include <algorithm>
 #include <string>
 
 namespace gaitspace::controllers {
+
+bool IsCalibratedForward(const ForwardOptions& options) {
+  return options.controller == ControllerKind::kWholeBody && options.assist &&
+         options.whole_body.contact_law == ContactLaw::kMuJoCo;
+}
+
+physics::ThresholdTable DefaultThresholdsFor(const std::optional<ForwardOptions>& forward) {
+  physics::ThresholdTable t = physics::DefaultThresholds();
+  if (!forward || IsCalibratedForward(*forward)) return t;
+  std::erase_if(t.rows, [](const physics::Threshold& row) {
+    const physics::MetricInfo* info = physics::FindMetric(row.metric);
+    return info != nullptr && info->tier == physics::Tier::kForward;
+  });
+  return t;
+}
 
 Status AddForwardTier(const physics::Humanoid& humanoid, const mjModel* m, const ForwardOptions& options,
                       const physics::ThresholdTable& thresholds, physics::CheckResult* result,
@@ -18,6 +34,15 @@ Status AddForwardTier(const physics::Humanoid& humanoid, const mjModel* m, const
   physics::Rejudge(thresholds, result);
   if (trace != nullptr) *trace = std::move(f->trace);
   return {};
+}
+
+Expected<physics::CheckResult> WithForwardTier(const physics::Humanoid& humanoid, const mjModel* m,
+                                               const std::optional<ForwardOptions>& forward,
+                                               const physics::ThresholdTable& thresholds,
+                                               Expected<physics::CheckResult> check, std::vector<TraceRow>* trace) {
+  if (!check || !forward || check->verdict.kind == physics::VerdictKind::kUnstable) return check;
+  if (Status st = AddForwardTier(humanoid, m, *forward, thresholds, &*check, trace); !st) return Error{st.error()};
+  return check;
 }
 
 }  // namespace gaitspace::controllers

@@ -1,12 +1,14 @@
 // The forward tier added to a plausibility check (DESIGN §4 tier 3): the chosen controller
 // tracks the reference the check judged (physics::CheckOptions::keep_reference, so a gait's
 // cleaned feet are tracked, not its raw ones) and the rollout's metrics join the result, which
-// is judged again (physics::Rejudge). The default thresholds hold no forward metric: on real
-// walks the controllers measure themselves, not the motion (docs/controllers.md), so the tier
-// is reported; a --thresholds table that bounds forward metrics makes them count. A rollout's
-// instabilities (MuJoCo warnings, non-finite states) make the verdict unstable.
+// is judged again (physics::Rejudge). The default thresholds bound the forward metrics of the
+// calibrated tracker (whole_body, assist on, MuJoCo's contact law; docs/calibration.md): the
+// assist it needs and whether it fell. Other controllers measure themselves more than the motion
+// (docs/controllers.md), so their metrics are reported unless a --thresholds table bounds them.
+// A rollout's instabilities (MuJoCo warnings, non-finite states) make the verdict unstable.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -17,11 +19,30 @@
 
 namespace gaitspace::controllers {
 
+// True for the tracker the default forward bounds were calibrated on: whole_body, assist on,
+// MuJoCo's contact law (its other gains are free: a user tuning them is judged by the same bounds).
+bool IsCalibratedForward(const ForwardOptions& options);
+
+// physics::DefaultThresholds() for a check whose forward tier runs `forward` (none: no forward
+// tier, the table unchanged): the forward-tier rows are left out unless IsCalibratedForward, so
+// another controller is reported, not judged. A --thresholds file applies over this table.
+physics::ThresholdTable DefaultThresholdsFor(const std::optional<ForwardOptions>& forward);
+
 // `result` must hold its reference (keep_reference). `m` from physics::LoadModel(humanoid).
 // With `trace` non-null, the rollout's per-step rows are returned there. Errors: no reference
 // in the result, invalid options, a rollout that cannot start (rollout.h).
 Status AddForwardTier(const physics::Humanoid& humanoid, const mjModel* m, const ForwardOptions& options,
                       const physics::ThresholdTable& thresholds, physics::CheckResult* result,
                       std::vector<TraceRow>* trace = nullptr);
+
+// The default verdict's last step, as `check`, `sweep`, the demo and the viewer take it: with
+// `forward` set, adds its tier to `check` unless the check failed or is unstable already (an
+// unstable motion is not simulated). `check` must keep its reference (keep_reference). Errors:
+// `check`'s own, or AddForwardTier's.
+Expected<physics::CheckResult> WithForwardTier(const physics::Humanoid& humanoid, const mjModel* m,
+                                               const std::optional<ForwardOptions>& forward,
+                                               const physics::ThresholdTable& thresholds,
+                                               Expected<physics::CheckResult> check,
+                                               std::vector<TraceRow>* trace = nullptr);
 
 }  // namespace gaitspace::controllers

@@ -31,7 +31,7 @@ add_library(gaitspace_experiments
   sweep_summary.cc
   weight_sampler.cc
 )
-target_link_libraries(gaitspace_experiments PUBLIC gaitspace_physics Threads::Threads
+target_link_libraries(gaitspace_experiments PUBLIC gaitspace_controllers gaitspace_physics Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus ${GAITSPACE_LODEPNG})
 target_include_directories(gaitspace_experiments SYSTEM PRIVATE ${GAITSPACE_STB_INCLUDE})
 target_include_directories(gaitspace_experiments PUBLIC ${PROJECT_SOURCE_DIR})

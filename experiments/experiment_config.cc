@@ -161,7 +161,7 @@ Expected<ExperimentConfig> ParseExperimentConfig(std::string_view text, std::str
   {
     const TableReader r(*sweep, source, "sweep.");
     GS_TRY(r.Check({"mode", "gaits", "origin", "range", "step", "samples", "max_weight", "tolerance", "cycles", "jobs",
-                    "thresholds"}));
+                    "thresholds", "controller"}));
     GS_TRY(r.String("mode", &c.mode));
     GS_TRY(r.Strings("gaits", &c.gaits));
     GS_TRY(r.String("origin", &c.origin));
@@ -174,8 +174,12 @@ Expected<ExperimentConfig> ParseExperimentConfig(std::string_view text, std::str
     GS_TRY(r.Integer("jobs", &c.jobs));
     GS_TRY(r.String("thresholds", &c.thresholds));
     if (!c.thresholds.empty()) c.thresholds = Resolve(c.thresholds, dir, shared);
-    const size_t want = c.mode == "line" || c.mode == "grid" ? 2 : c.mode == "direction" ? 1 : 0;
+    GS_TRY(r.String("controller", &c.controller));
     const std::string where = Where(source, sweep->source()) + ": sweep.";
+    if (!c.controller.empty() && c.controller != "whole_body" && c.controller != "none") {
+      return Error{where + "controller: expected whole_body or none"};
+    }
+    const size_t want = c.mode == "line" || c.mode == "grid" ? 2 : c.mode == "direction" ? 1 : 0;
     if (c.mode != "limits" && c.mode != "line" && c.mode != "direction" && c.mode != "grid" && c.mode != "samples") {
       return Error{where + "mode: expected limits, line, direction, grid or samples"};
     }
@@ -253,6 +257,7 @@ std::vector<ExperimentStep> SweepSteps(const ExperimentConfig& c, const std::vec
   if (c.cycles) a.insert(a.end(), {"--cycles", std::to_string(*c.cycles)});
   if (c.jobs) a.insert(a.end(), {"--jobs", std::to_string(*c.jobs)});
   if (!c.thresholds.empty()) a.insert(a.end(), {"--thresholds", c.thresholds});
+  if (!c.controller.empty()) a.insert(a.end(), {"--controller", c.controller});
   a.insert(a.end(), {"-o", csv, "--summary", ExperimentSummaryPath(out_dir)});
   if (resume) a.push_back("--resume");
   std::vector<ExperimentStep> steps = {sweep};

@@ -15,6 +15,7 @@
 //   origin = "normal"                       # limits: "average" (default) or a gait
 //   range = [-1.0, 2.5]   step = 0.25   samples = 64   max_weight = 3.0   tolerance = 0.05
 //   cycles = 10   jobs = 2   thresholds = "file.toml"
+//   controller = "whole_body" | "none"      # the forward tier (default whole_body, as `sweep`)
 //   [plots]
 //   metrics = ["id_residual_mean_bw"]       # one plot per metric (and per line of a limit search)
 //   formats = ["svg", "png"]                # default ["svg"]
@@ -47,6 +48,7 @@ struct ExperimentConfig {
   std::optional<double> step, max_weight, tolerance;
   std::optional<int> samples, cycles, jobs;
   std::string thresholds;               // resolved path or empty
+  std::string controller;               // empty: sweep's default
   std::vector<std::string> plot_metrics;
   std::vector<std::string> plot_formats = {"svg"};
   bool do_export = false;

@@ -3,6 +3,7 @@
 #include <cassert>
 #include <filesystem>
 
+#include "controllers/forward_check.h"
 #include "experiments/parallel_runner.h"
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/physics/metrics.h"
@@ -33,9 +34,11 @@ PointResult ToPointResult(const WeightPoint& point, const Expected<physics::Chec
   return r;
 }
 
-Expected<BlendEvaluator> BlendEvaluator::Create(gait::GaitSet set, const physics::CheckOptions& options) {
+Expected<BlendEvaluator> BlendEvaluator::Create(gait::GaitSet set, const physics::CheckOptions& options,
+                                                const std::optional<controllers::ForwardOptions>& forward) {
   std::string why;
   if (!options.IsValid(&why)) return Error{why};
+  if (forward && !forward->IsValid(&why)) return Error{why};
   if (!set.space || set.gaits.empty()) return Error{"the gait set is empty"};
   Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(set, options.humanoid);
   if (!humanoid) return Error{"humanoid: " + humanoid.error()};
@@ -45,6 +48,8 @@ Expected<BlendEvaluator> BlendEvaluator::Create(gait::GaitSet set, const physics
   e.names_ = GaitNames(set);
   e.set_ = std::move(set);
   e.options_ = options;
+  e.options_.keep_reference = forward.has_value();
+  e.forward_ = forward;
   e.humanoid_ = std::move(humanoid).value();
   e.model_ = std::move(model).value();
   return e;
@@ -53,7 +58,9 @@ Expected<BlendEvaluator> BlendEvaluator::Create(gait::GaitSet set, const physics
 PointResult BlendEvaluator::Evaluate(const WeightPoint& point) const {
   Expected<gait::PostureSeries> blend = gait::BlendGaits(set_, point.weights);
   if (!blend) return ToPointResult(point, Error{"blend: " + blend.error()});
-  return ToPointResult(point, physics::CheckGait(humanoid_, model_.get(), *blend, *set_.space, options_));
+  return ToPointResult(point, controllers::WithForwardTier(
+                                 humanoid_, model_.get(), forward_, options_.thresholds,
+                                 physics::CheckGait(humanoid_, model_.get(), *blend, *set_.space, options_)));
 }
 
 bool SweepOptions::IsValid(std::string* error) const {

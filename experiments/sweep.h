@@ -1,7 +1,9 @@
 // The sweep engine (issue 5): judge many blends of one gait set, in parallel, with every
 // finished point on disk.
 //
-// BlendEvaluator judges one weight vector with physics::CheckGait. It builds the humanoid
+// BlendEvaluator judges one weight vector with physics::CheckGait and, when given forward
+// options, the forward tier on the judged reference (controllers/forward_check.h; the default
+// verdict of `check` and `sweep`; each rollout copies the model). It builds the humanoid
 // (BuildSetHumanoid) and loads the mjModel once; Evaluate is const and re-entrant, so N worker
 // threads share that one const mjModel*. Each call owns its mutable state: CheckGait allocates
 // its own mjData (and InverseDynamics its own model copy and mjData), and nothing in
@@ -28,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "controllers/forward_metrics.h"
 #include "experiments/point_result.h"
 #include "experiments/results_csv.h"
 #include "experiments/sweep_metadata.h"
@@ -46,8 +49,11 @@ PointResult ToPointResult(const WeightPoint& point, const Expected<physics::Chec
 
 class BlendEvaluator {
  public:
-  // Errors: invalid options, a set whose humanoid cannot be built.
-  static Expected<BlendEvaluator> Create(gait::GaitSet set, const physics::CheckOptions& options);
+  // `forward`: the forward tier's options, or none for the kinematic and inverse-dynamics tiers
+  // only. `options.thresholds` judge both (see controllers::DefaultThresholdsFor). Errors:
+  // invalid options, a set whose humanoid cannot be built.
+  static Expected<BlendEvaluator> Create(gait::GaitSet set, const physics::CheckOptions& options,
+                                         const std::optional<controllers::ForwardOptions>& forward);
 
   // Blends the point's weights and judges the blend; safe to call from several threads.
   PointResult Evaluate(const WeightPoint& point) const;
@@ -58,6 +64,7 @@ class BlendEvaluator {
   gait::GaitSet set_;
   std::vector<std::string> names_;
   physics::CheckOptions options_;
+  std::optional<controllers::ForwardOptions> forward_;
   physics::Humanoid humanoid_;
   physics::MjModelPtr model_;
 };

@@ -85,6 +85,7 @@ std::string MetadataLabel(std::string_view name) {
   if (name == "set") return "the gait set file (its fingerprint)";
   if (name == "thresholds") return "--thresholds (the threshold table)";
   if (name == "shard") return "--shard";
+  if (name == "controller") return "--controller";
   return "metadata field '" + std::string(name) + "'";
 }
 

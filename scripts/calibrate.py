@@ -14,8 +14,10 @@ fitted with `normal` as a pair (the `fit` default: 8 PCs, harmonics 1..3), the e
 normal=-1.5,STYLE=2.5 (normal + 2.5 x the difference) beside the 50/50 blend (inside the pair's
 hull, expected plausible); the seven styles fitted as one set, each at weight 1 (the inputs);
 and the same pairs and inputs in the paper's form (--pcs 4 --harmonics 0), for comparison.
-Every number comes from `gaitspace check --json` in this run.
+Every number comes from `gaitspace check --json` in this run: the default verdict, all three
+tiers (kinematic, inverse dynamics, the forward tier with the default tracker).
 """
+import concurrent.futures
 import json
 import pathlib
 import statistics
@@ -32,11 +34,19 @@ gaitspace = str(build / "bin" / "gaitspace")
 tmp = pathlib.Path(tempfile.mkdtemp(prefix="gaitspace-calibration-"))
 
 
-def check(*args):
+def run_check(*args):
     p = subprocess.run([gaitspace, "check", *map(str, args), "--json"], capture_output=True, text=True)
     if p.returncode not in (0, 1):
-        sys.exit(f"check {args} failed: {p.stderr}")
+        raise RuntimeError(f"check {args} failed: {p.stderr}")
     return json.loads(p.stdout)
+
+
+# Two checks at a time (one per core); each result is collected before the tables are written.
+pool = concurrent.futures.ThreadPoolExecutor(2)
+
+
+def check(*args):
+    return pool.submit(run_check, *args)
 
 
 groups = {"real clips": [], "2x faster": [], "raised 15 cm": [], "lowered 10 cm": [], "travel 1.6x": [],
@@ -97,7 +107,14 @@ for c in d1:
     style = c.stem.split("_")[-2]
     groups["dataset-1 input gaits"].append((style, check(d1_path, "--weights", f"{style}=1")))
 
-metrics = list(groups["real clips"][0][1]["metrics"].keys())
+try:
+    groups = {g: [(name, f.result()) for name, f in rows] for g, rows in groups.items()}
+except RuntimeError as e:
+    sys.exit(str(e))
+# The forward tier's columns: the judged ones and the tracking error (the rest is in `check --json`).
+unshown = {"fall_time_s", "assist_torque_rms_nm_per_kg", "foot_slip_m_per_m", "torque_rms_nm_per_kg",
+           "torque_peak_ratio", "saturation_frac", "cost_of_transport"}
+metrics = [m for m in groups["real clips"][0][1]["metrics"].keys() if m not in unshown]
 thresholds = {}
 for line in subprocess.run([gaitspace, "check", "--print-thresholds"], capture_output=True, text=True,
                            check=True).stdout.splitlines():
@@ -191,7 +208,47 @@ out += ["",
         "sticking contact's 0.25 m/s), are held by static friction while within the slip",
         "allowance of their plant (2 cm; physics/inverse_dynamics.h; without it, p95 0.46 bw).",
         "Its rigid feet read 16 % of its frames as flight (the ball lifts before the other heel",
-        "lands). The walker re-rigged both ways is plausible and its edits are not."]
+        "lands). The walker re-rigged both ways is plausible and its edits are not.",
+        "",
+        "The forward tier (the default tracker, assist on; the section below) bounds how much help the",
+        "humanoid needs to follow the motion in MuJoCo: a mean root assist of 0.4 body weights, a 95th",
+        "percentile of 1.0, and no fall. Real walks of every source and every fitted input need at most",
+        "0.19 (p95 0.68); the walker's fitted run, a valid motion outside these groups, 0.32 (p95 0.61),",
+        "because in flight only the assist can correct a reference that is not exactly ballistic. The",
+        "raised, in-phase and frozen-legs edits need 0.27-1.0 and fail it on their own (one in-phase",
+        "edit of dataset-1 passes it); most 2x-faster, lowered and travel edits fail it too. It rejects",
+        "nothing the kinematic and inverse-dynamics tiers pass: where they disagree the forward tier is",
+        "the lenient one, for two reasons. Its tracker lets a stance leg comply with the floor (the",
+        "leg's tracking weight drops to 1 % when MuJoCo touches its foot), so feet that sink, skate or",
+        "hover in the reference are simply placed on the floor and pushed from there (lowered 10 cm:",
+        "residual small, penetration 7-11 cm, assist 0.13-0.63 on the real takes; travel 1.6x and the",
+        "paper form's gaits: stance feet that slide in the reference need not slide in the simulation,",
+        "where the compliant leg holds them); and MuJoCo's soft contacts, unlike the",
+        "inverse dynamics' exact reading of the reference's accelerations, let the body lag behind a",
+        "surge it cannot push for (2x faster: tracking error 2-24 deg) instead of paying for it. So the",
+        "forward tier confirms the others' verdicts on these cases and, as a second method, catches",
+        "what a kinematic reading alone could miss: a motion the humanoid cannot follow even with a",
+        "little help."]
+# Which tier rejects what: a case fails a tier when a reason names one of its metrics.
+forward_metrics = {"fell", "fall_time_s", "assist_force_mean_bw", "assist_force_p95_bw", "assist_torque_rms_nm_per_kg",
+                   "foot_slip_m_per_m", "torque_rms_nm_per_kg", "torque_peak_ratio", "saturation_frac",
+                   "tracking_error_deg", "tracking_error_m", "cost_of_transport"}
+
+
+def failed_tiers(r):
+    names = {why.split(" ")[0] for why in r["reasons"]}
+    return bool(names - forward_metrics), bool(names & forward_metrics)
+
+
+out += ["", "## Forward tier against the others", "",
+        "Per group, how many cases the kinematic and inverse-dynamics tiers reject, how many the forward",
+        "tier (the default tracker's assist and falls) rejects, and where they disagree.", "",
+        "| group | cases | rejected by kinematic + ID | by forward | by both | by forward only | by kinematic + ID only |",
+        "|---|---|---|---|---|---|---|"]
+for g, rows in groups.items():
+    t = [failed_tiers(r) for _, r in rows]
+    out.append(f"| {g} | {len(t)} | {sum(a for a, _ in t)} | {sum(b for _, b in t)} | {sum(a and b for a, b in t)} | "
+               f"{sum(b and not a for a, b in t)} | {sum(a and not b for a, b in t)} |")
 out += ["", "## Per case", "", "| group | case | verdict | reasons |", "|---|---|---|---|"]
 for g, rows in groups.items():
     for name, r in rows:

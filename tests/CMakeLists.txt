@@ -64,6 +64,7 @@ gaitspace_add_test(physics_test
 target_link_libraries(physics_test PRIVATE gaitspace_physics)
 
 gaitspace_add_test(controllers_test
+  controllers/forward_check_test.cc
   controllers/rollout_test.cc
   controllers/whole_body_controller_test.cc
 )

@@ -181,16 +181,20 @@ fi
 "$make_edits" "$good" "$tmp" || { failed=$((failed + 1)); echo "FAIL make_edits"; }
 check "check a raised clip" 1 "$bin" check "$tmp/dataset-2_walk_normal_001_raised15cm.bvh"
 grep -q "reason: float_m" "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL raised reason"; cat "$tmp/out"; }
+grep -q "reason: assist_force_mean_bw" "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL raised forward reason"; cat "$tmp/out"; }
 check "check a sped-up clip" 1 "$bin" check "$tmp/dataset-2_walk_normal_001_fast2x.bvh" --json
 grep -q '"verdict": "implausible"' "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL fast verdict"; }
-printf '[float_m]\nmax = "off"\n[airborne_frac]\nmax = "off"\n[id_residual_mean_bw]\nmax = 2\n[id_residual_p95_bw]\nmax = 3\n' >"$tmp/loose.toml"
+printf '[float_m]\nmax = "off"\n[airborne_frac]\nmax = "off"\n[id_residual_mean_bw]\nmax = 2\n[id_residual_p95_bw]\nmax = 3\n[assist_force_mean_bw]\nmax = 2\n[assist_force_p95_bw]\nmax = "off"\n' >"$tmp/loose.toml"
 check "check with relaxed thresholds" 0 "$bin" check "$tmp/dataset-2_walk_normal_001_raised15cm.bvh" --thresholds "$tmp/loose.toml"
 printf '[float_m]\nmaximum = 1\n' >"$tmp/bad.toml"
 check "check bad thresholds" 2 "$bin" check "$good" --thresholds "$tmp/bad.toml"
 one_line_error "bad thresholds message" "bad.toml:2: float_m.maximum: expected min or max"
 check "check print thresholds" 0 "$bin" check --print-thresholds
-grep -q '^\[id_residual_mean_bw\]' "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL print thresholds"; }
-check "check trace" 0 "$bin" check "$good" --cycles 2 --trace "$tmp/trace.csv"
+grep -q '^\[id_residual_mean_bw\]' "$tmp/out" && grep -q '^\[assist_force_mean_bw\]' "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL print thresholds"; }
+check "check print thresholds, pd" 0 "$bin" check --controller pd --print-thresholds
+grep -q '^\[id_residual_mean_bw\]' "$tmp/out" && ! grep -q '^\[assist_force_mean_bw\]' "$tmp/out" && passed=$((passed + 1)) \
+  || { failed=$((failed + 1)); echo "FAIL pd thresholds still bound the forward tier"; cat "$tmp/out"; }
+check "check trace" 0 "$bin" check "$good" --cycles 2 --controller none --trace "$tmp/trace.csv"
 [[ $(head -1 "$tmp/trace.csv") == time_s,contacts,* && $(wc -l <"$tmp/trace.csv") -gt 1000 ]] && passed=$((passed + 1)) \
   || { failed=$((failed + 1)); echo "FAIL trace"; head -2 "$tmp/trace.csv"; }
 check "check a set without weights" 2 "$bin" check "$tmp/set.json"

@@ -444,12 +444,15 @@ TEST_F(RolloutTest, ForwardTierJoinsACheck) {
   EXPECT_EQ(r->tiers_run.back(), physics::TierName(physics::Tier::kForward));
   EXPECT_TRUE(r->metrics.Get("assist_force_mean_bw").has_value());
   EXPECT_EQ(static_cast<double>(trace.size()), std::round(r->reference_duration_s / scene_->model->opt.timestep));
-  EXPECT_TRUE(r->verdict.plausible()) << "the default thresholds bound no forward metric";
-  // A table that bounds the assist makes the tier count.
+  EXPECT_TRUE(r->verdict.plausible()) << "a real walk within the default forward bounds";
+  // The tier counts: a stricter assist bound rejects the same walk for its assist.
   physics::ThresholdTable strict = co.thresholds;
-  strict.rows.push_back({"assist_force_mean_bw", std::nullopt, 0.01});
+  ASSERT_NE(strict.Find("assist_force_mean_bw"), nullptr);
+  strict.Find("assist_force_mean_bw")->max = 0.01;
   physics::Rejudge(strict, &*r);
   EXPECT_EQ(r->verdict.kind, physics::VerdictKind::kImplausible);
+  ASSERT_EQ(r->verdict.reasons.size(), 1u);
+  EXPECT_EQ(r->verdict.reasons[0].rfind("assist_force_mean_bw", 0), 0u) << r->verdict.reasons[0];
 }
 
 // The measurement table of the report (slow: run with --gtest_also_run_disabled_tests).

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "test_paths.h"
 
 namespace gaitspace::experiments {
@@ -36,6 +38,8 @@ TEST(ExperimentConfigTest, BadConfigsAreRefusedNamingFileLineAndKey) {
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "[plots]\nformats = [\"gif\"]\n").find("expected svg or png"), std::string::npos);
   EXPECT_NE(ErrorOf(std::string(kMinimal) + "[export]\nmargin = 1\n").find("unknown key 'export.margin'"), std::string::npos);
   EXPECT_NE(ErrorOf("name = \n").find("e.toml:1"), std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(kMinimal) + "controller = \"pd\"\n").find("e.toml:4: sweep.controller: expected whole_body or none"),
+            std::string::npos);
 }
 
 TEST(ExperimentConfigTest, TheShippedConfigsParse) {
@@ -84,6 +88,14 @@ TEST(ExperimentConfigTest, StepsAreTheCommandsAUserWouldType) {
   EXPECT_EQ(ls[1].args.back(), "n:t");
   EXPECT_EQ(ls[2].args[5], "/o/line_n_u_skate_m_per_m.svg");
   EXPECT_EQ(lim->set_file, "/cfg/s.json");
+  // The forward tier is the sweep's default; a config can turn it off, and says so on the command line.
+  EXPECT_EQ(std::count(ls[0].args.begin(), ls[0].args.end(), "--controller"), 0);
+  Expected<ExperimentConfig> fast = Parse(std::string(kMinimal) + "controller = \"none\"\n");
+  ASSERT_TRUE(fast.ok()) << fast.error();
+  const std::vector<std::string> args = SweepSteps(*fast, {"n", "t"}, "/o", false)[0].args;
+  const auto at = std::find(args.begin(), args.end(), "--controller");
+  ASSERT_NE(at, args.end());
+  EXPECT_EQ(*(at + 1), "none");
 }
 
 }  // namespace

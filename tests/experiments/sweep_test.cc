@@ -4,6 +4,8 @@
 // refused.
 #include "experiments/sweep.h"
 
+#include <algorithm>
+
 #include <chrono>
 #include <fstream>
 #include <thread>
@@ -206,7 +208,8 @@ gait::GaitSet WalkerSet() { return testing::WalkerSet(); }
 TEST(SweepTest, RealChecksAreBitIdenticalForOneAndTwoJobs) {
   physics::CheckOptions check;
   check.reference.cycles = 2;
-  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), check);
+  // The default verdict: the forward tier's rollouts, too, must not depend on the thread count.
+  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), check, controllers::ForwardOptions{});
   ASSERT_TRUE(ev.ok()) << ev.error();
   EXPECT_EQ(ev->gait_names(), (std::vector<std::string>{"normal", "tired"}));
   const std::vector<std::vector<double>> weights = {{1, 0}, {0.5, 0.5}, {0, 1}, {-0.5, 1.5}, {0, 0}};
@@ -219,9 +222,17 @@ TEST(SweepTest, RealChecksAreBitIdenticalForOneAndTwoJobs) {
     Expected<Sweep::Outcome> out = s->Run(weights);
     ASSERT_TRUE(out.ok()) << out.error();
     ASSERT_EQ(out->results.size(), weights.size());
+    const std::span<const physics::MetricInfo> all = physics::AllMetrics();
+    const size_t assist = std::find_if(all.begin(), all.end(), [](const physics::MetricInfo& m) {
+                            return m.name == "assist_force_mean_bw";
+                          }) - all.begin();
+    ASSERT_LT(assist, all.size());
     for (const PointResult& r : out->results) {
       EXPECT_NE(r.verdict, kVerdictError) << r.key << ": " << (r.reasons.empty() ? "" : r.reasons[0]);
       EXPECT_TRUE(r.metrics[0].has_value()) << r.key;
+      if (r.verdict != "unstable") {
+        EXPECT_TRUE(r.metrics[assist].has_value()) << r.key << ": no forward tier";
+      }
     }
     if (first.empty()) first = testing::FileBytes(path);
     EXPECT_EQ(testing::FileBytes(path), first);
@@ -231,7 +242,7 @@ TEST(SweepTest, RealChecksAreBitIdenticalForOneAndTwoJobs) {
 TEST(SweepTest, ABlendThatIsNoWalkIsAnErrorRowNotACrash) {
   physics::CheckOptions check;
   check.reference.cycles = 1;
-  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), check);
+  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), check, std::nullopt);
   ASSERT_TRUE(ev.ok()) << ev.error();
   // Far enough along (slow - average) that the blend's stride frequency goes negative.
   const PointResult r = ev->Evaluate(MakePoint(0, ev->gait_names(), {-200, 200}));

@@ -36,7 +36,7 @@ struct CheckArgs {
   bool json = false;
   bool print_thresholds = false;
   std::string feet = "clean";
-  std::string controller = "none";
+  std::string controller = "whole_body";
   std::string presets, junit;
   std::string assist = "on";
   std::string contact_law = "mujoco";
@@ -131,19 +131,31 @@ int RunCheck(const CheckArgs& args) {
   if (!args.presets.empty() || !args.junit.empty()) {
     if (args.presets.empty()) return Fail("--junit needs --presets (one test case per preset)");
     if (!args.weights.empty()) return Fail("--presets and --weights exclude each other");
-    if (args.controller != "none") return Fail("--presets judges the default tiers only (no --controller)");
+    if (args.controller != "none" && args.controller != "whole_body") {
+      return Fail("--presets judges with the default tracker or none (--controller whole_body or none)");
+    }
+    if (args.assist != "on" || args.contact_law != "mujoco") return Fail("--presets judges with the default tracker (no --assist or --contact-law)");
     std::vector<std::string> sweep = {"sweep", args.input, "--presets", args.presets, "--cycles",
-                                      std::to_string(args.cycles), "--quiet"};
+                                      std::to_string(args.cycles), "--controller", args.controller, "--quiet"};
     if (!args.junit.empty()) sweep.insert(sweep.end(), {"--junit", args.junit});
     if (!args.thresholds.empty()) sweep.insert(sweep.end(), {"--thresholds", args.thresholds});
     return RunCommandLine(sweep);
   }
+  std::optional<controllers::ForwardOptions> forward;
+  if (args.controller != "none") {
+    forward.emplace();
+    forward->controller = *controllers::ParseControllerKind(args.controller);  // checked by the parser
+    forward->assist = args.assist == "on";
+    if (args.contact_law == "hold") forward->whole_body = controllers::WholeBodyOptions::Hold();
+  }
   physics::CheckOptions options;
   options.humanoid.total_mass_kg = args.mass;
   options.reference.cycles = args.cycles;
+  options.keep_reference = forward.has_value();
+  options.thresholds = controllers::DefaultThresholdsFor(forward);
   if (args.feet == "raw") options.contact_cleanup.reset();
   if (!args.thresholds.empty()) {
-    Expected<physics::ThresholdTable> t = physics::ReadThresholds(args.thresholds);
+    Expected<physics::ThresholdTable> t = physics::ReadThresholds(args.thresholds, options.thresholds);
     if (!t) return Fail(t.error());
     options.thresholds = std::move(t).value();
   }
@@ -154,15 +166,6 @@ int RunCheck(const CheckArgs& args) {
   if (args.input.empty()) return Fail("check: give CLIP.bvh, or SET.json with --weights");
   std::string why;
   if (!options.IsValid(&why)) return Fail(why);
-
-  std::optional<controllers::ForwardOptions> forward;
-  if (args.controller != "none") {
-    forward.emplace();
-    forward->controller = *controllers::ParseControllerKind(args.controller);  // checked by the parser
-    forward->assist = args.assist == "on";
-    if (args.contact_law == "hold") forward->whole_body = controllers::WholeBodyOptions::Hold();
-    options.keep_reference = true;
-  }
 
   Expected<physics::CheckResult> result = Error{""};
   Expected<physics::Humanoid> humanoid = Error{""};
@@ -206,11 +209,9 @@ int RunCheck(const CheckArgs& args) {
   if (!result) return Fail(args.input + ": " + result.error());
   if (result->gait_rule.starts_with("no gait")) std::fprintf(stderr, "note: %s: %s\n", args.input.c_str(), result->gait_rule.c_str());
   std::vector<controllers::TraceRow> forward_trace;
-  if (forward && result->verdict.kind != physics::VerdictKind::kUnstable) {
-    Status st = controllers::AddForwardTier(*humanoid, model->get(), *forward, options.thresholds, &*result,
-                                            args.trace.empty() ? nullptr : &forward_trace);
-    if (!st) return Fail(args.input + ": " + st.error());
-  }
+  result = controllers::WithForwardTier(*humanoid, model->get(), forward, options.thresholds, std::move(result),
+                                        args.trace.empty() ? nullptr : &forward_trace);
+  if (!result) return Fail(args.input + ": " + result.error());
   if (!args.trace.empty()) {
     Status st = forward ? WriteForwardTrace(args.trace, forward_trace) : WriteTrace(args.trace, *result);
     if (!st) return Fail(st.error());
@@ -251,17 +252,20 @@ void RegisterCheck(CLI::App& app, Runner* run) {
   sub->add_option("--mass", a->mass, "Total body mass, kg")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
   sub->add_option("--trace", a->trace,
-                  "Write detail as CSV: per reference frame (contacts, residual, forces, torques), or with "
-                  "--controller per simulation step (root, CoM, contacts, contact force, assist, torques, sole heights)");
+                  "Write detail as CSV: per simulation step of the forward tier (root, CoM, contacts, contact force, "
+                  "assist, torques, sole heights), or with --controller none per reference frame (contacts, residual, "
+                  "forces, torques)");
   sub->add_option("--feet", a->feet,
                   "Gait sets: 'clean' plants the blend's feet by leg IK before judging (as an engine would), "
                   "'raw' judges the blend's own feet")
       ->capture_default_str()
       ->check(CLI::IsMember({"clean", "raw"}));
   sub->add_option("--controller", a->controller,
-                  "Also run the forward tier with this controller (reported; judged only by a --thresholds table "
-                  "that bounds forward metrics): none, whole_body (the default tracker), pd, stable_pd, root_assist, "
-                  "root_torque_assist, balance_feedback (SIMBICON-style foot placement around whole_body)")
+                  "The forward tier's controller: whole_body (the default tracker; its assist and falls are judged), "
+                  "none (no forward tier: faster, judged on the kinematic and inverse-dynamics tiers), or, reported "
+                  "and judged only by a --thresholds table that bounds forward metrics: pd, stable_pd, root_assist, "
+                  "root_torque_assist, balance_feedback (SIMBICON-style foot placement around whole_body); "
+                  "--assist off and --contact-law hold are reported the same way")
       ->capture_default_str()
       ->check(CLI::IsMember(
           {"none", "whole_body", "pd", "stable_pd", "root_assist", "root_torque_assist", "balance_feedback"}));

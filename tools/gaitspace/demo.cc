@@ -3,8 +3,9 @@
 //     period the library estimates matches the walker's ground truth;
 //  2. fit a gait model to each walk into one gait set;
 //  3. blend and extrapolate a few weight sets and write each blend as BVH;
-//  4. judge every walk and every blend with the physics check (kinematic and inverse-dynamics
-//     tiers): the walker's own walks must be plausible, the blends' verdicts are reported.
+//  4. judge every walk and every blend with the physics check (kinematic, inverse-dynamics and
+//     forward tiers, as `check`): the walker's own walks must be plausible, the blends' verdicts
+//     are reported.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/procedural_walker.h"
+#include "controllers/forward_check.h"
 #include "gaitspace/physics/check.h"
 
 namespace gaitspace::cli {
@@ -102,19 +104,27 @@ int RunDemo(const DemoArgs& args) {
     judged.emplace_back(label, *blend);
   }
 
-  std::printf("\n4. physics check (kinematic + inverse-dynamics tiers, 70 kg humanoid from the rig; blends' feet cleaned)\n");
-  std::printf("%-13s %-12s %9s %9s %8s %8s %8s  %s\n", "motion", "verdict", "residual", "res. p95", "slide", "skate",
-              "penetr.", "reasons");
+  std::printf("\n4. physics check (kinematic, inverse-dynamics and forward tiers, 70 kg humanoid from the rig; blends' "
+              "feet cleaned)\n");
+  std::printf("%-13s %-12s %9s %9s %8s %8s %8s %9s  %s\n", "motion", "verdict", "residual", "res. p95", "slide", "skate",
+              "penetr.", "assist", "reasons");
+  const controllers::ForwardOptions forward;  // the default tracker, as `check`
   physics::CheckOptions check;
   check.reference.cycles = 4;
+  check.keep_reference = true;
+  check.thresholds = controllers::DefaultThresholdsFor(forward);
+  auto judge = [&](const physics::Humanoid& h, const mjModel* m, Expected<physics::CheckResult> r) {
+    return controllers::WithForwardTier(h, m, forward, check.thresholds, std::move(r));
+  };
   auto report = [](const std::string& label, const physics::CheckResult& r) {
     std::string reasons;
     for (const std::string& why : r.verdict.reasons) reasons += (reasons.empty() ? "" : "; ") + why;
     if (!reasons.empty()) reasons = "  " + reasons;
-    std::printf("%-13s %-12s %7.3fbw %7.3fbw %6.3f/m %6.3f/m %6.1fcm%s\n", label.c_str(),
+    std::printf("%-13s %-12s %7.3fbw %7.3fbw %6.3f/m %6.3f/m %6.1fcm %7.3fbw%s\n", label.c_str(),
                 std::string(physics::VerdictName(r.verdict.kind)).c_str(), *r.metrics.Get("id_residual_mean_bw"),
                 *r.metrics.Get("id_residual_p95_bw"), *r.metrics.Get("id_loaded_slide_m_per_m"),
-                *r.metrics.Get("skate_m_per_m"), 100 * *r.metrics.Get("penetration_m"), reasons.c_str());
+                *r.metrics.Get("skate_m_per_m"), 100 * *r.metrics.Get("penetration_m"),
+                r.metrics.Get("assist_force_mean_bw").value_or(NAN), reasons.c_str());
   };
   int implausible_walks = 0;
   for (const std::string& name : motion::WalkStyleNames()) {
@@ -124,7 +134,7 @@ int RunDemo(const DemoArgs& args) {
     if (!h) return Fail(name + ": humanoid: " + h.error());
     Expected<physics::MjModelPtr> model = physics::LoadModel(*h);
     if (!model) return Fail(name + ": " + model.error());
-    Expected<physics::CheckResult> r = physics::CheckClip(*h, model->get(), *walk, check);
+    Expected<physics::CheckResult> r = judge(*h, model->get(), physics::CheckClip(*h, model->get(), *walk, check));
     if (!r) return Fail(name + ": " + r.error());
     report("walk_" + name, *r);
     if (!r->verdict.plausible()) ++implausible_walks;
@@ -134,7 +144,7 @@ int RunDemo(const DemoArgs& args) {
   Expected<physics::MjModelPtr> model = physics::LoadModel(*h);
   if (!model) return Fail(model.error());
   for (const auto& [label, series] : judged) {
-    Expected<physics::CheckResult> r = physics::CheckGait(*h, model->get(), series, *set.space, check);
+    Expected<physics::CheckResult> r = judge(*h, model->get(), physics::CheckGait(*h, model->get(), series, *set.space, check));
     if (!r) return Fail(label + ": " + r.error());
     report(label, *r);
   }

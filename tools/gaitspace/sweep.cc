@@ -17,6 +17,7 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "mpi_ranks.h"
+#include "controllers/forward_check.h"
 #include "experiments/limit_search.h"
 #include "experiments/presets.h"
 #include "experiments/results_merge.h"
@@ -74,6 +75,7 @@ struct SweepArgs {
   std::string shard;  // "i/N"
   int jobs = 0;
   int cycles = 10;
+  std::string controller = "whole_body";
   bool resume = false, quiet = false;
 };
 
@@ -184,10 +186,13 @@ int RunSweep(const SweepArgs& a) {
   if (a.out_csv.empty() && a.presets.empty()) return Fail("sweep: -o OUT.csv is required");
   // Presets for CI: the CSV goes next to the JUnit file unless -o names one.
   const std::string out_csv = !a.out_csv.empty() ? a.out_csv : (a.junit.empty() ? a.presets : a.junit) + ".csv";
+  std::optional<controllers::ForwardOptions> forward;
+  if (a.controller == "whole_body") forward.emplace();
   physics::CheckOptions check;
   check.reference.cycles = a.cycles;
+  check.thresholds = controllers::DefaultThresholdsFor(forward);
   if (!a.thresholds.empty()) {
-    Expected<physics::ThresholdTable> t = physics::ReadThresholds(a.thresholds);
+    Expected<physics::ThresholdTable> t = physics::ReadThresholds(a.thresholds, check.thresholds);
     if (!t) return Fail(t.error());
     check.thresholds = std::move(t).value();
   }
@@ -263,6 +268,7 @@ int RunSweep(const SweepArgs& a) {
   options.resume = a.resume;
   options.jobs = jobs;
   options.metadata = experiments::MakeSweepMetadata(a.cycles, *set_bytes, check.thresholds, shard_index, shard_count);
+  options.metadata.Set("controller", a.controller);
   options.shard_index = shard_index;
   options.shard_count = shard_count;
   options.stop = &g_stop;
@@ -273,7 +279,7 @@ int RunSweep(const SweepArgs& a) {
   Expected<experiments::Sweep> sweep = experiments::Sweep::Open(
       names, [&ev](const experiments::WeightPoint& p) { return ev->Evaluate(p); }, options);
   if (!sweep) return Fail(sweep.error());
-  Expected<experiments::BlendEvaluator> evaluator = experiments::BlendEvaluator::Create(*set, check);
+  Expected<experiments::BlendEvaluator> evaluator = experiments::BlendEvaluator::Create(*set, check, forward);
   if (!evaluator) return Fail(a.set + ": " + evaluator.error());
   ev = std::make_unique<experiments::BlendEvaluator>(std::move(evaluator).value());
   InstallSignalHandlers();
@@ -380,6 +386,11 @@ void RegisterSweep(CLI::App& app, Runner* run) {
   sub->add_flag("--resume", a->resume, "Continue OUT.csv: skip its finished points");
   sub->add_option("--cycles", a->cycles, "Strides of each blend's reference")->capture_default_str()->check(CLI::Range(1, 100000));
   sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
+  sub->add_option("--controller", a->controller,
+                  "The forward tier: whole_body (the default tracker, judged as by `check`) or none (kinematic and "
+                  "inverse-dynamics tiers only: about twice as fast)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"whole_body", "none"}));
   sub->add_flag("--quiet", a->quiet, "No progress bar and no summary line");
   sub->callback([a, run] { *run = [a] { return RunSweep(*a); }; });
 }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <utility>
 
+#include "controllers/forward_check.h"
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/physics/contact_cleanup.h"
 
@@ -100,12 +101,22 @@ Expected<WalkReference> BuildWalkReference(const WalkInput& input, const std::ve
   return out;
 }
 
-Expected<physics::CheckResult> CheckWalk(const WalkInput& input, const std::vector<double>& weights,
-                                         const physics::CheckOptions& options) {
-  if (!input.set) return physics::CheckClip(input.humanoid, input.model.get(), *input.clip, options);
-  Expected<gait::PostureSeries> blend = gait::BlendGaits(*input.set, weights);
-  if (!blend) return Error{input.path + ": " + blend.error()};
-  return physics::CheckGait(input.humanoid, input.model.get(), *blend, *input.set->space, options);
+Expected<physics::CheckResult> CheckWalk(const WalkInput& input, const std::vector<double>& weights) {
+  const controllers::ForwardOptions forward;
+  physics::CheckOptions options;
+  options.keep_reference = true;
+  options.thresholds = controllers::DefaultThresholdsFor(forward);
+  Expected<physics::CheckResult> r = Error{""};
+  if (!input.set) {
+    r = physics::CheckClip(input.humanoid, input.model.get(), *input.clip, options);
+  } else {
+    Expected<gait::PostureSeries> blend = gait::BlendGaits(*input.set, weights);
+    if (!blend) return Error{input.path + ": " + blend.error()};
+    r = physics::CheckGait(input.humanoid, input.model.get(), *blend, *input.set->space, options);
+  }
+  r = controllers::WithForwardTier(input.humanoid, input.model.get(), forward, options.thresholds, std::move(r));
+  if (!r) return Error{input.path + ": " + r.error()};
+  return r;
 }
 
 }  // namespace gaitspace::render

@@ -50,8 +50,9 @@ struct WalkReference {
 Expected<WalkReference> BuildWalkReference(const WalkInput& input, const std::vector<double>& weights,
                                            double min_seconds, bool clean_feet = true);
 
-// The check of the same blend or clip (physics::CheckGait / CheckClip with default options).
-Expected<physics::CheckResult> CheckWalk(const WalkInput& input, const std::vector<double>& weights,
-                                         const physics::CheckOptions& options = {});
+// The default verdict of the same blend or clip, as `check` judges it: physics::CheckGait /
+// CheckClip with default options, then (unless unstable) the forward tier with the default
+// tracker (controllers/forward_check.h).
+Expected<physics::CheckResult> CheckWalk(const WalkInput& input, const std::vector<double>& weights);
 
 }  // namespace gaitspace::render
