@@ -92,7 +92,9 @@ one_line_error "--cycles differs" "full.csv: --cycles differs from the run that 
 printf '[skate_m_per_m]\nmax = 0.5\n' >"$tmp/thr.toml"
 run "--thresholds differs on --resume" 2 "${sweep[@]}" -o "$tmp/full.csv" --resume --thresholds "$tmp/thr.toml"
 one_line_error "--thresholds differs" "full.csv: --thresholds \\(the threshold table\\) differs"
-head -1 "$tmp/full.csv" | grep -q '^# gaitspace-sweep cycles=2 set=fnv1a64:[0-9a-f]\{16\} thresholds=penetration_m:~:0.05|' && ok || bad "metadata line: $(head -1 "$tmp/full.csv")"
+run "--controller differs on --resume" 2 "${sweep[@]}" -o "$tmp/full.csv" --resume --controller none
+one_line_error "--controller differs" "full.csv: --controller differs from the run that wrote it \\(file whole_body, this run none\\)"
+head -1 "$tmp/full.csv" | grep -q '^# gaitspace-sweep cycles=2 set=fnv1a64:[0-9a-f]\{16\} thresholds=penetration_m:~:0.05|.* controller=whole_body$' && ok || bad "metadata line: $(head -1 "$tmp/full.csv")"
 run "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 2 -o "$tmp/full.csv" --resume --quiet
 one_line_error "other points" "another sweep"
 run "unknown gait in --line" 2 "$bin" sweep "$tmp/set.json" --line normal:sleepy --range 0:1 --step 0.5 -o "$tmp/x.csv"
