@@ -28,6 +28,13 @@ run "png both with overlays" 0 "$bin" render "$set_json" --mode both --at 0.5 -o
 humanoid_visible "png both" "$tmp/both.png"
 grep -q "^physics: " "$tmp/out" && ok || bad "both: no physics summary"; cat "$tmp/out"
 
+# Assist off: the walk on its own; the tracker's summary reports no assist at all.
+run "png physics unassisted" 0 "$bin" render "$set_json" --mode physics --assist off --at 1 -o "$tmp/off.png" --size 320x240
+humanoid_visible "png physics unassisted" "$tmp/off.png"
+grep -q "^physics: .*assist 0.00 bw" "$tmp/out" && ok || { bad "assist off: the summary reports assist"; cat "$tmp/out"; }
+run "bad assist" 2 "$bin" render "$set_json" -o "$tmp/x.png" --mode physics --assist maybe
+one_line_error "bad assist" "--assist"
+
 run "clip input" 0 "$bin" render "$(dirname "$set_json")/walk_normal.bvh" -o "$tmp/clip.png" --size 160x120 --quiet
 if command -v ffmpeg >/dev/null; then
   run "mp4" 0 "$bin" render "$set_json" --weights brisk=1 -o "$tmp/walk.mp4" --seconds 1 --size 320x240

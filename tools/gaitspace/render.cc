@@ -15,6 +15,7 @@ namespace {
 struct RenderArgs {
   render::RenderOptions options;
   std::string mode = "kinematic";
+  std::string assist = "on";
   std::string size = "640x480";
   bool no_overlays = false;
   bool quiet = false;
@@ -25,6 +26,7 @@ int RunRenderCommand(RenderArgs& a) {
   const std::optional<render::RenderMode> mode = render::ParseRenderMode(a.mode);
   if (!mode) return Fail("render: --mode must be kinematic, physics or both");
   o.mode = *mode;
+  o.assist = a.assist == "on";
   if (std::sscanf(a.size.c_str(), "%dx%d", &o.width, &o.height) != 2) return Fail("render: --size must be WxH, e.g. 640x480");
   if (a.no_overlays) o.overlays = render::OverlayOptions{false, false, false, false};
   std::signal(SIGPIPE, SIG_IGN);  // a dying ffmpeg is reported by VideoWriter, not by a signal
@@ -52,6 +54,10 @@ void RegisterRender(CLI::App& app, Runner* run) {
       ->required();
   sub->add_option("--mode", a->mode, "kinematic (the judged reference), physics (the tracker following it), both")
       ->capture_default_str();
+  sub->add_option("--assist", a->assist,
+                  "physics, both: the tracker's root assist (on), or none (off: the walk on its own, until it falls)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
   sub->add_option("--seconds", o.seconds, "Length of a video or sequence")->capture_default_str();
   sub->add_option("--at", o.at_s, "Time of a single PNG frame, s")->capture_default_str();
   sub->add_option("--size", a->size, "Image size WxH")->capture_default_str();

@@ -68,9 +68,10 @@ class FrameDrawer {
     if (o_.text) {
       char time[64];
       std::snprintf(time, sizeof time, "%.2f s", t);
+      const std::string mode =
+          std::string(ModeName(o_.mode)) + (o_.mode != RenderMode::kKinematic && !o_.assist ? ", assist off" : "");
       renderer_.Text(viewport, "mode\nweights\ntime",
-                     std::string(ModeName(o_.mode)) + "\n" + (o_.weights.empty() ? "average" : o_.weights) + "\n" +
-                         time);
+                     mode + "\n" + (o_.weights.empty() ? "average" : o_.weights) + "\n" + time);
     }
     renderer_.ReadPixels(viewport, &rgb_);
     return rgb_;
@@ -171,6 +172,7 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
     TrackOptions to;
     to.record_every_s = 1.0 / o.fps;
     to.max_seconds = span_s + 0.1;
+    to.assist = o.assist;
     Expected<TrackSummary> track = TrackReference(input->humanoid, input->model.get(), ref->reference, to,
                                                   [&sim](SimFrame&& f) { sim.push_back(std::move(f)); });
     if (!track) return Error{o.input + ": physics: " + track.error()};

@@ -36,6 +36,7 @@ struct RenderOptions {
   double fps = 30.0;     // in (0, 240]
   OverlayOptions overlays;
   bool text = true;      // mode, weights and time in the top-left corner
+  bool assist = true;    // physics and both: the tracker's root residual (off: the walk on its own, until it falls)
   bool IsValid(std::string* error) const;
 };
 
