@@ -47,6 +47,7 @@ bool WholeBodyOptions::IsValid(std::string* error) const {
   if (!(swing_weight > 0 && std::isfinite(swing_weight))) return fail("WholeBodyOptions.swing_weight must be > 0");
   if (!(stance_leg_weight > 0 && stance_leg_weight <= 1))
     return fail("WholeBodyOptions.stance_leg_weight must be in (0, 1]");
+  if (control_stride < 1) return fail("WholeBodyOptions.control_stride must be >= 1");
   return true;
 }
 
@@ -57,6 +58,7 @@ WholeBodyOptions WholeBodyOptions::Hold() {
   o.root_xy_omega = 10.0;  // the root as every other coordinate
   o.torque_weight = 0.1;
   o.swing_clearance_m = 0.0;  // planned for the law only
+  o.control_stride = 1;
   return o;
 }
 
@@ -67,6 +69,7 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
   if (m->nv < 6 || m->jnt_type[0] != mjJNT_FREE) return Error{"whole-body tracking needs a free-floating root"};
   if (options_.contact_law == ContactLaw::kMuJoCo && m->opt.cone != mjCONE_PYRAMIDAL)
     return Error{"whole-body tracking: MuJoCo's contact law is planned for pyramidal friction cones only"};
+  calls_ = 0;
   is_sole_body_.assign(static_cast<size_t>(m->nbody), 0);
   for (int side = 0; side < 2; ++side) {
     for (const physics::SolePoint& p : humanoid.soles[static_cast<size_t>(side)]) {
@@ -119,6 +122,23 @@ Status WholeBodyController::Reset(const physics::Humanoid& humanoid, mjModel* m,
 
 Status WholeBodyController::Compute(const mjModel* m, const mjData* d, const ReferenceSample& reference,
                                     ControlOutput* out) {
+  // Between plans the last one's torques and assist are applied again; its accelerations are not
+  // reported, since the rollout compares them with the step MuJoCo simulates.
+  if (calls_++ % options_.control_stride != 0) {
+    out->joint_torque = held_.joint_torque;
+    out->root_wrench = held_.root_wrench;
+    out->planned_contacts = held_.planned_contacts;
+    out->planned_contact_force = held_.planned_contact_force;
+    out->planned_qacc.resize(0);
+    return {};
+  }
+  Status st = Plan(m, d, reference, out);
+  if (st) held_ = *out;
+  return st;
+}
+
+Status WholeBodyController::Plan(const mjModel* m, const mjData* d, const ReferenceSample& reference,
+                                 ControlOutput* out) {
   const int nv = m->nv;
   M_.resize(nv, nv);
   mj_fullM(m, M_.data(), d->qM);  // symmetric: row- and column-major agree

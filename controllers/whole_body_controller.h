@@ -165,8 +165,15 @@ struct WholeBodyOptions {
   // effort rows have nothing to choose (six shared clips: the same results to 3 digits, 15 % of the time).
   double torque_weight = 0.0;
   double release_height_m = 0.01;  // kHold: > 0; kNoRelease: plan with every sole contact MuJoCo has
+  // Plans every k-th step (>= 1) and applies the same torques and assist in between: 2 plans at
+  // 500 Hz under MuJoCo's 1 kHz. On 43 shared takes (2.5 s each) 2 gives the same assist and
+  // errors as 1 to two digits (medians 0.090 / 0.18 bw, 2.43 deg, 2.0 cm against 0.088 / 0.18,
+  // 2.39, 1.9; all four targets on 24 takes against 25) in 0.59x the time; 4: 0.47x, up to
+  // 5.4 deg (4.4 at 1); 10: 0.31x, up to 7.2 deg, targets on 21.
+  int control_stride = 2;
   bool IsValid(std::string* error) const;
-  // The first version (kHold) with its own gains: omega 10, torque_weight 0.1, no clearance.
+  // The first version (kHold) with its own gains: omega 10, torque_weight 0.1, no clearance,
+  // a plan every step.
   static WholeBodyOptions Hold();
 };
 
@@ -185,7 +192,12 @@ class WholeBodyController : public Controller {
   const Eigen::VectorXd& last_planned_qacc() const { return qacc_; }   // (nv) step 3
 
  private:
+  // One plan: the solve of the header's steps.
+  Status Plan(const mjModel* m, const mjData* d, const ReferenceSample& reference, ControlOutput* out);
+
   WholeBodyOptions options_;
+  long calls_ = 0;       // Compute calls since Reset
+  ControlOutput held_;   // the last plan's output, applied until the next plan (control_stride)
   physics::NnlsSolver solver_;
   physics::NnlsSummary summary_;
   int passes_ = 0, active_edges_ = 0;

@@ -497,7 +497,7 @@ TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
 // (inertia_floor), GS_DIAG_PASSES (law_passes); model edits GS_DIAG_LIMIT_SCALE and
 // GS_DIAG_TOE_SCALE (torque limits x), GS_DIAG_SOLIMP, GS_DIAG_TIMECONST, GS_DIAG_IMPRATIO;
 // GS_DIAG_CLEARANCE (swing_clearance_m), GS_DIAG_SWING_W
-// (swing_weight); GS_DIAG_SOLES the reference's sole heights in stance, GS_DIAG_TRACE a
+// (swing_weight), GS_DIAG_CONTROL_STRIDE (control_stride); GS_DIAG_SOLES the reference's sole heights in stance, GS_DIAG_TRACE a
 // trace every 20 ms.
 TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
   const char* env_clips = std::getenv("GS_DIAG_CLIPS");
@@ -574,6 +574,7 @@ TEST(ContactLawTable, DISABLED_AllClipsBothLaws) {
         if (const char* v = std::getenv("GS_DIAG_PASSES")) o.law_passes = std::atoi(v);
         if (const char* v = std::getenv("GS_DIAG_CLEARANCE")) o.swing_clearance_m = std::atof(v);
         if (const char* v = std::getenv("GS_DIAG_SWING_W")) o.swing_weight = std::atof(v);
+        if (const char* v = std::getenv("GS_DIAG_CONTROL_STRIDE")) o.control_stride = std::atoi(v);
         WholeBodyController c(o);
         RolloutOptions ro;
         ro.max_frames = static_cast<int>(seconds / s->reference.dt_s) + 1;
