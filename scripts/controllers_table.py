@@ -64,7 +64,7 @@ summary = (
     f"{held['balance_feedback_off']} ({held_clips['balance_feedback_off']}); the others fall within a few seconds "
     "(DESIGN §4.1 prototypes: 1.1-3.5 s). The default verdict judges the default tracker with assist on by bounds "
     "calibrated like the others (docs/calibration.md: assist mean <= 0.4 and p95 <= 1.0 bw, no fall; real walks at "
-    "most 0.19 / 0.68, the walker's fitted run 0.32): bounds on how much help a motion needs, not the targets, "
+    "most 0.19 / 0.75, the walker's fitted run 0.31): bounds on how much help a motion needs, not the targets, "
     "which the tracker does not meet on every clip. The other controllers, and this one unassisted, are reported, "
     "not judged: unassisted nearly every clip falls, so survival still measures the controller as much as the "
     "motion (the DESIGN's lesson from the naive-PD prototype).")

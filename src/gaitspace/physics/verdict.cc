@@ -37,11 +37,11 @@ ThresholdTable DefaultThresholds() {
   // real limps of another rig 0.51-0.53), and the loaded slide judges what slides under load.
   // The forward tier's rows bound the calibrated tracker (controllers/forward_check.h; other
   // controllers are reported) and count only where it ran: the root assist it needs, mean 0.19
-  // at worst on real walks and fitted inputs (the youthful model; real clips 0.18), 0.32 on the
-  // walker's fitted run (flight pays assist for any non-ballistic reference; raw run 0.26) / in
-  // phase, frozen legs and raised >= 0.34 on all but one (raised 1.0), most 2x-faster, lowered
-  // and travel edits 0.4-1.6; p95 0.68 (walks), 0.61 (run) / 1.1 and more; and it never fell on
-  // a real walk with assist on.
+  // at worst on real walks, fitted inputs and pair blends (real clips 0.18), 0.31 on the walker's
+  // fitted run (flight pays assist for any non-ballistic reference; raw run 0.27) / in phase,
+  // frozen legs and raised 0.28-1.2 (raised 1.0), most 2x-faster, lowered and travel edits
+  // 0.4-1.6; p95 0.75 (walks), 0.59 (run) / 1.1 and more; and it never fell on a real walk with
+  // assist on.
   t.rows = {
       {"penetration_m", std::nullopt, 0.05},
       {"float_m", std::nullopt, 0.05},
