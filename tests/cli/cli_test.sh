@@ -170,7 +170,7 @@ check "info --segment beyond the segments" 2 "$bin" info "$good" --segment 9
 check "check --segment of a set" 2 "$bin" check "$tmp/set.json" --weights normal=1 --segment 1
 
 # check: verdicts, exit codes 0 / 1 / 2, JSON, thresholds, trace.
-check "check a real clip" 0 "$bin" check "$good" --json
+check "check a real clip" 0 "$bin" check "$good" --json --cycles 4
 if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["plausible"] is True and d["verdict"]=="plausible" and d["reasons"]==[] and 0<=d["metrics"]["id_residual_mean_bw"]<0.1 and "penetration_m" in d["metrics"], d
 b=d["body"]; assert abs(b["floor_m"])<0.05 and len(b["feet"])==2 and [f["side"] for f in b["feet"]]==["left","right"], b
 for f in b["feet"]: assert 0.15<f["footprint_m"]<0.35 and len(f["boxes"])==2 and all(0<x["length_m"]<0.3 and 0<x["width_m"]<0.15 for x in f["boxes"]), f' "$tmp/out"; then
@@ -179,13 +179,13 @@ else
   failed=$((failed + 1)); echo "FAIL check json"; cat "$tmp/out"
 fi
 "$make_edits" "$good" "$tmp" || { failed=$((failed + 1)); echo "FAIL make_edits"; }
-check "check a raised clip" 1 "$bin" check "$tmp/dataset-2_walk_normal_001_raised15cm.bvh"
+check "check a raised clip" 1 "$bin" check "$tmp/dataset-2_walk_normal_001_raised15cm.bvh" --cycles 4
 grep -q "reason: float_m" "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL raised reason"; cat "$tmp/out"; }
 grep -q "reason: assist_force_mean_bw" "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL raised forward reason"; cat "$tmp/out"; }
-check "check a sped-up clip" 1 "$bin" check "$tmp/dataset-2_walk_normal_001_fast2x.bvh" --json
+check "check a sped-up clip" 1 "$bin" check "$tmp/dataset-2_walk_normal_001_fast2x.bvh" --json --cycles 4
 grep -q '"verdict": "implausible"' "$tmp/out" && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL fast verdict"; }
 printf '[float_m]\nmax = "off"\n[airborne_frac]\nmax = "off"\n[id_residual_mean_bw]\nmax = 2\n[id_residual_p95_bw]\nmax = 3\n[assist_force_mean_bw]\nmax = 2\n[assist_force_p95_bw]\nmax = "off"\n' >"$tmp/loose.toml"
-check "check with relaxed thresholds" 0 "$bin" check "$tmp/dataset-2_walk_normal_001_raised15cm.bvh" --thresholds "$tmp/loose.toml"
+check "check with relaxed thresholds" 0 "$bin" check "$tmp/dataset-2_walk_normal_001_raised15cm.bvh" --thresholds "$tmp/loose.toml" --cycles 4
 printf '[float_m]\nmaximum = 1\n' >"$tmp/bad.toml"
 check "check bad thresholds" 2 "$bin" check "$good" --thresholds "$tmp/bad.toml"
 one_line_error "bad thresholds message" "bad.toml:2: float_m.maximum: expected min or max"

@@ -19,7 +19,7 @@ cmp -s "$tmp/one.csv" "$tmp/mpi.csv" && ok || { bad "2 ranks differ from one pro
 [[ -z $(ls "$tmp"/mpi.csv.rank* 2>/dev/null) ]] && ok || bad "rank CSVs left behind"
 python3 -c 'import json,sys; a=json.load(open(sys.argv[1])); b=json.load(open(sys.argv[2])); assert (a["points"],a["plausible"],a["rollouts"])==(b["points"],b["plausible"],b["rollouts"]), (a,b)' "$tmp/one.json" "$tmp/mpi.json" && ok || bad "summary counts differ"
 rows() { [[ -f $1 ]] && echo $(($(grep -vc '^#' "$1") - 1)) || echo 0; }
-long=(sweep "$tmp/set.json" --line normal:tired --range -0.5:2.5 --step 0.125 --cycles 2 --quiet --jobs 1)  # 25 points
+long=(sweep "$tmp/set.json" --line normal:tired --range -0.5:2.5 --step 0.125 --cycles 2 --controller none --quiet --jobs 1)  # 25 points: kill and resume
 run "one process, long" "0|1" "$bin" "${long[@]}" -o "$tmp/long.csv"
 "${mpi[@]}" "$bin" "${long[@]}" -o "$tmp/killed.csv" >/dev/null 2>&1 &
 pid=$!

@@ -18,7 +18,9 @@ wait_rows() {  # wait_rows FILE N PID: until FILE has N complete rows or PID is 
 
 run "fit walker set" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired -o "$tmp/set.json"
 run "fit other set" 0 "$bin" fit "$data/walk_normal.bvh" "$data/walk_proud.bvh" --name normal --name proud -o "$tmp/other.json"
-sweep=("$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --cycles 2 --quiet)  # 21 points
+# Resume, kill and refusal mechanics: the kinematic and inverse-dynamics tiers suffice (the forward
+# tier's rows are the same bytes at any job count: SweepTest and sweep_mpi_test.sh).
+sweep=("$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --cycles 2 --controller none --quiet)  # 21 points
 
 run "sweep --help" 0 "$bin" sweep --help
 run "uninterrupted" "0|1" "${sweep[@]}" --jobs 2 -o "$tmp/full.csv" --summary "$tmp/full.json"
@@ -86,16 +88,16 @@ one_line_error "existing OUT.csv" "full.csv: exists.*--resume"
 run "header mismatch on --resume" 2 "$bin" sweep "$tmp/other.json" --line normal:proud --range 0:1 --step 0.5 --cycles 1 -o "$tmp/full.csv" --resume --quiet
 one_line_error "header mismatch" "full.csv:2: the header"
 # --resume with options that change results: refused, naming the option.
-line_args=("$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --quiet)
+line_args=("$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --controller none --quiet)
 run "--cycles differs on --resume" 2 "${line_args[@]}" --cycles 3 -o "$tmp/full.csv" --resume
 one_line_error "--cycles differs" "full.csv: --cycles differs from the run that wrote it \\(file 2, this run 3\\)"
 printf '[skate_m_per_m]\nmax = 0.5\n' >"$tmp/thr.toml"
 run "--thresholds differs on --resume" 2 "${sweep[@]}" -o "$tmp/full.csv" --resume --thresholds "$tmp/thr.toml"
 one_line_error "--thresholds differs" "full.csv: --thresholds \\(the threshold table\\) differs"
-run "--controller differs on --resume" 2 "${sweep[@]}" -o "$tmp/full.csv" --resume --controller none
-one_line_error "--controller differs" "full.csv: --controller differs from the run that wrote it \\(file whole_body, this run none\\)"
-head -1 "$tmp/full.csv" | grep -q '^# gaitspace-sweep cycles=2 set=fnv1a64:[0-9a-f]\{16\} thresholds=penetration_m:~:0.05|.* controller=whole_body$' && ok || bad "metadata line: $(head -1 "$tmp/full.csv")"
-run "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 2 -o "$tmp/full.csv" --resume --quiet
+run "--controller differs on --resume" 2 "$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --cycles 2 --quiet -o "$tmp/full.csv" --resume
+one_line_error "--controller differs" "full.csv: --controller differs from the run that wrote it \\(file none, this run whole_body\\)"
+head -1 "$tmp/full.csv" | grep -q '^# gaitspace-sweep cycles=2 set=fnv1a64:[0-9a-f]\{16\} thresholds=penetration_m:~:0.05|.* controller=none$' && ok || bad "metadata line: $(head -1 "$tmp/full.csv")"
+run "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 2 --controller none -o "$tmp/full.csv" --resume --quiet
 one_line_error "other points" "another sweep"
 run "unknown gait in --line" 2 "$bin" sweep "$tmp/set.json" --line normal:sleepy --range 0:1 --step 0.5 -o "$tmp/x.csv"
 one_line_error "unknown gait" "set.json: --line: unknown gait 'sleepy'"

@@ -388,7 +388,7 @@ void RegisterSweep(CLI::App& app, Runner* run) {
   sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
   sub->add_option("--controller", a->controller,
                   "The forward tier: whole_body (the default tracker, judged as by `check`) or none (kinematic and "
-                  "inverse-dynamics tiers only: about twice as fast)")
+                  "inverse-dynamics tiers only: 2.5x faster)")
       ->capture_default_str()
       ->check(CLI::IsMember({"whole_body", "none"}));
   sub->add_flag("--quiet", a->quiet, "No progress bar and no summary line");
