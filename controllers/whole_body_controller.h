@@ -168,8 +168,9 @@ struct WholeBodyOptions {
   // Plans every k-th step (>= 1) and applies the same torques and assist in between: 2 plans at
   // 500 Hz under MuJoCo's 1 kHz. On 43 shared takes (2.5 s each) 2 gives the same assist and
   // errors as 1 to two digits (medians 0.090 / 0.18 bw, 2.43 deg, 2.0 cm against 0.088 / 0.18,
-  // 2.39, 1.9; all four targets on 24 takes against 25) in 0.59x the time; 4: 0.47x, up to
-  // 5.4 deg (4.4 at 1); 10: 0.31x, up to 7.2 deg, targets on 21.
+  // 2.39, 1.9; all four targets on 24 takes against 25) in 0.67x the time (rollout_bench);
+  // 4: about 0.5x, up to 5.4 deg (4.4 at 1); 10: about 0.3x, up to 7.2 deg, targets on 21
+  // (docs/contact_law.md).
   int control_stride = 2;
   bool IsValid(std::string* error) const;
   // The first version (kHold) with its own gains: omega 10, torque_weight 0.1, no clearance,
