@@ -230,14 +230,12 @@ out += ["",
         "what a kinematic reading alone could miss: a motion the humanoid cannot follow even with a",
         "little help."]
 # Which tier rejects what: a case fails a tier when a reason names one of its metrics.
-forward_metrics = {"fell", "fall_time_s", "assist_force_mean_bw", "assist_force_p95_bw", "assist_torque_rms_nm_per_kg",
-                   "foot_slip_m_per_m", "torque_rms_nm_per_kg", "torque_peak_ratio", "saturation_frac",
-                   "tracking_error_deg", "tracking_error_m", "cost_of_transport"}
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+from tier_agreement import sides  # noqa: E402  (the same split of reasons by tier as for sweeps)
 
 
 def failed_tiers(r):
-    names = {why.split(" ")[0] for why in r["reasons"]}
-    return bool(names - forward_metrics), bool(names & forward_metrics)
+    return sides("; ".join(r["reasons"]))
 
 
 out += ["", "## Forward tier against the others", "",

@@ -19,12 +19,17 @@ def sides(reasons):
     return bool(names - FORWARD), bool(names & FORWARD)
 
 
-print("| results | points | rejected by kinematic + ID | by forward | by both | by forward only | by kinematic + ID only | unstable or error |")
-print("|---|---|---|---|---|---|---|---|")
-for path in sys.argv[1:]:
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    judged = [r for r in rows if r["verdict"] in ("plausible", "implausible")]
-    s = [sides(r["reasons"]) for r in judged]
-    print(f"| {path} | {len(rows)} | {sum(a for a, _ in s)} | {sum(b for _, b in s)} | {sum(a and b for a, b in s)} | "
-          f"{sum(b and not a for a, b in s)} | {sum(a and not b for a, b in s)} | {len(rows) - len(judged)} |")
+def main(paths):
+    print("| results | points | rejected by kinematic + ID | by forward | by both | by forward only | by kinematic + ID only | unstable or error |")
+    print("|---|---|---|---|---|---|---|---|")
+    for path in paths:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+        judged = [r for r in rows if r["verdict"] in ("plausible", "implausible")]
+        s = [sides(r["reasons"]) for r in judged]
+        print(f"| {path} | {len(rows)} | {sum(a for a, _ in s)} | {sum(b for _, b in s)} | {sum(a and b for a, b in s)} | "
+              f"{sum(b and not a for a, b in s)} | {sum(a and not b for a, b in s)} | {len(rows) - len(judged)} |")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

@@ -71,13 +71,12 @@ Judged CheckWithForward(const motion::Motion& clip, const std::string& what) {
   Expected<physics::MjModelPtr> m = physics::LoadModel(*h);
   EXPECT_TRUE(m.ok()) << what << ": " << m.error();
   if (!m) return j;
-  Expected<physics::CheckResult> r = physics::CheckClip(*h, m->get(), clip, o);
+  Expected<physics::CheckResult> r =
+      WithForwardTier(*h, m->get(), forward, o.thresholds, physics::CheckClip(*h, m->get(), clip, o));
   EXPECT_TRUE(r.ok()) << what << ": " << r.error();
   if (!r) return j;
-  const Status st = AddForwardTier(*h, m->get(), forward, o.thresholds, &*r);
-  EXPECT_TRUE(st.ok()) << what << ": " << st.error();
   j.result = std::move(r).value();
-  j.ok = st.ok();
+  j.ok = true;
   return j;
 }
 
