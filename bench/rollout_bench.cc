@@ -5,8 +5,8 @@
 //
 //  BM_BareStep            mj_step with zero applied force from the reference's first state
 //                         (reset every 500 steps, as the rollouts below run 0.5 s).
-//  BM_Rollout/kind        Rollout over the whole reference (setup amortised) (kind: ControllerKind
-//                         order: 0 whole_body, 1 pd, 2 stable_pd, 3 root_assist,
+//  BM_Rollout/kind        Rollout over the whole reference (setup amortised) (kind: the
+//                         controller registry's order: 0 whole_body, 1 pd, 2 stable_pd, 3 root_assist,
 //                         4 root_torque_assist). A rollout that falls stops early; steps
 //                         actually run are counted. Target: >= 0.9x BM_BareStep for the cheap
 //                         controllers (1-4).
@@ -102,9 +102,9 @@ void RunRollouts(benchmark::State& state, const controllers::ForwardOptions& o, 
 
 void BM_Rollout(benchmark::State& state) {
   controllers::ForwardOptions o;
-  o.controller = static_cast<controllers::ControllerKind>(state.range(0));
+  o.controller = controllers::ControllerNames()[static_cast<size_t>(state.range(0))];
   o.rollout.max_frames = 0;  // the whole reference
-  RunRollouts(state, o, std::string(controllers::ControllerKindName(o.controller)));
+  RunRollouts(state, o, o.controller);
 }
 BENCHMARK(BM_Rollout)->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
@@ -188,7 +188,7 @@ void BM_ReplayStep(benchmark::State& state) {
     state.SkipWithError("cannot load the shared clip");
     return;
   }
-  // 0 whole_body, 1 pd (ControllerKind order), 2 whole_body with the first version's hold.
+  // 0 whole_body, 1 pd (the registry's order), 2 whole_body with the first version's hold.
   const int which = static_cast<int>(state.range(0));
   controllers::WholeBodyController whole_body(which == 2 ? controllers::WholeBodyOptions::Hold()
                                                          : controllers::WholeBodyOptions{});

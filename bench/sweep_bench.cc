@@ -36,11 +36,10 @@ const experiments::BlendEvaluator& Evaluator(bool forward) {
       o.space = set.space;
       (void)set.Add(*gait::FitGait(clip, o));
     }
-    physics::CheckOptions check;
-    check.reference.cycles = 10;
-    std::optional<controllers::ForwardOptions> f;
-    if (with_forward) f.emplace();
-    return std::move(experiments::BlendEvaluator::Create(std::move(set), check, f).value());
+    controllers::JudgeOptions judge;
+    judge.check.reference.cycles = 10;
+    if (!with_forward) judge.forward.reset();
+    return std::move(experiments::BlendEvaluator::Create(std::move(set), judge).value());
   };
   static const experiments::BlendEvaluator with = make(true), without = make(false);
   return forward ? with : without;

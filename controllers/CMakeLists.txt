@@ -3,12 +3,14 @@
 add_library(gaitspace_controllers
   balance_feedback_controller.cc
   controller.cc
+  controller_registry.cc
   forward_check.cc
   forward_metrics.cc
   pd_controller.cc
   root_assist_controller.cc
   rollout.cc
   stable_pd_controller.cc
+  subject.cc
   whole_body_controller.cc
 )
 target_link_libraries(gaitspace_controllers PUBLIC gaitspace_physics)

@@ -6,7 +6,7 @@
 namespace gaitspace::controllers {
 
 bool IsCalibratedForward(const ForwardOptions& options) {
-  return options.controller == ControllerKind::kWholeBody && options.assist &&
+  return options.controller == kDefaultController && options.assist &&
          options.whole_body.contact_law == ContactLaw::kMuJoCo;
 }
 
@@ -21,8 +21,7 @@ physics::ThresholdTable DefaultThresholdsFor(const std::optional<ForwardOptions>
 }
 
 Status AddForwardTier(const physics::Humanoid& humanoid, const mjModel* m, const ForwardOptions& options,
-                      const physics::ThresholdTable& thresholds, physics::CheckResult* result,
-                      std::vector<TraceRow>* trace) {
+                      physics::CheckResult* result, std::vector<TraceRow>* trace) {
   if (result == nullptr || !result->reference) return Error{"the check kept no reference to simulate"};
   ForwardOptions o = options;
   o.rollout.trace = trace != nullptr;
@@ -31,18 +30,8 @@ Status AddForwardTier(const physics::Humanoid& humanoid, const mjModel* m, const
   result->metrics.Merge(f->metrics);
   result->tiers_run.emplace_back(physics::TierName(physics::Tier::kForward));
   for (const std::string& why : f->instabilities) result->instabilities.push_back("forward simulation: " + why);
-  physics::Rejudge(thresholds, result);
   if (trace != nullptr) *trace = std::move(f->trace);
   return {};
-}
-
-Expected<physics::CheckResult> WithForwardTier(const physics::Humanoid& humanoid, const mjModel* m,
-                                               const std::optional<ForwardOptions>& forward,
-                                               const physics::ThresholdTable& thresholds,
-                                               Expected<physics::CheckResult> check, std::vector<TraceRow>* trace) {
-  if (!check || !forward || check->verdict.kind == physics::VerdictKind::kUnstable) return check;
-  if (Status st = AddForwardTier(humanoid, m, *forward, thresholds, &*check, trace); !st) return Error{st.error()};
-  return check;
 }
 
 }  // namespace gaitspace::controllers

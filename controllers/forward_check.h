@@ -1,7 +1,7 @@
 // The forward tier added to a plausibility check (DESIGN §4 tier 3): the chosen controller
-// tracks the reference the check judged (physics::CheckOptions::keep_reference, so a gait's
+// tracks the reference the check measured (physics::CheckOptions::keep_reference, so a gait's
 // cleaned feet are tracked, not its raw ones) and the rollout's metrics join the result, which
-// is judged again (physics::Rejudge). The default thresholds bound the forward metrics of the
+// is then judged once (physics::JudgeCheck; controllers/subject.h runs the whole pipeline). The default thresholds bound the forward metrics of the
 // calibrated tracker (whole_body, assist on, MuJoCo's contact law; docs/calibration.md): the
 // assist it needs and whether it fell. Other controllers measure themselves more than the motion
 // (docs/controllers.md), so their metrics are reported unless a --thresholds table bounds them.
@@ -28,21 +28,12 @@ bool IsCalibratedForward(const ForwardOptions& options);
 // another controller is reported, not judged. A --thresholds file applies over this table.
 physics::ThresholdTable DefaultThresholdsFor(const std::optional<ForwardOptions>& forward);
 
-// `result` must hold its reference (keep_reference). `m` from physics::LoadModel(humanoid).
-// With `trace` non-null, the rollout's per-step rows are returned there. Errors: no reference
-// in the result, invalid options, a rollout that cannot start (rollout.h).
+// Measures the forward tier on `result`'s reference and adds its metrics, tier name and
+// instabilities to `result` (judging is left to the caller: physics::JudgeCheck). `result` must
+// hold its reference (keep_reference). `m` from physics::LoadModel(humanoid). With `trace`
+// non-null, the rollout's per-step rows are returned there. Errors: no reference in the result,
+// invalid options, a rollout that cannot start (rollout.h).
 Status AddForwardTier(const physics::Humanoid& humanoid, const mjModel* m, const ForwardOptions& options,
-                      const physics::ThresholdTable& thresholds, physics::CheckResult* result,
-                      std::vector<TraceRow>* trace = nullptr);
-
-// The default verdict's last step, as `check`, `sweep`, the demo and the viewer take it: with
-// `forward` set, adds its tier to `check` unless the check failed or is unstable already (an
-// unstable motion is not simulated). `check` must keep its reference (keep_reference). Errors:
-// `check`'s own, or AddForwardTier's.
-Expected<physics::CheckResult> WithForwardTier(const physics::Humanoid& humanoid, const mjModel* m,
-                                               const std::optional<ForwardOptions>& forward,
-                                               const physics::ThresholdTable& thresholds,
-                                               Expected<physics::CheckResult> check,
-                                               std::vector<TraceRow>* trace = nullptr);
+                      physics::CheckResult* result, std::vector<TraceRow>* trace = nullptr);
 
 }  // namespace gaitspace::controllers

@@ -100,28 +100,11 @@ physics::MetricSet ForwardMetricsAccumulator::Finish(bool fell, double simulated
   return out;
 }
 
-std::string_view ControllerKindName(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::kWholeBody: return "whole_body";
-    case ControllerKind::kPd: return "pd";
-    case ControllerKind::kStablePd: return "stable_pd";
-    case ControllerKind::kRootAssist: return "root_assist";
-    case ControllerKind::kRootTorqueAssist: return "root_torque_assist";
-    case ControllerKind::kBalanceFeedback: return "balance_feedback";
-  }
-  return "?";
-}
-
-std::optional<ControllerKind> ParseControllerKind(std::string_view name) {
-  for (ControllerKind k : {ControllerKind::kWholeBody, ControllerKind::kPd, ControllerKind::kStablePd,
-                           ControllerKind::kRootAssist, ControllerKind::kRootTorqueAssist,
-                           ControllerKind::kBalanceFeedback}) {
-    if (ControllerKindName(k) == name) return k;
-  }
-  return std::nullopt;
-}
-
 bool ForwardOptions::IsValid(std::string* error) const {
+  if (FindController(controller) == nullptr) {
+    if (error) *error = "unknown controller '" + controller + "'";
+    return false;
+  }
   return whole_body.IsValid(error) && balance.IsValid(error) && pd.IsValid(error) && root_assist.IsValid(error) && rollout.IsValid(error);
 }
 
@@ -129,37 +112,8 @@ Expected<ForwardResult> RunForward(const physics::Humanoid& humanoid, const mjMo
                                    const physics::Reference& reference, const ForwardOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) return Error{why};
-  switch (options.controller) {
-    case ControllerKind::kWholeBody: {
-      WholeBodyOptions o = options.whole_body;
-      o.assist = options.assist;
-      WholeBodyController c(o);
-      return Rollout(humanoid, m, reference, c, options.rollout);
-    }
-    case ControllerKind::kPd: {
-      PdController c(options.pd);
-      return Rollout(humanoid, m, reference, c, options.rollout);
-    }
-    case ControllerKind::kStablePd: {
-      StablePdController c(options.pd);
-      return Rollout(humanoid, m, reference, c, options.rollout);
-    }
-    case ControllerKind::kRootAssist:
-    case ControllerKind::kRootTorqueAssist: {
-      RootAssistOptions o = options.root_assist;
-      o.force = options.controller == ControllerKind::kRootAssist;
-      RootAssistController c(o);
-      return Rollout(humanoid, m, reference, c, options.rollout);
-    }
-    case ControllerKind::kBalanceFeedback: {
-      BalanceFeedbackOptions o = options.balance;
-      o.tracker = options.whole_body;
-      o.tracker.assist = options.assist;
-      BalanceFeedbackController c(o);
-      return Rollout(humanoid, m, reference, c, options.rollout);
-    }
-  }
-  return Error{"unknown controller"};
+  const std::unique_ptr<Controller> c = FindController(options.controller)->make(options);
+  return Rollout(humanoid, m, reference, *c, options.rollout);
 }
 
 }  // namespace gaitspace::controllers

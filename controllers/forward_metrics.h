@@ -36,6 +36,7 @@
 #include <mujoco/mujoco.h>
 
 #include "controllers/balance_feedback_controller.h"
+#include "controllers/controller_registry.h"
 #include "controllers/pd_controller.h"
 #include "controllers/stable_pd_controller.h"
 #include "controllers/root_assist_controller.h"
@@ -78,19 +79,8 @@ class ForwardMetricsAccumulator {
   Eigen::VectorXd err_;              // (nv)
 };
 
-enum class ControllerKind {
-  kWholeBody,         // the default: whole_body_controller.h (assist on or off)
-  kPd,                // pd_controller.h
-  kStablePd,          // stable_pd_controller.h
-  kRootAssist,        // root_assist_controller.h, force and torque
-  kRootTorqueAssist,  // root_assist_controller.h, torque only
-  kBalanceFeedback,   // balance_feedback_controller.h around the default tracker (assist on or off)
-};
-std::string_view ControllerKindName(ControllerKind kind);  // "whole_body", "pd", "stable_pd", "root_assist", "root_torque_assist", "balance_feedback"
-std::optional<ControllerKind> ParseControllerKind(std::string_view name);
-
 struct ForwardOptions {
-  ControllerKind controller = ControllerKind::kWholeBody;
+  std::string controller{kDefaultController};  // a name of controller_registry.h
   bool assist = true;           // whole body: apply the root residual (overrides whole_body.assist)
   WholeBodyOptions whole_body;  // gains of the default controller (also balance_feedback's tracker)
   BalanceFeedbackOptions balance;  // balance_feedback (its tracker is whole_body above)

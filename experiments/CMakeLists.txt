@@ -22,6 +22,7 @@ add_library(gaitspace_experiments
   plot_charts.cc
   plot_results.cc
   plausible_region.cc
+  point_result.cc
   presets.cc
   results_csv.cc
   results_merge.cc

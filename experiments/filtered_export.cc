@@ -11,7 +11,8 @@
 #include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/bvh_writer.h"
 #include "gaitspace/motion/motion.h"
-#include "gaitspace/physics/check.h"
+#include "controllers/subject.h"
+#include "experiments/exact_number.h"
 #include "gaitspace/physics/judged_motion.h"
 #include "gaitspace/physics/metrics.h"
 
@@ -89,11 +90,18 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
   if (ec) return Error{o.out_dir + ": cannot create: " + ec.message()};
   if (Status st = RemovePreviousExport(o.out_dir); !st) return Error{st.error()};
 
-  // The sweep judged each blend with its feet cleaned: the files hold that motion.
-  Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(set, {});
-  if (!humanoid) return Error{o.set_path + ": humanoid: " + humanoid.error()};
-  Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
-  if (!model) return Error{o.set_path + ": " + model.error()};
+  // The files hold the motion the sweep judged: its feet cleaned, unless it judged raw feet
+  // (metadata feet=raw), on the humanoid of its mass.
+  controllers::JudgeOptions judge;
+  judge.forward.reset();
+  if (const std::string* feet = csv.metadata.Get("feet"); feet && *feet == "raw") judge.check.contact_cleanup.reset();
+  if (const std::string* mass = csv.metadata.Get("mass")) {
+    double kg = 0;
+    if (!ParseExact(*mass, &kg)) return Error{o.csv_path + ":1: metadata mass '" + *mass + "' is not a number"};
+    judge.check.humanoid.total_mass_kg = kg;
+  }
+  Expected<controllers::Subject> subject = controllers::Subject::FromSet(set, judge, o.set_path);
+  if (!subject) return Error{subject.error()};
   std::vector<ExportedBlend> chosen;
   gait::GaitSet out_set;
   nlohmann::json blends = nlohmann::json::array();
@@ -108,8 +116,7 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
     gait::GaitSamplingOptions so;
     so.cycles = o.cycles;
     so.fps = o.fps;
-    Expected<physics::JudgedMotion> m = physics::SampleJudgedGait(*humanoid, model->get(), *blend, *set.space, so,
-                                                                 physics::ContactCleanupOptions{});
+    Expected<physics::JudgedMotion> m = subject->SampleJudged(row.weights, so);
     if (!m) return Error{o.csv_path + ": row " + std::to_string(row.id) + ": " + m.error()};
     const std::string bvh = e.name + ".bvh";
     if (Status st = motion::WriteMotion((std::filesystem::path(o.out_dir) / bvh).string(), m->motion); !st) {
@@ -122,8 +129,8 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
       if (row.metrics[i]) metrics[std::string(all[i].name)] = *row.metrics[i];
     }
     blends.push_back({{"name", e.name}, {"id", row.id}, {"key", row.key}, {"weights", weights}, {"margin", *margin},
-                      {"verdict", row.verdict}, {"metrics", metrics}, {"bvh", bvh},
-                      {"feet", m->cleaned ? std::string("cleaned") : "raw: " + m->why}});
+                      {"verdict", std::string(PointVerdictName(row.verdict))}, {"metrics", metrics}, {"bvh", bvh},
+                      {"feet", m->cleaned ? std::string("cleaned") : m->why.empty() ? std::string("raw") : "raw: " + m->why}});
     chosen.push_back(e);
   }
   nlohmann::json meta = nlohmann::json::object();

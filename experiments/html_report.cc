@@ -70,7 +70,7 @@ std::string VerdictSpan(const std::string& verdict) {
 std::string SweepSection(const HtmlReportInput& in, const physics::ThresholdTable& table) {
   const ResultsCsvContents& csv = *in.csv;
   std::map<std::string, int> verdicts;
-  for (const PointResult& r : csv.rows) ++verdicts[r.verdict];
+  for (const PointResult& r : csv.rows) ++verdicts[std::string(PointVerdictName(r.verdict))];
   std::string s = "<h2 id=\"sweep\">Sweep</h2>\n<p>" + std::to_string(csv.rows.size()) + " points over the weights of " +
                   Esc(Join(csv.gait_names, ", ")) + ":";
   for (const auto& [v, n] : verdicts) {
@@ -280,7 +280,7 @@ Expected<std::string> HtmlReport(const HtmlReportInput& in) {
       } else {
         h += "<p class=\"note\">" + Esc(t.note.empty() ? "not rendered" : t.note) + "</p>";
       }
-      h += "<figcaption><code>" + Esc(ShortKey(*t.row, csv.gait_names)) + "</code>: " + VerdictSpan(t.row->verdict);
+      h += "<figcaption><code>" + Esc(ShortKey(*t.row, csv.gait_names)) + "</code>: " + VerdictSpan(std::string(PointVerdictName(t.row->verdict)));
       if (!t.row->reasons.empty()) h += " &mdash; " + Esc(t.row->reasons.front());
       h += "</figcaption></figure>\n";
     }

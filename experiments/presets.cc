@@ -91,7 +91,7 @@ std::string JunitXml(const std::string& suite, const std::vector<WeightPreset>& 
                      const std::vector<PointResult>& results) {
   int failures = 0, errors = 0;
   for (const PointResult& r : results) {
-    if (r.verdict == kVerdictError) {
+    if (r.verdict == PointVerdict::kError) {
       ++errors;
     } else if (!r.plausible()) {
       ++failures;
@@ -103,12 +103,13 @@ std::string JunitXml(const std::string& suite, const std::vector<WeightPreset>& 
   for (size_t i = 0; i < results.size() && i < presets.size(); ++i) {
     const PointResult& r = results[i];
     x += "    <testcase classname=\"" + motion::XmlEscape(suite) + "\" name=\"" + motion::XmlEscape(presets[i].name) + "\">\n";
-    x += "      <system-out>" + motion::XmlEscape(r.key + ": " + r.verdict) + "</system-out>\n";
+    const std::string verdict(PointVerdictName(r.verdict));
+    x += "      <system-out>" + motion::XmlEscape(r.key + ": " + verdict) + "</system-out>\n";
     if (!r.plausible()) {
       std::string reasons;
       for (const std::string& why : r.reasons) reasons += why + "\n";
-      const char* tag = r.verdict == kVerdictError ? "error" : "failure";
-      x += std::string("      <") + tag + " message=\"" + motion::XmlEscape(r.verdict) + "\">" + motion::XmlEscape(reasons) + "</" + tag + ">\n";
+      const char* tag = r.verdict == PointVerdict::kError ? "error" : "failure";
+      x += std::string("      <") + tag + " message=\"" + motion::XmlEscape(verdict) + "\">" + motion::XmlEscape(reasons) + "</" + tag + ">\n";
     }
     x += "    </testcase>\n";
   }

@@ -109,7 +109,7 @@ std::string FormatResultRow(const PointResult& r) {
   AddField(&row, Field(r.key));
   for (double w : r.weights) AddField(&row, FormatExact(w));
   for (const std::optional<double>& m : r.metrics) AddField(&row, m ? FormatExact(*m) : std::string());
-  AddField(&row, Field(r.verdict));
+  AddField(&row, Field(std::string(PointVerdictName(r.verdict))));
   AddField(&row, Field(JoinReasons(r.reasons)));
   return row;
 }
@@ -147,8 +147,9 @@ Expected<PointResult> ParseResultRow(std::string_view line, size_t num_gaits) {
     if (!ParseExact(text, &v)) return Error{"metric " + std::string(physics::AllMetrics()[i].name) + " '" + text + "' is not a number"};
     r.metrics.emplace_back(v);
   }
-  r.verdict = f[want - 2];
-  if (r.verdict.empty()) return Error{"empty verdict"};
+  const std::optional<PointVerdict> verdict = ParsePointVerdict(f[want - 2]);
+  if (!verdict) return Error{"verdict '" + f[want - 2] + "' is not plausible, implausible, unstable or error"};
+  r.verdict = *verdict;
   r.reasons = SplitReasons(f[want - 1]);
   return r;
 }

@@ -3,9 +3,7 @@
 #include <cassert>
 #include <filesystem>
 
-#include "controllers/forward_check.h"
 #include "experiments/parallel_runner.h"
-#include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/physics/metrics.h"
 
 namespace gaitspace::experiments {
@@ -23,44 +21,26 @@ PointResult ToPointResult(const WeightPoint& point, const Expected<physics::Chec
   r.weights = point.weights;
   r.metrics.resize(physics::AllMetrics().size());
   if (!check) {
-    r.verdict = kVerdictError;
+    r.verdict = PointVerdict::kError;
     r.reasons = {check.error()};
     return r;
   }
   const std::span<const physics::MetricInfo> all = physics::AllMetrics();
   for (size_t i = 0; i < all.size(); ++i) r.metrics[i] = check->metrics.Get(all[i].name);
-  r.verdict = std::string(physics::VerdictName(check->verdict.kind));
+  r.verdict = ToPointVerdict(check->verdict.kind);
   r.reasons = check->verdict.reasons;
   return r;
 }
 
-Expected<BlendEvaluator> BlendEvaluator::Create(gait::GaitSet set, const physics::CheckOptions& options,
-                                                const std::optional<controllers::ForwardOptions>& forward) {
-  std::string why;
-  if (!options.IsValid(&why)) return Error{why};
-  if (forward && !forward->IsValid(&why)) return Error{why};
-  if (!set.space || set.gaits.empty()) return Error{"the gait set is empty"};
-  Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(set, options.humanoid);
-  if (!humanoid) return Error{"humanoid: " + humanoid.error()};
-  Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
-  if (!model) return std::move(model).take_error();
-  BlendEvaluator e;
-  e.names_ = GaitNames(set);
-  e.set_ = std::move(set);
-  e.options_ = options;
-  e.options_.keep_reference = forward.has_value();
-  e.forward_ = forward;
-  e.humanoid_ = std::move(humanoid).value();
-  e.model_ = std::move(model).value();
-  return e;
+Expected<BlendEvaluator> BlendEvaluator::Create(gait::GaitSet set, const controllers::JudgeOptions& options,
+                                                std::string name) {
+  Expected<controllers::Subject> subject = controllers::Subject::FromSet(std::move(set), options, std::move(name));
+  if (!subject) return std::move(subject).take_error();
+  return BlendEvaluator(std::move(subject).value());
 }
 
 PointResult BlendEvaluator::Evaluate(const WeightPoint& point) const {
-  Expected<gait::PostureSeries> blend = gait::BlendGaits(set_, point.weights);
-  if (!blend) return ToPointResult(point, Error{"blend: " + blend.error()});
-  return ToPointResult(point, controllers::WithForwardTier(
-                                 humanoid_, model_.get(), forward_, options_.thresholds,
-                                 physics::CheckGait(humanoid_, model_.get(), *blend, *set_.space, options_)));
+  return ToPointResult(point, subject_.Check(point.weights));
 }
 
 bool SweepOptions::IsValid(std::string* error) const {
@@ -125,14 +105,11 @@ Expected<Sweep> Sweep::Open(std::vector<std::string> gait_names, PointEvaluator 
 
 void Sweep::Count(const PointResult& r) {
   ++counts_.points;
-  if (r.verdict == "plausible") {
-    ++counts_.plausible;
-  } else if (r.verdict == "implausible") {
-    ++counts_.implausible;
-  } else if (r.verdict == "unstable") {
-    ++counts_.unstable;
-  } else {
-    ++counts_.errors;
+  switch (r.verdict) {
+    case PointVerdict::kPlausible: ++counts_.plausible; break;
+    case PointVerdict::kImplausible: ++counts_.implausible; break;
+    case PointVerdict::kUnstable: ++counts_.unstable; break;
+    case PointVerdict::kError: ++counts_.errors; break;
   }
 }
 

@@ -1,14 +1,13 @@
 // The sweep engine (issue 5): judge many blends of one gait set, in parallel, with every
 // finished point on disk.
 //
-// BlendEvaluator judges one weight vector with physics::CheckGait and, when given forward
-// options, the forward tier on the judged reference (controllers/forward_check.h; the default
-// verdict of `check` and `sweep`; each rollout copies the model). It builds the humanoid
-// (BuildSetHumanoid) and loads the mjModel once; Evaluate is const and re-entrant, so N worker
-// threads share that one const mjModel*. Each call owns its mutable state: CheckGait allocates
-// its own mjData (and InverseDynamics its own model copy and mjData), and nothing in
-// physics::CheckGait keeps static mutable state (checked for MuJoCo 2.2.2; see README: MuJoCo's
-// own warning text buffer is the one shared piece, and warnings are counted per mjData).
+// BlendEvaluator judges one weight vector on the pipeline of `check` (controllers/subject.h:
+// the set's subject, built once, with the humanoid and mjModel); Evaluate is const and
+// re-entrant, so N worker threads share that one const mjModel*. Each call owns its mutable
+// state: the check allocates its own mjData (InverseDynamics and each rollout their own model
+// copy and mjData), and nothing in it keeps static mutable state (checked for MuJoCo 2.2.2; see
+// README: MuJoCo's own warning text buffer is the one shared piece, and warnings are counted
+// per mjData).
 //
 // Sweep appends points to a results CSV (results_csv.h): it assigns ids in the order points
 // are given, evaluates them with RunInOrder (parallel_runner.h) so rows are written in id
@@ -30,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "controllers/forward_metrics.h"
+#include "controllers/subject.h"
 #include "experiments/point_result.h"
 #include "experiments/results_csv.h"
 #include "experiments/sweep_metadata.h"
@@ -44,29 +43,26 @@ namespace gaitspace::experiments {
 // The gait names of a set, in its order.
 std::vector<std::string> GaitNames(const gait::GaitSet& set);
 
-// A PointResult from a check (or from a failure to blend or check: verdict kVerdictError).
+// A PointResult from a check (or from a failure to blend or check: verdict kError).
 PointResult ToPointResult(const WeightPoint& point, const Expected<physics::CheckResult>& check);
 
 class BlendEvaluator {
  public:
-  // `forward`: the forward tier's options, or none for the kinematic and inverse-dynamics tiers
-  // only. `options.thresholds` judge both (see controllers::DefaultThresholdsFor). Errors:
-  // invalid options, a set whose humanoid cannot be built.
-  static Expected<BlendEvaluator> Create(gait::GaitSet set, const physics::CheckOptions& options,
-                                         const std::optional<controllers::ForwardOptions>& forward);
+  // `name` begins the subject's errors (the set's path). Errors: invalid options, an empty set,
+  // a set whose humanoid cannot be built (controllers::Subject::FromSet).
+  static Expected<BlendEvaluator> Create(gait::GaitSet set, const controllers::JudgeOptions& options,
+                                         std::string name = "the gait set");
 
   // Blends the point's weights and judges the blend; safe to call from several threads.
   PointResult Evaluate(const WeightPoint& point) const;
   const std::vector<std::string>& gait_names() const { return names_; }
+  const controllers::Subject& subject() const { return subject_; }
 
  private:
-  BlendEvaluator() = default;
-  gait::GaitSet set_;
+  explicit BlendEvaluator(controllers::Subject subject)
+      : subject_(std::move(subject)), names_(subject_.GaitNames()) {}
+  controllers::Subject subject_;
   std::vector<std::string> names_;
-  physics::CheckOptions options_;
-  std::optional<controllers::ForwardOptions> forward_;
-  physics::Humanoid humanoid_;
-  physics::MjModelPtr model_;
 };
 
 // Judges one point; called from several threads at once.
@@ -99,7 +95,7 @@ struct SweepCounts {
   int plausible = 0;
   int implausible = 0;
   int unstable = 0;
-  int errors = 0;      // kVerdictError
+  int errors = 0;      // PointVerdict::kError
 };
 
 class Sweep {

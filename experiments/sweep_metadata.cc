@@ -86,6 +86,8 @@ std::string MetadataLabel(std::string_view name) {
   if (name == "thresholds") return "--thresholds (the threshold table)";
   if (name == "shard") return "--shard";
   if (name == "controller") return "--controller";
+  if (name == "mass") return "--mass";
+  if (name == "feet") return "--feet";
   return "metadata field '" + std::string(name) + "'";
 }
 

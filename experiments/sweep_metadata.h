@@ -6,7 +6,8 @@
 // Fields are `name=value` separated by one space (values hold no spaces): `cycles` (strides per
 // blend), `set` (FNV-1a 64 of the gait-set file's bytes), `thresholds` (the verdict's table
 // itself, `metric:min:max` joined by '|', '~' for no bound, exact numbers), `shard` (i/N, only
-// when N > 1), `controller` (the forward tier's, or none; set by the sweep command). The table is stored whole, not hashed, so that plot and export judge margins on
+// when N > 1), `controller` (the forward tier's, or none; set by the sweep command), `mass` and `feet` (the
+// humanoid's kg and raw feet, only when not the defaults 70 and clean). The table is stored whole, not hashed, so that plot and export judge margins on
 // the thresholds the sweep used. CSV readers skip the line as a comment (pandas: comment='#').
 #pragma once
 

@@ -66,6 +66,7 @@ target_link_libraries(physics_test PRIVATE gaitspace_physics)
 gaitspace_add_test(controllers_test
   controllers/forward_check_test.cc
   controllers/rollout_test.cc
+  controllers/subject_test.cc
   controllers/whole_body_controller_test.cc
 )
 target_link_libraries(controllers_test PRIVATE gaitspace_controllers)

@@ -97,6 +97,13 @@ one_line_error "--thresholds differs" "full.csv: --thresholds \\(the threshold t
 run "--controller differs on --resume" 2 "$bin" sweep "$tmp/set.json" --line normal:tired --range -0.5:2 --step 0.125 --cycles 2 --quiet -o "$tmp/full.csv" --resume
 one_line_error "--controller differs" "full.csv: --controller differs from the run that wrote it \\(file none, this run whole_body\\)"
 head -1 "$tmp/full.csv" | grep -q '^# gaitspace-sweep cycles=2 set=fnv1a64:[0-9a-f]\{16\} thresholds=penetration_m:~:0.05|.* controller=none$' && ok || bad "metadata line: $(head -1 "$tmp/full.csv")"
+# --mass and --feet are judging flags as in `check`: recorded when not the default, refused on --resume when they differ.
+run "--mass differs on --resume" 2 "${sweep[@]}" --mass 80 -o "$tmp/full.csv" --resume
+one_line_error "--mass differs" "full.csv: --mass differs from the run that wrote it \\(file none, this run 80\\)"
+run "--feet differs on --resume" 2 "${sweep[@]}" --feet raw -o "$tmp/full.csv" --resume
+one_line_error "--feet differs" "full.csv: --feet differs from the run that wrote it \\(file none, this run raw\\)"
+run "a sweep at 80 kg, raw feet" "0|1" "$bin" sweep "$tmp/set.json" --line normal:tired --range 0:1 --step 1 --cycles 2 --controller none --mass 80 --feet raw --quiet -o "$tmp/heavy.csv"
+head -1 "$tmp/heavy.csv" | grep -q ' controller=none mass=80 feet=raw$' && ok || bad "metadata of --mass/--feet: $(head -1 "$tmp/heavy.csv")"
 run "other points on --resume" 2 "$bin" sweep "$tmp/set.json" --line tired:normal --range 0:1 --step 0.5 --cycles 2 --controller none -o "$tmp/full.csv" --resume --quiet
 one_line_error "other points" "another sweep"
 run "unknown gait in --line" 2 "$bin" sweep "$tmp/set.json" --line normal:sleepy --range 0:1 --step 0.5 -o "$tmp/x.csv"

@@ -4,6 +4,7 @@
 // swinging in phase, legs frozen under a gliding body) fail them on their own, on one take of
 // each source. The other edits are the inverse-dynamics tier's (physics/check_test.cc).
 #include "controllers/forward_check.h"
+#include "controllers/subject.h"
 
 #include <gtest/gtest.h>
 
@@ -42,7 +43,7 @@ TEST(ForwardCheckTest, DefaultBoundsJudgeTheCalibratedTrackerOnly) {
   EXPECT_TRUE(IsCalibratedForward(tuned));
 
   ForwardOptions pd, unassisted, hold;
-  pd.controller = ControllerKind::kPd;
+  pd.controller = "pd";
   unassisted.assist = false;
   hold.whole_body = WholeBodyOptions::Hold();
   for (const ForwardOptions& o : {pd, unassisted, hold}) {
@@ -61,18 +62,10 @@ struct Judged {
 
 Judged CheckWithForward(const motion::Motion& clip, const std::string& what) {
   Judged j;
-  physics::CheckOptions o;
-  o.keep_reference = true;
-  const ForwardOptions forward;
-  o.thresholds = DefaultThresholdsFor(forward);
-  Expected<physics::Humanoid> h = physics::BuildClipHumanoid(clip, o.humanoid);
-  EXPECT_TRUE(h.ok()) << what << ": " << h.error();
-  if (!h) return j;
-  Expected<physics::MjModelPtr> m = physics::LoadModel(*h);
-  EXPECT_TRUE(m.ok()) << what << ": " << m.error();
-  if (!m) return j;
-  Expected<physics::CheckResult> r =
-      WithForwardTier(*h, m->get(), forward, o.thresholds, physics::CheckClip(*h, m->get(), clip, o));
+  Expected<Subject> subject = Subject::FromClip(clip, JudgeOptions{}, what);
+  EXPECT_TRUE(subject.ok()) << subject.error();
+  if (!subject) return j;
+  Expected<physics::CheckResult> r = subject->Check({});
   EXPECT_TRUE(r.ok()) << what << ": " << r.error();
   if (!r) return j;
   j.result = std::move(r).value();

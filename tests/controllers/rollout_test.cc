@@ -127,13 +127,26 @@ TEST(RolloutOptionsTest, InvalidOptionsAreRejected) {
   EXPECT_FALSE(ra.IsValid(&why));
 }
 
-TEST(ControllerKindTest, NamesRoundTrip) {
-  for (ControllerKind k : {ControllerKind::kWholeBody, ControllerKind::kPd, ControllerKind::kStablePd,
-                           ControllerKind::kRootAssist, ControllerKind::kRootTorqueAssist,
-                           ControllerKind::kBalanceFeedback}) {
-    EXPECT_EQ(ParseControllerKind(ControllerKindName(k)), k);
+TEST(ControllerRegistryTest, EveryNameFindsItsEntryAndBuildsAController) {
+  const std::vector<std::string> names = ControllerNames();
+  ASSERT_FALSE(names.empty());
+  EXPECT_EQ(names.front(), kDefaultController);
+  for (const std::string& n : names) {
+    const ControllerEntry* e = FindController(n);
+    ASSERT_NE(e, nullptr) << n;
+    EXPECT_EQ(e->name, n);
+    EXPECT_EQ(std::count(names.begin(), names.end(), n), 1) << n << " registered twice";
+    ForwardOptions o;
+    o.controller = n;
+    EXPECT_TRUE(o.IsValid(nullptr)) << n;
+    EXPECT_NE(e->make(o), nullptr) << n;
   }
-  EXPECT_FALSE(ParseControllerKind("mpc").has_value());
+  EXPECT_EQ(FindController("mpc"), nullptr);
+  ForwardOptions unknown;
+  unknown.controller = "mpc";
+  std::string why;
+  EXPECT_FALSE(unknown.IsValid(&why));
+  EXPECT_NE(why.find("mpc"), std::string::npos) << why;
 }
 
 TEST_F(RolloutTest, MismatchedInputsAreErrors) {
@@ -425,8 +438,8 @@ TEST_F(RolloutTest, BalanceFeedbackUnassistedReportsSurvival) {
   EXPECT_GT(Metric(r, "fall_time_s"), 1.5);
 }
 
-// The forward tier joins a check: its metrics and tier name are added and the verdict judged
-// again; a check that kept no reference is an error, not a silent skip.
+// The forward tier joins a check's measurements: its metrics and tier name are added, and the
+// one verdict then judges them; a check that kept no reference is an error, not a silent skip.
 TEST_F(RolloutTest, ForwardTierJoinsACheck) {
   Expected<motion::Motion> clip = motion::ReadMotion(ClipPath("dataset-2_walk_normal_001.bvh"));
   ASSERT_TRUE(clip.ok()) << clip.error();
@@ -434,13 +447,14 @@ TEST_F(RolloutTest, ForwardTierJoinsACheck) {
   co.reference.cycles = 2;
   Expected<physics::CheckResult> plain = physics::CheckClip(scene_->humanoid, scene_->model.get(), *clip, co);
   ASSERT_TRUE(plain.ok()) << plain.error();
-  EXPECT_FALSE(AddForwardTier(scene_->humanoid, scene_->model.get(), {}, co.thresholds, &*plain).ok());
+  EXPECT_FALSE(AddForwardTier(scene_->humanoid, scene_->model.get(), {}, &*plain).ok());
   co.keep_reference = true;
   Expected<physics::CheckResult> r = physics::CheckClip(scene_->humanoid, scene_->model.get(), *clip, co);
   ASSERT_TRUE(r.ok()) << r.error();
   ASSERT_TRUE(r->verdict.plausible());
   std::vector<TraceRow> trace;
-  ASSERT_TRUE(AddForwardTier(scene_->humanoid, scene_->model.get(), {}, co.thresholds, &*r, &trace).ok());
+  ASSERT_TRUE(AddForwardTier(scene_->humanoid, scene_->model.get(), {}, &*r, &trace).ok());
+  physics::JudgeCheck(co.thresholds, &*r);
   EXPECT_EQ(r->tiers_run.back(), physics::TierName(physics::Tier::kForward));
   EXPECT_TRUE(r->metrics.Get("assist_force_mean_bw").has_value());
   EXPECT_EQ(static_cast<double>(trace.size()), std::round(r->reference_duration_s / scene_->model->opt.timestep));
@@ -449,7 +463,7 @@ TEST_F(RolloutTest, ForwardTierJoinsACheck) {
   physics::ThresholdTable strict = co.thresholds;
   ASSERT_NE(strict.Find("assist_force_mean_bw"), nullptr);
   strict.Find("assist_force_mean_bw")->max = 0.01;
-  physics::Rejudge(strict, &*r);
+  physics::JudgeCheck(strict, &*r);
   EXPECT_EQ(r->verdict.kind, physics::VerdictKind::kImplausible);
   ASSERT_EQ(r->verdict.reasons.size(), 1u);
   EXPECT_EQ(r->verdict.reasons[0].rfind("assist_force_mean_bw", 0), 0u) << r->verdict.reasons[0];
@@ -469,9 +483,9 @@ TEST(ForwardTable, DISABLED_AllClipsAllControllers) {
     for (const char* k : kinds) {
       ForwardOptions o;
       const std::string kind = k;
-      o.controller = kind == "whole_body_off" || kind == "whole_body_hold" ? ControllerKind::kWholeBody
-                     : kind == "balance_feedback_off" ? ControllerKind::kBalanceFeedback
-                                                      : *ParseControllerKind(kind);
+      o.controller = kind == "whole_body_off" || kind == "whole_body_hold" ? std::string("whole_body")
+                     : kind == "balance_feedback_off"                      ? std::string("balance_feedback")
+                                                                           : std::string(kind);
       o.assist = kind != "whole_body_off" && kind != "balance_feedback_off";
       if (kind == "whole_body_hold") o.whole_body = WholeBodyOptions::Hold();  // the first version
       Expected<ForwardResult> r = RunForward(s->humanoid, s->model.get(), s->reference, o);

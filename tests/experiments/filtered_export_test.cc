@@ -1,6 +1,7 @@
 // filtered_export.h: the margin of a row, and the export of a sweep's plausible rows as BVH, a
 // gait set and selection.json recording the weights and metrics each was chosen on; a set that
 // is not the sweep's is refused.
+#include "point_rows.h"
 #include "experiments/filtered_export.h"
 
 #include <filesystem>
@@ -21,19 +22,10 @@
 namespace gaitspace::experiments {
 namespace {
 
-size_t MetricIndex(std::string_view name) {
-  return static_cast<size_t>(physics::FindMetric(name) - physics::AllMetrics().data());
-}
-
 PointResult Row(int id, std::vector<double> w, double slide, const std::string& verdict) {
-  PointResult r;
-  r.id = id;
-  r.key = PointKey(std::vector<std::string>{"normal", "tired"}, w);
-  r.weights = std::move(w);
-  r.metrics.resize(physics::AllMetrics().size());
-  r.metrics[MetricIndex("id_loaded_slide_m_per_m")] = slide;
-  r.metrics[MetricIndex("penetration_m")] = 0.01;
-  r.verdict = verdict;
+  PointResult r = gaitspace::testing::PointRow({"normal", "tired"}, id, std::move(w), *ParsePointVerdict(verdict));
+  gaitspace::testing::SetMetric(&r, "id_loaded_slide_m_per_m", slide);
+  gaitspace::testing::SetMetric(&r, "penetration_m", 0.01);
   return r;
 }
 

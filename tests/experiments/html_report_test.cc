@@ -1,5 +1,6 @@
 // html_report.h: the page's sections and figures, that it is self-contained (no script, no
 // address but SVG's namespace), escaping, errors, and which rows get a thumbnail.
+#include "point_rows.h"
 #include "experiments/html_report.h"
 
 #include <gtest/gtest.h>
@@ -18,14 +19,8 @@ int Count(const std::string& text, const std::string& what) {
 }
 
 PointResult Row(const std::vector<std::string>& names, int id, std::vector<double> w, bool plausible) {
-  PointResult r;
-  r.id = id;
-  r.weights = w;
-  r.key = PointKey(names, w);
-  r.metrics.resize(physics::AllMetrics().size());
-  r.metrics[3] = 0.1 * (1 + w[1] * w[1]);  // skate_m_per_m
-  r.verdict = plausible ? "plausible" : "implausible";
-  if (!plausible) r.reasons = {"skate_m_per_m 0.5 > max 0.45"};
+  PointResult r = gaitspace::testing::PointRow(names, id, w, plausible);
+  gaitspace::testing::SetMetric(&r, "skate_m_per_m", 0.1 * (1 + w[1] * w[1]));
   return r;
 }
 

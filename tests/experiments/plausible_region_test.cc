@@ -1,4 +1,5 @@
 // plausible_region.h: 4-connected regions of plausible grid cells and the hull checks.
+#include "point_rows.h"
 #include "experiments/plausible_region.h"
 
 #include <gtest/gtest.h>
@@ -16,13 +17,8 @@ ResultsCsvContents Grid(F plausible) {
   c.gait_names = {"a", "b", "c"};
   for (int i = 0; i < 5; ++i) {
     for (int j = 0; j < 5; ++j) {
-      PointResult r;
-      r.id = static_cast<int>(c.rows.size());
-      r.weights = {0.5 * i, 0.5 * j, 0};
-      r.key = PointKey(c.gait_names, r.weights);
-      r.metrics.resize(physics::AllMetrics().size());
-      r.verdict = plausible(i, j) ? "plausible" : "implausible";
-      c.rows.push_back(r);
+      c.rows.push_back(gaitspace::testing::PointRow(c.gait_names, static_cast<int>(c.rows.size()), {0.5 * i, 0.5 * j, 0},
+                                         plausible(i, j) ? PointVerdict::kPlausible : PointVerdict::kImplausible));
     }
   }
   return c;

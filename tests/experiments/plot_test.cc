@@ -1,5 +1,6 @@
 // plot_canvas.h, plot_charts.h, plot_results.h: SVG and PNG of the same primitives, the limit
 // and boundary placement, and which chart a sweep's rows give (1-D vs 2-D detection, errors).
+#include "point_rows.h"
 #include "experiments/plot_results.h"
 
 #include <lodepng.h>
@@ -18,13 +19,9 @@ const std::vector<std::string> kNames = {"a", "b", "c"};
 constexpr const char* kMetric = "id_loaded_slide_m_per_m";  // a judged metric (default max 0.3)
 
 PointResult Row(int id, std::vector<double> w, bool plausible) {
-  PointResult r;
-  r.id = id;
-  r.weights = w;
-  r.key = PointKey(kNames, w);
-  r.metrics.resize(physics::AllMetrics().size());
-  r.metrics[static_cast<size_t>(physics::FindMetric(kMetric) - physics::AllMetrics().data())] = 0.1 + w[1];
-  r.verdict = plausible ? "plausible" : "implausible";
+  PointResult r = gaitspace::testing::PointRow(kNames, id, w, plausible);
+  r.reasons.clear();
+  gaitspace::testing::SetMetric(&r, kMetric, 0.1 + w[1]);
   return r;
 }
 

@@ -41,9 +41,9 @@ TEST(PresetsTest, JunitHasOneCasePerPresetAndReasonsAsFailureText) {
   const std::vector<WeightPreset> presets = {{"ok", {1, 0}}, {"bad <&>", {0, 2}}};
   PointResult a, b;
   a.key = "normal=1,tired=0";
-  a.verdict = "plausible";
+  a.verdict = PointVerdict::kPlausible;
   b.key = "normal=0,tired=2";
-  b.verdict = "implausible";
+  b.verdict = PointVerdict::kImplausible;
   b.reasons = {"skate_m_per_m 1.05 > max 0.45", "id_residual_mean_bw 0.5 > max 0.1"};
   const std::string x = JunitXml("gaitspace.presets.set", presets, {a, b});
   EXPECT_NE(x.find("<testsuite name=\"gaitspace.presets.set\" tests=\"2\" failures=\"1\" errors=\"0\">"), std::string::npos) << x;

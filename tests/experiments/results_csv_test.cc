@@ -25,7 +25,7 @@ PointResult Row(int id, double t) {
   r.metrics[1] = -1.0 / 3.0;
   r.metrics[2] = std::nan("");
   r.metrics[3] = 1e300 * t;
-  r.verdict = id % 2 ? "implausible" : "plausible";
+  r.verdict = id % 2 ? PointVerdict::kImplausible : PointVerdict::kPlausible;
   if (id % 2) r.reasons = {"id_residual_mean_bw 0.6554 > max 0.1", "a \"quoted\", comma reason"};
   return r;
 }
@@ -57,7 +57,17 @@ TEST(ResultsCsvTest, RowsReadBackToTheSameBytes) {
     EXPECT_FALSE(back->metrics[5].has_value());  // not measured stays empty
   }
   EXPECT_FALSE(ParseResultRow("1,2,3", kNames.size()).ok());
-  EXPECT_FALSE(ParseResultRow("x" + FormatResultRow(Row(0, 0)), kNames.size()).ok());
+  std::string bad_id = FormatResultRow(Row(0, 0));
+  bad_id.insert(0, 1, 'x');
+  EXPECT_FALSE(ParseResultRow(bad_id, kNames.size()).ok());
+  // The verdict column holds one of the four names (PointVerdict), nothing else.
+  std::string row = FormatResultRow(Row(0, 0));
+  const size_t at = row.find(",plausible,");
+  ASSERT_NE(at, std::string::npos) << row;
+  row.replace(at + 1, 9, "plausibl");
+  const Expected<PointResult> unknown = ParseResultRow(row, kNames.size());
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().find("verdict 'plausibl'"), std::string::npos) << unknown.error();
 }
 
 TEST(ResultsCsvTest, ATornLastLineIsDroppedAndCutBeforeAppending) {

@@ -1,5 +1,6 @@
 // sweep_shapes.h: which lines and grids rows lie on, the origin of a line, and the limit each
 // way from it (the rows of a limit search give its bracket back).
+#include "point_rows.h"
 #include "experiments/sweep_shapes.h"
 
 #include <gtest/gtest.h>
@@ -13,14 +14,7 @@ namespace {
 const std::vector<std::string> kNames = {"a", "b", "c"};
 
 PointResult Row(int id, std::vector<double> w, bool plausible, std::string reason = "skate_m_per_m 0.5 > max 0.45") {
-  PointResult r;
-  r.id = id;
-  r.weights = w;
-  r.key = PointKey(kNames, w);
-  r.metrics.resize(physics::AllMetrics().size());
-  r.verdict = plausible ? "plausible" : "implausible";
-  if (!plausible) r.reasons = {std::move(reason)};
-  return r;
+  return gaitspace::testing::PointRow(kNames, id, std::move(w), plausible, reason);
 }
 
 ResultsCsvContents Csv(std::vector<PointResult> rows) {

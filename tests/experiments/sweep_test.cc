@@ -206,10 +206,10 @@ TEST(SweepTest, AShardEvaluatesOnlyItsIdsAndResumes) {
 gait::GaitSet WalkerSet() { return testing::WalkerSet(); }
 
 TEST(SweepTest, RealChecksAreBitIdenticalForOneAndTwoJobs) {
-  physics::CheckOptions check;
-  check.reference.cycles = 2;
+  controllers::JudgeOptions judge;
+  judge.check.reference.cycles = 2;
   // The default verdict: the forward tier's rollouts, too, must not depend on the thread count.
-  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), check, controllers::ForwardOptions{});
+  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), judge);
   ASSERT_TRUE(ev.ok()) << ev.error();
   EXPECT_EQ(ev->gait_names(), (std::vector<std::string>{"normal", "tired"}));
   const std::vector<std::vector<double>> weights = {{1, 0}, {0.5, 0.5}, {0, 1}, {-0.5, 1.5}, {0, 0}};
@@ -228,9 +228,9 @@ TEST(SweepTest, RealChecksAreBitIdenticalForOneAndTwoJobs) {
                           }) - all.begin();
     ASSERT_LT(assist, all.size());
     for (const PointResult& r : out->results) {
-      EXPECT_NE(r.verdict, kVerdictError) << r.key << ": " << (r.reasons.empty() ? "" : r.reasons[0]);
+      EXPECT_NE(r.verdict, PointVerdict::kError) << r.key << ": " << (r.reasons.empty() ? "" : r.reasons[0]);
       EXPECT_TRUE(r.metrics[0].has_value()) << r.key;
-      if (r.verdict != "unstable") {
+      if (r.verdict != PointVerdict::kUnstable) {
         EXPECT_TRUE(r.metrics[assist].has_value()) << r.key << ": no forward tier";
       }
     }
@@ -240,13 +240,14 @@ TEST(SweepTest, RealChecksAreBitIdenticalForOneAndTwoJobs) {
 }
 
 TEST(SweepTest, ABlendThatIsNoWalkIsAnErrorRowNotACrash) {
-  physics::CheckOptions check;
-  check.reference.cycles = 1;
-  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), check, std::nullopt);
+  controllers::JudgeOptions judge;
+  judge.check.reference.cycles = 1;
+  judge.forward.reset();
+  Expected<BlendEvaluator> ev = BlendEvaluator::Create(WalkerSet(), judge);
   ASSERT_TRUE(ev.ok()) << ev.error();
   // Far enough along (slow - average) that the blend's stride frequency goes negative.
   const PointResult r = ev->Evaluate(MakePoint(0, ev->gait_names(), {-200, 200}));
-  EXPECT_EQ(r.verdict, kVerdictError);
+  EXPECT_EQ(r.verdict, PointVerdict::kError);
   ASSERT_EQ(r.reasons.size(), 1u);
   EXPECT_NE(r.reasons[0].find("blend"), std::string::npos) << r.reasons[0];
 }

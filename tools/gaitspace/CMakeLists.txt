@@ -13,6 +13,7 @@ add_executable(gaitspace
   demo.cc
   fit.cc
   info.cc
+  judge_flags.cc
   sweep.cc
   synth.cc
   render.cc

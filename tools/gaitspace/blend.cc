@@ -8,7 +8,7 @@
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/gait/gait_set.h"
-#include "gaitspace/physics/check.h"
+#include "controllers/subject.h"
 #include "gaitspace/physics/judged_motion.h"
 
 namespace gaitspace::cli {
@@ -51,12 +51,11 @@ int RunBlend(const BlendArgs& args) {
       if (!m) return Fail(args.set + ": " + m.error());
       out = std::move(m).value();
     } else {
-      Expected<physics::Humanoid> humanoid = physics::BuildSetHumanoid(*set, {});
-      if (!humanoid) return Fail(args.set + ": humanoid (for --feet clean; --feet raw needs none): " + humanoid.error());
-      Expected<physics::MjModelPtr> model = physics::LoadModel(*humanoid);
-      if (!model) return Fail(args.set + ": " + model.error());
-      Expected<physics::JudgedMotion> m = physics::SampleJudgedGait(*humanoid, model->get(), *blend, *set->space, so,
-                                                                   physics::ContactCleanupOptions{});
+      Expected<controllers::Subject> subject = controllers::Subject::FromSet(*set, {}, args.set);
+      if (!subject) return Fail(subject.error() + " (for --feet clean; --feet raw needs none)");
+      Expected<std::vector<double>> w = subject->ParseWeights(args.weights);
+      if (!w) return Fail(w.error());
+      Expected<physics::JudgedMotion> m = subject->SampleJudged(*w, so);
       if (!m) return Fail(args.set + ": " + m.error());
       if (!m->why.empty()) std::fprintf(stderr, "blend: %s: the BVH holds the raw blend\n", m->why.c_str());
       out = std::move(m->motion);

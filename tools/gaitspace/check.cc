@@ -13,12 +13,10 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/gait/gait_blend.h"
-#include "gaitspace/gait/gait_set.h"
+#include "controllers/controller_registry.h"
+#include "controllers/subject.h"
 #include "gaitspace/motion/bvh_writer.h"
-#include "controllers/forward_check.h"
-#include "controllers/whole_body_controller.h"
-#include "gaitspace/physics/check.h"
+#include "judge_flags.h"
 
 namespace gaitspace::cli {
 
@@ -29,20 +27,12 @@ constexpr int kExitImplausible = 1;
 struct CheckArgs {
   std::string input;
   std::string weights;
-  std::string thresholds;
   std::string trace;
-  int cycles = 10;
-  double mass = 70.0;
   bool json = false;
   bool print_thresholds = false;
-  std::string feet = "clean";
-  std::string controller = "whole_body";
   std::string presets, junit;
-  std::string assist = "on";
-  std::string contact_law = "mujoco";
+  JudgeFlags judge;
   ConventionFlags conventions;
-  int segment = 0;   // clips: the K-th walking segment (0: the rule's)
-  double speed = 0;  // clips walking in place: their speed (0: the stance feet's)
 };
 
 bool IsJson(const std::string& path) { return std::filesystem::path(path).extension() == ".json"; }
@@ -127,93 +117,55 @@ void PrintText(const std::string& what, const physics::CheckResult& r, const phy
 }
 
 int RunCheck(const CheckArgs& args) {
+  const JudgeFlags& judge = args.judge;
   // Named presets (users' CI) are a sweep over the presets: the same command, spelled as check.
   if (!args.presets.empty() || !args.junit.empty()) {
     if (args.presets.empty()) return Fail("--junit needs --presets (one test case per preset)");
     if (!args.weights.empty()) return Fail("--presets and --weights exclude each other");
-    if (args.controller != "none" && args.controller != "whole_body") {
+    if (judge.controller != "none" && judge.controller != "whole_body") {
       return Fail("--presets judges with the default tracker or none (--controller whole_body or none)");
     }
-    if (args.assist != "on" || args.contact_law != "mujoco") return Fail("--presets judges with the default tracker (no --assist or --contact-law)");
+    if (!judge.DefaultTrackerOrNone()) return Fail("--presets judges with the default tracker (no --assist or --contact-law)");
     std::vector<std::string> sweep = {"sweep", args.input, "--presets", args.presets, "--cycles",
-                                      std::to_string(args.cycles), "--controller", args.controller, "--quiet"};
+                                      std::to_string(judge.cycles), "--controller", judge.controller, "--quiet"};
     if (!args.junit.empty()) sweep.insert(sweep.end(), {"--junit", args.junit});
-    if (!args.thresholds.empty()) sweep.insert(sweep.end(), {"--thresholds", args.thresholds});
+    if (!judge.thresholds.empty()) sweep.insert(sweep.end(), {"--thresholds", judge.thresholds});
+    if (judge.mass != JudgeFlags::kDefaultMassKg) sweep.insert(sweep.end(), {"--mass", std::to_string(judge.mass)});
+    if (judge.feet != "clean") sweep.insert(sweep.end(), {"--feet", judge.feet});
     return RunCommandLine(sweep);
   }
-  std::optional<controllers::ForwardOptions> forward;
-  if (args.controller != "none") {
-    forward.emplace();
-    forward->controller = *controllers::ParseControllerKind(args.controller);  // checked by the parser
-    forward->assist = args.assist == "on";
-    if (args.contact_law == "hold") forward->whole_body = controllers::WholeBodyOptions::Hold();
-  }
-  physics::CheckOptions options;
-  options.humanoid.total_mass_kg = args.mass;
-  options.reference.cycles = args.cycles;
-  options.keep_reference = forward.has_value();
-  options.thresholds = controllers::DefaultThresholdsFor(forward);
-  if (args.feet == "raw") options.contact_cleanup.reset();
-  if (!args.thresholds.empty()) {
-    Expected<physics::ThresholdTable> t = physics::ReadThresholds(args.thresholds, options.thresholds);
-    if (!t) return Fail(t.error());
-    options.thresholds = std::move(t).value();
-  }
+  Expected<controllers::JudgeOptions> options = judge.ToOptions();
+  if (!options) return Fail(options.error());
   if (args.print_thresholds) {
-    std::cout << physics::FormatThresholds(options.thresholds);
+    std::cout << physics::FormatThresholds(options->check.thresholds);
     return kExitOk;
   }
   if (args.input.empty()) return Fail("check: give CLIP.bvh, or SET.json with --weights");
-  std::string why;
-  if (!options.IsValid(&why)) return Fail(why);
-
-  Expected<physics::CheckResult> result = Error{""};
-  Expected<physics::Humanoid> humanoid = Error{""};
-  Expected<physics::MjModelPtr> model = Error{""};
-  std::string what = args.input;
-  if (IsJson(args.input)) {
+  const bool set_input = IsJson(args.input);
+  if (set_input) {
     if (args.weights.empty()) return Fail(args.input + ": a gait set needs --weights NAME=W,...");
-    if (args.segment > 0 || args.speed > 0) return Fail("--segment and --speed apply to a clip (CLIP.bvh), not to a gait set");
-    Expected<gait::GaitSet> set = gait::ReadGaitSet(args.input);
-    if (!set) return Fail(set.error());
-    Expected<std::vector<gait::GaitWeight>> weights = gait::ParseWeights(args.weights);
-    if (!weights) return Fail(weights.error());
-    Expected<gait::PostureSeries> blend = gait::BlendGaits(*set, *weights);
-    if (!blend) return Fail(args.input + ": " + blend.error());
-    humanoid = physics::BuildSetHumanoid(*set, options.humanoid);
-    if (!humanoid) return Fail(args.input + ": humanoid: " + humanoid.error());
-    model = physics::LoadModel(*humanoid);
-    if (!model) return Fail(args.input + ": " + model.error());
-    result = physics::CheckGait(*humanoid, model->get(), *blend, *set->space, options);
-    what += " " + args.weights;
-  } else {
-    if (!args.weights.empty()) {
-      std::error_code ec;
-      if (!std::filesystem::is_regular_file(args.input, ec)) {
-        return Fail(args.input + ": not a file (--weights needs a gait set, SET.json)");
-      }
-      return Fail(args.input + ": --weights applies to a gait set (SET.json), not to a clip");
+    if (judge.segment > 0 || judge.speed > 0) return Fail("--segment and --speed apply to a clip (CLIP.bvh), not to a gait set");
+  } else if (!args.weights.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(args.input, ec)) {
+      return Fail(args.input + ": not a file (--weights needs a gait set, SET.json)");
     }
-    motion::ConventionOptions conv;
-    if (!args.conventions.ToOptions(&conv, &why)) return Fail(why);
-    Expected<motion::Motion> clip = motion::ReadMotion(args.input, conv);
-    if (!clip) return Fail(clip.error());
-    options.reference.cycle.segment_index = args.segment;
-    if (args.speed > 0) options.reference.cycle.speed_mps = args.speed;
-    humanoid = physics::BuildClipHumanoid(*clip, options.humanoid, options.reference.cycle);
-    if (!humanoid) return Fail(args.input + ": humanoid: " + humanoid.error());
-    model = physics::LoadModel(*humanoid);
-    if (!model) return Fail(args.input + ": " + model.error());
-    result = physics::CheckClip(*humanoid, model->get(), *clip, options);
+    return Fail(args.input + ": --weights applies to a gait set (SET.json), not to a clip");
   }
+  motion::ConventionOptions conv;
+  if (std::string why; !args.conventions.ToOptions(&conv, &why)) return Fail(why);
+  Expected<controllers::Subject> subject = controllers::Subject::Load(args.input, *options, conv);
+  if (!subject) return Fail(subject.error());
+  Expected<std::vector<double>> weights = subject->ParseWeights(args.weights);
+  if (!weights) return Fail(weights.error());
+  std::vector<controllers::TraceRow> forward_trace;
+  Expected<physics::CheckResult> result = subject->Check(*weights, args.trace.empty() ? nullptr : &forward_trace);
   if (!result) return Fail(args.input + ": " + result.error());
   if (result->gait_rule.starts_with("no gait")) std::fprintf(stderr, "note: %s: %s\n", args.input.c_str(), result->gait_rule.c_str());
-  std::vector<controllers::TraceRow> forward_trace;
-  result = controllers::WithForwardTier(*humanoid, model->get(), forward, options.thresholds, std::move(result),
-                                        args.trace.empty() ? nullptr : &forward_trace);
-  if (!result) return Fail(args.input + ": " + result.error());
+  const std::string what = set_input ? args.input + " " + args.weights : args.input;
+  const physics::Humanoid* humanoid = &subject->humanoid();
   if (!args.trace.empty()) {
-    Status st = forward ? WriteForwardTrace(args.trace, forward_trace) : WriteTrace(args.trace, *result);
+    Status st = options->forward ? WriteForwardTrace(args.trace, forward_trace) : WriteTrace(args.trace, *result);
     if (!st) return Fail(st.error());
   }
   if (args.json) {
@@ -230,9 +182,23 @@ int RunCheck(const CheckArgs& args) {
     if (!result->gait_rule.empty()) j["gait_rule"] = result->gait_rule;
     std::cout << j.dump(2) << "\n";
   } else {
-    PrintText(what, *result, options.thresholds);
+    PrintText(what, *result, options->check.thresholds);
   }
   return result->verdict.plausible() ? kExitOk : kExitImplausible;
+}
+
+// --controller's help: the default tracker and none are judged, the registry's others reported.
+std::string ControllerHelp() {
+  std::string others;
+  for (const controllers::ControllerEntry& e : controllers::ControllerRegistry()) {
+    if (e.name == controllers::kDefaultController) continue;
+    others += (others.empty() ? "" : ", ") + std::string(e.name);
+    if (!e.help.empty()) others += " (" + std::string(e.help) + ")";
+  }
+  return "The forward tier's controller: whole_body (the default tracker; its assist and falls are judged), none (no "
+         "forward tier: faster, judged on the kinematic and inverse-dynamics tiers), or, reported and judged only by "
+         "a --thresholds table that bounds forward metrics: " +
+         others + "; --assist off and --contact-law hold are reported the same way";
 }
 
 }  // namespace
@@ -242,43 +208,23 @@ void RegisterCheck(CLI::App& app, Runner* run) {
   CLI::App* sub = app.add_subcommand("check", "Judge a clip or a blend for physical plausibility (exit 0 plausible, 1 not)");
   sub->add_option("input", a->input, "CLIP.bvh, or SET.json with --weights");
   sub->add_option("--weights", a->weights, "NAME=W,... for a gait set (missing gaits weigh 0)");
-  sub->add_option("--cycles", a->cycles, "Strides of the reference (a clip gives at most its steady segment)")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 100000));
-  sub->add_option("--segment", a->segment, "Clips: judge the K-th walking segment found (`info` lists them; default: the most strides)")
+  a->judge.AddCycles(sub, "Strides of the reference (a clip gives at most its steady segment)");
+  sub->add_option("--segment", a->judge.segment, "Clips: judge the K-th walking segment found (`info` lists them; default: the most strides)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--speed", a->speed, "Clips that walk in place: their walking speed, m/s (default: from the stance feet)")
+  sub->add_option("--speed", a->judge.speed, "Clips that walk in place: their walking speed, m/s (default: from the stance feet)")
       ->check(CLI::PositiveNumber);
-  sub->add_option("--mass", a->mass, "Total body mass, kg")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
-  sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
+  a->judge.AddMass(sub);
+  a->judge.AddThresholds(sub);
   sub->add_option("--trace", a->trace,
                   "Write detail as CSV: per simulation step of the forward tier (root, CoM, contacts, contact force, "
                   "assist, torques, sole heights), or with --controller none per reference frame (contacts, residual, "
                   "forces, torques)");
-  sub->add_option("--feet", a->feet,
-                  "Gait sets: 'clean' plants the blend's feet by leg IK before judging (as an engine would), "
-                  "'raw' judges the blend's own feet")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"clean", "raw"}));
-  sub->add_option("--controller", a->controller,
-                  "The forward tier's controller: whole_body (the default tracker; its assist and falls are judged), "
-                  "none (no forward tier: faster, judged on the kinematic and inverse-dynamics tiers), or, reported "
-                  "and judged only by a --thresholds table that bounds forward metrics: pd, stable_pd, root_assist, "
-                  "root_torque_assist, balance_feedback (SIMBICON-style foot placement around whole_body); "
-                  "--assist off and --contact-law hold are reported the same way")
-      ->capture_default_str()
-      ->check(CLI::IsMember(
-          {"none", "whole_body", "pd", "stable_pd", "root_assist", "root_torque_assist", "balance_feedback"}));
-  sub->add_option("--assist", a->assist,
-                  "whole_body, balance_feedback: apply the root residual (on) or not (off: survival is the metric)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"on", "off"}));
-  sub->add_option("--contact-law", a->contact_law,
-                  "whole_body, balance_feedback: plan contacts with MuJoCo's own soft-contact law, so that MuJoCo "
-                  "simulates what was planned ('mujoco'), or as held still, the first version ('hold'; see "
-                  "docs/contact_law.md)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"hold", "mujoco"}));
+  a->judge.AddFeet(sub);
+  std::vector<std::string> controller_names = {"none"};
+  for (const std::string& n : controllers::ControllerNames()) controller_names.push_back(n);
+  a->judge.AddController(sub, controller_names, ControllerHelp());
+  a->judge.AddAssist(sub);
+  a->judge.AddContactLaw(sub);
   sub->add_option("--presets", a->presets,
                   "SET.json only: judge the named weight presets of PRESETS.toml (as `sweep --presets`)");
   sub->add_option("--junit", a->junit, "With --presets: write JUnit XML, one test case per preset");

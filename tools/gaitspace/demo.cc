@@ -13,7 +13,6 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/gait/gait_set.h"
@@ -21,8 +20,7 @@
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/procedural_walker.h"
-#include "controllers/forward_check.h"
-#include "gaitspace/physics/check.h"
+#include "controllers/subject.h"
 
 namespace gaitspace::cli {
 
@@ -78,6 +76,12 @@ int RunDemo(const DemoArgs& args) {
               set_path.c_str());
   for (const auto& [name, s] : fits) std::printf("%-8s %s\n", name.c_str(), s.BriefReport().c_str());
 
+  // Every walk and blend is judged as `check` judges it (the default tracker), on 4 strides.
+  controllers::JudgeOptions judge;
+  judge.check.reference.cycles = 4;
+  Expected<controllers::Subject> blends_subject = controllers::Subject::FromSet(set, judge, set_path);
+  if (!blends_subject) return Fail(blends_subject.error());
+
   std::printf("\n3. blends and extrapolations -> BVH\n");
   const std::vector<std::pair<std::string, std::string>> blends = {
       {"average", ""},
@@ -88,12 +92,11 @@ int RunDemo(const DemoArgs& args) {
       {"anti_tired", "normal=1.5,tired=-0.5"},
   };
   std::printf("%-13s %-24s %8s %8s %8s\n", "blend", "weights", "period", "speed", "stride");
-  std::vector<std::pair<std::string, gait::PostureSeries>> judged;
+  std::vector<std::pair<std::string, std::vector<double>>> judged;
   for (const auto& [label, text] : blends) {
-    Expected<std::vector<gait::GaitWeight>> w = gait::ParseWeights(text);
-    if (!text.empty() && !w) return Fail(label + ": " + w.error());
-    Expected<gait::PostureSeries> blend = text.empty() ? gait::BlendGaits(set, std::vector<double>(set.gaits.size(), 0.0))
-                                                       : gait::BlendGaits(set, *w);
+    Expected<std::vector<double>> w = blends_subject->ParseWeights(text);
+    if (!w) return Fail(label + ": " + w.error());
+    Expected<gait::PostureSeries> blend = blends_subject->Blend(*w);
     if (!blend) return Fail(label + ": " + blend.error());
     Expected<motion::Motion> m = gait::SampleGait(*blend, *set.space, {});
     if (!m) return Fail(label + ": " + m.error());
@@ -101,21 +104,13 @@ int RunDemo(const DemoArgs& args) {
     if (Status st = motion::WriteMotion(path, *m); !st) return Fail(st.error());
     std::printf("%-13s %-24s %7.3fs %6.2f/s %7.2fm\n", label.c_str(), text.empty() ? "(all 0)" : text.c_str(),
                 blend->period_s(), blend->speed_mps, blend->stride_length_m());
-    judged.emplace_back(label, *blend);
+    judged.emplace_back(label, *w);
   }
 
   std::printf("\n4. physics check (kinematic, inverse-dynamics and forward tiers, 70 kg humanoid from the rig; blends' "
               "feet cleaned)\n");
   std::printf("%-13s %-12s %9s %9s %8s %8s %8s %9s  %s\n", "motion", "verdict", "residual", "res. p95", "slide", "skate",
               "penetr.", "assist", "reasons");
-  const controllers::ForwardOptions forward;  // the default tracker, as `check`
-  physics::CheckOptions check;
-  check.reference.cycles = 4;
-  check.keep_reference = true;
-  check.thresholds = controllers::DefaultThresholdsFor(forward);
-  auto judge = [&](const physics::Humanoid& h, const mjModel* m, Expected<physics::CheckResult> r) {
-    return controllers::WithForwardTier(h, m, forward, check.thresholds, std::move(r));
-  };
   auto report = [](const std::string& label, const physics::CheckResult& r) {
     std::string reasons;
     for (const std::string& why : r.verdict.reasons) reasons += (reasons.empty() ? "" : "; ") + why;
@@ -130,21 +125,15 @@ int RunDemo(const DemoArgs& args) {
   for (const std::string& name : motion::WalkStyleNames()) {
     Expected<motion::Motion> walk = motion::ReadMotion(args.out_dir + "/walk_" + name + ".bvh");
     if (!walk) return Fail(walk.error());
-    Expected<physics::Humanoid> h = physics::BuildClipHumanoid(*walk, check.humanoid);
-    if (!h) return Fail(name + ": humanoid: " + h.error());
-    Expected<physics::MjModelPtr> model = physics::LoadModel(*h);
-    if (!model) return Fail(name + ": " + model.error());
-    Expected<physics::CheckResult> r = judge(*h, model->get(), physics::CheckClip(*h, model->get(), *walk, check));
+    Expected<controllers::Subject> subject = controllers::Subject::FromClip(std::move(walk).value(), judge, name);
+    if (!subject) return Fail(subject.error());
+    Expected<physics::CheckResult> r = subject->Check({});
     if (!r) return Fail(name + ": " + r.error());
     report("walk_" + name, *r);
     if (!r->verdict.plausible()) ++implausible_walks;
   }
-  Expected<physics::Humanoid> h = physics::BuildSetHumanoid(set, check.humanoid);
-  if (!h) return Fail("humanoid: " + h.error());
-  Expected<physics::MjModelPtr> model = physics::LoadModel(*h);
-  if (!model) return Fail(model.error());
-  for (const auto& [label, series] : judged) {
-    Expected<physics::CheckResult> r = judge(*h, model->get(), physics::CheckGait(*h, model->get(), series, *set.space, check));
+  for (const auto& [label, weights] : judged) {
+    Expected<physics::CheckResult> r = blends_subject->Check(weights);
     if (!r) return Fail(label + ": " + r.error());
     report(label, *r);
   }

@@ -6,6 +6,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
+#include "controllers/controller_registry.h"
 #include "gaitspace/render/render_job.h"
 
 namespace gaitspace::cli {
@@ -58,6 +59,10 @@ void RegisterRender(CLI::App& app, Runner* run) {
                   "physics, both: the tracker's root assist (on), or none (off: the walk on its own, until it falls)")
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
+  sub->add_option("--controller", o.controller,
+                  "physics, both: the tracking controller (whole_body: the default tracker, as `check` judges)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(controllers::ControllerNames()));
   sub->add_option("--seconds", o.seconds, "Length of a video or sequence")->capture_default_str();
   sub->add_option("--at", o.at_s, "Time of a single PNG frame, s")->capture_default_str();
   sub->add_option("--size", a->size, "Image size WxH")->capture_default_str();

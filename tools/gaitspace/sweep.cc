@@ -17,7 +17,6 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "mpi_ranks.h"
-#include "controllers/forward_check.h"
 #include "experiments/limit_search.h"
 #include "experiments/presets.h"
 #include "experiments/results_merge.h"
@@ -27,6 +26,7 @@
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/bvh_writer.h"
+#include "judge_flags.h"
 
 namespace gaitspace::cli {
 
@@ -70,12 +70,11 @@ struct SweepArgs {
   double step = 0;
   double max_weight = 3.0;
   double tolerance = 0.05;
-  std::string out_csv, summary, thresholds;
+  std::string out_csv, summary;
   std::string presets, junit;
   std::string shard;  // "i/N"
   int jobs = 0;
-  int cycles = 10;
-  std::string controller = "whole_body";
+  JudgeFlags judge;
   bool resume = false, quiet = false;
 };
 
@@ -186,16 +185,8 @@ int RunSweep(const SweepArgs& a) {
   if (a.out_csv.empty() && a.presets.empty()) return Fail("sweep: -o OUT.csv is required");
   // Presets for CI: the CSV goes next to the JUnit file unless -o names one.
   const std::string out_csv = !a.out_csv.empty() ? a.out_csv : (a.junit.empty() ? a.presets : a.junit) + ".csv";
-  std::optional<controllers::ForwardOptions> forward;
-  if (a.controller == "whole_body") forward.emplace();
-  physics::CheckOptions check;
-  check.reference.cycles = a.cycles;
-  check.thresholds = controllers::DefaultThresholdsFor(forward);
-  if (!a.thresholds.empty()) {
-    Expected<physics::ThresholdTable> t = physics::ReadThresholds(a.thresholds, check.thresholds);
-    if (!t) return Fail(t.error());
-    check.thresholds = std::move(t).value();
-  }
+  Expected<controllers::JudgeOptions> judge = a.judge.ToOptions();
+  if (!judge) return Fail(judge.error());
   Expected<gait::GaitSet> set = gait::ReadGaitSet(a.set);
   if (!set) return Fail(set.error());
   int shard_index = 0, shard_count = 1;
@@ -267,8 +258,9 @@ int RunSweep(const SweepArgs& a) {
   if (std::error_code ec; a.out_csv.empty() && !a.resume) std::filesystem::remove(out_csv, ec);
   options.resume = a.resume;
   options.jobs = jobs;
-  options.metadata = experiments::MakeSweepMetadata(a.cycles, *set_bytes, check.thresholds, shard_index, shard_count);
-  options.metadata.Set("controller", a.controller);
+  options.metadata =
+      experiments::MakeSweepMetadata(a.judge.cycles, *set_bytes, judge->check.thresholds, shard_index, shard_count);
+  a.judge.RecordIn(&options.metadata);
   options.shard_index = shard_index;
   options.shard_count = shard_count;
   options.stop = &g_stop;
@@ -279,8 +271,8 @@ int RunSweep(const SweepArgs& a) {
   Expected<experiments::Sweep> sweep = experiments::Sweep::Open(
       names, [&ev](const experiments::WeightPoint& p) { return ev->Evaluate(p); }, options);
   if (!sweep) return Fail(sweep.error());
-  Expected<experiments::BlendEvaluator> evaluator = experiments::BlendEvaluator::Create(*set, check, forward);
-  if (!evaluator) return Fail(a.set + ": " + evaluator.error());
+  Expected<experiments::BlendEvaluator> evaluator = experiments::BlendEvaluator::Create(*set, *judge, a.set);
+  if (!evaluator) return Fail(evaluator.error());
   ev = std::make_unique<experiments::BlendEvaluator>(std::move(evaluator).value());
   InstallSignalHandlers();
 
@@ -384,13 +376,13 @@ void RegisterSweep(CLI::App& app, Runner* run) {
   sub->add_option("--shard", a->shard, "i/N: evaluate only the points whose id % N == i (merge the N CSVs with `merge`)");
   sub->add_option("--jobs", a->jobs, "Worker threads (default: hardware threads)")->check(CLI::Range(1, 1024));
   sub->add_flag("--resume", a->resume, "Continue OUT.csv: skip its finished points");
-  sub->add_option("--cycles", a->cycles, "Strides of each blend's reference")->capture_default_str()->check(CLI::Range(1, 100000));
-  sub->add_option("--thresholds", a->thresholds, "TOML file overriding the verdict's thresholds");
-  sub->add_option("--controller", a->controller,
-                  "The forward tier: whole_body (the default tracker, judged as by `check`) or none (kinematic and "
-                  "inverse-dynamics tiers only: 2.5x faster)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"whole_body", "none"}));
+  a->judge.AddCycles(sub, "Strides of each blend's reference");
+  a->judge.AddThresholds(sub);
+  a->judge.AddController(sub, {"whole_body", "none"},
+                         "The forward tier: whole_body (the default tracker, judged as by `check`) or none (kinematic "
+                         "and inverse-dynamics tiers only: 2.5x faster)");
+  a->judge.AddMass(sub);
+  a->judge.AddFeet(sub);
   sub->add_flag("--quiet", a->quiet, "No progress bar and no summary line");
   sub->callback([a, run] { *run = [a] { return RunSweep(*a); }; });
 }

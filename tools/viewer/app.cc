@@ -24,9 +24,9 @@ bool PhysicsMode(ViewMode m) { return m != ViewMode::kKinematic; }
 }  // namespace
 
 Expected<std::unique_ptr<App>> App::Create(const AppOptions& options) {
-  Expected<render::WalkInput> input = render::LoadWalkInput(options.input);
+  Expected<controllers::Subject> input = controllers::Subject::Load(options.input, {});
   if (!input) return std::move(input).take_error();
-  Expected<std::vector<double>> weights = render::ParseInputWeights(*input, options.weights);
+  Expected<std::vector<double>> weights = input->ParseWeights(options.weights);
   if (!weights) return std::move(weights).take_error();
   std::unique_ptr<App> app(new App(options, std::move(input).value()));
   app->state_.gait_names = app->input_.GaitNames();
@@ -39,14 +39,14 @@ Expected<std::unique_ptr<App>> App::Create(const AppOptions& options) {
   app->window_ = std::move(window).value();
   int w = 0, h = 0;
   app->window_->FramebufferSize(&w, &h);
-  app->display_ = render::MakeDisplayModel(app->input_.model.get(), w, h);
+  app->display_ = render::MakeDisplayModel(app->input_.model(), w, h);
   if (!app->display_) return Error{"view: cannot copy the MuJoCo model"};
   app->scene_ = std::make_unique<render::WalkScene>(app->display_.get());
   app->renderer_ = std::make_unique<render::SceneRenderer>(app->display_.get(), false);
   app->camera_input_ = std::make_unique<CameraInput>(app->window_->handle(), &app->state_, app->scene_->camera());
   app->kin_.reset(mj_makeData(app->display_.get()));
   app->phys_.reset(mj_makeData(app->display_.get()));
-  app->sim_ = std::make_unique<WalkSimulation>(app->input_);
+  app->sim_ = std::make_unique<WalkSimulation>(app->input_, options.controller);
   app->verdict_ = std::make_unique<VerdictWorker>(app->input_);
   app->state_.weights_changed = true;  // first build
   if (Status st = app->ApplyChanges(); !st) return Error{st.error()};
@@ -83,13 +83,9 @@ Status App::ApplyChanges() {
 }
 
 Status App::ExportBlend() const {
-  if (!input_.set) return Error{"export: a clip input has no blend"};
-  Expected<gait::PostureSeries> blend = gait::BlendGaits(*input_.set, shown_weights_);
-  if (!blend) return Error{blend.error()};
+  if (!input_.set()) return Error{"export: a clip input has no blend"};
   // What `blend --bvh` writes: the motion the verdict judges, its feet cleaned.
-  Expected<physics::JudgedMotion> m = physics::SampleJudgedGait(input_.humanoid, input_.model.get(), *blend,
-                                                               *input_.set->space, gait::GaitSamplingOptions{},
-                                                               physics::ContactCleanupOptions{});
+  Expected<physics::JudgedMotion> m = input_.SampleJudged(shown_weights_, gait::GaitSamplingOptions{});
   if (!m) return Error{m.error()};
   return motion::WriteMotion(state_.export_path, m->motion);
 }
@@ -111,8 +107,8 @@ void App::Draw(bool last_screenshot_frame, std::vector<unsigned char>* pixels) {
   window_->FramebufferSize(&w, &h);
   const mjrRect viewport{0, 0, w, h};
   if (!figures.empty()) {
-    scene_->Update(display_.get(), input_.humanoid, figures, state_.overlays,
-                   render::FollowPoint(input_.humanoid, figures));
+    scene_->Update(display_.get(), input_.humanoid(), figures, state_.overlays,
+                   render::FollowPoint(input_.humanoid(), figures));
   }
   renderer_->Render(viewport, *scene_);
 

@@ -16,7 +16,7 @@
 #include "camera_input.h"
 #include "gaitspace/expected.h"
 #include "gaitspace/render/scene_renderer.h"
-#include "gaitspace/render/walk_input.h"
+#include "controllers/subject.h"
 #include "gaitspace/render/walk_scene.h"
 #include "simulation.h"
 #include "verdict_worker.h"
@@ -34,6 +34,7 @@ struct AppOptions {
   int frames = 0;          // with screenshot: frames to draw first, >= 1
   bool paused = false;
   std::string export_bvh;  // write the initial blend here as the panel's "export BVH" does
+  std::string controller = "whole_body";  // the physics mode's tracker (controllers/controller_registry.h)
 };
 
 class App {
@@ -46,13 +47,13 @@ class App {
   int Run();
 
  private:
-  App(const AppOptions& options, render::WalkInput input) : options_(options), input_(std::move(input)) {}
+  App(const AppOptions& options, controllers::Subject input) : options_(options), input_(std::move(input)) {}
   Status ApplyChanges();  // acts on ViewerState's change flags
   void Draw(bool last_screenshot_frame, std::vector<unsigned char>* pixels);
   Status ExportBlend() const;
 
   AppOptions options_;
-  render::WalkInput input_;
+  controllers::Subject input_;
   ViewerState state_;
   std::unique_ptr<Window> window_;
   physics::MjModelPtr display_;

@@ -7,6 +7,7 @@
 #include <mujoco/mujoco.h>
 
 #include "app.h"
+#include "controllers/controller_registry.h"
 
 namespace {
 
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
   cli.add_option("--frames", o.frames, "Frames before the screenshot (1/60 s of walk each)")->check(CLI::Range(1, 100000));
   cli.add_flag("--paused", o.paused, "Start paused");
   cli.add_option("--export", o.export_bvh, "Write the initial blend as BVH (as the panel's export button: 4 strides, 30 fps)");
+  cli.add_option("--controller", o.controller, "The physics mode's tracking controller (the verdict panel judges with whole_body, as `check`)")
+      ->capture_default_str()
+      ->check(CLI::IsMember(gaitspace::controllers::ControllerNames()));
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -17,7 +17,7 @@ constexpr double kHoldAtEndS = 1.0;
 
 Status WalkSimulation::Restart(const std::vector<double>& weights, bool physics) {
   StopPhysics();
-  Expected<render::WalkReference> ref = render::BuildWalkReference(input_, weights, kReferenceS);
+  Expected<controllers::ShownReference> ref = input_.Reference(weights, kReferenceS);
   if (!ref) return Error{ref.error()};
   reference_ = std::move(ref).value();
   time_s_ = accumulator_s_ = hold_s_ = 0;
@@ -41,8 +41,9 @@ void WalkSimulation::StartPhysics() {
   worker_ = std::thread([this] {
     render::TrackOptions to;
     to.record_every_s = kRecordEveryS;
+    to.controller = controller_;
     Expected<render::TrackSummary> r = render::TrackReference(
-        input_.humanoid, input_.model.get(), reference_.reference, to,
+        input_.humanoid(), input_.model(), reference_.reference, to,
         [this](render::SimFrame&& f) {
           std::lock_guard<std::mutex> lock(mutex_);
           frames_.push_back(std::move(f));

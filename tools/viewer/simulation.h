@@ -20,13 +20,15 @@
 
 #include "gaitspace/expected.h"
 #include "gaitspace/render/tracked_motion.h"
-#include "gaitspace/render/walk_input.h"
+#include "controllers/subject.h"
 
 namespace gaitspace::viewer {
 
 class WalkSimulation {
  public:
-  explicit WalkSimulation(const render::WalkInput& input) : input_(input) {}
+  // `controller`: the physics mode's tracker, a name of controllers/controller_registry.h.
+  WalkSimulation(const controllers::Subject& input, std::string controller)
+      : input_(input), controller_(std::move(controller)) {}
   ~WalkSimulation() { StopPhysics(); }
   WalkSimulation(const WalkSimulation&) = delete;
   WalkSimulation& operator=(const WalkSimulation&) = delete;
@@ -56,8 +58,9 @@ class WalkSimulation {
   void StopPhysics();
   double SimulatedUntil() const;  // time of the last recorded frame, -1 if none
 
-  const render::WalkInput& input_;
-  render::WalkReference reference_;
+  const controllers::Subject& input_;
+  const std::string controller_;
+  controllers::ShownReference reference_;
   double time_s_ = 0;
   double accumulator_s_ = 0;
   double hold_s_ = 0;  // time spent at the end of a finished rollout

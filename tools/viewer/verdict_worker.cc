@@ -6,12 +6,12 @@ namespace gaitspace::viewer {
 
 namespace {
 
-VerdictView Judge(const render::WalkInput& input, const std::vector<double>& weights) {
+VerdictView Judge(const controllers::Subject& input, const std::vector<double>& weights) {
   VerdictView v;
   v.weights = weights;
-  Expected<physics::CheckResult> r = render::CheckWalk(input, weights);
+  Expected<physics::CheckResult> r = input.Check(weights);
   if (!r) {
-    v.error = r.error();
+    v.error = input.name() + ": " + r.error();
     return v;
   }
   v.ok = true;
@@ -24,7 +24,7 @@ VerdictView Judge(const render::WalkInput& input, const std::vector<double>& wei
 
 }  // namespace
 
-VerdictWorker::VerdictWorker(const render::WalkInput& input) : input_(input), thread_([this] { Loop(); }) {}
+VerdictWorker::VerdictWorker(const controllers::Subject& input) : input_(input), thread_([this] { Loop(); }) {}
 
 VerdictWorker::~VerdictWorker() {
   {

@@ -1,5 +1,5 @@
-// VerdictWorker: the physics check (physics::CheckGait / CheckClip with the options of
-// `gaitspace check`) of the current weights on a background thread, debounced: a request
+// VerdictWorker: the physics check (controllers::Subject::Check with the default
+// options of `gaitspace check`) of the current weights on a background thread, debounced: a request
 // replaces any pending one and runs once no newer request came for kDebounceS, so dragging a
 // slider does not queue a check per frame. The result of the newest finished check is kept.
 #pragma once
@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "gaitspace/render/walk_input.h"
+#include "controllers/subject.h"
 
 namespace gaitspace::viewer {
 
@@ -28,7 +28,7 @@ struct VerdictView {
 
 class VerdictWorker {
  public:
-  explicit VerdictWorker(const render::WalkInput& input);
+  explicit VerdictWorker(const controllers::Subject& input);
   ~VerdictWorker();
   VerdictWorker(const VerdictWorker&) = delete;
   VerdictWorker& operator=(const VerdictWorker&) = delete;
@@ -44,7 +44,7 @@ class VerdictWorker {
  private:
   void Loop();
 
-  const render::WalkInput& input_;
+  const controllers::Subject& input_;
   mutable std::mutex mutex_;
   mutable std::condition_variable cv_;
   std::optional<std::vector<double>> pending_;

@@ -49,7 +49,6 @@ Expected<CheckResult> RunTiers(const Humanoid& humanoid, const mjModel* m, const
   if (const int bad = reference.NonFiniteFrames(); bad > 0) {
     out.instabilities = {"the reference is not finite in " + std::to_string(bad) + " of " +
                          std::to_string(reference.num_frames) + " frames"};
-    out.verdict = physics::Judge(out.metrics, options.thresholds, out.instabilities);
     return out;
   }
   std::unique_ptr<mjData, MjDataDeleter> d(mj_makeData(m));
@@ -71,14 +70,13 @@ Expected<CheckResult> RunTiers(const Humanoid& humanoid, const mjModel* m, const
     if (d->warning[i].number > 0) instabilities.push_back("MuJoCo warning " + std::to_string(i));
   }
   out.instabilities = std::move(instabilities);
-  Rejudge(options.thresholds, &out);
   if (options.keep_reference) out.reference = reference;
   return out;
 }
 
 }  // namespace
 
-void Rejudge(const ThresholdTable& thresholds, CheckResult* result) {
+void JudgeCheck(const ThresholdTable& thresholds, CheckResult* result) {
   result->verdict = Judge(result->metrics, thresholds, result->instabilities);
   if (result->verdict.kind == VerdictKind::kUnstable) return;  // it says why already
   if (!result->findings.empty()) result->verdict.kind = VerdictKind::kImplausible;
@@ -97,22 +95,31 @@ Expected<Humanoid> BuildSetHumanoid(const gait::GaitSet& set, const HumanoidOpti
   return BuildHumanoid(*samples, References(*set.space), options);
 }
 
+bool IsUnstable(const CheckResult& result) {
+  return !result.instabilities.empty() || !result.metrics.NonFinite().empty();
+}
+
 Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidOptions& options,
                                      const gait::GaitCycleOptions& cycle) {
-  const motion::BodyMeasures body = motion::MeasureBody({clip.skeleton, clip.clip}, clip.X_WS());
-  if (body.body_root < 0) return Error{"no body root found"};
   Expected<gait::GaitCycles> cycles = gait::FindGaitCyclesOrWholeClip(clip, cycle);
   if (!cycles) return std::move(cycles).take_error();
-  const gait::WalkSegment* seg = &cycles->segment;
-  const motion::Motion& source = cycles->Source(clip);  // straightened, or given its travel
+  return BuildClipHumanoid(clip, *cycles, options);
+}
+
+Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const gait::GaitCycles& cycles,
+                                     const HumanoidOptions& options) {
+  const motion::BodyMeasures body = motion::MeasureBody({clip.skeleton, clip.clip}, clip.X_WS());
+  if (body.body_root < 0) return Error{"no body root found"};
+  const gait::WalkSegment* seg = &cycles.segment;
+  const motion::Motion& source = cycles.Source(clip);  // straightened, or given its travel
   Expected<gait::PostureSpace> space =
       gait::PostureSpace::Create(source, body.body_root, seg->frame, seg->first_frame, seg->num_frames);
   if (!space) return std::move(space).take_error();
   return BuildHumanoid(source, References(*space), options);
 }
 
-Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,
-                                const gait::PostureSpace& space, const CheckOptions& options) {
+Expected<CheckResult> MeasureGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,
+                                  const gait::PostureSpace& space, const CheckOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) return Error{why};
   Expected<Reference> r = ReferenceFromGait(humanoid, m, series, space, options.reference);
@@ -128,26 +135,53 @@ Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, cons
   out->metrics.Set("cleanup_foot_shift_m", summary.max_correction_m);
   out->metrics.Set("cleanup_root_drop_m", summary.max_root_drop_m);
   if (!cleaned) out->findings.push_back("feet not cleaned: " + cleaned.error());
-  Rejudge(options.thresholds, &*out);
   return out;
 }
 
-Expected<CheckResult> CheckClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
-                                const CheckOptions& options) {
+Expected<CheckResult> MeasureClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
+                                  const gait::GaitCycles& cycles, const CheckOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) return Error{why};
-  Expected<Reference> r = ReferenceFromClip(humanoid, m, clip, options.reference);
+  Expected<Reference> r = ReferenceFromClip(humanoid, m, clip, cycles, options.reference);
   if (!r) return std::move(r).take_error();
   Expected<CheckResult> out = RunTiers(humanoid, m, *r, options);
   if (out) out->gait_rule = r->gait_rule;
   return out;
 }
 
-Expected<CheckResult> CheckReference(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
-                                     const CheckOptions& options) {
+Expected<CheckResult> MeasureReference(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
+                                       const CheckOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) return Error{why};
   return RunTiers(humanoid, m, reference, options);
+}
+
+namespace {
+
+Expected<CheckResult> Judged(Expected<CheckResult> r, const CheckOptions& options) {
+  if (r) JudgeCheck(options.thresholds, &*r);
+  return r;
+}
+
+}  // namespace
+
+Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,
+                                const gait::PostureSpace& space, const CheckOptions& options) {
+  return Judged(MeasureGait(humanoid, m, series, space, options), options);
+}
+
+Expected<CheckResult> CheckClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
+                                const CheckOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
+  Expected<gait::GaitCycles> cycles = gait::FindGaitCyclesOrWholeClip(clip, options.reference.cycle);
+  if (!cycles) return std::move(cycles).take_error();
+  return Judged(MeasureClip(humanoid, m, clip, *cycles, options), options);
+}
+
+Expected<CheckResult> CheckReference(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
+                                     const CheckOptions& options) {
+  return Judged(MeasureReference(humanoid, m, reference, options), options);
 }
 
 }  // namespace gaitspace::physics

@@ -56,10 +56,30 @@ struct CheckResult {
   double reference_duration_s = 0;
 };
 
-// Judges `result` again from its metrics, instabilities and findings (after metrics were added,
-// e.g. by the forward tier): unstable if any instability or non-finite metric, else implausible
-// if a threshold fails or there is a finding, else plausible.
-void Rejudge(const ThresholdTable& thresholds, CheckResult* result);
+// The check in two steps, so that a caller adding a tier (the forward tier,
+// controllers/subject.h) judges once, at the end: Measure* run the kinematic and
+// inverse-dynamics tiers and collect metrics, instabilities and findings, leaving the verdict
+// unset; JudgeCheck computes it. Check* are both steps.
+
+// The verdict from the result's metrics, instabilities and findings: unstable if any
+// instability or non-finite metric (IsUnstable), else implausible if a threshold fails or there
+// is a finding, else plausible.
+void JudgeCheck(const ThresholdTable& thresholds, CheckResult* result);
+// True when the measurements are numerically unstable (what JudgeCheck calls unstable): a
+// motion that is not simulated further.
+bool IsUnstable(const CheckResult& result);
+
+// Measures a reference as it is (no clean-up).
+Expected<CheckResult> MeasureReference(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
+                                       const CheckOptions& options);
+// Measures a blend (any series on the set's posture space) on a humanoid from BuildSetHumanoid,
+// its feet cleaned first unless options.contact_cleanup is unset.
+Expected<CheckResult> MeasureGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,
+                                  const gait::PostureSpace& space, const CheckOptions& options);
+// Measures a raw clip's gait (`cycles`: the clip's, from gait::FindGaitCyclesOrWholeClip with
+// options.reference.cycle) on a humanoid from BuildClipHumanoid.
+Expected<CheckResult> MeasureClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
+                                  const gait::GaitCycles& cycles, const CheckOptions& options);
 
 // Judges a reference as it is (no clean-up): the tiers, then the verdict.
 Expected<CheckResult> CheckReference(const Humanoid& humanoid, const mjModel* m, const Reference& reference,
@@ -67,14 +87,17 @@ Expected<CheckResult> CheckReference(const Humanoid& humanoid, const mjModel* m,
 
 // The humanoid for every blend of a set (see above).
 Expected<Humanoid> BuildSetHumanoid(const gait::GaitSet& set, const HumanoidOptions& options);
-// The humanoid for a raw clip.
+// The humanoid for a raw clip, fitted on its gait (`cycles` as for MeasureClip); the second form
+// finds the gait itself.
+Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const gait::GaitCycles& cycles,
+                                     const HumanoidOptions& options);
 Expected<Humanoid> BuildClipHumanoid(const motion::Motion& clip, const HumanoidOptions& options,
                                      const gait::GaitCycleOptions& cycle = {});
 
-// Judges a blend (any series on the set's posture space) on a humanoid from BuildSetHumanoid.
+// Judges a blend: MeasureGait, then JudgeCheck.
 Expected<CheckResult> CheckGait(const Humanoid& humanoid, const mjModel* m, const gait::PostureSeries& series,
                                 const gait::PostureSpace& space, const CheckOptions& options);
-// Judges a raw clip on a humanoid from BuildClipHumanoid.
+// Judges a raw clip on a humanoid from BuildClipHumanoid: its gait found, MeasureClip, JudgeCheck.
 Expected<CheckResult> CheckClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
                                 const CheckOptions& options);
 

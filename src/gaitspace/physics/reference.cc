@@ -171,11 +171,19 @@ Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m
                                       const ReferenceOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) return Error{why};
+  Expected<gait::GaitCycles> cycles = gait::FindGaitCyclesOrWholeClip(clip, options.cycle);
+  if (!cycles) return std::move(cycles).take_error();
+  return ReferenceFromClip(humanoid, m, clip, *cycles, options);
+}
+
+Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
+                                      const gait::GaitCycles& gait_cycles, const ReferenceOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) return Error{why};
   if (!clip.skeleton.SameAs(humanoid.skeleton, 1e-9, &why)) return Error{"the clip's skeleton is not the humanoid's: " + why};
   const motion::BodyMeasures body = motion::MeasureBody({clip.skeleton, clip.clip}, clip.X_WS());
   if (body.body_root < 0) return Error{"no body root found"};
-  Expected<gait::GaitCycles> cycles = gait::FindGaitCyclesOrWholeClip(clip, options.cycle);
-  if (!cycles) return std::move(cycles).take_error();
+  const gait::GaitCycles* cycles = &gait_cycles;
   const gait::WalkSegment* seg = &cycles->segment;
   const motion::Motion& source = cycles->Source(clip);  // straightened, or given its travel
   Expected<gait::PostureSpace> space =

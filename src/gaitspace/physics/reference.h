@@ -59,8 +59,11 @@ Expected<Reference> ReferenceFromGait(const Humanoid& humanoid, const mjModel* m
                                       const gait::PostureSpace& space, const ReferenceOptions& options);
 
 // The steady walking segment of a raw clip (SI motion on the humanoid's skeleton); a clip with
-// no gait, the whole clip (gait::FindGaitCyclesOrWholeClip).
+// no gait, the whole clip (gait::FindGaitCyclesOrWholeClip with options.cycle). The second form
+// takes the clip's gait as found already (by that call: a caller that analysed the clip once).
 Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
                                       const ReferenceOptions& options);
+Expected<Reference> ReferenceFromClip(const Humanoid& humanoid, const mjModel* m, const motion::Motion& clip,
+                                      const gait::GaitCycles& cycles, const ReferenceOptions& options);
 
 }  // namespace gaitspace::physics

@@ -14,7 +14,6 @@ add_library(gaitspace_render
   scene_renderer.cc
   support_polygon.cc
   tracked_motion.cc
-  walk_input.cc
   walk_scene.cc
   zero_moment_point.cc
 )

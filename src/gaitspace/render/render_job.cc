@@ -11,7 +11,7 @@
 #include "gaitspace/render/offscreen_context.h"
 #include "gaitspace/render/playback.h"
 #include "gaitspace/render/scene_renderer.h"
-#include "gaitspace/render/walk_input.h"
+#include "controllers/subject.h"
 
 namespace gaitspace::render {
 
@@ -40,7 +40,7 @@ const char* ModeName(RenderMode mode) {
 // Draws frames and hands them to an output.
 class FrameDrawer {
  public:
-  FrameDrawer(const WalkInput& input, const mjModel* display, const physics::Reference& reference,
+  FrameDrawer(const controllers::Subject& input, const mjModel* display, const physics::Reference& reference,
               const std::vector<SimFrame>& sim, const RenderOptions& o)
       : input_(input), m_(display), reference_(reference), sim_(sim), o_(o), scene_(display),
         renderer_(display, true), kin_(mj_makeData(display)), phys_(mj_makeData(display)) {
@@ -63,13 +63,14 @@ class FrameDrawer {
       }
     }
     const mjrRect viewport{0, 0, o_.width, o_.height};
-    scene_.Update(m_, input_.humanoid, figures, o_.overlays, FollowPoint(input_.humanoid, figures));
+    scene_.Update(m_, input_.humanoid(), figures, o_.overlays, FollowPoint(input_.humanoid(), figures));
     renderer_.Render(viewport, scene_);
     if (o_.text) {
       char time[64];
       std::snprintf(time, sizeof time, "%.2f s", t);
-      const std::string mode =
-          std::string(ModeName(o_.mode)) + (o_.mode != RenderMode::kKinematic && !o_.assist ? ", assist off" : "");
+      std::string mode = ModeName(o_.mode);
+      if (o_.mode != RenderMode::kKinematic && o_.controller != "whole_body") mode += ", " + o_.controller;
+      if (o_.mode != RenderMode::kKinematic && !o_.assist) mode += ", assist off";
       renderer_.Text(viewport, "mode\nweights\ntime",
                      mode + "\n" + (o_.weights.empty() ? "average" : o_.weights) + "\n" + time);
     }
@@ -78,7 +79,7 @@ class FrameDrawer {
   }
 
  private:
-  const WalkInput& input_;
+  const controllers::Subject& input_;
   const mjModel* m_;
   const physics::Reference& reference_;
   const std::vector<SimFrame>& sim_;
@@ -157,12 +158,12 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
     return Error{o.output + ": video output needs the ffmpeg program, which is not on PATH (install ffmpeg, or "
                             "write a .png)"};
   }
-  Expected<WalkInput> input = LoadWalkInput(o.input);
+  Expected<controllers::Subject> input = controllers::Subject::Load(o.input, {});
   if (!input) return std::move(input).take_error();
-  Expected<std::vector<double>> weights = ParseInputWeights(*input, o.weights);
+  Expected<std::vector<double>> weights = input->ParseWeights(o.weights);
   if (!weights) return std::move(weights).take_error();
   const double span_s = kind == OutputKind::kPng ? o.at_s : o.seconds;
-  Expected<WalkReference> ref = BuildWalkReference(*input, *weights, span_s + 0.1);
+  Expected<controllers::ShownReference> ref = input->Reference(*weights, span_s + 0.1);
   if (!ref) return std::move(ref).take_error();
 
   RenderSummary summary;
@@ -173,7 +174,8 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
     to.record_every_s = 1.0 / o.fps;
     to.max_seconds = span_s + 0.1;
     to.assist = o.assist;
-    Expected<TrackSummary> track = TrackReference(input->humanoid, input->model.get(), ref->reference, to,
+    to.controller = o.controller;
+    Expected<TrackSummary> track = TrackReference(input->humanoid(), input->model(), ref->reference, to,
                                                   [&sim](SimFrame&& f) { sim.push_back(std::move(f)); });
     if (!track) return Error{o.input + ": physics: " + track.error()};
     summary.track = std::move(track).value();
@@ -182,7 +184,7 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
   Expected<std::unique_ptr<OffscreenContext>> gl = OffscreenContext::Create();
   if (!gl) return std::move(gl).take_error();
   summary.gl_renderer = (*gl)->renderer();
-  physics::MjModelPtr display = MakeDisplayModel(input->model.get(), o.width, o.height);
+  physics::MjModelPtr display = MakeDisplayModel(input->model(), o.width, o.height);
   if (!display) return Error{"render: cannot copy the MuJoCo model"};
   FrameDrawer drawer(*input, display.get(), ref->reference, sim, o);
   if (!drawer.ok()) return Error{"render: MuJoCo could not make a " + std::to_string(o.width) + "x" +

@@ -37,6 +37,7 @@ struct RenderOptions {
   OverlayOptions overlays;
   bool text = true;      // mode, weights and time in the top-left corner
   bool assist = true;    // physics and both: the tracker's root residual (off: the walk on its own, until it falls)
+  std::string controller = "whole_body";  // physics and both: the tracker (controllers/controller_registry.h)
   bool IsValid(std::string* error) const;
 };
 

@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <utility>
 
+#include "controllers/controller_registry.h"
 #include "controllers/forward_metrics.h"
 #include "controllers/rollout.h"
-#include "controllers/whole_body_controller.h"
 
 namespace gaitspace::render {
 
@@ -66,6 +66,10 @@ bool TrackOptions::IsValid(std::string* error) const {
     *error = "track: record_every_s must be positive";
     return false;
   }
+  if (controllers::FindController(controller) == nullptr) {
+    *error = "track: unknown controller '" + controller + "'";
+    return false;
+  }
   return true;
 }
 
@@ -84,10 +88,11 @@ Expected<TrackSummary> TrackReference(const physics::Humanoid& humanoid, const m
                                       const SimFrameSink& sink, const std::atomic<bool>* stop) {
   std::string why;
   if (!options.IsValid(&why)) return Error{why};
-  controllers::WholeBodyOptions wo;
-  wo.assist = options.assist;
-  controllers::WholeBodyController tracker(wo);
-  RecordingController recorder(tracker, humanoid, options.record_every_s, sink, stop);
+  controllers::ForwardOptions fo;
+  fo.controller = options.controller;
+  fo.assist = options.assist;
+  const std::unique_ptr<controllers::Controller> tracker = controllers::FindController(fo.controller)->make(fo);
+  RecordingController recorder(*tracker, humanoid, options.record_every_s, sink, stop);
   controllers::RolloutOptions ro;
   if (options.max_seconds > 0) {
     ro.max_frames = std::max(2, static_cast<int>(std::ceil(options.max_seconds / reference.dt_s)) + 2);

@@ -1,9 +1,9 @@
-// TrackedMotion: the humanoid driven by the default tracking controller through a reference
-// (DESIGN §4 tier 3, controllers/), recorded for display.
+// TrackedMotion: the humanoid driven by a tracking controller (the default tracker unless
+// asked: controllers/controller_registry.h) through a reference (DESIGN §4 tier 3), recorded for
+// display.
 //
 // The simulation is controllers::Rollout itself (fixed 1 ms timestep of the model, fall and
-// instability detection, torque clamping); a decorator around the whole-body controller (assist
-// on) records the state every `record_every_s` of simulated time: qpos and qvel after mj_step1
+// instability detection, torque clamping); a decorator around the controller records the state every `record_every_s` of simulated time: qpos and qvel after mj_step1
 // and the generalised forces the rollout applies (joint torques clamped to the humanoid's
 // limits, the root assist wrench). A display replays a frame with mj_forward on those, which
 // recomputes MuJoCo's contacts and contact forces for that state. Frames go to a sink as they
@@ -34,7 +34,8 @@ struct SimFrame {
 
 struct TrackOptions {
   double record_every_s = 1.0 / 60.0;  // > 0
-  bool assist = true;                  // the whole-body controller's root residual
+  std::string controller = "whole_body";  // a name of controllers/controller_registry.h
+  bool assist = true;                  // whole_body, balance_feedback: the root residual
   double max_seconds = 0;              // simulate at most this long (0: the whole reference)
   bool IsValid(std::string* error) const;
 };
