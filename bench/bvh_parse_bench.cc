@@ -13,7 +13,7 @@ namespace {
 std::string SharedClip(const char* name) { return std::string(GAITSPACE_SHARED_CLIPS_DIR) + "/" + name; }
 
 void BM_ParseSharedClip(benchmark::State& state, const char* name) {
-  auto text = gaitspace::motion::ReadTextFile(SharedClip(name), 1 << 30);
+  auto text = gaitspace::base::ReadTextFile(SharedClip(name), 1 << 30);
   if (!text) {
     state.SkipWithError(text.error().c_str());
     return;

@@ -2,7 +2,7 @@
 # Shows that a change left gaitspace's behaviour alone (issue 15, "behaviour unchanged, and
 # shown"): runs two builds of the `gaitspace` binary on the same inputs and compares what they
 # write, byte for byte: `check --json` of real clips and blends (every tier, and with
-# --controller none / --feet raw), sweep CSVs (line, grid, presets; forward tier on and off),
+# --controller none / --feet raw), sweep CSVs (line, grid, presets, limits; forward tier on and off),
 # `blend --bvh`, `export`, the demo's output and files, and every --help text. A --help of the
 # new build may add lines (new flags) but not lose or change one.
 #
@@ -54,6 +54,7 @@ run sweep_line sweep "$set" --line "$g0:$g1" --range -0.5:1.5 --step 0.5 --cycle
 run sweep_grid sweep "$walker" --grid tired,proud --range -1:2 --step 1 --cycles 3 --controller none -o grid.csv --jobs 2 --quiet
 printf '[presets]\nhalf = "%s=0.5,%s=0.5"\nfar = "%s=2.5"\n' "$g0" "$g1" "$g1" >"$work/presets.toml"
 run sweep_presets sweep "$set" --presets "$work/presets.toml" --cycles 3 -o presets.csv --junit presets.xml --jobs 2 --quiet
+run sweep_limits sweep "$walker" --limits --max-weight 1.5 --tolerance 0.25 --cycles 2 --controller none -o limits.csv --jobs 2 --quiet
 run blend_bvh blend "$set" --weights "$g1=1.5" --bvh blend.bvh
 run export export "$work/old/grid.csv" --plausible --set "$walker" -o exported --cycles 2
 run demo demo -o demo

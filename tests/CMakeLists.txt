@@ -13,10 +13,18 @@ gaitspace_target_defaults(gaitspace_test_support)
 
 function(gaitspace_add_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE gaitspace_test_support GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE gaitspace_test_support GTest::gmock GTest::gtest_main)
   gaitspace_target_defaults(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+gaitspace_add_test(base_test
+  base/base64_test.cc
+  base/png_file_test.cc
+  base/text_file_test.cc
+  base/xml_escape_test.cc
+)
+target_link_libraries(base_test PRIVATE gaitspace_base)
 
 gaitspace_add_test(motion_test
   motion/body_measures_test.cc
@@ -29,7 +37,6 @@ gaitspace_add_test(motion_test
   motion/shared_clips_test.cc
   motion/shipped_data_test.cc
   motion/skeleton_test.cc
-  motion/xml_escape_test.cc
 )
 gaitspace_add_test(gait_test
   gait/crowd_pose_test.cc
@@ -59,7 +66,9 @@ gaitspace_add_test(physics_test
   physics/metrics_test.cc
   physics/nnls_test.cc
   physics/reference_test.cc
+  physics/support_polygon_test.cc
   physics/verdict_test.cc
+  physics/zero_moment_point_test.cc
 )
 target_link_libraries(physics_test PRIVATE gaitspace_physics)
 
@@ -80,13 +89,15 @@ target_link_libraries(make_test_rigs PRIVATE gaitspace_test_support)
 gaitspace_target_defaults(make_test_rigs)
 target_link_libraries(gait_test PRIVATE gaitspace_gait)
 
+# The floors of docs/architecture.md: no include points up a floor.
+add_test(NAME layout.floors COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_floors.py ${PROJECT_SOURCE_DIR})
+
 # The CLI contract (exit codes, one-line errors) checked on the real binary.
 add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gaitspace> ${GAITSPACE_SHARED_CLIPS}
           $<TARGET_FILE:make_test_rigs> $<TARGET_FILE:make_edits>)
 
 gaitspace_add_test(experiments_test
-  experiments/base64_test.cc
   experiments/experiment_config_test.cc
   experiments/filtered_export_test.cc
   experiments/html_report_test.cc
@@ -110,7 +121,7 @@ add_test(NAME cli.sweep_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_resume_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.sweep_resume PROPERTIES TIMEOUT 600)
 # Rendering and the viewer (issue 6). One gait set of the shipped walker's walks, fitted once.
-gaitspace_add_test(render_test render/support_polygon_test.cc render/zero_moment_point_test.cc)
+gaitspace_add_test(render_test render/render_job_test.cc)
 target_link_libraries(render_test PRIVATE gaitspace_render)
 add_executable(png_probe render/png_probe.cc)
 target_link_libraries(png_probe PRIVATE gaitspace_render)
@@ -132,6 +143,17 @@ if(GAITSPACE_SANITIZE)
   # are not ours. ASan and UBSan still stop on any error.
   set_tests_properties(render.headless PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+# The gait runtime alone (no Ceres, no MuJoCo): it blends a set as `gaitspace blend --feet raw`
+# does, byte for byte, and its binary loads neither library.
+add_executable(runtime_blend runtime/runtime_blend.cc)
+target_link_libraries(runtime_blend PRIVATE gaitspace_gait_runtime)
+gaitspace_target_defaults(runtime_blend)
+add_test(NAME runtime.blend_without_ceres_or_mujoco
+  COMMAND bash -c "set -e; '$<TARGET_FILE:runtime_blend>' '${GAITSPACE_RENDER_SET}' tired=1.5,brisk=-0.5 rt.bvh >/dev/null && \
+    '$<TARGET_FILE:gaitspace>' blend '${GAITSPACE_RENDER_SET}' --weights tired=1.5,brisk=-0.5 --feet raw --bvh full.bvh >/dev/null && \
+    cmp rt.bvh full.bvh && ! ldd '$<TARGET_FILE:runtime_blend>' | grep -E 'libceres|libmujoco|libglog'"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/render_data)
+set_tests_properties(runtime.blend_without_ceres_or_mujoco PROPERTIES FIXTURES_REQUIRED render_set)
 if(GAITSPACE_BUILD_VIEWER)
   add_test(NAME viewer.xvfb
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer_test.sh $<TARGET_FILE:gaitspace> $<TARGET_FILE:png_probe>

@@ -1,7 +1,8 @@
 // The forward-simulation tier: invalid inputs first, then properties of the controllers and the
 // rollout on a shared real clip (DESIGN §4 tier 3). A fixture fails on any MuJoCo warning.
-#include "controllers/rollout.h"
+#include "gaitspace/controllers/rollout.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,19 +15,21 @@
 #include <string>
 #include <vector>
 
-#include "controllers/balance_feedback_controller.h"
-#include "controllers/forward_check.h"
-#include "controllers/forward_metrics.h"
-#include "controllers/pd_controller.h"
-#include "controllers/root_assist_controller.h"
-#include "controllers/stable_pd_controller.h"
-#include "controllers/whole_body_controller.h"
+#include "gaitspace/controllers/balance_feedback_controller.h"
+#include "gaitspace/controllers/forward_check.h"
+#include "gaitspace/controllers/forward_metrics.h"
+#include "gaitspace/controllers/pd_controller.h"
+#include "gaitspace/controllers/root_assist_controller.h"
+#include "gaitspace/controllers/stable_pd_controller.h"
+#include "gaitspace/controllers/whole_body_controller.h"
 #include "gaitspace/physics/check.h"
 #include "mujoco_warning_test.h"
 #include "test_paths.h"
 
 namespace gaitspace::controllers {
 namespace {
+
+using ::testing::HasSubstr;
 
 using physics::Humanoid;
 using physics::MjModelPtr;
@@ -146,7 +149,7 @@ TEST(ControllerRegistryTest, EveryNameFindsItsEntryAndBuildsAController) {
   unknown.controller = "mpc";
   std::string why;
   EXPECT_FALSE(unknown.IsValid(&why));
-  EXPECT_NE(why.find("mpc"), std::string::npos) << why;
+  EXPECT_THAT(why, HasSubstr("mpc")) << why;
 }
 
 TEST_F(RolloutTest, MismatchedInputsAreErrors) {
@@ -248,7 +251,7 @@ TEST_F(RolloutTest, NanReferenceIsAnInstabilityNotACrash) {
     Expected<RolloutResult> r = Rollout(scene_->humanoid, scene_->model.get(), bad, *c, o);
     ASSERT_TRUE(r.ok()) << r.error();
     ASSERT_FALSE(r->instabilities.empty()) << c->name();
-    EXPECT_NE(r->instabilities[0].find("not finite"), std::string::npos) << r->instabilities[0];
+    EXPECT_THAT(r->instabilities[0], HasSubstr("not finite")) << r->instabilities[0];
     EXPECT_LT(r->steps, 400);
     EXPECT_TRUE(r->metrics.NonFinite().empty());
   }

@@ -1,8 +1,9 @@
 // Known-answer tests of the whole-body tracker's contact law (issue 14): a plan made with
 // MuJoCo's own soft-contact law is what MuJoCo then simulates; without a floor, tracking is
 // exact; a trajectory MuJoCo itself produced is tracked back without assist. On a shared clip.
-#include "controllers/whole_body_controller.h"
+#include "gaitspace/controllers/whole_body_controller.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,13 +13,15 @@
 #include <string>
 #include <vector>
 
-#include "controllers/rollout.h"
+#include "gaitspace/controllers/rollout.h"
 #include "gaitspace/physics/check.h"
 #include "mujoco_warning_test.h"
 #include "test_paths.h"
 
 namespace gaitspace::controllers {
 namespace {
+
+using ::testing::HasSubstr;
 
 class WholeBodyLawTest : public testing::MujocoWarningTest {
  protected:
@@ -77,7 +80,7 @@ TEST_F(WholeBodyLawTest, OptionsOfTheLawAreValidated) {
     edit(o);
     std::string why;
     EXPECT_FALSE(o.IsValid(&why)) << field;
-    EXPECT_NE(why.find(field), std::string::npos) << why;
+    EXPECT_THAT(why, HasSubstr(field)) << why;
   };
   rejects("law_weight", [](WholeBodyOptions& o) { o.law_weight = 0; });
   rejects("root_weight", [](WholeBodyOptions& o) { o.root_weight = -1; });

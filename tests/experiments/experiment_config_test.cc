@@ -1,7 +1,8 @@
 // experiment_config.h: bad configs named by file, line and key; the shipped configs parse; the
 // commands an experiment runs.
-#include "experiments/experiment_config.h"
+#include "gaitspace/experiments/experiment_config.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,8 @@
 
 namespace gaitspace::experiments {
 namespace {
+
+using ::testing::HasSubstr;
 
 Expected<ExperimentConfig> Parse(std::string_view text) { return ParseExperimentConfig(text, "e.toml", "/cfg", "/shared"); }
 
@@ -21,25 +24,20 @@ std::string ErrorOf(std::string_view text) {
 constexpr char kMinimal[] = "name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"limits\"\n";
 
 TEST(ExperimentConfigTest, BadConfigsAreRefusedNamingFileLineAndKey) {
-  EXPECT_NE(ErrorOf("[set]\nfile = \"s.json\"\n[sweep]\nmode = \"limits\"\n").find("e.toml:1: name"), std::string::npos);
-  EXPECT_NE(ErrorOf("name = \"x\"\n[sweep]\nmode = \"limits\"\n").find("[set]: missing"), std::string::npos);
-  EXPECT_NE(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\nclips = [\"a\"]\n[sweep]\nmode = \"limits\"\n").find("exactly one of clips and file"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "cycle = 3\n").find("e.toml:6: unknown key 'sweep.cycle'"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "cycles = \"3\"\n").find("e.toml:6: sweep.cycles: expected a whole number"),
-            std::string::npos);
+  EXPECT_THAT(ErrorOf("[set]\nfile = \"s.json\"\n[sweep]\nmode = \"limits\"\n"), HasSubstr("e.toml:1: name"));
+  EXPECT_THAT(ErrorOf("name = \"x\"\n[sweep]\nmode = \"limits\"\n"), HasSubstr("[set]: missing"));
+  EXPECT_THAT(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\nclips = [\"a\"]\n[sweep]\nmode = \"limits\"\n"), HasSubstr("exactly one of clips and file"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "cycle = 3\n"), HasSubstr("e.toml:6: unknown key 'sweep.cycle'"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "cycles = \"3\"\n"), HasSubstr("e.toml:6: sweep.cycles: expected a whole number"));
   // Beyond an int it is refused, not wrapped (2^32 + 1 would read as 1).
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "cycles = 4294967297\n").find("e.toml:6: sweep.cycles: expected a whole number in int range"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"grid\"\ngaits = [\"a\"]\n").find("needs 2 gaits"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"spiral\"\n").find("sweep.mode"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "[plots]\nmetrics = [\"speed\"]\n").find("unknown metric 'speed'"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "[plots]\nformats = [\"gif\"]\n").find("expected svg or png"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "[export]\nmargin = 1\n").find("unknown key 'export.margin'"), std::string::npos);
-  EXPECT_NE(ErrorOf("name = \n").find("e.toml:1"), std::string::npos);
-  EXPECT_NE(ErrorOf(std::string(kMinimal) + "controller = \"pd\"\n").find("e.toml:4: sweep.controller: expected whole_body or none"),
-            std::string::npos);
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "cycles = 4294967297\n"), HasSubstr("e.toml:6: sweep.cycles: expected a whole number in int range"));
+  EXPECT_THAT(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"grid\"\ngaits = [\"a\"]\n"), HasSubstr("needs 2 gaits"));
+  EXPECT_THAT(ErrorOf("name = \"x\"\n[set]\nfile = \"s.json\"\n[sweep]\nmode = \"spiral\"\n"), HasSubstr("sweep.mode"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "[plots]\nmetrics = [\"speed\"]\n"), HasSubstr("unknown metric 'speed'"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "[plots]\nformats = [\"gif\"]\n"), HasSubstr("expected svg or png"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "[export]\nmargin = 1\n"), HasSubstr("unknown key 'export.margin'"));
+  EXPECT_THAT(ErrorOf("name = \n"), HasSubstr("e.toml:1"));
+  EXPECT_THAT(ErrorOf(std::string(kMinimal) + "controller = \"pd\"\n"), HasSubstr("e.toml:4: sweep.controller: expected whole_body or none"));
 }
 
 TEST(ExperimentConfigTest, TheShippedConfigsParse) {
@@ -49,7 +47,7 @@ TEST(ExperimentConfigTest, TheShippedConfigsParse) {
     ASSERT_TRUE(c.ok()) << c.error();
     EXPECT_EQ(c->name, name);
     ASSERT_EQ(c->clip_globs.size(), 1u);
-    EXPECT_NE(c->clip_globs[0].find("bandai-namco-walk/*.bvh"), std::string::npos);
+    EXPECT_THAT(c->clip_globs[0], HasSubstr("bandai-namco-walk/*.bvh"));
   }
 }
 

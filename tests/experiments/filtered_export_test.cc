@@ -2,15 +2,16 @@
 // gait set and selection.json recording the weights and metrics each was chosen on; a set that
 // is not the sweep's is refused.
 #include "point_rows.h"
-#include "experiments/filtered_export.h"
+#include "gaitspace/experiments/filtered_export.h"
 
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "experiments/weight_sampler.h"
+#include "gaitspace/experiments/weight_sampler.h"
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/motion/motion.h"
@@ -21,6 +22,8 @@
 
 namespace gaitspace::experiments {
 namespace {
+
+using ::testing::HasSubstr;
 
 PointResult Row(int id, std::vector<double> w, double slide, const std::string& verdict) {
   PointResult r = gaitspace::testing::PointRow({"normal", "tired"}, id, std::move(w), *ParsePointVerdict(verdict));
@@ -110,7 +113,7 @@ TEST(FilteredExportTest, PlausibleRowsBecomeBvhAndASetWithTheirWeightsAndMetrics
   // Another set's bytes: refused, naming the set file.
   Expected<std::vector<ExportedBlend>> other = ExportPlausible(csv, set, bytes + " ", o);
   ASSERT_FALSE(other.ok());
-  EXPECT_NE(other.error().find("set.json: not the gait set sweep.csv was swept with"), std::string::npos) << other.error();
+  EXPECT_THAT(other.error(), HasSubstr("set.json: not the gait set sweep.csv was swept with")) << other.error();
   csv.gait_names = {"normal", "proud"};
   EXPECT_FALSE(ExportPlausible(csv, set, bytes, o).ok());
 }

@@ -1,16 +1,19 @@
 // html_report.h: the page's sections and figures, that it is self-contained (no script, no
 // address but SVG's namespace), escaping, errors, and which rows get a thumbnail.
 #include "point_rows.h"
-#include "experiments/html_report.h"
+#include "gaitspace/experiments/html_report.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "experiments/weight_sampler.h"
+#include "gaitspace/experiments/weight_sampler.h"
 #include "gaitspace/physics/metrics.h"
 #include "sweep_fixtures.h"
 
 namespace gaitspace::experiments {
 namespace {
+
+using ::testing::HasSubstr;
 
 int Count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -52,18 +55,16 @@ TEST(HtmlReportTest, SectionsFiguresAndLimits) {
   for (const char* id : {"sweep", "fit", "map", "limits", "blends"}) EXPECT_EQ(Count(h, "id=\"" + std::string(id) + "\""), 1) << id;
   EXPECT_EQ(Count(h, "<svg "), 3);  // two fit bar charts and the curve along w_tired
   EXPECT_EQ(Count(h, "</svg>"), 3);
-  EXPECT_NE(h.find("7 points over the weights of normal, tired: 2 <span class=\"implausible\">implausible</span>; "
-                   "5 <span class=\"plausible\">plausible</span>;"),
-            std::string::npos);
-  EXPECT_NE(h.find("not known (the set does not record this gait"), std::string::npos);
+  EXPECT_THAT(h, HasSubstr("7 points over the weights of normal, tired: 2 <span class=\"implausible\">implausible</span>; "
+                   "5 <span class=\"plausible\">plausible</span>;"));
+  EXPECT_THAT(h, HasSubstr("not known (the set does not record this gait"));
   // The limit each way: last plausible 1 (-1), first implausible 1.5 (-1.5), with the reason.
-  EXPECT_NE(h.find("<td class=\"l\">w_tired</td><td class=\"l\">t &gt; 0</td><td class=\"l\">limit</td><td>1</td><td>1.5</td>"),
-            std::string::npos);
-  EXPECT_NE(h.find("<td>-1</td><td>-1.5</td><td>3</td><td class=\"l why\">skate_m_per_m 0.5 &gt; max 0.45"), std::string::npos);
-  EXPECT_NE(h.find("src=\"data:image/png;base64,UE5H\""), std::string::npos);  // "PNG"
-  EXPECT_NE(h.find("no offscreen OpenGL"), std::string::npos);
-  EXPECT_NE(h.find("<code>average</code>"), std::string::npos);
-  EXPECT_NE(h.find("<code>tired=1.5</code>"), std::string::npos);
+  EXPECT_THAT(h, HasSubstr("<td class=\"l\">w_tired</td><td class=\"l\">t &gt; 0</td><td class=\"l\">limit</td><td>1</td><td>1.5</td>"));
+  EXPECT_THAT(h, HasSubstr("<td>-1</td><td>-1.5</td><td>3</td><td class=\"l why\">skate_m_per_m 0.5 &gt; max 0.45"));
+  EXPECT_THAT(h, HasSubstr("src=\"data:image/png;base64,UE5H\""));  // "PNG"
+  EXPECT_THAT(h, HasSubstr("no offscreen OpenGL"));
+  EXPECT_THAT(h, HasSubstr("<code>average</code>"));
+  EXPECT_THAT(h, HasSubstr("<code>tired=1.5</code>"));
   // Self-contained: no script, no address but the SVG namespace.
   EXPECT_EQ(Count(h, "<script"), 0);
   EXPECT_EQ(Count(h, "http"), Count(h, "http://www.w3.org/2000/svg"));

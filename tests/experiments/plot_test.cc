@@ -1,19 +1,22 @@
 // plot_canvas.h, plot_charts.h, plot_results.h: SVG and PNG of the same primitives, the limit
 // and boundary placement, and which chart a sweep's rows give (1-D vs 2-D detection, errors).
 #include "point_rows.h"
-#include "experiments/plot_results.h"
+#include "gaitspace/experiments/plot_results.h"
 
 #include <lodepng.h>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "experiments/plot_charts.h"
-#include "experiments/weight_sampler.h"
+#include "gaitspace/experiments/plot_charts.h"
+#include "gaitspace/experiments/weight_sampler.h"
 #include "gaitspace/physics/metrics.h"
 #include "temp_files.h"
 
 namespace gaitspace::experiments {
 namespace {
+
+using ::testing::HasSubstr;
 
 const std::vector<std::string> kNames = {"a", "b", "c"};
 constexpr const char* kMetric = "id_loaded_slide_m_per_m";  // a judged metric (default max 0.3)
@@ -46,12 +49,12 @@ TEST(PlotTest, BadRequestsAreRefused) {
   EXPECT_FALSE(PlotResults(line, Req("no_metric")).ok());
   Expected<PlotOutcome> unknown = PlotResults(line, Req(kMetric, "a:zz"));
   ASSERT_FALSE(unknown.ok());
-  EXPECT_NE(unknown.error().find("x.csv: --line: unknown gait 'zz'"), std::string::npos) << unknown.error();
+  EXPECT_THAT(unknown.error(), HasSubstr("x.csv: --line: unknown gait 'zz'")) << unknown.error();
   EXPECT_FALSE(PlotResults(Csv({}), Req(kMetric)).ok());
   const ResultsCsvContents halton = Csv({Row(0, {0.1, 0.2, 0.3}, true), Row(1, {0.4, 0.5, 0.6}, true)});
   Expected<PlotOutcome> three = PlotResults(halton, Req(kMetric));
   ASSERT_FALSE(three.ok());
-  EXPECT_NE(three.error().find("3 weight columns vary"), std::string::npos) << three.error();
+  EXPECT_THAT(three.error(), HasSubstr("3 weight columns vary")) << three.error();
   EXPECT_FALSE(PlotResults(halton, Req(kMetric, "", "a,b")).ok());  // no row has c = 0
   EXPECT_FALSE(PlotCanvas(10, 10).Write(testing::FreshPath("plot.jpg")).ok());
 }
@@ -66,16 +69,16 @@ TEST(PlotTest, OneOrTwoVaryingWeightsGiveACurveOrAHeatMap) {
   ASSERT_TRUE(curve.ok()) << curve.error();
   EXPECT_EQ(curve->description, "curve along w_b, 5 points");
   const std::string svg = curve->canvas.ToSvg();
-  EXPECT_NE(svg.find("id_loaded_slide_m_per_m (m/m)"), std::string::npos);  // the metric's unit
-  EXPECT_NE(svg.find("max 0.3"), std::string::npos);                        // the default threshold
-  EXPECT_NE(svg.find("limit ~0.625"), std::string::npos);         // between t = 0.5 and 0.75
+  EXPECT_THAT(svg, HasSubstr("id_loaded_slide_m_per_m (m/m)"));  // the metric's unit
+  EXPECT_THAT(svg, HasSubstr("max 0.3"));                        // the default threshold
+  EXPECT_THAT(svg, HasSubstr("limit ~0.625"));         // between t = 0.5 and 0.75
   Expected<PlotOutcome> chosen = PlotResults(Csv(line), Req(kMetric, "a:b"));
   ASSERT_TRUE(chosen.ok()) << chosen.error();
   EXPECT_EQ(chosen->description, "curve along line a:b, 5 points");
   Expected<PlotOutcome> map = PlotResults(Csv(grid), Req(kMetric));
   ASSERT_TRUE(map.ok()) << map.error();
   EXPECT_EQ(map->description, "heat map over grid a,b, 9 points");
-  EXPECT_NE(map->canvas.ToSvg().find("6 of 9 plausible"), std::string::npos);
+  EXPECT_THAT(map->canvas.ToSvg(), HasSubstr("6 of 9 plausible"));
 }
 
 TEST(PlotTest, PlausibilityChangesSitBetweenNeighbours) {
@@ -102,7 +105,7 @@ TEST(PlotTest, PngAndSvgAreWrittenAndDeterministic) {
   EXPECT_EQ(pixels[(29 * 40 + 30) * 3], 0);
   EXPECT_EQ(c.Rasterize(), c.Rasterize());
   EXPECT_EQ(testing::FileBytes(svg).rfind("<svg xmlns=", 0), 0u);
-  EXPECT_NE(testing::FileBytes(svg).find(">A1</text>"), std::string::npos);
+  EXPECT_THAT(testing::FileBytes(svg), HasSubstr(">A1</text>"));
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
 // presets.h: both preset forms, every bad input named by file and line, and JUnit XML with one
 // test case per preset and the reasons as failure text.
-#include "experiments/presets.h"
+#include "gaitspace/experiments/presets.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace gaitspace::experiments {
 namespace {
+
+using ::testing::HasSubstr;
 
 const std::vector<std::string> kNames = {"normal", "tired"};
 
@@ -14,15 +17,14 @@ TEST(PresetsTest, BadPresetsAreRefusedNamingFileAndLine) {
     Expected<std::vector<WeightPreset>> p = ParsePresets(text, "p.toml", kNames);
     return p.ok() ? std::string("ok") : p.error();
   };
-  EXPECT_NE(error("").find("no presets"), std::string::npos);
-  EXPECT_NE(error("[presets]\nx = \"sleepy=1\"\n").find("p.toml:2: preset 'x': unknown gait 'sleepy'"), std::string::npos);
-  EXPECT_NE(error("[presets]\nx = 1.5\n").find("p.toml:2: preset 'x': weights must be a string"), std::string::npos);
-  EXPECT_NE(error("[presets]\nx = \"tired=abc\"\n").find("p.toml:2: preset 'x'"), std::string::npos);
-  EXPECT_NE(error("[presets]\nx = \"tired=1\"\n[[preset]]\nname = \"x\"\nweights = \"tired=2\"\n").find("given twice"),
-            std::string::npos);
-  EXPECT_NE(error("[[preset]]\nname = \"y\"\nweight = \"tired=2\"\n").find("p.toml:3: preset.weight"), std::string::npos);
-  EXPECT_NE(error("other = 1\n").find("p.toml:1: unknown key 'other'"), std::string::npos);
-  EXPECT_NE(error("[presets\n").find("p.toml:1"), std::string::npos);
+  EXPECT_THAT(error(""), HasSubstr("no presets"));
+  EXPECT_THAT(error("[presets]\nx = \"sleepy=1\"\n"), HasSubstr("p.toml:2: preset 'x': unknown gait 'sleepy'"));
+  EXPECT_THAT(error("[presets]\nx = 1.5\n"), HasSubstr("p.toml:2: preset 'x': weights must be a string"));
+  EXPECT_THAT(error("[presets]\nx = \"tired=abc\"\n"), HasSubstr("p.toml:2: preset 'x'"));
+  EXPECT_THAT(error("[presets]\nx = \"tired=1\"\n[[preset]]\nname = \"x\"\nweights = \"tired=2\"\n"), HasSubstr("given twice"));
+  EXPECT_THAT(error("[[preset]]\nname = \"y\"\nweight = \"tired=2\"\n"), HasSubstr("p.toml:3: preset.weight"));
+  EXPECT_THAT(error("other = 1\n"), HasSubstr("p.toml:1: unknown key 'other'"));
+  EXPECT_THAT(error("[presets\n"), HasSubstr("p.toml:1"));
 }
 
 TEST(PresetsTest, BothFormsGiveWeightsInTheSetsOrder) {
@@ -46,10 +48,9 @@ TEST(PresetsTest, JunitHasOneCasePerPresetAndReasonsAsFailureText) {
   b.verdict = PointVerdict::kImplausible;
   b.reasons = {"skate_m_per_m 1.05 > max 0.45", "id_residual_mean_bw 0.5 > max 0.1"};
   const std::string x = JunitXml("gaitspace.presets.set", presets, {a, b});
-  EXPECT_NE(x.find("<testsuite name=\"gaitspace.presets.set\" tests=\"2\" failures=\"1\" errors=\"0\">"), std::string::npos) << x;
-  EXPECT_NE(x.find("<testcase classname=\"gaitspace.presets.set\" name=\"bad &lt;&amp;&gt;\">"), std::string::npos) << x;
-  EXPECT_NE(x.find("<failure message=\"implausible\">skate_m_per_m 1.05 &gt; max 0.45\nid_residual_mean_bw 0.5 &gt; max 0.1\n</failure>"),
-            std::string::npos)
+  EXPECT_THAT(x, HasSubstr("<testsuite name=\"gaitspace.presets.set\" tests=\"2\" failures=\"1\" errors=\"0\">")) << x;
+  EXPECT_THAT(x, HasSubstr("<testcase classname=\"gaitspace.presets.set\" name=\"bad &lt;&amp;&gt;\">")) << x;
+  EXPECT_THAT(x, HasSubstr("<failure message=\"implausible\">skate_m_per_m 1.05 &gt; max 0.45\nid_residual_mean_bw 0.5 &gt; max 0.1\n</failure>"))
       << x;
   EXPECT_EQ(x.find("<failure", x.find("name=\"ok\"")), x.find("<failure"));  // only the second case fails
 }

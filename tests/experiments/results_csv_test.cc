@@ -1,10 +1,11 @@
 // results_csv.h: the header, rows that read back to the same bytes, a torn last line dropped
 // (as kill -9 mid-write leaves it) and cut off before appending, errors naming file and line.
-#include "experiments/results_csv.h"
+#include "gaitspace/experiments/results_csv.h"
 
 #include <cmath>
 #include <fstream>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/physics/metrics.h"
@@ -12,6 +13,9 @@
 
 namespace gaitspace::experiments {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 const std::vector<std::string> kNames = {"normal", "tired"};
 
@@ -33,7 +37,7 @@ PointResult Row(int id, double t) {
 TEST(ResultsCsvTest, HeaderNamesWeightsEveryMetricVerdictAndReasons) {
   const std::string h = ResultsCsvHeader(kNames);
   EXPECT_EQ(h.rfind("id,key,w_normal,w_tired,penetration_m,", 0), 0u) << h;
-  EXPECT_NE(h.find(",id_residual_p95_bw,"), std::string::npos);
+  EXPECT_THAT(h, HasSubstr(",id_residual_p95_bw,"));
   EXPECT_EQ(h.substr(h.size() - 16), ",verdict,reasons");
   size_t commas = 0;
   for (char c : h) commas += c == ',';
@@ -44,7 +48,7 @@ TEST(ResultsCsvTest, RowsReadBackToTheSameBytes) {
   for (int id = 0; id < 4; ++id) {
     const PointResult r = Row(id, 0.3 * id);
     const std::string line = FormatResultRow(r);
-    EXPECT_EQ(line.find('\n'), std::string::npos);
+    EXPECT_THAT(line, Not(HasSubstr("\n")));
     Expected<PointResult> back = ParseResultRow(line, kNames.size());
     ASSERT_TRUE(back.ok()) << back.error() << "\n" << line;
     EXPECT_EQ(FormatResultRow(*back), line);
@@ -67,7 +71,7 @@ TEST(ResultsCsvTest, RowsReadBackToTheSameBytes) {
   row.replace(at + 1, 9, "plausibl");
   const Expected<PointResult> unknown = ParseResultRow(row, kNames.size());
   ASSERT_FALSE(unknown.ok());
-  EXPECT_NE(unknown.error().find("verdict 'plausibl'"), std::string::npos) << unknown.error();
+  EXPECT_THAT(unknown.error(), HasSubstr("verdict 'plausibl'")) << unknown.error();
 }
 
 TEST(ResultsCsvTest, ATornLastLineIsDroppedAndCutBeforeAppending) {
@@ -115,14 +119,14 @@ TEST(ResultsCsvTest, ErrorsNameTheFileAndLine) {
   EXPECT_FALSE(ResultsCsvWriter::Create(p, kNames).ok());  // never overwrites
   Expected<ResultsCsvContents> c = ReadResultsCsv(p, std::vector<std::string>{"normal", "proud"});
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.error().find(p + ":1: the header"), std::string::npos) << c.error();
+  EXPECT_THAT(c.error(), HasSubstr(p + ":1: the header")) << c.error();
   {
     std::ofstream out(p, std::ios::app | std::ios::binary);
     out << "1,garbage\n";
   }
   c = ReadResultsCsv(p, kNames);
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.error().find(p + ":3: expected"), std::string::npos) << c.error();
+  EXPECT_THAT(c.error(), HasSubstr(p + ":3: expected")) << c.error();
 }
 
 // The text parser reads what the file reader reads, and its errors name the given source.
@@ -149,7 +153,7 @@ TEST(ResultsCsvTest, ParsedTextEqualsTheFileRead) {
   huge.replace(0, 1, "2.2e85");
   bad = ParseResultsCsv(testing::FileBytes(p) + huge + "\n", "in memory");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().find("in memory:5: id '2.2e85' is not a whole number"), std::string::npos) << bad.error();
+  EXPECT_THAT(bad.error(), HasSubstr("in memory:5: id '2.2e85' is not a whole number")) << bad.error();
 }
 
 // A file saved with CRLF line ends (a spreadsheet on Windows) reads as the LF file does, and a

@@ -1,15 +1,18 @@
 // results_merge.h: the shards of a sweep merge into the unsharded file byte for byte; shards of
 // another sweep, duplicate ids and missing shards are refused.
-#include "experiments/results_merge.h"
+#include "gaitspace/experiments/results_merge.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "experiments/sweep.h"
+#include "gaitspace/experiments/sweep.h"
 #include "sweep_fixtures.h"
 #include "temp_files.h"
 
 namespace gaitspace::experiments {
 namespace {
+
+using ::testing::HasSubstr;
 
 const std::vector<std::string> kNames = {"a", "b"};
 
@@ -53,13 +56,13 @@ TEST(ResultsMergeTest, MismatchedDuplicateAndMissingShardsAreRefused) {
   const std::string other = RunShard("m1_cycles2.csv", 1, 2, 2);
   Expected<ResultsCsvContents> cycles = MergeResults({s0, other});
   ASSERT_FALSE(cycles.ok());
-  EXPECT_NE(cycles.error().find("--cycles differs"), std::string::npos) << cycles.error();
+  EXPECT_THAT(cycles.error(), HasSubstr("--cycles differs")) << cycles.error();
   Expected<ResultsCsvContents> dup = MergeResults({s0, s1, s0});
   ASSERT_FALSE(dup.ok());
-  EXPECT_NE(dup.error().find("id 0 is also in"), std::string::npos) << dup.error();
+  EXPECT_THAT(dup.error(), HasSubstr("id 0 is also in")) << dup.error();
   Expected<ResultsCsvContents> missing = MergeResults({s1});
   ASSERT_FALSE(missing.ok());
-  EXPECT_NE(missing.error().find("id 0 is in none"), std::string::npos) << missing.error();
+  EXPECT_THAT(missing.error(), HasSubstr("id 0 is in none")) << missing.error();
   EXPECT_FALSE(MergeResults({}).ok());
   // Another gait set: the header differs.
   SweepOptions o;
@@ -71,7 +74,7 @@ TEST(ResultsMergeTest, MismatchedDuplicateAndMissingShardsAreRefused) {
   }
   Expected<ResultsCsvContents> header = MergeResults({s0, o.csv_path});
   ASSERT_FALSE(header.ok());
-  EXPECT_NE(header.error().find("header differs"), std::string::npos) << header.error();
+  EXPECT_THAT(header.error(), HasSubstr("header differs")) << header.error();
 }
 
 }  // namespace

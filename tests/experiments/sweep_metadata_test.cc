@@ -1,18 +1,21 @@
 // sweep_metadata.h: the metadata line reads back to the same fields, the threshold table
 // survives its one-token form exactly, differences are found by field, and bad lines are
 // refused.
-#include "experiments/sweep_metadata.h"
+#include "gaitspace/experiments/sweep_metadata.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace gaitspace::experiments {
 namespace {
 
+using ::testing::HasSubstr;
+
 TEST(SweepMetadataTest, BadLinesAndFieldsAreRefused) {
   EXPECT_FALSE(ParseMetadataLine("id,key").ok());
   Expected<SweepMetadata> m = ParseMetadataLine("# gaitspace-sweep cycles");
   ASSERT_FALSE(m.ok());
-  EXPECT_NE(m.error().find("'cycles' is not name=value"), std::string::npos) << m.error();
+  EXPECT_THAT(m.error(), HasSubstr("'cycles' is not name=value")) << m.error();
   EXPECT_FALSE(ParseThresholdField("no_such_metric:~:1").ok());
   EXPECT_FALSE(ParseThresholdField("float_m:~").ok());
   EXPECT_FALSE(ParseThresholdField("float_m:x:1").ok());

@@ -2,7 +2,7 @@
 // jittered timing, then real checks of the procedural walker's gaits), a stopped sweep leaves a
 // prefix that --resume completes to the uninterrupted file, and files of another sweep are
 // refused.
-#include "experiments/sweep.h"
+#include "gaitspace/experiments/sweep.h"
 
 #include <algorithm>
 
@@ -10,6 +10,7 @@
 #include <fstream>
 #include <thread>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/gait_fit.h"
@@ -21,6 +22,8 @@
 
 namespace gaitspace::experiments {
 namespace {
+
+using ::testing::HasSubstr;
 
 const std::vector<std::string> kNames = {"a", "b"};
 
@@ -44,7 +47,7 @@ TEST(SweepTest, InvalidOptionsAreRefused) {
   EXPECT_FALSE(SweepOptions{}.IsValid(&e));
   SweepOptions o = Options(testing::FreshPath("x.csv"), 0);
   EXPECT_FALSE(o.IsValid(&e));
-  EXPECT_NE(e.find("--jobs"), std::string::npos) << e;
+  EXPECT_THAT(e, HasSubstr("--jobs")) << e;
   EXPECT_FALSE(Sweep::Open(kNames, Fake, o).ok());
 }
 
@@ -93,7 +96,7 @@ TEST(SweepTest, AStoppedSweepLeavesAPrefixThatResumeCompletes) {
   // Not without --resume.
   Expected<Sweep> refused = Sweep::Open(kNames, Fake, Options(part, 1));
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.error().find("--resume"), std::string::npos) << refused.error();
+  EXPECT_THAT(refused.error(), HasSubstr("--resume")) << refused.error();
   SweepOptions o = Options(part, 1);
   o.resume = true;
   Expected<Sweep> s = Sweep::Open(kNames, Fake, o);
@@ -130,12 +133,12 @@ TEST(SweepTest, AnotherSweepsFileIsRefusedOnResume) {
   o.resume = true;
   Expected<Sweep> names = Sweep::Open({"a", "c"}, Fake, o);
   ASSERT_FALSE(names.ok());
-  EXPECT_NE(names.error().find("header"), std::string::npos) << names.error();
+  EXPECT_THAT(names.error(), HasSubstr("header")) << names.error();
   Expected<Sweep> s = Sweep::Open(kNames, Fake, o);
   ASSERT_TRUE(s.ok()) << s.error();
   Expected<Sweep::Outcome> other = s->Run({{0.5, 0.5}});
   ASSERT_FALSE(other.ok());
-  EXPECT_NE(other.error().find("another sweep"), std::string::npos) << other.error();
+  EXPECT_THAT(other.error(), HasSubstr("another sweep")) << other.error();
   Expected<Sweep> shorter = Sweep::Open(kNames, Fake, o);
   ASSERT_TRUE(shorter.ok());
   ASSERT_TRUE(shorter->Run(LineWeights(2)).ok());
@@ -156,11 +159,11 @@ TEST(SweepTest, ResumeRefusesAFileWrittenWithOtherOptions) {
   o.metadata = MakeSweepMetadata(2, "set", physics::DefaultThresholds());
   Expected<Sweep> cycles = Sweep::Open(kNames, Fake, o);
   ASSERT_FALSE(cycles.ok());
-  EXPECT_NE(cycles.error().find("--cycles differs"), std::string::npos) << cycles.error();
+  EXPECT_THAT(cycles.error(), HasSubstr("--cycles differs")) << cycles.error();
   o.metadata = MakeSweepMetadata(10, "another set", physics::DefaultThresholds());
   Expected<Sweep> set = Sweep::Open(kNames, Fake, o);
   ASSERT_FALSE(set.ok());
-  EXPECT_NE(set.error().find("gait set file"), std::string::npos) << set.error();
+  EXPECT_THAT(set.error(), HasSubstr("gait set file")) << set.error();
   o.metadata = MakeSweepMetadata(10, "set", physics::DefaultThresholds());
   EXPECT_TRUE(Sweep::Open(kNames, Fake, o).ok());
   // A file from before the metadata line: refused, saying so.
@@ -172,7 +175,7 @@ TEST(SweepTest, ResumeRefusesAFileWrittenWithOtherOptions) {
   o.csv_path = old_path;
   Expected<Sweep> old = Sweep::Open(kNames, Fake, o);
   ASSERT_FALSE(old.ok());
-  EXPECT_NE(old.error().find("old.csv:1: no metadata line"), std::string::npos) << old.error();
+  EXPECT_THAT(old.error(), HasSubstr("old.csv:1: no metadata line")) << old.error();
 }
 
 TEST(SweepTest, AShardEvaluatesOnlyItsIdsAndResumes) {
@@ -200,7 +203,7 @@ TEST(SweepTest, AShardEvaluatesOnlyItsIdsAndResumes) {
   bad.shard_index = 3;
   std::string e;
   EXPECT_FALSE(bad.IsValid(&e));
-  EXPECT_NE(e.find("--shard"), std::string::npos) << e;
+  EXPECT_THAT(e, HasSubstr("--shard")) << e;
 }
 
 gait::GaitSet WalkerSet() { return testing::WalkerSet(); }
@@ -249,7 +252,7 @@ TEST(SweepTest, ABlendThatIsNoWalkIsAnErrorRowNotACrash) {
   const PointResult r = ev->Evaluate(MakePoint(0, ev->gait_names(), {-200, 200}));
   EXPECT_EQ(r.verdict, PointVerdict::kError);
   ASSERT_EQ(r.reasons.size(), 1u);
-  EXPECT_NE(r.reasons[0].find("blend"), std::string::npos) << r.reasons[0];
+  EXPECT_THAT(r.reasons[0], HasSubstr("blend")) << r.reasons[0];
 }
 
 }  // namespace

@@ -1,14 +1,17 @@
 // weight_sampler.h: every invalid input first, then counts, endpoints, keys and the Halton
 // sequence's determinism.
-#include "experiments/weight_sampler.h"
+#include "gaitspace/experiments/weight_sampler.h"
 
 #include <cmath>
 #include <set>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace gaitspace::experiments {
 namespace {
+
+using ::testing::HasSubstr;
 
 const std::vector<std::string> kNames = {"normal", "tired", "proud"};
 
@@ -26,17 +29,17 @@ TEST(WeightSamplerTest, InvalidOptionsAreRefused) {
   SamplerOptions o = Line(0, 1, 0.1);
   o.gaits = {"normal"};
   EXPECT_FALSE(o.IsValid(&e));
-  EXPECT_NE(e.find("--line"), std::string::npos) << e;
+  EXPECT_THAT(e, HasSubstr("--line")) << e;
   o = Line(0, 1, 0.1);
   o.gaits = {"normal", "normal"};
   EXPECT_FALSE(o.IsValid(&e));
   EXPECT_FALSE(Line(1, 0, 0.1).IsValid(&e));
-  EXPECT_NE(e.find("empty"), std::string::npos) << e;
+  EXPECT_THAT(e, HasSubstr("empty")) << e;
   EXPECT_FALSE(Line(0, 1, 0).IsValid(&e));
   EXPECT_FALSE(Line(0, 1, -0.1).IsValid(&e));
   EXPECT_FALSE(Line(0, std::nan(""), 0.1).IsValid(&e));
   EXPECT_FALSE(Line(0, 1e9, 1e-3).IsValid(&e));
-  EXPECT_NE(e.find("more than"), std::string::npos) << e;
+  EXPECT_THAT(e, HasSubstr("more than")) << e;
   o = SamplerOptions{};
   o.kind = SamplerKind::kHalton;
   o.range = {-1, 2, 0};
@@ -54,8 +57,8 @@ TEST(WeightSamplerTest, UnknownGaitIsAnErrorListingTheSet) {
   o.gaits = {"normal", "sleepy"};
   Expected<std::vector<WeightPoint>> p = SamplePoints(kNames, o);
   ASSERT_FALSE(p.ok());
-  EXPECT_NE(p.error().find("'sleepy'"), std::string::npos) << p.error();
-  EXPECT_NE(p.error().find("normal, tired, proud"), std::string::npos) << p.error();
+  EXPECT_THAT(p.error(), HasSubstr("'sleepy'")) << p.error();
+  EXPECT_THAT(p.error(), HasSubstr("normal, tired, proud")) << p.error();
 }
 
 TEST(WeightSamplerTest, ParseIntervalReadsSignedNumbers) {
@@ -69,7 +72,7 @@ TEST(WeightSamplerTest, ParseIntervalReadsSignedNumbers) {
     Status st = ParseInterval(bad, "--range", &r);
     EXPECT_FALSE(st.ok()) << bad;
     if (!st.ok()) {
-      EXPECT_NE(st.error().find("--range"), std::string::npos);
+      EXPECT_THAT(st.error(), HasSubstr("--range"));
     }
   }
 }

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/gait_blend.h"
@@ -28,6 +29,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -219,7 +222,7 @@ TEST(CrowdPoseTest, CreateRejectsBadCrowdSizesAndSets) {
   short_mean.gaits[1].mean.conservativeResize(short_mean.gaits[1].mean.size() - 1);
   Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(short_mean, 10);
   ASSERT_FALSE(e.ok());
-  EXPECT_NE(e.error().find("brisk"), std::string::npos) << e.error();
+  EXPECT_THAT(e.error(), HasSubstr("brisk")) << e.error();
   GaitSet bad_harmonic = set;
   bad_harmonic.gaits[0].components[0].harmonics[0] = 0;
   EXPECT_FALSE(CrowdPoseEvaluator::Create(bad_harmonic, 10).ok());
@@ -247,7 +250,7 @@ TEST(CrowdPoseTest, SetWeightsRejectsBadCharactersAndWeightsAndKeepsTheOldSeries
   EXPECT_FALSE(e->SetWeights(3, std::vector<double>{}).ok());
   Status nan = e->SetWeights(3, std::vector<double>{0.5, kNaN, 0, 0, 0});
   ASSERT_FALSE(nan.ok());
-  EXPECT_NE(nan.error().find("brisk"), std::string::npos) << nan.error();
+  EXPECT_THAT(nan.error(), HasSubstr("brisk")) << nan.error();
   EXPECT_FALSE(e->SetWeights(3, std::vector<double>{kInf, 0, 0, 0, 0}).ok());
   // slow = 4, brisk = -3: the stride frequency turns negative.
   std::vector<double> backwards(5, 0.0);
@@ -300,7 +303,7 @@ TEST(CrowdPoseTest, EvaluateRejectsArraysOfTheWrongSizeAndWritesNothing) {
   v.rotations = v.rotations.first(v.rotations.size() - 1);
   Status st = e->Evaluate(phases, v);
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.error().find("rotations"), std::string::npos) << st.error();
+  EXPECT_THAT(st.error(), HasSubstr("rotations")) << st.error();
   v = out.view();
   v.root_positions = v.root_positions.first(14);
   EXPECT_FALSE(e->Evaluate(phases, v).ok());

@@ -8,10 +8,13 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -117,9 +120,9 @@ void ExpectInvalid(const FourierFitOptions& o, const std::string& field) {
   std::string error;
   EXPECT_FALSE(o.IsValid(&error)) << field;
   EXPECT_FALSE(o.IsValid(nullptr)) << field;
-  EXPECT_NE(error.find(field), std::string::npos) << error;
+  EXPECT_THAT(error, HasSubstr(field)) << error;
   const Eigen::MatrixXd c = Synthesize(PaperTruth(1.1), 800, 0.01);
-  EXPECT_NE(FitError(c, 0.01, o).find(field), std::string::npos) << field;
+  EXPECT_THAT(FitError(c, 0.01, o), HasSubstr(field)) << field;
 }
 
 TEST(FourierFitTest, RejectsEveryInvalidOption) {
@@ -162,38 +165,38 @@ TEST(FourierFitTest, RejectsEveryInvalidOption) {
 TEST(FourierFitTest, RejectsInvalidInputs) {
   const FourierFitOptions o;
   const Eigen::MatrixXd c = Synthesize(PaperTruth(1.1), 800, 0.01);
-  for (double bad_dt : {0.0, -0.01, kNaN, kInf}) EXPECT_NE(FitError(c, bad_dt, o).find("dt"), std::string::npos);
-  EXPECT_NE(FitError(Eigen::MatrixXd(0, 4), 0.01, o).find("at least one sample"), std::string::npos);
-  EXPECT_NE(FitError(Eigen::MatrixXd(800, 0), 0.01, o).find("at least one sample"), std::string::npos);
+  for (double bad_dt : {0.0, -0.01, kNaN, kInf}) EXPECT_THAT(FitError(c, bad_dt, o), HasSubstr("dt"));
+  EXPECT_THAT(FitError(Eigen::MatrixXd(0, 4), 0.01, o), HasSubstr("at least one sample"));
+  EXPECT_THAT(FitError(Eigen::MatrixXd(800, 0), 0.01, o), HasSubstr("at least one sample"));
 
   // K mismatch with the harmonics, and K > 4 without harmonics.
   FourierFitOptions three;
   three.harmonics = {{1}, {1}, {2}};
-  EXPECT_NE(FitError(c, 0.01, three).find("3 sets but coefficients have 4 columns"), std::string::npos);
+  EXPECT_THAT(FitError(c, 0.01, three), HasSubstr("3 sets but coefficients have 4 columns"));
   Eigen::MatrixXd five(800, 5);
   five << c, c.col(0);
-  EXPECT_NE(FitError(five, 0.01, o).find("K = 5 > 4"), std::string::npos);
+  EXPECT_THAT(FitError(five, 0.01, o), HasSubstr("K = 5 > 4"));
 
   // Non-finite values name their position.
   for (double bad : {kNaN, kInf, -kInf}) {
     Eigen::MatrixXd d = c;
     d(17, 2) = bad;
-    EXPECT_NE(FitError(d, 0.01, o).find("coefficients(17, 2) is not finite"), std::string::npos);
+    EXPECT_THAT(FitError(d, 0.01, o), HasSubstr("coefficients(17, 2) is not finite"));
   }
 
   // Too short for two cycles of min_period_s (0.5 s): 0.99 s of data.
-  EXPECT_NE(FitError(c.topRows(99), 0.01, o).find("too short"), std::string::npos);
+  EXPECT_THAT(FitError(c.topRows(99), 0.01, o), HasSubstr("too short"));
   FourierFitOptions slow;
   slow.min_period_s = 1.0;
-  EXPECT_NE(FitError(c.topRows(150), 0.01, slow).find("too short"), std::string::npos);
+  EXPECT_THAT(FitError(c.topRows(150), 0.01, slow), HasSubstr("too short"));
 
   // All zero.
-  EXPECT_NE(FitError(Eigen::MatrixXd::Zero(800, 4), 0.01, o).find("all zero"), std::string::npos);
+  EXPECT_THAT(FitError(Eigen::MatrixXd::Zero(800, 4), 0.01, o), HasSubstr("all zero"));
 
   // A harmonic near the Nyquist frequency: 8 harmonics at 2 Hz = 16 Hz > 0.9 * 15 Hz.
   FourierFitOptions high;
   high.harmonics = AllHarmonics(4, 8);
-  EXPECT_NE(FitError(Synthesize(PaperTruth(1.1), 300, 1.0 / 30), 1.0 / 30, high).find("Nyquist"), std::string::npos);
+  EXPECT_THAT(FitError(Synthesize(PaperTruth(1.1), 300, 1.0 / 30), 1.0 / 30, high), HasSubstr("Nyquist"));
 }
 
 TEST(FourierFitTest, HarmonicHelpers) {
@@ -219,7 +222,7 @@ TEST(FourierFitTest, RecoversExactPaperForm) {
   EXPECT_LT(summary.final_cost, 1e-12);
   EXPECT_LE(summary.final_cost, summary.initial_cost);
   for (const FourierComponent& c : fit->components) EXPECT_GT(c.r2, 1 - 1e-10);
-  EXPECT_NE(summary.BriefReport().find("converged"), std::string::npos);
+  EXPECT_THAT(summary.BriefReport(), HasSubstr("converged"));
   EXPECT_FALSE(summary.ceres_brief_report.empty());
   // The model evaluates to the data.
   for (int k = 0; k < 4; ++k) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "walks.h"
@@ -17,6 +18,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 double PhaseDistance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
 
@@ -76,8 +79,8 @@ TEST(GaitBlendTest, ParseWeightsRejectsMalformedItems) {
         Case{"a=1e999", "is not a number"}}) {
     Expected<std::vector<GaitWeight>> w = ParseWeights(c.text);
     ASSERT_FALSE(w.ok()) << "'" << c.text << "'";
-    EXPECT_NE(w.error().find("--weights"), std::string::npos) << w.error();
-    EXPECT_NE(w.error().find(c.expect), std::string::npos) << "'" << c.text << "': " << w.error();
+    EXPECT_THAT(w.error(), HasSubstr("--weights")) << w.error();
+    EXPECT_THAT(w.error(), HasSubstr(c.expect)) << "'" << c.text << "': " << w.error();
   }
 }
 
@@ -101,12 +104,12 @@ TEST(GaitBlendTest, RejectsUnknownAndRepeatedNames) {
   const GaitSet& set = ThreeGaits();
   Expected<PostureSeries> unknown = BlendGaits(set, std::vector<GaitWeight>{{"normal", 0.5}, {"tired", 0.5}});
   ASSERT_FALSE(unknown.ok());
-  EXPECT_NE(unknown.error().find("unknown gait 'tired'"), std::string::npos) << unknown.error();
-  EXPECT_NE(unknown.error().find("normal, brisk, slow"), std::string::npos) << unknown.error();
+  EXPECT_THAT(unknown.error(), HasSubstr("unknown gait 'tired'")) << unknown.error();
+  EXPECT_THAT(unknown.error(), HasSubstr("normal, brisk, slow")) << unknown.error();
   Expected<PostureSeries> twice = BlendGaits(set, std::vector<GaitWeight>{{"brisk", 0.5}, {"brisk", 0.1}});
   ASSERT_FALSE(twice.ok());
-  EXPECT_NE(twice.error().find("'brisk'"), std::string::npos) << twice.error();
-  EXPECT_NE(twice.error().find("twice"), std::string::npos) << twice.error();
+  EXPECT_THAT(twice.error(), HasSubstr("'brisk'")) << twice.error();
+  EXPECT_THAT(twice.error(), HasSubstr("twice")) << twice.error();
 }
 
 TEST(GaitBlendTest, RejectsWrongWeightCountsEmptySetsAndNonPositiveFrequencies) {
@@ -123,14 +126,14 @@ TEST(GaitBlendTest, RejectsWrongWeightCountsEmptySetsAndNonPositiveFrequencies) 
   const double w = -1.5 * f_avg / (fb - fs);
   Expected<PostureSeries> s = BlendGaits(set, std::vector<double>{0.0, w, -w});
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("frequency"), std::string::npos) << s.error();
-  EXPECT_NE(s.error().find("not a walk"), std::string::npos) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("frequency")) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("not a walk")) << s.error();
   // The other way, as far: f above any gait's (`check --weights happy=1e6` said "the reference
   // is shorter than two samples").
   const double up = (kMaxStrideFrequencyHz + 1.0 - f_avg) / (fb - fs);
   Expected<PostureSeries> fast = BlendGaits(set, std::vector<double>{0.0, up, -up});
   ASSERT_FALSE(fast.ok());
-  EXPECT_NE(fast.error().find("not a walk"), std::string::npos) << fast.error();
+  EXPECT_THAT(fast.error(), HasSubstr("not a walk")) << fast.error();
   // Half as far, (f_avg + 6) / 2 Hz, is within the bound.
   ASSERT_LT(f_avg, 4.0);
   EXPECT_TRUE(BlendGaits(set, std::vector<double>{0.0, 0.5 * up, -0.5 * up}).ok());

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "edits.h"
@@ -24,6 +25,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 using testing::Frames;
 using testing::StandAround;
@@ -77,32 +80,32 @@ TEST(GaitCyclesTest, OptionsNameTheBadField) {
   };
   GaitCycleOptions o;
   o.segment_index = -1;
-  EXPECT_NE(error_of(o).find("--segment"), std::string::npos);
+  EXPECT_THAT(error_of(o), HasSubstr("--segment"));
   o = {};
   o.speed_mps = 0.0;
-  EXPECT_NE(error_of(o).find("--speed"), std::string::npos);
+  EXPECT_THAT(error_of(o), HasSubstr("--speed"));
   o = {};
   o.stride_tolerance = kNaN;
-  EXPECT_NE(error_of(o).find("stride_tolerance"), std::string::npos);
+  EXPECT_THAT(error_of(o), HasSubstr("stride_tolerance"));
   o = {};
   o.stride_speed_tolerance = 1.0;
-  EXPECT_NE(error_of(o).find("stride_speed_tolerance"), std::string::npos);
+  EXPECT_THAT(error_of(o), HasSubstr("stride_speed_tolerance"));
   o = {};
   o.max_turn_rate_change_deg_s = 0;
-  EXPECT_NE(error_of(o).find("max_turn_rate_change_deg_s"), std::string::npos);
+  EXPECT_THAT(error_of(o), HasSubstr("max_turn_rate_change_deg_s"));
   o = {};
   o.segment_index = 1;
   o.segment.frames = std::pair{0, 100};
-  EXPECT_NE(error_of(o).find("exclude each other"), std::string::npos);
+  EXPECT_THAT(error_of(o), HasSubstr("exclude each other"));
   o = {};
   o.max_step_s = 0.1;
-  EXPECT_NE(error_of(o).find("step duration"), std::string::npos);
+  EXPECT_THAT(error_of(o), HasSubstr("step duration"));
   o = {};
   o.events.min_step_fraction = 0;
-  EXPECT_NE(error_of(o).find("min_step_fraction"), std::string::npos);
+  EXPECT_THAT(error_of(o), HasSubstr("min_step_fraction"));
   o = {};
   o.segment.speed_tolerance = 2;
-  EXPECT_NE(error_of(o).find("speed_tolerance"), std::string::npos);
+  EXPECT_THAT(error_of(o), HasSubstr("speed_tolerance"));
 }
 
 TEST(GaitCyclesTest, ClipsWithoutAGaitSayWhatTheyHold) {
@@ -111,21 +114,21 @@ TEST(GaitCyclesTest, ClipsWithoutAGaitSayWhatTheyHold) {
   const motion::Motion still = StandAround(Frames(walk, 0, 1), 90, 0);
   Expected<GaitCycles> c = FindGaitCycles(still);
   ASSERT_FALSE(c.ok());
-  EXPECT_NE(c.error().find("no walking"), std::string::npos) << c.error();
-  EXPECT_NE(c.error().find("standing"), std::string::npos) << c.error();
+  EXPECT_THAT(c.error(), HasSubstr("no walking")) << c.error();
+  EXPECT_THAT(c.error(), HasSubstr("standing")) << c.error();
   Expected<GaitCycles> tiny = FindGaitCycles(Frames(walk, 0, 2));
   ASSERT_FALSE(tiny.ok());
-  EXPECT_NE(tiny.error().find("2 frames"), std::string::npos) << tiny.error();
+  EXPECT_THAT(tiny.error(), HasSubstr("2 frames")) << tiny.error();
   GaitCycleOptions o;
   o.segment_index = 3;
   Expected<GaitCycles> none = FindGaitCycles(Frames(walk, 7, walk.clip.num_frames - 20), o);
   ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.error().find("1 segment"), std::string::npos) << none.error();
+  EXPECT_THAT(none.error(), HasSubstr("1 segment")) << none.error();
   o = {};
   o.speed_mps = 1.0;
   Expected<GaitCycles> travels = FindGaitCycles(walk, o);
   ASSERT_FALSE(travels.ok());
-  EXPECT_NE(travels.error().find("in place"), std::string::npos) << travels.error();
+  EXPECT_THAT(travels.error(), HasSubstr("in place")) << travels.error();
 }
 
 // To be judged, a clip without a gait is one segment of all its frames, and says why; a walk is
@@ -140,7 +143,7 @@ TEST(GaitCyclesTest, AClipWithoutAGaitIsJudgedWhole) {
   EXPECT_EQ(whole->segment.num_cycles, 1);
   EXPECT_NEAR(whole->segment.speed_mps, 0.0, 1e-9);
   EXPECT_TRUE(whole->rule.starts_with("no gait")) << whole->rule;
-  EXPECT_NE(whole->rule.find("standing"), std::string::npos) << whole->rule;
+  EXPECT_THAT(whole->rule, HasSubstr("standing")) << whole->rule;
   Expected<GaitCycles> gait = FindGaitCycles(walk), same = FindGaitCyclesOrWholeClip(walk);
   ASSERT_TRUE(gait.ok() && same.ok());
   EXPECT_EQ(same->segment.first_frame, gait->segment.first_frame);
@@ -234,7 +237,7 @@ TEST(GaitCyclesTest, StandingBeforeAndAfterIsLeftOutAndNamed) {
   EXPECT_GE(c->segment.first_frame, before - 0.5 * T * fps);
   EXPECT_LE(c->segment.first_frame + c->segment.num_frames, before + walk.clip.num_frames + 0.5 * T * fps);
   ASSERT_EQ(c->left_out.size(), 2u);
-  for (const LeftOutPart& p : c->left_out) EXPECT_NE(p.why.find("standing"), std::string::npos) << p.why;
+  for (const LeftOutPart& p : c->left_out) EXPECT_THAT(p.why, HasSubstr("standing")) << p.why;
 }
 
 // A straight walk cut at a strike not at the clip's start is still one segment; a walk turning

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/gait_blend.h"
@@ -24,6 +25,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -63,24 +66,24 @@ TEST(GaitFitTest, OptionsNameTheBadField) {
     GaitFitOptions o;
     o.num_components = bad;
     o.harmonics = 2;
-    EXPECT_NE(error_of(o).find("pcs"), std::string::npos) << bad;
+    EXPECT_THAT(error_of(o), HasSubstr("pcs")) << bad;
   }
   for (int bad : {-1, 17}) {
     GaitFitOptions o;
     o.harmonics = bad;
-    EXPECT_NE(error_of(o).find("harmonics"), std::string::npos) << bad;
+    EXPECT_THAT(error_of(o), HasSubstr("harmonics")) << bad;
   }
   {
     GaitFitOptions o;  // the paper form has four components at most
     o.num_components = 5;
-    EXPECT_NE(error_of(o).find("paper form"), std::string::npos);
+    EXPECT_THAT(error_of(o), HasSubstr("paper form"));
     o.harmonics = 1;
     EXPECT_TRUE(o.IsValid(nullptr));
   }
   {
     GaitFitOptions o;
     o.cycles.segment.min_cycles = 0;
-    EXPECT_NE(error_of(o).find("min_cycles"), std::string::npos);
+    EXPECT_THAT(error_of(o), HasSubstr("min_cycles"));
   }
   GaitFitOptions limits;
   limits.num_components = 64;
@@ -96,13 +99,13 @@ TEST(GaitFitTest, RejectsInvalidOptionsAndClips) {
     o.num_components = 0;
     Expected<GaitModel> m = FitGait(walk, o);
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("pcs"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("pcs")) << m.error();
   }
   {
     // Less than a stride: no two steady steps (and no loop).
     Expected<GaitModel> m = FitGait(testing::Frames(Walk(style, 2, 30), 7, 25), {});
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("fewer than two steady steps"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("fewer than two steady steps")) << m.error();
   }
   {
     // A clip that never moves has no gait: it stands.
@@ -112,8 +115,8 @@ TEST(GaitFitTest, RejectsInvalidOptionsAndClips) {
     }
     Expected<GaitModel> m = FitGait(frozen, {});
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("no walking"), std::string::npos) << m.error();
-    EXPECT_NE(m.error().find("standing"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("no walking")) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("standing")) << m.error();
   }
   {
     // A posture space of another skeleton.
@@ -127,7 +130,7 @@ TEST(GaitFitTest, RejectsInvalidOptionsAndClips) {
     o.space = other->space;
     Expected<GaitModel> m = FitGait(walk, o);
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("skeleton"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("skeleton")) << m.error();
   }
   {
     // More components than samples allow: PCA's error comes through.
@@ -138,7 +141,7 @@ TEST(GaitFitTest, RejectsInvalidOptionsAndClips) {
     ASSERT_LT(w.clip.num_frames, 64);
     Expected<GaitModel> m = FitGait(w, o);
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("components"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("components")) << m.error();
   }
 }
 
@@ -176,7 +179,7 @@ TEST(GaitFitTest, WalkerPresetsRecoverPeriodAndSpeed) {
     EXPECT_TRUE(s.fourier.converged);
     EXPECT_GE(s.left_heel_strike_phase, 0.0);
     EXPECT_LT(s.left_heel_strike_phase, 1.0);
-    EXPECT_NE(s.BriefReport().find("strides"), std::string::npos);
+    EXPECT_THAT(s.BriefReport(), HasSubstr("strides"));
   }
 }
 
@@ -539,7 +542,7 @@ TEST(GaitFitTest, FittingTogetherNeedsClipsOfOneSkeleton) {
   const std::vector<const motion::Motion*> none;
   Expected<GaitModel> empty = FitGait(none, GaitFitOptions{});
   ASSERT_FALSE(empty.ok());
-  EXPECT_NE(empty.error().find("no clip"), std::string::npos) << empty.error();
+  EXPECT_THAT(empty.error(), HasSubstr("no clip")) << empty.error();
   const std::vector<const motion::Motion*> mixed = {&walk, &cmu};
   Expected<GaitModel> m = FitGait(mixed, GaitFitOptions{});
   ASSERT_FALSE(m.ok());

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/gait_fit.h"
@@ -15,6 +16,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -49,17 +52,17 @@ TEST(GaitSamplingTest, OptionsNameTheBadField) {
   for (double bad : {0.0, -30.0, 1000.5, kNaN, kInf}) {
     GaitSamplingOptions o;
     o.fps = bad;
-    EXPECT_NE(error_of(o).find("fps"), std::string::npos) << bad;
+    EXPECT_THAT(error_of(o), HasSubstr("fps")) << bad;
   }
   for (int bad : {0, -1, 10001}) {
     GaitSamplingOptions o;
     o.cycles = bad;
-    EXPECT_NE(error_of(o).find("cycles"), std::string::npos) << bad;
+    EXPECT_THAT(error_of(o), HasSubstr("cycles")) << bad;
   }
   for (double bad : {kNaN, kInf, -kInf}) {
     GaitSamplingOptions o;
     o.start_phase = bad;
-    EXPECT_NE(error_of(o).find("start_phase"), std::string::npos) << bad;
+    EXPECT_THAT(error_of(o), HasSubstr("start_phase")) << bad;
   }
   GaitSamplingOptions limits;
   limits.fps = 1000;
@@ -76,29 +79,29 @@ TEST(GaitSamplingTest, RejectsInvalidOptionsAndGaits) {
     o.fps = 0;
     Expected<motion::Motion> m = SampleGait(series, *gait.space, o);
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("fps"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("fps")) << m.error();
   }
   for (double f : {0.0, -1.0, kNaN}) {
     PostureSeries s = series;
     s.frequency_hz = f;
     Expected<motion::Motion> m = SampleGait(s, *gait.space, {});
     ASSERT_FALSE(m.ok()) << f;
-    EXPECT_NE(m.error().find("frequency"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("frequency")) << m.error();
   }
   for (double v : {kNaN, kInf}) {
     PostureSeries s = series;
     s.speed_mps = v;
     Expected<motion::Motion> m = SampleGait(s, *gait.space, {});
     ASSERT_FALSE(m.ok()) << v;
-    EXPECT_NE(m.error().find("speed"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("speed")) << m.error();
   }
   {
     PostureSeries s = series;
     s.constant[7] = kNaN;
     Expected<motion::Motion> m = SampleGait(s, *gait.space, {});
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("not finite"), std::string::npos) << m.error();
-    EXPECT_NE(m.error().find("frame 0"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("not finite")) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("frame 0")) << m.error();
   }
   {
     // 10000 strides of over a second at 1000 fps: more than 10^7 frames.
@@ -109,7 +112,7 @@ TEST(GaitSamplingTest, RejectsInvalidOptionsAndGaits) {
     o.cycles = 10000;
     Expected<motion::Motion> m = SampleGait(s, *gait.space, o);
     ASSERT_FALSE(m.ok());
-    EXPECT_NE(m.error().find("10^7"), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr("10^7")) << m.error();
   }
 }
 

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "walks.h"
@@ -20,6 +21,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 using nlohmann::json;
 
@@ -99,12 +102,12 @@ TEST(GaitSetTest, AddRejectsMissingAndRepeatedNames) {
   unnamed.name = "";
   Status s = set.Add(unnamed);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("name"), std::string::npos) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("name")) << s.error();
   ASSERT_TRUE(set.Add(two.gaits[0]).ok());
   Status again = set.Add(two.gaits[0]);
   ASSERT_FALSE(again.ok());
-  EXPECT_NE(again.error().find("'normal'"), std::string::npos) << again.error();
-  EXPECT_NE(again.error().find("twice"), std::string::npos) << again.error();
+  EXPECT_THAT(again.error(), HasSubstr("'normal'")) << again.error();
+  EXPECT_THAT(again.error(), HasSubstr("twice")) << again.error();
   EXPECT_EQ(set.gaits.size(), 1u);
   EXPECT_EQ(set.fits.size(), 1u);
 }
@@ -118,22 +121,22 @@ TEST(GaitSetTest, AddRejectsGaitsOfAnotherSkeletonOrPostureSpace) {
     Fitted small = Fit(Walk("normal", 1.5), "small");
     Status s = set.Add(small.model);
     ASSERT_FALSE(s.ok());
-    EXPECT_NE(s.error().find("'small'"), std::string::npos) << s.error();
-    EXPECT_NE(s.error().find("skeleton"), std::string::npos) << s.error();
+    EXPECT_THAT(s.error(), HasSubstr("'small'")) << s.error();
+    EXPECT_THAT(s.error(), HasSubstr("skeleton")) << s.error();
   }
   {
     // Another rig: other joints.
     Fitted rig = Fit(testing::NineteenJointRig(Walk("normal")), "rig");
     Status s = set.Add(rig.model);
     ASSERT_FALSE(s.ok());
-    EXPECT_NE(s.error().find("skeleton"), std::string::npos) << s.error();
+    EXPECT_THAT(s.error(), HasSubstr("skeleton")) << s.error();
   }
   {
     // Same skeleton, but fitted in its own posture space (other reference rotations).
     Fitted own = Fit(Walk("slow"), "own");
     Status s = set.Add(own.model);
     ASSERT_FALSE(s.ok());
-    EXPECT_NE(s.error().find("reference rotation"), std::string::npos) << s.error();
+    EXPECT_THAT(s.error(), HasSubstr("reference rotation")) << s.error();
   }
   {
     GaitModel no_space = two.gaits[1];
@@ -166,7 +169,7 @@ TEST(GaitSetTest, AddRejectsAGaitWithoutAPostureSpaceOnAnEmptySet) {
   GaitSet set;
   Status s = set.Add(no_space);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("'normal' has no posture space"), std::string::npos) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("'normal' has no posture space")) << s.error();
   EXPECT_EQ(set.space, nullptr);
   EXPECT_TRUE(set.gaits.empty());
 }
@@ -218,7 +221,7 @@ TEST(GaitSetTest, FileRoundTripAndMissingFile) {
   const std::string missing = (std::filesystem::path(testing::TempDir()) / "no_such_set.json").string();
   Expected<GaitSet> none = ReadGaitSet(missing);
   ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.error().find(missing), std::string::npos) << none.error();
+  EXPECT_THAT(none.error(), HasSubstr(missing)) << none.error();
   // Errors in a file name the file.
   const std::string bad = (std::filesystem::path(testing::TempDir()) / "bad_set.json").string();
   std::ofstream(bad) << "{\"format\": \"gaitspace-gait-set\", \"version\": 7}";
@@ -235,83 +238,75 @@ TEST(GaitSetTest, RejectsTextThatIsNotJson) {
   }
   Expected<GaitSet> array = GaitSetFromJson("[]", "set.json");
   ASSERT_FALSE(array.ok());
-  EXPECT_NE(array.error().find("expected an object"), std::string::npos) << array.error();
+  EXPECT_THAT(array.error(), HasSubstr("expected an object")) << array.error();
 }
 
 TEST(GaitSetTest, RejectsAnotherFormatOrVersion) {
-  EXPECT_NE(ErrorAfter([](json& j) { j.erase("format"); }).find("format: missing"), std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) { j["format"] = "bvh"; }).find("not a gaitspace gait set"), std::string::npos);
+  EXPECT_THAT(ErrorAfter([](json& j) { j.erase("format"); }), HasSubstr("format: missing"));
+  EXPECT_THAT(ErrorAfter([](json& j) { j["format"] = "bvh"; }), HasSubstr("not a gaitspace gait set"));
   for (json version : {json(kGaitSetVersion + 1), json(0), json("1"), json(1.5), json(nullptr)}) {
     const std::string e = ErrorAfter([&](json& j) { j["version"] = version; });
-    EXPECT_NE(e.find("set.json: version:"), std::string::npos) << version.dump() << ": " << e;
-    EXPECT_NE(e.find("supported " + std::to_string(kGaitSetVersion)), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("set.json: version:")) << version.dump() << ": " << e;
+    EXPECT_THAT(e, HasSubstr("supported " + std::to_string(kGaitSetVersion))) << e;
   }
-  EXPECT_NE(ErrorAfter([](json& j) { j.erase("version"); }).find("version: missing"), std::string::npos);
+  EXPECT_THAT(ErrorAfter([](json& j) { j.erase("version"); }), HasSubstr("version: missing"));
 }
 
 TEST(GaitSetTest, BadFitSummaryFieldsNameTheField) {
-  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][0]["fit"].erase("fit_r2"); }).find("gaits[0].fit.fit_r2: missing"),
-            std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][0]["fit"]["num_cycles"] = 2.5; })
-                .find("gaits[0].fit.num_cycles: expected a whole number"),
-            std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][0]["fit"]["speed_mps"] = "fast"; })
-                .find("gaits[0].fit.speed_mps: expected a number"),
-            std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][0]["fit"] = 3; }).find("gaits[0].fit: expected an object"),
-            std::string::npos);
+  EXPECT_THAT(ErrorAfter([](json& j) { j["gaits"][0]["fit"].erase("fit_r2"); }), HasSubstr("gaits[0].fit.fit_r2: missing"));
+  EXPECT_THAT(ErrorAfter([](json& j) { j["gaits"][0]["fit"]["num_cycles"] = 2.5; }), HasSubstr("gaits[0].fit.num_cycles: expected a whole number"));
+  EXPECT_THAT(ErrorAfter([](json& j) { j["gaits"][0]["fit"]["speed_mps"] = "fast"; }), HasSubstr("gaits[0].fit.speed_mps: expected a number"));
+  EXPECT_THAT(ErrorAfter([](json& j) { j["gaits"][0]["fit"] = 3; }), HasSubstr("gaits[0].fit: expected an object"));
 }
 
 TEST(GaitSetTest, WrongSizesNameTheField) {
   const int m = TwoGaits().space->dimension();
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][0]["mean"].erase(0); });
-    EXPECT_NE(e.find("gaits[0].mean: expected " + std::to_string(m) + " numbers, found " + std::to_string(m - 1)),
-              std::string::npos)
+    EXPECT_THAT(e, HasSubstr("gaits[0].mean: expected " + std::to_string(m) + " numbers, found " + std::to_string(m - 1)))
         << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][1]["components"][2]["direction"].push_back(0.0); });
-    EXPECT_NE(e.find("gaits[1].components[2].direction: expected " + std::to_string(m) + " numbers, found " +
-                     std::to_string(m + 1)),
-              std::string::npos)
+    EXPECT_THAT(e, HasSubstr("gaits[1].components[2].direction: expected " + std::to_string(m) + " numbers, found " +
+                     std::to_string(m + 1)))
         << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][0]["components"][1]["amplitude"].push_back(0.1); });
-    EXPECT_NE(e.find("gaits[0].components[1].amplitude: expected 1 numbers, found 2"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[0].components[1].amplitude: expected 1 numbers, found 2")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][0]["components"][3]["phase"] = json::array(); });
-    EXPECT_NE(e.find("gaits[0].components[3].phase: expected 1 numbers, found 0"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[0].components[3].phase: expected 1 numbers, found 0")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["skeleton"]["joints"][2]["offset"].erase(1); });
-    EXPECT_NE(e.find("skeleton.joints[2].offset: expected 3 numbers"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("skeleton.joints[2].offset: expected 3 numbers")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["posture_space"]["references"].erase(0); });
-    EXPECT_NE(e.find("posture_space.references: expected one rotation per joint"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("posture_space.references: expected one rotation per joint")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["posture_space"]["references"][4].erase(8); });
-    EXPECT_NE(e.find("posture_space.references[4]: expected 9 numbers, found 8"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("posture_space.references[4]: expected 9 numbers, found 8")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["posture_space"]["static_values"].push_back(1.0); });
-    EXPECT_NE(e.find("posture_space.static_values: expected"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("posture_space.static_values: expected")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["posture_space"]["dimension"] = 65; });
-    EXPECT_NE(e.find("posture_space.dimension: does not match"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("posture_space.dimension: does not match")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][0]["components"] = json::array(); });
-    EXPECT_NE(e.find("gaits[0].components: expected a non-empty array"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[0].components: expected a non-empty array")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"] = json::array(); });
-    EXPECT_NE(e.find("gaits: the set holds no gait"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits: the set holds no gait")) << e;
   }
 }
 
@@ -320,19 +315,19 @@ TEST(GaitSetTest, NonFiniteAndNonNumberFieldsNameTheField) {
     // NaN cannot be written in JSON: nlohmann writes it as null.
     const std::string e =
         ErrorAfter([](json& j) { j["gaits"][0]["speed_mps"] = std::numeric_limits<double>::quiet_NaN(); });
-    EXPECT_NE(e.find("gaits[0].speed_mps: expected a number"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[0].speed_mps: expected a number")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][0]["mean"][3] = "x"; });
-    EXPECT_NE(e.find("gaits[0].mean[3]: expected a number"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[0].mean[3]: expected a number")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][1]["components"][0]["direction"][5] = nullptr; });
-    EXPECT_NE(e.find("gaits[1].components[0].direction[5]: expected a number"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[1].components[0].direction[5]: expected a number")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][0]["mean"] = 2.0; });
-    EXPECT_NE(e.find("gaits[0].mean: expected an array of numbers"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[0].mean: expected an array of numbers")) << e;
   }
   {
     // A number too large for a double: the JSON parser rejects it (so the reader's own
@@ -350,85 +345,80 @@ TEST(GaitSetTest, NonFiniteAndNonNumberFieldsNameTheField) {
   }
   for (double f : {0.0, -1.0}) {
     const std::string e = ErrorAfter([&](json& j) { j["gaits"][0]["frequency_hz"] = f; });
-    EXPECT_NE(e.find("gaits[0].frequency_hz: must be positive"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[0].frequency_hz: must be positive")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][0]["components"][0]["harmonics"][0] = 0; });
-    EXPECT_NE(e.find("gaits[0].components[0].harmonics[0]: expected a whole number in [1, 64]"), std::string::npos)
+    EXPECT_THAT(e, HasSubstr("gaits[0].components[0].harmonics[0]: expected a whole number in [1, 64]"))
         << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][0]["components"][0]["harmonics"][0] = 1.5; });
-    EXPECT_NE(e.find("gaits[0].components[0].harmonics[0]"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[0].components[0].harmonics[0]")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["posture_space"]["body_root"] = "Hips"; });
-    EXPECT_NE(e.find("posture_space.body_root: expected an integer"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("posture_space.body_root: expected an integer")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) {
       j["posture_space"]["references"][5] = json::array({2, 0, 0, 0, 2, 0, 0, 0, 2});
     });
-    EXPECT_NE(e.find("posture_space: "), std::string::npos) << e;
-    EXPECT_NE(e.find("not a rotation"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("posture_space: ")) << e;
+    EXPECT_THAT(e, HasSubstr("not a rotation")) << e;
   }
 }
 
 TEST(GaitSetTest, MissingFieldsNameTheirPath) {
-  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][0].erase("speed_mps"); }).find("gaits[0].speed_mps: missing"),
-            std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) { j["gaits"][1].erase("name"); }).find("gaits[1].name: missing"), std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) {
+  EXPECT_THAT(ErrorAfter([](json& j) { j["gaits"][0].erase("speed_mps"); }), HasSubstr("gaits[0].speed_mps: missing"));
+  EXPECT_THAT(ErrorAfter([](json& j) { j["gaits"][1].erase("name"); }), HasSubstr("gaits[1].name: missing"));
+  EXPECT_THAT(ErrorAfter([](json& j) {
               j["gaits"][0]["components"][2].erase("harmonics");
-            }).find("gaits[0].components[2].harmonics: missing"),
-            std::string::npos);
-  EXPECT_NE(
-      ErrorAfter([](json& j) { j["posture_space"].erase("references"); }).find("posture_space.references: missing"),
-      std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) {
+            }), HasSubstr("gaits[0].components[2].harmonics: missing"));
+  EXPECT_THAT(ErrorAfter([](json& j) { j["posture_space"].erase("references"); }), HasSubstr("posture_space.references: missing"));
+  EXPECT_THAT(ErrorAfter([](json& j) {
               j["skeleton"]["joints"][3].erase("offset");
-            }).find("skeleton.joints[3].offset: missing"),
-            std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) { j.erase("skeleton"); }).find("skeleton: missing"), std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) { j.erase("gaits"); }).find("gaits: missing"), std::string::npos);
-  EXPECT_NE(ErrorAfter([](json& j) { j["source"].erase("up"); }).find("source.up: missing"), std::string::npos);
+            }), HasSubstr("skeleton.joints[3].offset: missing"));
+  EXPECT_THAT(ErrorAfter([](json& j) { j.erase("skeleton"); }), HasSubstr("skeleton: missing"));
+  EXPECT_THAT(ErrorAfter([](json& j) { j.erase("gaits"); }), HasSubstr("gaits: missing"));
+  EXPECT_THAT(ErrorAfter([](json& j) { j["source"].erase("up"); }), HasSubstr("source.up: missing"));
 }
 
 TEST(GaitSetTest, RejectsBadNamesSkeletonsAndConventions) {
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][1]["name"] = j["gaits"][0]["name"]; });
-    EXPECT_NE(e.find("gaits[1]: "), std::string::npos) << e;
-    EXPECT_NE(e.find("'normal' is used twice"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[1]: ")) << e;
+    EXPECT_THAT(e, HasSubstr("'normal' is used twice")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["gaits"][0]["name"] = ""; });
-    EXPECT_NE(e.find("gaits[0].name: expected a non-empty string"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("gaits[0].name: expected a non-empty string")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["skeleton"]["joints"][1]["channels"][0] = "Wrotation"; });
-    EXPECT_NE(e.find("skeleton.joints[1].channels[0]: unknown channel"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("skeleton.joints[1].channels[0]: unknown channel")) << e;
   }
   {
     // A parent after its child: the skeleton itself is invalid.
     const std::string e = ErrorAfter([](json& j) { j["skeleton"]["joints"][1]["parent"] = 5; });
-    EXPECT_NE(e.find("set.json: skeleton: "), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("set.json: skeleton: ")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["skeleton"]["joints"] = json::array(); });
-    EXPECT_NE(e.find("skeleton.joints: expected a non-empty array"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("skeleton.joints: expected a non-empty array")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["source"]["unit"] = "furlong"; });
-    EXPECT_NE(e.find("source.unit: unknown unit"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("source.unit: unknown unit")) << e;
   }
   {
     const std::string e = ErrorAfter([](json& j) { j["source"]["up"] = "x"; });
-    EXPECT_NE(e.find("source.up: unknown axis"), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("source.up: unknown axis")) << e;
   }
   {
     // The body root must carry 3 position and 3 rotation channels.
     const std::string e = ErrorAfter([](json& j) { j["posture_space"]["body_root"] = 1; });
-    EXPECT_NE(e.find("posture_space: "), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr("posture_space: ")) << e;
   }
   // And an untouched file loads.
   EXPECT_EQ(ErrorAfter([](json&) {}), "");

@@ -6,11 +6,14 @@
 #include <random>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <Eigen/Core>
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -42,13 +45,13 @@ TEST(PcaTest, RejectsComponentCountsOutsideOneToMinOfSamplesAndDimension) {
   for (int k : {0, -1, 6, 100}) {
     Expected<Pca> p = ComputePca(wide, k);
     ASSERT_FALSE(p.ok()) << "K = " << k;
-    EXPECT_NE(p.error().find("components"), std::string::npos) << p.error();
-    EXPECT_NE(p.error().find(std::to_string(k)), std::string::npos) << p.error();
+    EXPECT_THAT(p.error(), HasSubstr("components")) << p.error();
+    EXPECT_THAT(p.error(), HasSubstr(std::to_string(k))) << p.error();
   }
   for (int k : {0, 6}) {
     Expected<Pca> p = ComputePca(tall, k);
     ASSERT_FALSE(p.ok()) << "K = " << k;
-    EXPECT_NE(p.error().find("components"), std::string::npos) << p.error();
+    EXPECT_THAT(p.error(), HasSubstr("components")) << p.error();
   }
   // The limits themselves are fine.
   EXPECT_TRUE(ComputePca(wide, 5).ok());
@@ -64,7 +67,7 @@ TEST(PcaTest, RejectsNonFiniteSamples) {
     x(7, 2) = bad;
     Expected<Pca> p = ComputePca(x, 2);
     ASSERT_FALSE(p.ok()) << bad;
-    EXPECT_NE(p.error().find("non-finite"), std::string::npos) << p.error();
+    EXPECT_THAT(p.error(), HasSubstr("non-finite")) << p.error();
   }
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/gait_fit.h"
@@ -20,6 +21,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -70,7 +73,7 @@ TEST(PhaseAlignmentTest, RejectsAGaitThatDoesNotWalkForward) {
     s.speed_mps = v;
     Expected<HeelStrikes> h = FindHeelStrikes(s, gait.space);
     ASSERT_FALSE(h.ok()) << v;
-    EXPECT_NE(h.error().find("forward walking speed"), std::string::npos) << h.error();
+    EXPECT_THAT(h.error(), HasSubstr("forward walking speed")) << h.error();
   }
   // A frozen posture carried forward: the ankles never slow down, so no heel strike.
   PostureSeries frozen = gait.series;
@@ -78,7 +81,7 @@ TEST(PhaseAlignmentTest, RejectsAGaitThatDoesNotWalkForward) {
   frozen.cosine.setZero();
   Expected<HeelStrikes> h = FindHeelStrikes(frozen, gait.space);
   ASSERT_FALSE(h.ok());
-  EXPECT_NE(h.error().find("no heel strike"), std::string::npos) << h.error();
+  EXPECT_THAT(h.error(), HasSubstr("no heel strike")) << h.error();
   // An invalid frequency fails in sampling.
   PostureSeries still = gait.series;
   still.frequency_hz = 0;
@@ -112,7 +115,7 @@ TEST(PhaseAlignmentTest, RejectsASkeletonWithoutTwoFeet) {
   s.speed_mps = 1.0;
   Expected<HeelStrikes> h = FindHeelStrikes(s, *space);
   ASSERT_FALSE(h.ok());
-  EXPECT_NE(h.error().find("two feet"), std::string::npos) << h.error();
+  EXPECT_THAT(h.error(), HasSubstr("two feet")) << h.error();
 }
 
 TEST(PhaseAlignmentTest, FindsTheWalkersHeelStrikesAtTheirKnownPhases) {

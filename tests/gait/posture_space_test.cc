@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "walks.h"
@@ -20,6 +21,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kPi = std::numbers::pi;
 using motion::Channel;
@@ -155,7 +158,7 @@ TEST(PostureSpaceTest, CreateRejectsABadBodyRoot) {
   for (int root : {-1, m.skeleton.num_joints(), m.skeleton.num_joints() + 5}) {
     Expected<PostureSpace> s = PostureSpace::Create(m, root, frame, 0, 10);
     ASSERT_FALSE(s.ok()) << root;
-    EXPECT_NE(s.error().find("body root"), std::string::npos) << s.error();
+    EXPECT_THAT(s.error(), HasSubstr("body root")) << s.error();
   }
   int end_site = -1;
   for (int i = 0; i < m.skeleton.num_joints(); ++i) {
@@ -164,7 +167,7 @@ TEST(PostureSpaceTest, CreateRejectsABadBodyRoot) {
   ASSERT_GE(end_site, 0);
   Expected<PostureSpace> s = PostureSpace::Create(m, end_site, frame, 0, 10);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("body root"), std::string::npos) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("body root")) << s.error();
 }
 
 TEST(PostureSpaceTest, CreateRejectsFramesOutsideTheClip) {
@@ -175,8 +178,8 @@ TEST(PostureSpaceTest, CreateRejectsFramesOutsideTheClip) {
                               std::pair{n, 1}, std::pair{3, -2}}) {
     Expected<PostureSpace> s = PostureSpace::Create(m, root, CanonicalFrame{}, first, count);
     ASSERT_FALSE(s.ok()) << first << "+" << count;
-    EXPECT_NE(s.error().find("outside the clip"), std::string::npos) << s.error();
-    EXPECT_NE(s.error().find(std::to_string(first) + "+" + std::to_string(count)), std::string::npos) << s.error();
+    EXPECT_THAT(s.error(), HasSubstr("outside the clip")) << s.error();
+    EXPECT_THAT(s.error(), HasSubstr(std::to_string(first) + "+" + std::to_string(count))) << s.error();
   }
   EXPECT_TRUE(PostureSpace::Create(m, root, CanonicalFrame{}, n - 1, 1).ok());
 }
@@ -187,13 +190,13 @@ TEST(PostureSpaceTest, CreateRejectsABodyRootWithoutThreePositionAndThreeRotatio
   ASSERT_GE(spine, 0);
   Expected<PostureSpace> s = PostureSpace::Create(m, spine, CanonicalFrame{}, 0, 10);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("'Spine'"), std::string::npos) << s.error();
-  EXPECT_NE(s.error().find("3 position and 3 rotation"), std::string::npos) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("'Spine'")) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("3 position and 3 rotation")) << s.error();
   // The hinge rig's leg has two rotation channels only.
   const motion::Motion hinge = HingeMotion();
   Expected<PostureSpace> h = PostureSpace::Create(hinge, hinge.skeleton.FindJoint("leg"), CanonicalFrame{}, 0, 10);
   ASSERT_FALSE(h.ok());
-  EXPECT_NE(h.error().find("'leg'"), std::string::npos) << h.error();
+  EXPECT_THAT(h.error(), HasSubstr("'leg'")) << h.error();
 }
 
 TEST(PostureSpaceTest, FromPartsRejectsInconsistentParts) {
@@ -210,20 +213,20 @@ TEST(PostureSpaceTest, FromPartsRejectsInconsistentParts) {
   {
     Expected<PostureSpace> e = from(-1, refs, statics);
     ASSERT_FALSE(e.ok());
-    EXPECT_NE(e.error().find("body root"), std::string::npos) << e.error();
+    EXPECT_THAT(e.error(), HasSubstr("body root")) << e.error();
   }
   {
     std::vector<Eigen::Matrix3d> short_refs(refs.begin(), refs.end() - 1);
     Expected<PostureSpace> e = from(root, short_refs, statics);
     ASSERT_FALSE(e.ok());
-    EXPECT_NE(e.error().find("references"), std::string::npos) << e.error();
+    EXPECT_THAT(e.error(), HasSubstr("references")) << e.error();
   }
   {
     std::vector<double> long_statics = statics;
     long_statics.push_back(0.0);
     Expected<PostureSpace> e = from(root, refs, long_statics);
     ASSERT_FALSE(e.ok());
-    EXPECT_NE(e.error().find("static values"), std::string::npos) << e.error();
+    EXPECT_THAT(e.error(), HasSubstr("static values")) << e.error();
   }
   for (const Eigen::Matrix3d& bad : {Eigen::Matrix3d(2.0 * Eigen::Matrix3d::Identity()),
                                      Eigen::Matrix3d(-Eigen::Matrix3d::Identity()),  // a reflection
@@ -232,12 +235,12 @@ TEST(PostureSpaceTest, FromPartsRejectsInconsistentParts) {
     r[3] = bad;
     Expected<PostureSpace> e = from(root, r, statics);
     ASSERT_FALSE(e.ok());
-    EXPECT_NE(e.error().find("not a rotation"), std::string::npos) << e.error();
+    EXPECT_THAT(e.error(), HasSubstr("not a rotation")) << e.error();
   }
   {
     Expected<PostureSpace> e = from(m.skeleton.FindJoint("LeftUpLeg"), refs, statics);
     ASSERT_FALSE(e.ok());
-    EXPECT_NE(e.error().find("'LeftUpLeg'"), std::string::npos) << e.error();
+    EXPECT_THAT(e.error(), HasSubstr("'LeftUpLeg'")) << e.error();
   }
 }
 
@@ -382,7 +385,7 @@ TEST(PostureSpaceTest, CompatibleWithNamesWhatDiffers) {
   EXPECT_TRUE(a->CompatibleWith(*same, &why)) << why;
   why.clear();
   EXPECT_FALSE(a->CompatibleWith(*other_frames, &why));
-  EXPECT_NE(why.find("reference rotation"), std::string::npos) << why;
+  EXPECT_THAT(why, HasSubstr("reference rotation")) << why;
   why.clear();
   EXPECT_FALSE(a->CompatibleWith(*other_body, &why));
   EXPECT_FALSE(why.empty());

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/motion/procedural_walker.h"
@@ -10,6 +11,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kPi = std::numbers::pi;
 
@@ -41,7 +44,7 @@ TEST(StridePeriodTest, RejectsBadOptionsAndShortClips) {
   EXPECT_FALSE(EstimateStridePeriod(Oscillator(1.1, 30, 10), o).ok());
   Expected<StridePeriod> short_clip = EstimateStridePeriod(Oscillator(1.1, 30, 1.0));
   ASSERT_FALSE(short_clip.ok());
-  EXPECT_NE(short_clip.error().find("too short"), std::string::npos);
+  EXPECT_THAT(short_clip.error(), HasSubstr("too short"));
 }
 
 TEST(StridePeriodTest, RecoversKnownPeriods) {

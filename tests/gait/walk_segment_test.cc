@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/stride_period.h"
@@ -19,6 +20,8 @@
 
 namespace gaitspace::gait {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -59,12 +62,12 @@ TEST(WalkSegmentTest, OptionsNameTheBadField) {
   for (double bad : {0.0, 1.0, -0.1, 1.5, kNaN}) {
     WalkSegmentOptions o;
     o.speed_tolerance = bad;
-    EXPECT_NE(error_of(o).find("speed_tolerance"), std::string::npos) << bad;
+    EXPECT_THAT(error_of(o), HasSubstr("speed_tolerance")) << bad;
   }
   for (double bad : {0.0, -5.0, 180.5, kNaN}) {
     WalkSegmentOptions o;
     o.heading_tolerance_deg = bad;
-    EXPECT_NE(error_of(o).find("heading_tolerance_deg"), std::string::npos) << bad;
+    EXPECT_THAT(error_of(o), HasSubstr("heading_tolerance_deg")) << bad;
   }
   {
     WalkSegmentOptions o;
@@ -74,12 +77,12 @@ TEST(WalkSegmentTest, OptionsNameTheBadField) {
   for (int bad : {0, -3}) {
     WalkSegmentOptions o;
     o.min_cycles = bad;
-    EXPECT_NE(error_of(o).find("min_cycles"), std::string::npos) << bad;
+    EXPECT_THAT(error_of(o), HasSubstr("min_cycles")) << bad;
   }
   for (auto bad : {std::pair{-1, 10}, std::pair{10, 10}, std::pair{20, 5}}) {
     WalkSegmentOptions o;
     o.frames = bad;
-    EXPECT_NE(error_of(o).find("frames"), std::string::npos) << bad.first << ":" << bad.second;
+    EXPECT_THAT(error_of(o), HasSubstr("frames")) << bad.first << ":" << bad.second;
   }
 }
 
@@ -92,18 +95,18 @@ TEST(WalkSegmentTest, RejectsInvalidInput) {
   bad.speed_tolerance = 0;
   Expected<WalkSegment> e = FindWalkSegment(m, root, period, bad);
   ASSERT_FALSE(e.ok());
-  EXPECT_NE(e.error().find("speed_tolerance"), std::string::npos) << e.error();
+  EXPECT_THAT(e.error(), HasSubstr("speed_tolerance")) << e.error();
   for (double p : {0.0, -1.0, kNaN}) {
     Expected<WalkSegment> s = FindWalkSegment(m, root, p);
     ASSERT_FALSE(s.ok()) << p;
-    EXPECT_NE(s.error().find("stride period"), std::string::npos) << s.error();
+    EXPECT_THAT(s.error(), HasSubstr("stride period")) << s.error();
   }
   WalkSegmentOptions after;
   after.frames = std::pair{m.clip.num_frames + 5, m.clip.num_frames + 50};
   Expected<WalkSegment> s = FindWalkSegment(m, root, period, after);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("frames"), std::string::npos) << s.error();
-  EXPECT_NE(s.error().find(std::to_string(m.clip.num_frames)), std::string::npos) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("frames")) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr(std::to_string(m.clip.num_frames))) << s.error();
 }
 
 TEST(WalkSegmentTest, TooShortAClipNamesTheStridesFound) {
@@ -112,8 +115,8 @@ TEST(WalkSegmentTest, TooShortAClipNamesTheStridesFound) {
   const motion::Motion one = Walk(style, 1, 30);
   Expected<WalkSegment> s = FindWalkSegment(one, BodyRoot(one), period);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("stride"), std::string::npos) << s.error();
-  EXPECT_NE(s.error().find("need 2"), std::string::npos) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("stride")) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("need 2")) << s.error();
   // Asking for one stride only, the same clip is enough.
   WalkSegmentOptions o;
   o.min_cycles = 1;
@@ -125,14 +128,14 @@ TEST(WalkSegmentTest, TooShortAClipNamesTheStridesFound) {
   o.min_cycles = 5;
   Expected<WalkSegment> more = FindWalkSegment(four, BodyRoot(four), period, o);
   ASSERT_FALSE(more.ok());
-  EXPECT_NE(more.error().find("stride"), std::string::npos) << more.error();
+  EXPECT_THAT(more.error(), HasSubstr("stride")) << more.error();
   // Shorter than one stride: nothing to average over.
   motion::Motion stub = four;
   stub.clip.num_frames = 10;
   stub.clip.values.resize(static_cast<size_t>(10 * stub.clip.num_channels));
   Expected<WalkSegment> none = FindWalkSegment(stub, BodyRoot(stub), period);
   ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.error().find("stride"), std::string::npos) << none.error();
+  EXPECT_THAT(none.error(), HasSubstr("stride")) << none.error();
 }
 
 TEST(WalkSegmentTest, WalkerSegmentIsWholeStridesAtTheStyleSpeedHeadingAlongPlusX) {
@@ -227,8 +230,8 @@ TEST(WalkSegmentTest, FramesOptionBoundsTheSegment) {
   o.frames = std::pair{0, 100};
   Expected<WalkSegment> few = FindWalkSegment(m, root, period, o);
   ASSERT_FALSE(few.ok());
-  EXPECT_NE(few.error().find("stride"), std::string::npos) << few.error();
-  EXPECT_NE(few.error().find("0-99"), std::string::npos) << few.error();
+  EXPECT_THAT(few.error(), HasSubstr("stride")) << few.error();
+  EXPECT_THAT(few.error(), HasSubstr("0-99")) << few.error();
 }
 
 // The canonical frame of a walk cut at another phase: yaw (rad) and the body root's mean

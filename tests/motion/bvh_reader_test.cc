@@ -2,10 +2,14 @@
 
 #include <cctype>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace gaitspace::motion {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr const char* kValid = R"(HIERARCHY
 ROOT Hips
@@ -41,14 +45,14 @@ int ExpectError(const std::string& text, const std::string& needle) {
   EXPECT_FALSE(doc.ok()) << "accepted input that should fail with '" << needle << "'";
   if (doc.ok()) return -1;
   const std::string& e = doc.error();
-  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  EXPECT_THAT(e, Not(HasSubstr("\n"))) << e;
   // "clip.bvh:" then the line number then ": ".
   const std::string prefix = "clip.bvh:";
   size_t digits = 0;
   while (prefix.size() + digits < e.size() && std::isdigit(static_cast<unsigned char>(e[prefix.size() + digits]))) ++digits;
   const bool located = e.rfind(prefix, 0) == 0 && digits > 0 && e.compare(prefix.size() + digits, 2, ": ") == 0;
   EXPECT_TRUE(located) << e;
-  EXPECT_NE(e.find(needle), std::string::npos) << "message '" << e << "' lacks '" << needle << "'";
+  EXPECT_THAT(e, HasSubstr(needle)) << "message '" << e << "' lacks '" << needle << "'";
   return located ? std::stoi(e.substr(prefix.size(), digits)) : -1;
 }
 
@@ -144,7 +148,7 @@ TEST(BvhReaderTest, RejectsEveryClassOfBadInput) {
 TEST(BvhReaderTest, ReadBvhFileNamesAMissingFile) {
   Expected<BvhDocument> doc = ReadBvhFile("/nonexistent/walk.bvh");
   ASSERT_FALSE(doc.ok());
-  EXPECT_NE(doc.error().find("/nonexistent/walk.bvh: cannot open"), std::string::npos) << doc.error();
+  EXPECT_THAT(doc.error(), HasSubstr("/nonexistent/walk.bvh: cannot open")) << doc.error();
 }
 
 TEST(BvhReaderTest, DeepNestingDoesNotRecurse) {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/motion/bvh_reader.h"
@@ -11,6 +12,9 @@
 
 namespace gaitspace::motion {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
@@ -68,9 +72,9 @@ TEST(BvhWriterTest, WritesEndSitesAndNoNegativeZero) {
   BvhDocument doc = testing::RandomDocument(o);
   doc.clip.values[0] = -0.0;
   const std::string text = FormatBvh(doc);
-  EXPECT_NE(text.find("End Site"), std::string::npos);
-  EXPECT_EQ(text.find("-0 "), std::string::npos);
-  EXPECT_NE(text.find("Frames: 1\nFrame Time: 0.03333333333333333\n"), std::string::npos);
+  EXPECT_THAT(text, HasSubstr("End Site"));
+  EXPECT_THAT(text, Not(HasSubstr("-0 ")));
+  EXPECT_THAT(text, HasSubstr("Frames: 1\nFrame Time: 0.03333333333333333\n"));
 }
 
 TEST(BvhWriterTest, WriteFileIsAtomicAndReportsBadPaths) {
@@ -83,7 +87,7 @@ TEST(BvhWriterTest, WriteFileIsAtomicAndReportsBadPaths) {
   ExpectSameDocument(doc, *back, 1e-6);
   Status bad = WriteBvhFile("/nonexistent-dir/x.bvh", doc);
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().find("/nonexistent-dir/x.bvh"), std::string::npos);
+  EXPECT_THAT(bad.error(), HasSubstr("/nonexistent-dir/x.bvh"));
 }
 
 }  // namespace

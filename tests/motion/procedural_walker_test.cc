@@ -1,5 +1,6 @@
 #include "gaitspace/motion/procedural_walker.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +19,8 @@
 
 namespace gaitspace::motion {
 namespace {
+
+using ::testing::HasSubstr;
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
@@ -152,10 +155,10 @@ TEST(ProceduralWalkerTest, RejectsEveryOutOfRangeFieldByName) {
       const std::string field = std::string("style.") + c.field;
       EXPECT_FALSE(o.style.IsValid(nullptr)) << field << " = " << bad;
       EXPECT_FALSE(o.IsValid(&error)) << field << " = " << bad;
-      EXPECT_NE(error.find(field), std::string::npos) << error;
+      EXPECT_THAT(error, HasSubstr(field)) << error;
       Expected<Motion> m = SynthesizeWalk(o);
       ASSERT_FALSE(m.ok()) << field << " = " << bad;
-      EXPECT_NE(m.error().find(field), std::string::npos) << m.error();
+      EXPECT_THAT(m.error(), HasSubstr(field)) << m.error();
     }
   }
   struct OptionCase {
@@ -179,10 +182,10 @@ TEST(ProceduralWalkerTest, RejectsEveryOutOfRangeFieldByName) {
     WalkOptions o;
     c.set(&o);
     EXPECT_FALSE(o.IsValid(&error)) << c.field;
-    EXPECT_NE(error.find(c.field), std::string::npos) << error;
+    EXPECT_THAT(error, HasSubstr(c.field)) << error;
     Expected<Motion> m = SynthesizeWalk(o);
     ASSERT_FALSE(m.ok()) << c.field;
-    EXPECT_NE(m.error().find(c.field), std::string::npos) << m.error();
+    EXPECT_THAT(m.error(), HasSubstr(c.field)) << m.error();
   }
 }
 
@@ -193,16 +196,16 @@ TEST(ProceduralWalkerTest, RejectsAStepBeyondTheLegsReach) {
   ASSERT_TRUE(o.IsValid(nullptr));
   Expected<Motion> m = SynthesizeWalk(o);
   ASSERT_FALSE(m.ok());
-  EXPECT_NE(m.error().find("reach"), std::string::npos) << m.error();
-  EXPECT_NE(m.error().find("style.speed_mps"), std::string::npos) << m.error();
+  EXPECT_THAT(m.error(), HasSubstr("reach")) << m.error();
+  EXPECT_THAT(m.error(), HasSubstr("style.speed_mps")) << m.error();
   EXPECT_FALSE(PelvisBaseHeight(o).ok());
 }
 
 TEST(ProceduralWalkerTest, RejectsAnUnknownStyleName) {
   Expected<WalkStyle> s = WalkStyleByName("moonwalk");
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("moonwalk"), std::string::npos) << s.error();
-  EXPECT_NE(s.error().find("normal"), std::string::npos) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("moonwalk")) << s.error();
+  EXPECT_THAT(s.error(), HasSubstr("normal")) << s.error();
 }
 
 // 2. Presets and skeleton.
@@ -532,7 +535,7 @@ TEST(ProceduralWalkerTest, ExtremeStylesStillClearTheFloorAndNeverOverreach) {
     ASSERT_TRUE(o.IsValid(nullptr));
     Expected<Motion> m = SynthesizeWalk(o);
     if (!m) {
-      EXPECT_NE(m.error().find("reach"), std::string::npos) << m.error();
+      EXPECT_THAT(m.error(), HasSubstr("reach")) << m.error();
       continue;
     }
     ++synthesised;

@@ -1,9 +1,12 @@
 #include "gaitspace/motion/skeleton.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 namespace gaitspace::motion {
 namespace {
+
+using ::testing::HasSubstr;
 
 Joint MakeJoint(std::string name, int parent, std::vector<Channel> channels = {Channel::kZrotation}) {
   Joint j;
@@ -33,7 +36,7 @@ TEST(SkeletonTest, RejectsInvalidHierarchies) {
 TEST(SkeletonTest, DuplicateNameErrorNamesTheJoint) {
   Expected<Skeleton> s = Skeleton::Create({MakeJoint("Hips", -1), MakeJoint("Hips", 0)});
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.error().find("Hips"), std::string::npos);
+  EXPECT_THAT(s.error(), HasSubstr("Hips"));
 }
 
 TEST(SkeletonTest, ChannelColumnsFollowFileOrder) {
@@ -63,7 +66,7 @@ TEST(SkeletonTest, SameAsIgnoresOffsetsThatPositionChannelsOverride) {
   Skeleton c = *Skeleton::Create({root, child});
   std::string why;
   EXPECT_FALSE(a.SameAs(c, 1e-9, &why));
-  EXPECT_NE(why.find("child"), std::string::npos);
+  EXPECT_THAT(why, HasSubstr("child"));
 }
 
 TEST(SkeletonTest, ChannelNames) {

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "edits.h"
@@ -23,6 +24,8 @@
 
 namespace gaitspace::physics {
 namespace {
+
+using ::testing::HasSubstr;
 
 bool HasReason(const Verdict& v, const std::string& metric) {
   for (const std::string& r : v.reasons) {
@@ -68,11 +71,11 @@ TEST(CheckTest, OptionsAreValidatedPerPart) {
   o.reference.cycles = 0;
   std::string e;
   EXPECT_FALSE(o.IsValid(&e));
-  EXPECT_NE(e.find("cycles"), std::string::npos) << e;
+  EXPECT_THAT(e, HasSubstr("cycles")) << e;
   o = CheckOptions{};
   o.inverse_dynamics.friction = 0;
   EXPECT_FALSE(o.IsValid(&e));
-  EXPECT_NE(e.find("friction"), std::string::npos) << e;
+  EXPECT_THAT(e, HasSubstr("friction")) << e;
 }
 
 TEST(CheckTest, EverySharedRealClipIsPlausible) {
@@ -480,7 +483,7 @@ TEST(CheckTest, NonFiniteReferenceIsUnstable) {
   ASSERT_TRUE(r.ok()) << r.error();
   EXPECT_EQ(r->verdict.kind, VerdictKind::kUnstable);
   ASSERT_EQ(r->verdict.reasons.size(), 1u);
-  EXPECT_NE(r->verdict.reasons[0].find("not finite"), std::string::npos) << r->verdict.reasons[0];
+  EXPECT_THAT(r->verdict.reasons[0], HasSubstr("not finite")) << r->verdict.reasons[0];
 }
 
 TEST(CheckTest, TheSameCheckTwiceIsBitIdentical) {

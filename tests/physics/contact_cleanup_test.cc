@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/gait_blend.h"
@@ -24,6 +25,8 @@
 
 namespace gaitspace::physics {
 namespace {
+
+using ::testing::HasSubstr;
 
 // Fails the test on any MuJoCo warning.
 class ContactCleanupTest : public gaitspace::testing::MujocoWarningTest {};
@@ -141,7 +144,7 @@ TEST(ContactCleanupOptions, RejectsEveryInvalidField) {
     mutate(o);
     why.clear();
     EXPECT_FALSE(o.IsValid(&why)) << field;
-    EXPECT_NE(why.find(field), std::string::npos) << why;
+    EXPECT_THAT(why, HasSubstr(field)) << why;
   };
   bad([](ContactCleanupOptions& o) { o.contact_height_m = 0; }, "contact_height_m");
   bad([](ContactCleanupOptions& o) { o.contact_height_m = NAN; }, "contact_height_m");
@@ -177,7 +180,7 @@ TEST_F(ContactCleanupTest, RejectsInvalidOptionsAndInputsFirst) {
   nan.qpos(8, nan.num_frames / 2) = NAN;
   Expected<Reference> r = CleanFootContacts(c.humanoid, m, nan, {}, nullptr);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().find("finite"), std::string::npos) << r.error();
+  EXPECT_THAT(r.error(), HasSubstr("finite")) << r.error();
   Humanoid other = c.humanoid;
   other.nq += 1;
   EXPECT_FALSE(CleanFootContacts(other, m, c.reference, {}, nullptr).ok());
@@ -247,7 +250,7 @@ TEST_F(ContactCleanupTest, PlantsOfAScaledTravelAreHeldWithinReachElseAReportedF
   Expected<Reference> far = CleanFootContacts(c.humanoid, m, ScaledTravel(c.reference, 1.3), {}, &s_far);
   std::printf("[ travel   ] x1.3: %s\n", s_far.BriefReport().c_str());
   ASSERT_FALSE(far.ok());
-  EXPECT_NE(far.error().find("reach"), std::string::npos) << far.error();
+  EXPECT_THAT(far.error(), HasSubstr("reach")) << far.error();
   EXPECT_GT(s_far.max_reach_shortfall_m, ContactCleanupOptions().max_unheld_m);
 }
 

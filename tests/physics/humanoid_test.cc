@@ -2,6 +2,7 @@
 // every shared clip and other rigs, masses, torque limits, collision filtering and soles.
 #include "gaitspace/physics/humanoid.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,6 +19,8 @@
 
 namespace gaitspace::physics {
 namespace {
+
+using ::testing::HasSubstr;
 
 // Fails the test on any MuJoCo warning raised since the data was made.
 void ExpectNoWarnings(const mjData* d) {
@@ -116,7 +119,7 @@ TEST(HumanoidOptions, RejectsEveryInvalidField) {
     return !o.IsValid(&why);
   };
   EXPECT_TRUE(bad([](HumanoidOptions& o) { o.total_mass_kg = 0; }));
-  EXPECT_NE(why.find("total_mass_kg"), std::string::npos);
+  EXPECT_THAT(why, HasSubstr("total_mass_kg"));
   EXPECT_TRUE(bad([](HumanoidOptions& o) { o.total_mass_kg = NAN; }));
   EXPECT_TRUE(bad([](HumanoidOptions& o) { o.timestep_s = 0; }));
   EXPECT_TRUE(bad([](HumanoidOptions& o) { o.timestep_s = 0.1; }));
@@ -129,7 +132,7 @@ TEST(HumanoidOptions, RejectsEveryInvalidField) {
   const motion::Motion walk = Walk();
   Expected<Humanoid> h = BuildHumanoid(walk, Identity(walk), o);
   ASSERT_FALSE(h.ok());
-  EXPECT_NE(h.error().find("friction"), std::string::npos) << h.error();
+  EXPECT_THAT(h.error(), HasSubstr("friction")) << h.error();
 }
 
 TEST(BuildHumanoid, RejectsBadReferencesAndSamples) {
@@ -138,13 +141,13 @@ TEST(BuildHumanoid, RejectsBadReferencesAndSamples) {
   refs.pop_back();
   Expected<Humanoid> h = BuildHumanoid(walk, refs, {});
   ASSERT_FALSE(h.ok());
-  EXPECT_NE(h.error().find("reference rotations for a skeleton of"), std::string::npos) << h.error();
+  EXPECT_THAT(h.error(), HasSubstr("reference rotations for a skeleton of")) << h.error();
 
   refs = Identity(walk);
   refs[3] *= 2.0;
   h = BuildHumanoid(walk, refs, {});
   ASSERT_FALSE(h.ok());
-  EXPECT_NE(h.error().find("not a rotation"), std::string::npos) << h.error();
+  EXPECT_THAT(h.error(), HasSubstr("not a rotation")) << h.error();
 
   motion::Motion empty = walk;
   empty.clip.num_frames = 0;
@@ -445,7 +448,7 @@ TEST(Humanoid, LoadModelReportsMuJoCoErrors) {
   h->mjcf = "<mujoco><bad";
   m = LoadModel(*h);
   ASSERT_FALSE(m.ok());
-  EXPECT_NE(m.error().find("MuJoCo rejected"), std::string::npos) << m.error();
+  EXPECT_THAT(m.error(), HasSubstr("MuJoCo rejected")) << m.error();
 }
 
 TEST(Humanoid, StandsStillForAStepWithoutWarnings) {

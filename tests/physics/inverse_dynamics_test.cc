@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "physics_fixtures.h"
@@ -15,6 +16,8 @@
 
 namespace gaitspace::physics {
 namespace {
+
+using ::testing::HasSubstr;
 
 using testing::BuildOrDie;
 using testing::HeldReference;
@@ -35,7 +38,7 @@ TEST(InverseDynamicsTest, OptionsNameTheBadField) {
   for (const auto& [field, o] : bad) {
     std::string e;
     EXPECT_FALSE(o.IsValid(&e)) << field;
-    EXPECT_NE(e.find(field), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr(field)) << e;
   }
   EXPECT_TRUE(InverseDynamicsOptions().IsValid(nullptr));
 }
@@ -246,7 +249,7 @@ TEST(InverseDynamicsTest, RejectsAReferenceOfAnotherModel) {
   r.qpos.conservativeResize(r.qpos.rows() - 1, Eigen::NoChange);
   Expected<InverseDynamicsResult> id = InverseDynamics(b.humanoid, b.model.get(), r);
   ASSERT_FALSE(id.ok());
-  EXPECT_NE(id.error().find("does not belong"), std::string::npos) << id.error();
+  EXPECT_THAT(id.error(), HasSubstr("does not belong")) << id.error();
 }
 
 }  // namespace

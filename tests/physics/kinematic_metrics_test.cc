@@ -4,12 +4,15 @@
 
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "physics_fixtures.h"
 
 namespace gaitspace::physics {
 namespace {
+
+using ::testing::HasSubstr;
 
 using testing::BuildOrDie;
 using testing::HeldReference;
@@ -21,7 +24,7 @@ TEST(KinematicMetricsTest, OptionsRejectABadBand) {
     o.contact_band_m = bad;
     std::string e;
     EXPECT_FALSE(o.IsValid(&e)) << bad;
-    EXPECT_NE(e.find("contact_band_m"), std::string::npos);
+    EXPECT_THAT(e, HasSubstr("contact_band_m"));
   }
   EXPECT_TRUE(KinematicOptions().IsValid(nullptr));
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -19,6 +20,9 @@
 
 namespace gaitspace::physics {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -191,7 +195,7 @@ TEST(NnlsOptionsTest, RejectsEachOutOfRangeFieldByName) {
   for (const Case& c : cases) {
     std::string why;
     EXPECT_FALSE(c.options.IsValid(&why)) << c.field;
-    EXPECT_NE(why.find(c.field), std::string::npos) << why;
+    EXPECT_THAT(why, HasSubstr(c.field)) << why;
     EXPECT_FALSE(c.options.IsValid(nullptr));
     // Solve checks the options first and leaves x alone.
     NnlsSolver solver(c.options);
@@ -199,7 +203,7 @@ TEST(NnlsOptionsTest, RejectsEachOutOfRangeFieldByName) {
     NnlsSummary summary;
     const Status status = solver.Solve(Eigen::MatrixXd::Identity(2, 2), Eigen::VectorXd::Ones(2), 2, &x, &summary);
     EXPECT_FALSE(status.ok());
-    EXPECT_NE(status.error().find(c.field), std::string::npos) << status.error();
+    EXPECT_THAT(status.error(), HasSubstr(c.field)) << status.error();
     EXPECT_EQ(x, Eigen::VectorXd::Constant(2, 7.0));
   }
 }
@@ -235,8 +239,8 @@ TEST(NnlsSolverTest, RejectsInconsistentOrNonFiniteInputAndLeavesXAlone) {
     NnlsSummary summary;
     const Status status = solver.Solve(c.a, c.b, c.num_bounded, &x, &summary);
     ASSERT_FALSE(status.ok()) << c.expect;
-    EXPECT_NE(status.error().find(c.expect), std::string::npos) << status.error();
-    EXPECT_EQ(status.error().find('\n'), std::string::npos);
+    EXPECT_THAT(status.error(), HasSubstr(c.expect)) << status.error();
+    EXPECT_THAT(status.error(), Not(HasSubstr("\n")));
     EXPECT_EQ(x, Eigen::VectorXd::Constant(3, 7.0));
   }
 }
@@ -299,7 +303,7 @@ TEST(NnlsSolverTest, SingleActiveBound) {
   EXPECT_EQ(x(1), 0.0);
   EXPECT_LT((x - Eigen::Vector4d(1, 0, 3, 0.5)).norm(), 1e-12);
   EXPECT_NEAR(summary.residual_norm, 2.0, 1e-12);
-  EXPECT_NE(summary.BriefReport().find("converged"), std::string::npos);
+  EXPECT_THAT(summary.BriefReport(), HasSubstr("converged"));
 }
 
 TEST(NnlsSolverTest, ZeroRightHandSideAndEmptyProblems) {
@@ -396,9 +400,9 @@ TEST(NnlsSolverTest, WeightsAndTargetsEqualAugmentedRows) {
   const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(2, 2);
   const Eigen::VectorXd b = Eigen::VectorXd::Zero(2);
   const std::vector<double> w = {1, 1}, short_t = {1}, bad_t = {1, kNaN};
-  EXPECT_NE(solver.Solve(a, b, 0, w, short_t, &x, &s).error().find("1 targets"), std::string::npos);
-  EXPECT_NE(solver.Solve(a, b, 0, w, bad_t, &x, &s).error().find("target 1"), std::string::npos);
-  EXPECT_NE(solver.Solve(a, b, 0, {}, w, &x, &s).error().find("targets need weights"), std::string::npos);
+  EXPECT_THAT(solver.Solve(a, b, 0, w, short_t, &x, &s).error(), HasSubstr("1 targets"));
+  EXPECT_THAT(solver.Solve(a, b, 0, w, bad_t, &x, &s).error(), HasSubstr("target 1"));
+  EXPECT_THAT(solver.Solve(a, b, 0, {}, w, &x, &s).error(), HasSubstr("targets need weights"));
 }
 
 TEST(NnlsSolverTest, AWeightShiftsLoadToTheCheaperOfTwoEqualColumns) {
@@ -433,7 +437,7 @@ TEST(NnlsSolverTest, RejectsAWrongWeightCountOrABadWeightByIndex) {
     NnlsSummary summary;
     const Status status = solver.Solve(a, b, 3, c.w, &x, &summary);
     ASSERT_FALSE(status.ok()) << c.expect;
-    EXPECT_NE(status.error().find(c.expect), std::string::npos) << status.error();
+    EXPECT_THAT(status.error(), HasSubstr(c.expect)) << status.error();
     EXPECT_EQ(x, Eigen::VectorXd::Constant(3, 7.0));
   }
 }
@@ -611,7 +615,7 @@ TEST(NnlsSolverTest, IterationLimitIsReportedWithAFeasibleIterate) {
   EXPECT_FALSE(summary.converged);
   EXPECT_EQ(summary.termination, NnlsSummary::Termination::kIterationLimit);
   EXPECT_EQ(summary.iterations, 5);
-  EXPECT_NE(summary.BriefReport().find("NOT converged"), std::string::npos);
+  EXPECT_THAT(summary.BriefReport(), HasSubstr("NOT converged"));
   EXPECT_TRUE(x.allFinite());
   EXPECT_GE(x.minCoeff(), 0.0);
   EXPECT_LT(summary.residual_norm, b.norm());  // it made progress from x = 0

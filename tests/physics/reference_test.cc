@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "gaitspace/gait/gait_fit.h"
@@ -15,6 +16,8 @@
 
 namespace gaitspace::physics {
 namespace {
+
+using ::testing::HasSubstr;
 
 using testing::BuildOrDie;
 
@@ -27,7 +30,7 @@ TEST(ReferenceTest, OptionsNameTheBadField) {
   for (const auto& [field, o] : bad) {
     std::string e;
     EXPECT_FALSE(o.IsValid(&e)) << field;
-    EXPECT_NE(e.find(field), std::string::npos) << e;
+    EXPECT_THAT(e, HasSubstr(field)) << e;
   }
 }
 
@@ -78,7 +81,7 @@ TEST(ReferenceTest, GaitOnAnotherSkeletonIsAnError) {
   ASSERT_TRUE(g.ok()) << g.error();
   Expected<Reference> r = ReferenceFromGait(b.humanoid, b.model.get(), g->Series(), *g->space, {});
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().find("not the humanoid's"), std::string::npos) << r.error();
+  EXPECT_THAT(r.error(), HasSubstr("not the humanoid's")) << r.error();
 }
 
 // Without smoothing the clip reference passes through the clip's frames (in the canonical

@@ -5,12 +5,16 @@
 #include <filesystem>
 #include <fstream>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "test_paths.h"
 
 namespace gaitspace::physics {
 namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
 
 bool Contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
@@ -43,7 +47,7 @@ TEST(VerdictTest, OverrideErrorsNameFileLineAndKey) {
     Expected<ThresholdTable> t = ParseThresholds(c.text, "t.toml");
     ASSERT_FALSE(t.ok()) << c.text;
     EXPECT_TRUE(Contains(t.error(), c.expect)) << t.error();
-    EXPECT_EQ(t.error().find('\n'), std::string::npos) << t.error();
+    EXPECT_THAT(t.error(), Not(HasSubstr("\n"))) << t.error();
   }
   Expected<ThresholdTable> missing = ReadThresholds("/nonexistent/thresholds.toml");
   ASSERT_FALSE(missing.ok());

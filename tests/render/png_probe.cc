@@ -12,7 +12,7 @@
 #include <set>
 #include <string>
 
-#include "gaitspace/render/image_output.h"
+#include "gaitspace/base/png_file.h"
 
 namespace {
 
@@ -24,7 +24,7 @@ struct Box {
   int x0, y0, x1, y1;
 };
 
-Box ReadBox(int argc, char** argv, int first, const gaitspace::render::RgbImage& img) {
+Box ReadBox(int argc, char** argv, int first, const gaitspace::base::RgbImage& img) {
   Box b{0, 0, img.width, img.height};
   if (argc >= first + 4) {
     b = {std::atoi(argv[first]), std::atoi(argv[first + 1]), std::atoi(argv[first + 2]), std::atoi(argv[first + 3])};
@@ -36,7 +36,7 @@ Box ReadBox(int argc, char** argv, int first, const gaitspace::render::RgbImage&
   return b;
 }
 
-const unsigned char* Pixel(const gaitspace::render::RgbImage& img, int x, int y) {
+const unsigned char* Pixel(const gaitspace::base::RgbImage& img, int x, int y) {
   return img.rgb.data() + 3 * (static_cast<size_t>(y) * static_cast<size_t>(img.width) + static_cast<size_t>(x));
 }
 
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     return Fail("usage: png_probe stats FILE [X0 Y0 X1 Y1] | diff A B [X0 Y0 X1 Y1] | count FILE R G B TOL [X0 Y0 X1 Y1]");
   }
   const std::string mode = argv[1];
-  auto a = gaitspace::render::ReadPng(argv[2]);
+  auto a = gaitspace::base::ReadPngFile(argv[2]);
   if (!a) return Fail(a.error());
   if (mode == "stats") {
     const Box b = ReadBox(argc, argv, 3, *a);
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (mode == "diff" && argc >= 4) {
-    auto c = gaitspace::render::ReadPng(argv[3]);
+    auto c = gaitspace::base::ReadPngFile(argv[3]);
     if (!c) return Fail(c.error());
     if (c->width != a->width || c->height != a->height) return Fail("images differ in size");
     const Box b = ReadBox(argc, argv, 4, *a);

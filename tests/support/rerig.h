@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/euler.h"
 #include "gaitspace/motion/motion.h"
 

@@ -13,8 +13,8 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "controllers/controller_registry.h"
-#include "controllers/subject.h"
+#include "gaitspace/controllers/controller_registry.h"
+#include "gaitspace/controllers/subject.h"
 #include "gaitspace/motion/bvh_writer.h"
 #include "judge_flags.h"
 
@@ -67,7 +67,7 @@ Status WriteTrace(const std::string& path, const physics::CheckResult& r) {
                   f.contact_force.y(), f.contact_force.z(), f.max_joint_torque_nm);
     text += buf;
   }
-  return motion::WriteTextFile(path, text);
+  return base::WriteTextFile(path, text);
 }
 
 Status WriteForwardTrace(const std::string& path, const std::vector<controllers::TraceRow>& rows) {
@@ -84,7 +84,7 @@ Status WriteForwardTrace(const std::string& path, const std::vector<controllers:
                   r.lowest_sole_m[0], r.lowest_sole_m[1]);
     text += buf;
   }
-  return motion::WriteTextFile(path, text);
+  return base::WriteTextFile(path, text);
 }
 
 void PrintText(const std::string& what, const physics::CheckResult& r, const physics::ThresholdTable& thresholds) {

@@ -14,9 +14,9 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "experiments/experiment_config.h"
-#include "experiments/experiment_report.h"
-#include "experiments/results_csv.h"
+#include "gaitspace/experiments/experiment_config.h"
+#include "gaitspace/experiments/experiment_report.h"
+#include "gaitspace/experiments/results_csv.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/bvh_writer.h"
@@ -102,14 +102,14 @@ int RunExperiment(const ExperimentArgs& a) {
   }
   Expected<experiments::ResultsCsvContents> csv = experiments::ReadResultsCsv(csv_path);
   if (!csv) return Fail(csv.error());
-  Expected<std::string> summary = motion::ReadTextFile(experiments::ExperimentSummaryPath(out), 1 << 26);
+  Expected<std::string> summary = base::ReadTextFile(experiments::ExperimentSummaryPath(out), 1 << 26);
   if (!summary) return Fail(summary.error());
   Expected<std::string> report = experiments::ExperimentReport(*c, *summary, *csv, runner.commands());
   if (!report) return Fail(experiments::ExperimentSummaryPath(out) + ": " + report.error());
   const std::string report_path = (std::filesystem::path(out) / "report.md").string();
-  if (Status st = motion::WriteTextFile(report_path, *report); !st) return Fail(st.error());
+  if (Status st = base::WriteTextFile(report_path, *report); !st) return Fail(st.error());
   const nlohmann::json log = {{"config", a.config}, {"name", c->name}, {"steps", runner.log()}};
-  if (Status st = motion::WriteTextFile((std::filesystem::path(out) / "experiment.json").string(), log.dump(2) + "\n"); !st) {
+  if (Status st = base::WriteTextFile((std::filesystem::path(out) / "experiment.json").string(), log.dump(2) + "\n"); !st) {
     return Fail(st.error());
   }
   std::printf("%s", report->c_str());

@@ -6,7 +6,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "experiments/filtered_export.h"
+#include "gaitspace/experiments/filtered_export.h"
 #include "gaitspace/motion/bvh_reader.h"
 
 namespace gaitspace::cli {
@@ -27,7 +27,7 @@ int RunExport(ExportArgs a) {
   if (std::string why; !a.options.IsValid(&why)) return Fail(why);
   Expected<experiments::ResultsCsvContents> csv = experiments::ReadResultsCsv(a.csv);
   if (!csv) return Fail(csv.error());
-  Expected<std::string> bytes = motion::ReadTextFile(a.options.set_path, kMaxSetBytes);
+  Expected<std::string> bytes = base::ReadTextFile(a.options.set_path, kMaxSetBytes);
   if (!bytes) return Fail(bytes.error());
   Expected<gait::GaitSet> set = gait::GaitSetFromJson(*bytes, a.options.set_path);
   if (!set) return Fail(set.error());

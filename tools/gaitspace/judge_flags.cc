@@ -1,7 +1,7 @@
 #include "judge_flags.h"
 
-#include "controllers/forward_check.h"
-#include "experiments/exact_number.h"
+#include "gaitspace/controllers/forward_check.h"
+#include "gaitspace/base/exact_number.h"
 #include "gaitspace/physics/verdict.h"
 
 namespace gaitspace::cli {
@@ -78,7 +78,7 @@ Expected<controllers::JudgeOptions> JudgeFlags::ToOptions() const {
 void JudgeFlags::RecordIn(experiments::SweepMetadata* metadata) const {
   metadata->Set("controller", controller);
   if (mass != kDefaultMassKg) {
-    metadata->Set("mass", experiments::FormatExact(mass));
+    metadata->Set("mass", base::FormatExact(mass));
   }
   if (feet != "clean") metadata->Set("feet", feet);
 }

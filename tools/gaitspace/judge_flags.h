@@ -10,9 +10,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "controllers/subject.h"
-#include "experiments/sweep_metadata.h"
-#include "gaitspace/expected.h"
+#include "gaitspace/controllers/subject.h"
+#include "gaitspace/experiments/sweep_metadata.h"
+#include "gaitspace/base/expected.h"
 
 namespace gaitspace::cli {
 

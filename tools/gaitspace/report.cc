@@ -12,9 +12,9 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "experiments/html_report.h"
-#include "experiments/results_csv.h"
-#include "experiments/sweep_metadata.h"
+#include "gaitspace/experiments/html_report.h"
+#include "gaitspace/experiments/results_csv.h"
+#include "gaitspace/experiments/sweep_metadata.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/bvh_writer.h"
 #include "gaitspace/render/render_job.h"
@@ -137,7 +137,7 @@ int RunReport(const ReportArgs& a) {
   }
   Expected<std::string> html = experiments::HtmlReport(in);
   if (!html) return Fail(html.error());
-  if (Status st = motion::WriteTextFile(a.out, *html); !st) return Fail(st.error());
+  if (Status st = base::WriteTextFile(a.out, *html); !st) return Fail(st.error());
   int rendered = 0;
   for (const experiments::ReportThumbnail& t : in.thumbnails) rendered += !t.png.empty();
   if (!a.quiet) {

@@ -17,12 +17,12 @@
 #include "cli_util.h"
 #include "commands.h"
 #include "mpi_ranks.h"
-#include "experiments/limit_search.h"
-#include "experiments/presets.h"
-#include "experiments/results_merge.h"
-#include "experiments/sweep.h"
-#include "experiments/sweep_summary.h"
-#include "experiments/weight_sampler.h"
+#include "gaitspace/experiments/limit_search.h"
+#include "gaitspace/experiments/presets.h"
+#include "gaitspace/experiments/results_merge.h"
+#include "gaitspace/experiments/sweep.h"
+#include "gaitspace/experiments/sweep_summary.h"
+#include "gaitspace/experiments/weight_sampler.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/bvh_writer.h"
@@ -178,6 +178,122 @@ Expected<experiments::SamplerOptions> SamplerFromArgs(const SweepArgs& a) {
   return o;
 }
 
+// What to sweep (phase 2 of RunSweep): the mode's points, presets or limit rays, every name and
+// number the user typed checked before the (slow) humanoid is built.
+struct SweepPlan {
+  std::string mode;  // SweepSummary::mode
+  std::vector<experiments::WeightPoint> points;
+  std::vector<experiments::WeightPreset> presets;
+  std::vector<experiments::Ray> rays;  // --limits
+  experiments::LimitSearchOptions limit_options;
+};
+
+Expected<SweepPlan> PlanSweep(const SweepArgs& a, const gait::GaitSet& set, const std::vector<std::string>& names) {
+  SweepPlan plan;
+  if (a.limits) {
+    plan.mode = "limits";
+    if (!a.range.empty()) return Error{"--range does not apply to --limits (its search range is 0..--max-weight)"};
+    int origin = -1;
+    if (a.origin != "average") {
+      origin = set.Find(a.origin);
+      if (origin < 0) {
+        std::string all;
+        for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
+        return Error{a.set + ": --origin: unknown gait '" + a.origin + "' (the set has: " + all + ")"};
+      }
+    }
+    if (origin >= 0 && names.size() < 2) return Error{a.set + ": --origin " + a.origin + " needs a second gait to aim at"};
+    plan.limit_options.max_t = a.max_weight;
+    plan.limit_options.tolerance = a.tolerance;
+    if (a.step > 0) plan.limit_options.bracket_step = a.step;
+    if (std::string why; !plan.limit_options.IsValid(&why)) return Error{why};
+    plan.rays = experiments::LimitRays(names, origin);
+  } else if (!a.presets.empty()) {
+    plan.mode = "presets";
+    Expected<std::vector<experiments::WeightPreset>> p = experiments::ReadPresets(a.presets, names);
+    if (!p) return std::move(p).take_error();
+    plan.presets = std::move(p).value();
+    for (const experiments::WeightPreset& preset : plan.presets) {
+      plan.points.push_back(experiments::MakePoint(static_cast<int>(plan.points.size()), names, preset.weights));
+    }
+  } else {
+    Expected<experiments::SamplerOptions> so = SamplerFromArgs(a);
+    if (!so) return std::move(so).take_error();
+    Expected<std::vector<experiments::WeightPoint>> p = experiments::SamplePoints(names, *so);
+    if (!p) return Error{a.set + ": " + p.error()};
+    plan.points = std::move(p).value();
+    plan.mode = !a.line.empty() ? "line" : !a.direction.empty() ? "direction" : !a.grid.empty() ? "grid" : "samples";
+  }
+  return plan;
+}
+
+// Runs the plan on the open sweep (phase 4): the limit search round by round, or every point
+// (and the presets' JUnit file). Fills the summary's limits and `stopped`; `stage` names the
+// round for the progress bar.
+Status RunPlan(const SweepArgs& a, const SweepPlan& plan, experiments::Sweep* sweep, std::string* stage,
+               experiments::SweepSummary* summary) {
+  std::string run_error;
+  if (a.limits) {
+    summary->rays = plan.rays;
+    summary->limit_options = plan.limit_options;
+    int round = 0;
+    summary->limits = experiments::SearchLimits(plan.rays, plan.limit_options, [&](const std::vector<std::vector<double>>& batch)
+                                                    -> std::optional<std::vector<bool>> {
+      *stage = "limits, round " + std::to_string(++round);
+      Expected<experiments::Sweep::Outcome> out = sweep->Run(batch);
+      if (!out) run_error = out.error();
+      if (!out || out->stopped) return std::nullopt;
+      std::vector<bool> plausible;
+      for (const experiments::PointResult& r : out->results) plausible.push_back(r.plausible());
+      return plausible;
+    });
+    summary->stopped = summary->limits.stopped && run_error.empty();
+  } else {
+    std::vector<std::vector<double>> weights;
+    for (const experiments::WeightPoint& p : plan.points) weights.push_back(p.weights);
+    Expected<experiments::Sweep::Outcome> out = sweep->Run(weights);
+    if (!out) run_error = out.error();
+    summary->stopped = out && out->stopped;
+    if (out && !out->stopped && !a.junit.empty()) {
+      const std::string suite = "gaitspace.presets." + std::filesystem::path(a.set).stem().string();
+      if (Status st = base::WriteTextFile(a.junit, experiments::JunitXml(suite, plan.presets, out->results)); !st) {
+        run_error = st.error();
+      }
+    }
+  }
+  if (!run_error.empty()) return Error{run_error};
+  return Status::Ok();
+}
+
+// The summary line, the limits found and the exit code (phase 6).
+int ReportSweep(const SweepArgs& a, const experiments::SweepSummary& summary, bool quiet) {
+  const experiments::SweepCounts& c = summary.counts;
+  if (summary.stopped) {
+    std::fprintf(stderr, "gaitspace: sweep stopped by signal: %d points in %s; run again with --resume to continue\n",
+                 c.points, summary.csv_path.c_str());
+    return kExitInterrupted;
+  }
+  bool failed = c.errors > 0 || c.unstable > 0;
+  if (!quiet) {
+    std::printf("%s: %d points (%d rollouts, %d resumed): %d plausible, %d implausible, %d unstable, %d errors; %.1f s on %d jobs\n",
+                summary.csv_path.c_str(), c.points, c.rollouts, c.resumed, c.plausible, c.implausible, c.unstable, c.errors,
+                summary.wall_time_s, summary.jobs);
+  }
+  for (size_t r = 0; r < summary.limits.rays.size(); ++r) {
+    const experiments::RayLimit& l = summary.limits.rays[r];
+    if (l.kind == experiments::LimitKind::kImplausibleAtOrigin) failed = true;
+    if (quiet) continue;
+    if (l.kind == experiments::LimitKind::kFound) {
+      std::printf("  %-16s limit %.4g (plausible to %.4g, not at %.4g; %zu points)\n", summary.rays[r].name.c_str(),
+                  l.last_plausible_t, l.last_plausible_t, l.first_implausible_t, l.t.size());
+    } else {
+      std::printf("  %-16s %s (%zu points)\n", summary.rays[r].name.c_str(), experiments::LimitKindName(l.kind), l.t.size());
+    }
+  }
+  if (!a.limits) failed = failed || c.plausible < c.points;
+  return failed ? kExitSomeFailed : kExitOk;
+}
+
 int RunSweep(const SweepArgs& a) {
   const int modes = !a.line.empty() + !a.direction.empty() + !a.grid.empty() + (a.samples > 0) + a.limits + !a.presets.empty();
   if (modes != 1) return Fail("sweep: give exactly one of --line, --direction, --grid, --samples, --limits, --presets");
@@ -204,50 +320,12 @@ int RunSweep(const SweepArgs& a) {
     shard_count = ranks.size;
   }
   const std::string rank_csv = ranks.size > 1 ? out_csv + ".rank" + std::to_string(ranks.rank) : out_csv;
-  Expected<std::string> set_bytes = motion::ReadTextFile(a.set, kMaxSetBytes);
+  Expected<std::string> set_bytes = base::ReadTextFile(a.set, kMaxSetBytes);
   if (!set_bytes) return Fail(set_bytes.error());
   const std::vector<std::string> names = experiments::GaitNames(*set);
 
-  // Everything the user typed is checked before the (slow) humanoid is built.
-  std::vector<experiments::WeightPoint> points;
-  std::vector<experiments::WeightPreset> presets;
-  std::vector<experiments::Ray> rays;
-  experiments::LimitSearchOptions lo;
-  std::string mode;
-  if (a.limits) {
-    mode = "limits";
-    if (!a.range.empty()) return Fail("--range does not apply to --limits (its search range is 0..--max-weight)");
-    int origin = -1;
-    if (a.origin != "average") {
-      origin = set->Find(a.origin);
-      if (origin < 0) {
-        std::string all;
-        for (const std::string& n : names) all += (all.empty() ? "" : ", ") + n;
-        return Fail(a.set + ": --origin: unknown gait '" + a.origin + "' (the set has: " + all + ")");
-      }
-    }
-    if (origin >= 0 && names.size() < 2) return Fail(a.set + ": --origin " + a.origin + " needs a second gait to aim at");
-    lo.max_t = a.max_weight;
-    lo.tolerance = a.tolerance;
-    if (a.step > 0) lo.bracket_step = a.step;
-    if (std::string why; !lo.IsValid(&why)) return Fail(why);
-    rays = experiments::LimitRays(names, origin);
-  } else if (!a.presets.empty()) {
-    mode = "presets";
-    Expected<std::vector<experiments::WeightPreset>> p = experiments::ReadPresets(a.presets, names);
-    if (!p) return Fail(p.error());
-    presets = std::move(p).value();
-    for (const experiments::WeightPreset& preset : presets) {
-      points.push_back(experiments::MakePoint(static_cast<int>(points.size()), names, preset.weights));
-    }
-  } else {
-    Expected<experiments::SamplerOptions> so = SamplerFromArgs(a);
-    if (!so) return Fail(so.error());
-    Expected<std::vector<experiments::WeightPoint>> p = experiments::SamplePoints(names, *so);
-    if (!p) return Fail(a.set + ": " + p.error());
-    points = std::move(p).value();
-    mode = !a.line.empty() ? "line" : !a.direction.empty() ? "direction" : !a.grid.empty() ? "grid" : "samples";
-  }
+  Expected<SweepPlan> plan = PlanSweep(a, *set, names);
+  if (!plan) return Fail(plan.error());
 
   const int jobs = a.jobs > 0 ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
   ProgressBar bar(!a.quiet && ::isatty(STDERR_FILENO));
@@ -279,40 +357,12 @@ int RunSweep(const SweepArgs& a) {
   experiments::SweepSummary summary;
   summary.set_path = a.set;
   summary.csv_path = out_csv;
-  summary.mode = mode;
+  summary.mode = plan->mode;
   summary.gaits = names;
   summary.jobs = jobs;
-  std::string run_error;
-  if (a.limits) {
-    summary.rays = rays;
-    summary.limit_options = lo;
-    int round = 0;
-    summary.limits = experiments::SearchLimits(rays, lo, [&](const std::vector<std::vector<double>>& batch)
-                                                   -> std::optional<std::vector<bool>> {
-      stage = "limits, round " + std::to_string(++round);
-      Expected<experiments::Sweep::Outcome> out = sweep->Run(batch);
-      if (!out) run_error = out.error();
-      if (!out || out->stopped) return std::nullopt;
-      std::vector<bool> plausible;
-      for (const experiments::PointResult& r : out->results) plausible.push_back(r.plausible());
-      return plausible;
-    });
-    summary.stopped = summary.limits.stopped && run_error.empty();
-  } else {
-    std::vector<std::vector<double>> weights;
-    for (const experiments::WeightPoint& p : points) weights.push_back(p.weights);
-    Expected<experiments::Sweep::Outcome> out = sweep->Run(weights);
-    if (!out) run_error = out.error();
-    summary.stopped = out && out->stopped;
-    if (out && !out->stopped && !a.junit.empty()) {
-      const std::string suite = "gaitspace.presets." + std::filesystem::path(a.set).stem().string();
-      if (Status st = motion::WriteTextFile(a.junit, experiments::JunitXml(suite, presets, out->results)); !st) {
-        run_error = st.error();
-      }
-    }
-  }
+  Status ran = RunPlan(a, *plan, &*sweep, &stage, &summary);
   bar.Done();
-  if (!run_error.empty()) return Fail(run_error);
+  if (!ran) return Fail(ran.error());
   summary.counts = sweep->counts();
   summary.wall_time_s = sweep->elapsed_s();
   if (!summary.stopped) {
@@ -324,32 +374,7 @@ int RunSweep(const SweepArgs& a) {
   if (!a.summary.empty() && ranks.rank == 0) {
     if (Status st = experiments::WriteSummary(a.summary, summary); !st) return Fail(st.error());
   }
-  const experiments::SweepCounts& c = summary.counts;
-  const bool quiet = a.quiet || ranks.rank != 0;
-  if (summary.stopped) {
-    std::fprintf(stderr, "gaitspace: sweep stopped by signal: %d points in %s; run again with --resume to continue\n",
-                 c.points, out_csv.c_str());
-    return kExitInterrupted;
-  }
-  bool failed = c.errors > 0 || c.unstable > 0;
-  if (!quiet) {
-    std::printf("%s: %d points (%d rollouts, %d resumed): %d plausible, %d implausible, %d unstable, %d errors; %.1f s on %d jobs\n",
-                out_csv.c_str(), c.points, c.rollouts, c.resumed, c.plausible, c.implausible, c.unstable, c.errors,
-                summary.wall_time_s, jobs);
-  }
-  for (size_t r = 0; r < summary.limits.rays.size(); ++r) {
-    const experiments::RayLimit& l = summary.limits.rays[r];
-    if (l.kind == experiments::LimitKind::kImplausibleAtOrigin) failed = true;
-    if (quiet) continue;
-    if (l.kind == experiments::LimitKind::kFound) {
-      std::printf("  %-16s limit %.4g (plausible to %.4g, not at %.4g; %zu points)\n", rays[r].name.c_str(),
-                  l.last_plausible_t, l.last_plausible_t, l.first_implausible_t, l.t.size());
-    } else {
-      std::printf("  %-16s %s (%zu points)\n", rays[r].name.c_str(), experiments::LimitKindName(l.kind), l.t.size());
-    }
-  }
-  if (!a.limits) failed = failed || c.plausible < c.points;
-  return failed ? kExitSomeFailed : kExitOk;
+  return ReportSweep(a, summary, a.quiet || ranks.rank != 0);
 }
 
 }  // namespace

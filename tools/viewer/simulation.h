@@ -18,9 +18,9 @@
 #include <thread>
 #include <vector>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/render/tracked_motion.h"
-#include "controllers/subject.h"
+#include "gaitspace/controllers/subject.h"
 
 namespace gaitspace::viewer {
 

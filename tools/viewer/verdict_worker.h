@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "controllers/subject.h"
+#include "gaitspace/controllers/subject.h"
 
 namespace gaitspace::viewer {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 
 struct GLFWwindow;
 

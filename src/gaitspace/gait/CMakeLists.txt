@@ -1,22 +1,31 @@
 find_package(Ceres 2.1 REQUIRED)
 
-add_library(gaitspace_gait
+# The runtime (issue 15; ozz-animation's runtime / offline split): read a gait set, blend, sample
+# and evaluate crowds, with neither Ceres nor MuJoCo: what an engine that only plays gaits links.
+# Its headers only name the fit's plain summaries (gait_fit.h's structs), never its code.
+add_library(gaitspace_gait_runtime
   crowd_pose.cc
-  foot_contact.cc
-  fourier_fit.cc
   gait_blend.cc
-  gait_fit.cc
   gait_model.cc
   gait_sampling.cc
   gait_set.cc
-  pca.cc
-  phase_alignment.cc
   posture_series.cc
   posture_space.cc
+)
+target_link_libraries(gaitspace_gait_runtime PUBLIC gaitspace_motion PRIVATE nlohmann_json::nlohmann_json)
+gaitspace_target_defaults(gaitspace_gait_runtime)
+
+# The offline part: finding the gait in a clip and fitting models (PCA, Fourier fit with Ceres).
+add_library(gaitspace_gait
+  foot_contact.cc
+  fourier_fit.cc
+  gait_fit.cc
+  pca.cc
+  phase_alignment.cc
   gait_cycles.cc
   gait_events.cc
   stride_period.cc
   walk_segment.cc
 )
-target_link_libraries(gaitspace_gait PUBLIC gaitspace_motion PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
+target_link_libraries(gaitspace_gait PUBLIC gaitspace_gait_runtime PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 gaitspace_target_defaults(gaitspace_gait)

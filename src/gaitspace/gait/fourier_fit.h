@@ -53,7 +53,7 @@
 
 #include <Eigen/Core>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 
 namespace gaitspace::gait {
 

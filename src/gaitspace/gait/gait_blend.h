@@ -14,7 +14,7 @@
 #include <string_view>
 #include <vector>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/gait/posture_series.h"
 

@@ -31,7 +31,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/gait_events.h"
 #include "gaitspace/gait/walk_segment.h"
 #include "gaitspace/motion/motion.h"

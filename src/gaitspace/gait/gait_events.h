@@ -29,7 +29,7 @@
 
 #include <Eigen/Core>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/motion.h"
 
 namespace gaitspace::gait {

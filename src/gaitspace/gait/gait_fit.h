@@ -11,7 +11,7 @@
 #include <span>
 #include <string>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/fourier_fit.h"
 #include "gaitspace/gait/gait_model.h"
 #include "gaitspace/gait/gait_cycles.h"

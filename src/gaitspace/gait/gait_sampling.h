@@ -2,7 +2,7 @@
 // second with root translation, in the source skeleton's conventions, ready to write as BVH.
 #pragma once
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/posture_series.h"
 #include "gaitspace/gait/posture_space.h"
 #include "gaitspace/motion/motion.h"

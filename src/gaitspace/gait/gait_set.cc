@@ -331,11 +331,11 @@ Expected<GaitSet> GaitSetFromJson(std::string_view text, std::string_view source
 }
 
 Status WriteGaitSet(const std::string& path, const GaitSet& set) {
-  return motion::WriteTextFile(path, GaitSetToJson(set));
+  return base::WriteTextFile(path, GaitSetToJson(set));
 }
 
 Expected<GaitSet> ReadGaitSet(const std::string& path) {
-  Expected<std::string> text = motion::ReadTextFile(path, 1LL << 30);
+  Expected<std::string> text = base::ReadTextFile(path, 1LL << 30);
   if (!text) return std::move(text).take_error();
   return GaitSetFromJson(*text, path);
 }

@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/gait/gait_model.h"
 

@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 
 namespace gaitspace::gait {
 

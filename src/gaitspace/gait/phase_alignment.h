@@ -14,7 +14,7 @@
 // depend on the sampling grid.
 #pragma once
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/posture_series.h"
 #include "gaitspace/gait/posture_space.h"
 

@@ -8,7 +8,7 @@
 // less than the stride itself. The peak is refined by a parabola through three lags.
 #pragma once
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/motion.h"
 
 namespace gaitspace::gait {

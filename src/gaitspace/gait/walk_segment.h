@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/posture_space.h"
 #include "gaitspace/motion/motion.h"
 

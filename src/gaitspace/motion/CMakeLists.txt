@@ -10,8 +10,7 @@ add_library(gaitspace_motion
   walker_skeleton.cc
   procedural_walker.cc
   root_motion.cc
-  xml_escape.cc
 )
 target_include_directories(gaitspace_motion PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(gaitspace_motion PUBLIC Eigen3::Eigen)
+target_link_libraries(gaitspace_motion PUBLIC gaitspace_base Eigen3::Eigen)
 gaitspace_target_defaults(gaitspace_motion)

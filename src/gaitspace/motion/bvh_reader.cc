@@ -289,21 +289,8 @@ Expected<BvhDocument> ParseBvh(std::string_view text, std::string_view source_na
   return doc;
 }
 
-Expected<std::string> ReadTextFile(const std::string& path, long long max_bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return Error{path + ": cannot open: " + std::strerror(errno)};
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) return Error{path + ": cannot read (not a regular file?)"};
-  if (size > max_bytes) return Error{path + ": file is larger than " + std::to_string(max_bytes) + " bytes"};
-  in.seekg(0, std::ios::beg);
-  std::string text(static_cast<size_t>(size), '\0');
-  if (!in.read(text.data(), size)) return Error{path + ": read error"};
-  return text;
-}
-
 Expected<BvhDocument> ReadBvhFile(const std::string& path) {
-  Expected<std::string> text = ReadTextFile(path, kMaxBvhFileBytes);
+  Expected<std::string> text = base::ReadTextFile(path, kMaxBvhFileBytes);
   if (!text) return std::move(text).take_error();
   return ParseBvh(*text, path);
 }

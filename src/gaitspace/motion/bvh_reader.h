@@ -9,7 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
+#include "gaitspace/base/text_file.h"
 #include "gaitspace/motion/bvh_document.h"
 
 namespace gaitspace::motion {
@@ -23,8 +24,5 @@ Expected<BvhDocument> ParseBvh(std::string_view text, std::string_view source_na
 
 // Reads and parses a file.
 Expected<BvhDocument> ReadBvhFile(const std::string& path);
-
-// Reads a whole file into memory; errors name the file.
-Expected<std::string> ReadTextFile(const std::string& path, long long max_bytes);
 
 }  // namespace gaitspace::motion

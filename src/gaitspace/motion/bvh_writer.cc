@@ -91,28 +91,8 @@ std::string FormatBvh(const BvhDocument& doc) {
   return out;
 }
 
-Status WriteTextFile(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return Error{path + ": cannot write: " + std::strerror(errno)};
-    f.write(text.data(), static_cast<std::streamsize>(text.size()));
-    f.flush();
-    if (!f) {
-      std::remove(tmp.c_str());
-      return Error{path + ": write failed: " + std::strerror(errno)};
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    return Error{path + ": cannot rename into place: " + why};
-  }
-  return Status::Ok();
-}
-
 Status WriteBvhFile(const std::string& path, const BvhDocument& doc) {
-  return WriteTextFile(path, FormatBvh(doc));
+  return base::WriteTextFile(path, FormatBvh(doc));
 }
 
 }  // namespace gaitspace::motion

@@ -5,7 +5,8 @@
 
 #include <string>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
+#include "gaitspace/base/text_file.h"
 #include "gaitspace/motion/bvh_document.h"
 
 namespace gaitspace::motion {
@@ -14,8 +15,5 @@ std::string FormatBvh(const BvhDocument& doc);
 
 // Writes atomically (temporary file, then rename) so a crash never leaves half a file.
 Status WriteBvhFile(const std::string& path, const BvhDocument& doc);
-
-// Writes `text` to `path` atomically.
-Status WriteTextFile(const std::string& path, const std::string& text);
 
 }  // namespace gaitspace::motion

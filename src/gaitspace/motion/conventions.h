@@ -14,7 +14,7 @@
 
 #include <Eigen/Geometry>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/bvh_document.h"
 
 namespace gaitspace::motion {

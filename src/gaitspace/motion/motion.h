@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/bvh_document.h"
 #include "gaitspace/motion/conventions.h"
 

@@ -48,7 +48,7 @@
 
 #include <Eigen/Core>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/walker_skeleton.h"
 

@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/motion.h"
 
 namespace gaitspace::motion {

@@ -16,7 +16,9 @@ add_library(gaitspace_physics
   nnls.cc
   reference.cc
   segment_table.cc
+  support_polygon.cc
   verdict.cc
+  zero_moment_point.cc
 )
 target_link_libraries(gaitspace_physics PUBLIC gaitspace_gait gaitspace_motion ${MUJOCO_LIBRARY}
   PRIVATE tomlplusplus::tomlplusplus)

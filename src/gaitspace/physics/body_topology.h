@@ -26,7 +26,7 @@
 
 #include <Eigen/Core>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/physics/segment_table.h"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/gait_cycles.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/gait/posture_series.h"

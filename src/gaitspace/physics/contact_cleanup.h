@@ -72,7 +72,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/physics/humanoid.h"
 #include "gaitspace/physics/reference.h"
 

@@ -40,7 +40,7 @@
 
 #include <Eigen/Geometry>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/physics/body_topology.h"
 

@@ -9,7 +9,7 @@
 
 #include "gaitspace/motion/euler.h"
 #include "gaitspace/motion/forward_kinematics.h"
-#include "gaitspace/motion/xml_escape.h"
+#include "gaitspace/base/xml_escape.h"
 #include "gaitspace/physics/foot_fit.h"
 
 namespace gaitspace::physics {
@@ -370,7 +370,7 @@ Expected<Humanoid> BuildHumanoid(const motion::Motion& samples, const std::vecto
   auto emit = [&](auto&& self, int j, int depth) -> void {
     HumanoidJoint& hj = h.joints[U(j)];
     const std::string pad(U(2 * depth + 4), ' ');
-    const std::string name = motion::XmlEscape(hj.body_name);
+    const std::string name = base::XmlEscape(hj.body_name);
     if (hj.kind == JointKind::kEndSite) {
       hj.body_id = body_of[U(sk.joint(j).parent)];
       hj.site_id = site_count++;

@@ -44,7 +44,7 @@
 #include <Eigen/Geometry>
 #include <mujoco/mujoco.h>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/physics/body_topology.h"
 #include "gaitspace/physics/foot_fit.h"

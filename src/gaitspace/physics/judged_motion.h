@@ -13,7 +13,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/gait/posture_series.h"
 #include "gaitspace/gait/posture_space.h"

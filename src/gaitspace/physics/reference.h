@@ -23,7 +23,7 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/gait/posture_series.h"
 #include "gaitspace/gait/posture_space.h"
 #include "gaitspace/gait/gait_cycles.h"

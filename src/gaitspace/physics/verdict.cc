@@ -106,7 +106,7 @@ Expected<ThresholdTable> ParseThresholds(std::string_view text, std::string_view
 }
 
 Expected<ThresholdTable> ReadThresholds(const std::string& path, ThresholdTable base) {
-  Expected<std::string> text = motion::ReadTextFile(path, 1 << 20);
+  Expected<std::string> text = base::ReadTextFile(path, 1 << 20);
   if (!text) return std::move(text).take_error();
   return ParseThresholds(*text, path, std::move(base));
 }

@@ -19,7 +19,7 @@
 #include <string_view>
 #include <vector>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/physics/metrics.h"
 
 namespace gaitspace::physics {

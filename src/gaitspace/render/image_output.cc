@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <sstream>
 
-#include <lodepng.h>
+#include "gaitspace/base/png_file.h"
 
 namespace gaitspace::render {
 
@@ -37,23 +37,7 @@ Status WritePng(const std::string& path, const std::vector<unsigned char>& rgb, 
     std::copy_n(rgb.begin() + static_cast<long>(row * static_cast<size_t>(height - 1 - y)), row,
                 top_down.begin() + static_cast<long>(row * static_cast<size_t>(y)));
   }
-  const unsigned err = lodepng_encode24_file(path.c_str(), top_down.data(), static_cast<unsigned>(width),
-                                             static_cast<unsigned>(height));
-  if (err) return Error{path + ": cannot write PNG: " + lodepng_error_text(err)};
-  return Status::Ok();
-}
-
-Expected<RgbImage> ReadPng(const std::string& path) {
-  unsigned char* data = nullptr;
-  unsigned w = 0, h = 0;
-  const unsigned err = lodepng_decode24_file(&data, &w, &h, path.c_str());
-  if (err) return Error{path + ": cannot read PNG: " + lodepng_error_text(err)};
-  RgbImage img;
-  img.width = static_cast<int>(w);
-  img.height = static_cast<int>(h);
-  img.rgb.assign(data, data + static_cast<size_t>(3) * w * h);
-  std::free(data);
-  return img;
+  return base::WritePngFile(path, top_down, width, height);
 }
 
 std::optional<std::string> FindFfmpeg() {

@@ -10,19 +10,12 @@
 #include <string>
 #include <vector>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 
 namespace gaitspace::render {
 
-// Writes rgb (3 x width x height bytes, rows bottom-up) as an 8-bit RGB PNG.
+// Writes rgb (3 x width x height bytes, rows bottom-up) as an 8-bit RGB PNG (base/png_file.h).
 Status WritePng(const std::string& path, const std::vector<unsigned char>& rgb, int width, int height);
-
-// Reads an 8-bit RGB PNG (rows top-down); errors name the file.
-struct RgbImage {
-  int width = 0, height = 0;
-  std::vector<unsigned char> rgb;  // (3 x width x height), rows top-down
-};
-Expected<RgbImage> ReadPng(const std::string& path);
 
 // The ffmpeg executable on PATH, if any.
 std::optional<std::string> FindFfmpeg();

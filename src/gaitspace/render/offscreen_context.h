@@ -10,7 +10,7 @@
 #include <memory>
 #include <string>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 
 namespace gaitspace::render {
 

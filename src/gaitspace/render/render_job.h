@@ -11,7 +11,7 @@
 #include <optional>
 #include <string>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/render/tracked_motion.h"
 #include "gaitspace/render/walk_scene.h"
 

@@ -19,7 +19,7 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
-#include "gaitspace/expected.h"
+#include "gaitspace/base/expected.h"
 #include "gaitspace/physics/humanoid.h"
 #include "gaitspace/physics/reference.h"
 

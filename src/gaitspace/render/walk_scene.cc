@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "gaitspace/render/support_polygon.h"
-#include "gaitspace/render/zero_moment_point.h"
+#include "gaitspace/physics/support_polygon.h"
+#include "gaitspace/physics/zero_moment_point.h"
 
 namespace gaitspace::render {
 
@@ -92,7 +92,7 @@ void WalkScene::AddOverlays(const mjModel* m, const physics::Humanoid& humanoid,
     }
   }
   if (o.support_polygon) {
-    const std::vector<Eigen::Vector2d> hull = SupportPolygon(humanoid, d);
+    const std::vector<Eigen::Vector2d> hull = physics::SupportPolygon(humanoid, d);
     const size_t n = hull.size();
     for (size_t i = 0; i < n && n >= 2; ++i) {
       const Eigen::Vector2d& a = hull[i];
@@ -108,8 +108,8 @@ void WalkScene::AddOverlays(const mjModel* m, const physics::Humanoid& humanoid,
   }
   if (o.zmp) {
     // Last: the dynamic ZMP runs mj_kinematics again on the reference state, which is unchanged.
-    const std::optional<Eigen::Vector2d> zmp = figure.simulated ? ContactCentreOfPressure(m, figure.d)
-                                                                : DynamicZmp(m, figure.d, humanoid.floor_height_m);
+    const std::optional<Eigen::Vector2d> zmp = figure.simulated ? physics::ContactCentreOfPressure(m, figure.d)
+                                                                : physics::DynamicZmp(m, figure.d, humanoid.floor_height_m);
     if (zmp && zmp->allFinite()) {
       if (mjvGeom* g = NewGeom()) {
         const mjtNum size[3] = {0.035, 0.035, 0.002};
