@@ -9,6 +9,7 @@ add_library(gaitspace_physics
   contact_cleanup.cc
   foot_fit.cc
   humanoid.cc
+  humanoid_mjcf.cc
   inverse_dynamics.cc
   judged_motion.cc
   kinematic_metrics.cc

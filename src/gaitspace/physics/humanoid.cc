@@ -11,6 +11,7 @@
 #include "gaitspace/motion/forward_kinematics.h"
 #include "gaitspace/base/xml_escape.h"
 #include "gaitspace/physics/foot_fit.h"
+#include "gaitspace/physics/humanoid_mjcf.h"
 
 namespace gaitspace::physics {
 
@@ -22,26 +23,7 @@ using motion::Skeleton;
 
 size_t U(int i) { return static_cast<size_t>(i); }
 
-constexpr double kWaterDensity = 1000.0;  // kg/m^3, for bodies without a bone
-constexpr double kMinBone = 1e-4;         // m; shorter children get no capsule
 constexpr double kBoneWeightPad = 0.02;   // m added to each body's bone length for mass sharing
-
-// Visual and inertia radius of a segment's capsules, m (our choice, roughly an adult's).
-double SegmentRadius(SegmentClass c) {
-  switch (c) {
-    case SegmentClass::kLowerTrunk: return 0.08;
-    case SegmentClass::kMiddleTrunk: return 0.09;
-    case SegmentClass::kUpperTrunk: return 0.08;
-    case SegmentClass::kHead: return 0.06;
-    case SegmentClass::kUpperArm: return 0.04;
-    case SegmentClass::kForearm: return 0.035;
-    case SegmentClass::kHand: return 0.03;
-    case SegmentClass::kThigh: return 0.065;
-    case SegmentClass::kShank: return 0.05;
-    case SegmentClass::kFoot: return 0.03;
-  }
-  return 0.03;
-}
 
 bool InRange(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
@@ -52,60 +34,6 @@ Eigen::Quaterniond Quat(const Eigen::Matrix3d& R) {
   return q;
 }
 
-std::string Vec(const Eigen::Vector3d& v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v.x() << ' ' << v.y() << ' ' << v.z();
-  return s.str();
-}
-std::string QuatString(const Eigen::Quaterniond& q) {
-  std::ostringstream s;
-  s.precision(17);
-  s << q.w() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z();
-  return s.str();
-}
-
-// Mass, centre of mass and inertia about it, in a body frame.
-struct MassProps {
-  double mass = 0.0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
-};
-
-// Combines parts given as (mass, centre, inertia about the centre).
-MassProps Combine(const std::vector<MassProps>& parts) {
-  MassProps out;
-  for (const MassProps& p : parts) {
-    out.mass += p.mass;
-    out.com += p.mass * p.com;
-  }
-  out.com /= out.mass;
-  for (const MassProps& p : parts) {
-    const Eigen::Vector3d r = p.com - out.com;
-    out.inertia += p.inertia + p.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
-  }
-  return out;
-}
-
-MassProps Cylinder(double mass, const Eigen::Vector3d& to, double radius) {
-  const double L = to.norm();
-  const Eigen::Vector3d a = to / L;
-  const double axial = 0.5 * mass * radius * radius;
-  const double perp = mass * (3 * radius * radius + L * L) / 12.0;
-  return {mass, 0.5 * to, perp * (Eigen::Matrix3d::Identity() - a * a.transpose()) + axial * a * a.transpose()};
-}
-
-MassProps Box(double mass, const SoleBox& box) {
-  const Eigen::Vector3d s = 2.0 * box.half_size;
-  const Eigen::Vector3d d(s.y() * s.y() + s.z() * s.z(), s.x() * s.x() + s.z() * s.z(), s.x() * s.x() + s.y() * s.y());
-  const Eigen::Matrix3d R = box.X_BG.linear();
-  return {mass, box.X_BG.translation(), R * (mass / 12.0 * d).asDiagonal() * R.transpose()};
-}
-
-MassProps Sphere(double mass) {
-  const double r = std::cbrt(3.0 * mass / (4.0 * std::numbers::pi * kWaterDensity));
-  return {mass, Eigen::Vector3d::Zero(), 0.4 * mass * r * r * Eigen::Matrix3d::Identity()};
-}
 
 std::vector<int> RotationColumns(const Joint& j) {
   std::vector<int> cols;
@@ -146,6 +74,73 @@ bool HumanoidOptions::IsValid(std::string* error) const {
   }
   return true;
 }
+
+namespace {
+
+// Segment masses (segment_table.h fractions of the total) split over each segment's bodies by
+// bone length (a sole's body by its boxes' length); a segment the rig lacks (hands, head, a
+// middle trunk) gives its mass to its neighbour. Sets h->bodies[b].mass_kg.
+void DistributeSegmentMasses(const HumanoidOptions& options, const std::vector<std::vector<int>>& children,
+                             const std::map<int, std::vector<SoleBox>>& boxes, Humanoid* h_out) {
+  Humanoid& h = *h_out;
+  auto key = [](SegmentClass c, Side s) { return static_cast<int>(c) * 3 + static_cast<int>(s) + 1; };
+  std::map<int, double> segment_mass;
+  std::map<int, std::vector<int>> segment_bodies;
+  for (int c = 0; c < kNumSegmentClasses; ++c) {
+    const SegmentClass sc = static_cast<SegmentClass>(c);
+    const double m = SegmentMassFraction(sc) * options.total_mass_kg;
+    if (SegmentCount(sc) == 1) {
+      segment_mass[key(sc, Side::kNone)] = m;
+    } else {
+      segment_mass[key(sc, Side::kLeft)] = m;
+      segment_mass[key(sc, Side::kRight)] = m;
+    }
+  }
+  for (int b = 1; b < h.nbody; ++b) {
+    const HumanoidBody& body = h.bodies[U(b)];
+    const Side s = SegmentCount(body.segment) == 1 ? Side::kNone : body.side;
+    segment_bodies[key(body.segment, s)].push_back(b);
+  }
+  auto empty = [&](SegmentClass c, Side s) { return segment_bodies[key(c, s)].empty(); };
+  auto move_mass = [&](SegmentClass from, Side sf, SegmentClass to, Side st, double share) {
+    const double m = segment_mass[key(from, sf)] * share;
+    segment_mass[key(to, st)] += m;
+    segment_mass[key(from, sf)] -= m;
+  };
+  for (Side s : {Side::kLeft, Side::kRight}) {
+    if (empty(SegmentClass::kHand, s)) move_mass(SegmentClass::kHand, s, SegmentClass::kForearm, s, 1.0);
+  }
+  if (empty(SegmentClass::kHead, Side::kNone)) {
+    move_mass(SegmentClass::kHead, Side::kNone, SegmentClass::kUpperTrunk, Side::kNone, 1.0);
+  }
+  if (empty(SegmentClass::kMiddleTrunk, Side::kNone)) {
+    const bool upper = !empty(SegmentClass::kUpperTrunk, Side::kNone);
+    if (upper) move_mass(SegmentClass::kMiddleTrunk, Side::kNone, SegmentClass::kUpperTrunk, Side::kNone, 0.5);
+    move_mass(SegmentClass::kMiddleTrunk, Side::kNone, SegmentClass::kLowerTrunk, Side::kNone, 1.0);
+  }
+  if (empty(SegmentClass::kUpperTrunk, Side::kNone)) {
+    move_mass(SegmentClass::kUpperTrunk, Side::kNone, SegmentClass::kLowerTrunk, Side::kNone, 1.0);
+  }
+  auto weight = [&](int b) {
+    const int j = h.bodies[U(b)].joint;
+    double w = 0.0;
+    if (boxes.count(j) != 0) {
+      for (const SoleBox& box : boxes.at(j)) w += 2.0 * box.half_size.x();
+      return w;
+    }
+    for (int c : children[U(j)]) w += h.joints[U(c)].translation.norm();
+    return w + kBoneWeightPad;
+  };
+  for (auto& [k, bodies] : segment_bodies) {
+    if (bodies.empty()) continue;
+    double total = 0.0;
+    for (int b : bodies) total += weight(b);
+    for (int b : bodies) h.bodies[U(b)].mass_kg = segment_mass[k] * weight(b) / total;
+  }
+
+}
+
+}  // namespace
 
 Expected<Humanoid> BuildHumanoid(const motion::Motion& samples, const std::vector<Eigen::Matrix3d>& references,
                                  const HumanoidOptions& options) {
@@ -255,61 +250,7 @@ Expected<Humanoid> BuildHumanoid(const motion::Motion& samples, const std::vecto
   }
   h.nbody = static_cast<int>(h.bodies.size());
 
-  // Segment masses, split over each segment's bodies.
-  auto key = [](SegmentClass c, Side s) { return static_cast<int>(c) * 3 + static_cast<int>(s) + 1; };
-  std::map<int, double> segment_mass;
-  std::map<int, std::vector<int>> segment_bodies;
-  for (int c = 0; c < kNumSegmentClasses; ++c) {
-    const SegmentClass sc = static_cast<SegmentClass>(c);
-    const double m = SegmentMassFraction(sc) * options.total_mass_kg;
-    if (SegmentCount(sc) == 1) {
-      segment_mass[key(sc, Side::kNone)] = m;
-    } else {
-      segment_mass[key(sc, Side::kLeft)] = m;
-      segment_mass[key(sc, Side::kRight)] = m;
-    }
-  }
-  for (int b = 1; b < h.nbody; ++b) {
-    const HumanoidBody& body = h.bodies[U(b)];
-    const Side s = SegmentCount(body.segment) == 1 ? Side::kNone : body.side;
-    segment_bodies[key(body.segment, s)].push_back(b);
-  }
-  auto empty = [&](SegmentClass c, Side s) { return segment_bodies[key(c, s)].empty(); };
-  auto move_mass = [&](SegmentClass from, Side sf, SegmentClass to, Side st, double share) {
-    const double m = segment_mass[key(from, sf)] * share;
-    segment_mass[key(to, st)] += m;
-    segment_mass[key(from, sf)] -= m;
-  };
-  for (Side s : {Side::kLeft, Side::kRight}) {
-    if (empty(SegmentClass::kHand, s)) move_mass(SegmentClass::kHand, s, SegmentClass::kForearm, s, 1.0);
-  }
-  if (empty(SegmentClass::kHead, Side::kNone)) {
-    move_mass(SegmentClass::kHead, Side::kNone, SegmentClass::kUpperTrunk, Side::kNone, 1.0);
-  }
-  if (empty(SegmentClass::kMiddleTrunk, Side::kNone)) {
-    const bool upper = !empty(SegmentClass::kUpperTrunk, Side::kNone);
-    if (upper) move_mass(SegmentClass::kMiddleTrunk, Side::kNone, SegmentClass::kUpperTrunk, Side::kNone, 0.5);
-    move_mass(SegmentClass::kMiddleTrunk, Side::kNone, SegmentClass::kLowerTrunk, Side::kNone, 1.0);
-  }
-  if (empty(SegmentClass::kUpperTrunk, Side::kNone)) {
-    move_mass(SegmentClass::kUpperTrunk, Side::kNone, SegmentClass::kLowerTrunk, Side::kNone, 1.0);
-  }
-  auto weight = [&](int b) {
-    const int j = h.bodies[U(b)].joint;
-    double w = 0.0;
-    if (boxes.count(j) != 0) {
-      for (const SoleBox& box : boxes[j]) w += 2.0 * box.half_size.x();
-      return w;
-    }
-    for (int c : children[U(j)]) w += h.joints[U(c)].translation.norm();
-    return w + kBoneWeightPad;
-  };
-  for (auto& [k, bodies] : segment_bodies) {
-    if (bodies.empty()) continue;
-    double total = 0.0;
-    for (int b : bodies) total += weight(b);
-    for (int b : bodies) h.bodies[U(b)].mass_kg = segment_mass[k] * weight(b) / total;
-  }
+  DistributeSegmentMasses(options, children, boxes, &h);
 
   // Dofs, addresses.
   int qadr = 0, dadr = 0;
@@ -343,102 +284,15 @@ Expected<Humanoid> BuildHumanoid(const motion::Motion& samples, const std::vecto
     }
   }
 
-  // The MJCF document.
-  std::ostringstream x;
-  x.precision(17);
-  x << "<mujoco model=\"gaitspace_humanoid\">\n"
-    << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n"
-    << "  <option timestep=\"" << options.timestep_s << "\" gravity=\"0 0 " << -options.gravity << "\"/>\n"
-    // Only the 4 sole boxes touch the floor: at most 16 box-plane contacts, 64 pyramid rows.
-    // nconmax / njmax with room to spare (a full buffer is a MuJoCo warning, reported as
-    // unstable); MuJoCo sizes its stack from them (njmax 1000 made every mjData 45 MB, 4.5 ms
-    // to allocate and zero: most of a short rollout's cost).
-    << "  <size nconmax=\"64\" njmax=\"400\"/>\n"
-    << "  <default>\n"
-    << "    <joint armature=\"" << options.armature << "\" damping=\"" << options.damping << "\"/>\n"
-    << "    <geom contype=\"0\" conaffinity=\"0\" condim=\"3\" friction=\"" << options.friction
-    << " 0.005 0.0001\" rgba=\"0.7 0.6 0.5 1\"/>\n"
-    << "    <site size=\"0.01\"/>\n"
-    << "  </default>\n"
-    << "  <worldbody>\n"
-    << "    <light directional=\"true\" pos=\"0 0 5\" dir=\"0 0 -1\"/>\n"
-    << "    <geom name=\"floor\" type=\"plane\" size=\"50 50 0.1\" pos=\"0 0 " << h.floor_height_m
-    << "\" contype=\"1\" conaffinity=\"2\" rgba=\"0.8 0.8 0.8 1\"/>\n";
-  std::vector<Eigen::Isometry3d> X_WJ0;
-  motion::ComputeWorldTransforms(sk, clip.frame(0), samples.X_WS(), &X_WJ0);
-  int site_count = 0;
-  auto emit = [&](auto&& self, int j, int depth) -> void {
-    HumanoidJoint& hj = h.joints[U(j)];
-    const std::string pad(U(2 * depth + 4), ' ');
-    const std::string name = base::XmlEscape(hj.body_name);
-    if (hj.kind == JointKind::kEndSite) {
-      hj.body_id = body_of[U(sk.joint(j).parent)];
-      hj.site_id = site_count++;
-      x << pad << "<site name=\"" << name << "\" pos=\"" << Vec(hj.translation) << "\"/>\n";
-      return;
-    }
-    const Eigen::Vector3d pos = hj.kind == JointKind::kFree ? X_WJ0[U(j)].translation() : hj.translation;
-    const Eigen::Matrix3d R = hj.kind == JointKind::kFree ? X_WJ0[U(j)].linear() : hj.reference;
-    x << pad << "<body name=\"" << name << "\" pos=\"" << Vec(pos) << "\" quat=\"" << QuatString(Quat(R)) << "\">\n";
-    if (hj.kind == JointKind::kFree) {
-      x << pad << "  <joint name=\"" << name << "\" type=\"free\" damping=\"0\"/>\n";
-    } else if (hj.kind == JointKind::kBall) {
-      x << pad << "  <joint name=\"" << name << "\" type=\"ball\"/>\n";
-    } else if (hj.kind == JointKind::kHinge) {
-      const Joint& joint = sk.joint(j);
-      for (int col : hj.hinge_columns) {
-        const Channel c = joint.channels[U(col - joint.first_channel)];
-        Eigen::Vector3d axis = Eigen::Vector3d::Zero();
-        axis[motion::ChannelAxis(c)] = 1.0;
-        x << pad << "  <joint name=\"" << name << "_" << motion::ChannelName(c) << "\" type=\"hinge\" axis=\""
-          << Vec(axis) << "\"/>\n";
-      }
-    }
-    // Inertia.
-    const HumanoidBody& body = h.bodies[U(body_of[U(j)])];
-    const double radius = SegmentRadius(body.segment);
-    std::vector<MassProps> parts;
-    if (boxes.count(j) != 0) {
-      double volume = 0.0;
-      for (const SoleBox& b : boxes[j]) volume += b.half_size.prod();
-      for (const SoleBox& b : boxes[j]) parts.push_back(Box(body.mass_kg * b.half_size.prod() / volume, b));
-    } else {
-      double length = 0.0;
-      for (int c : children[U(j)]) {
-        if (h.joints[U(c)].translation.norm() > kMinBone) length += h.joints[U(c)].translation.norm();
-      }
-      for (int c : children[U(j)]) {
-        const Eigen::Vector3d& to = h.joints[U(c)].translation;
-        if (to.norm() > kMinBone) parts.push_back(Cylinder(body.mass_kg * to.norm() / length, to, radius));
-      }
-      if (parts.empty()) parts.push_back(Sphere(body.mass_kg));
-    }
-    const MassProps mp = Combine(parts);
-    x << pad << "  <inertial pos=\"" << Vec(mp.com) << "\" mass=\"" << mp.mass << "\" fullinertia=\""
-      << mp.inertia(0, 0) << ' ' << mp.inertia(1, 1) << ' ' << mp.inertia(2, 2) << ' ' << mp.inertia(0, 1) << ' '
-      << mp.inertia(0, 2) << ' ' << mp.inertia(1, 2) << "\"/>\n";
-    // Geoms.
-    bool any = false;
-    for (int c : children[U(j)]) {
-      const Eigen::Vector3d& to = h.joints[U(c)].translation;
-      if (to.norm() <= kMinBone) continue;
-      x << pad << "  <geom type=\"capsule\" size=\"" << radius << "\" fromto=\"0 0 0 " << Vec(to) << "\"/>\n";
-      any = true;
-    }
-    if (!any && boxes.count(j) == 0) x << pad << "  <geom type=\"sphere\" size=\"" << radius << "\"/>\n";
-    if (boxes.count(j) != 0) {
-      for (const SoleBox& b : boxes[j]) {
-        x << pad << "  <geom name=\"" << name << "_sole\" type=\"box\" contype=\"2\" conaffinity=\"1\" pos=\""
-          << Vec(b.X_BG.translation()) << "\" quat=\"" << QuatString(Quat(b.X_BG.linear())) << "\" size=\""
-          << Vec(b.half_size) << "\" rgba=\"0.3 0.3 0.6 1\"/>\n";
-      }
-    }
-    for (int c : children[U(j)]) self(self, c, depth + 1);
-    x << pad << "</body>\n";
-  };
-  emit(emit, t.body_root, 0);
-  x << "  </worldbody>\n</mujoco>\n";
-  h.mjcf = x.str();
+  // The MJCF document (humanoid_mjcf.h), end sites numbered in its order first.
+  MjcfLayout layout;
+  motion::ComputeWorldTransforms(sk, clip.frame(0), samples.X_WS(), &layout.X_WJ0);
+  layout.children = std::move(children);
+  layout.body_of = std::move(body_of);
+  layout.boxes = std::move(boxes);
+  layout.body_root = t.body_root;
+  AssignSites(layout, &h);
+  h.mjcf = HumanoidMjcf(h, options, layout);
   return h;
 }
 
