@@ -28,9 +28,9 @@
 #include <memory>
 #include <string>
 
-#include "gaitspace/controllers/forward_metrics.h"
-#include "gaitspace/controllers/pd_controller.h"
-#include "gaitspace/controllers/whole_body_controller.h"
+#include "controllers/forward_metrics.h"
+#include "controllers/pd_controller.h"
+#include "controllers/whole_body_controller.h"
 #include "gaitspace/physics/check.h"
 
 namespace {

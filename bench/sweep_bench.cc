@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitspace/experiments/sweep.h"
+#include "experiments/sweep.h"
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/gait/gait_set.h"
 

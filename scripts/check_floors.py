@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The floors of docs/architecture.md, checked on the sources (ctest layout.floors).
 
-Each library folder of src/gaitspace/ is a floor; a file may include headers of its own floor
+Each library folder is a floor (src/gaitspace/{base,motion,gait,physics,render}/, and the
+top-level controllers/ and experiments/ that DESIGN §1 fixes); a file may include headers of its own floor
 and of floors below it, never above (experiments and render are side by side: neither includes
 the other). Third-party headers are kept to their floors too: nothing below physics includes
 MuJoCo, only the fit includes Ceres (the gait runtime links neither), only render and the viewer
@@ -26,19 +27,20 @@ def floor_of(path: pathlib.Path, root: pathlib.Path) -> str | None:
     rel = path.relative_to(root).parts
     if rel[:2] == ("src", "gaitspace") and len(rel) > 3:
         return rel[2]
-    if rel[0] == "tools":
-        return "tools"
+    if rel[0] in ("tools", "controllers", "experiments"):
+        return rel[0]
     return None
 
 
 def main() -> int:
     root = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else pathlib.Path(__file__).resolve().parent.parent)
     problems = []
-    files = sorted(p for d in ("src", "tools") for p in (root / d).rglob("*") if p.suffix in (".h", ".cc"))
+    files = sorted(p for d in ("src", "controllers", "experiments", "tools") for p in (root / d).rglob("*")
+                   if p.suffix in (".h", ".cc"))
     for path in files:
         floor = floor_of(path, root)
         if floor is None:
-            problems.append(f"{path.relative_to(root)}: not in a floor's folder (src/gaitspace/<floor>/ or tools/)")
+            problems.append(f"{path.relative_to(root)}: not in a floor's folder")
             continue
         if floor not in FLOORS:
             problems.append(f"{path.relative_to(root)}: unknown floor '{floor}' (add it to docs/architecture.md and here)")
@@ -50,6 +52,11 @@ def main() -> int:
             inc = m.group(1)
             where = f"{path.relative_to(root)}:{n}: {floor} includes {inc}"
             parts = inc.split("/")
+            if parts[0] == "gaitspace" and len(parts) > 2 and parts[1] in ("controllers", "experiments"):
+                problems.append(f"{where}: no such header (that floor is {parts[1]}/ at the top level)")
+                continue
+            if parts[0] in ("controllers", "experiments") and len(parts) == 2 and parts[1].endswith(".h"):
+                parts = ["gaitspace"] + parts
             if parts[0] == "gaitspace":
                 target = parts[1] if len(parts) > 2 else "base"
                 if target not in FLOORS:

@@ -3,8 +3,8 @@
 // of every shared source passes them, and the edits that are no walk (root raised, legs
 // swinging in phase, legs frozen under a gliding body) fail them on their own, on one take of
 // each source. The other edits are the inverse-dynamics tier's (physics/check_test.cc).
-#include "gaitspace/controllers/forward_check.h"
-#include "gaitspace/controllers/subject.h"
+#include "controllers/forward_check.h"
+#include "controllers/subject.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The forward-simulation tier: invalid inputs first, then properties of the controllers and the
 // rollout on a shared real clip (DESIGN §4 tier 3). A fixture fails on any MuJoCo warning.
-#include "gaitspace/controllers/rollout.h"
+#include "controllers/rollout.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,13 +15,13 @@
 #include <string>
 #include <vector>
 
-#include "gaitspace/controllers/balance_feedback_controller.h"
-#include "gaitspace/controllers/forward_check.h"
-#include "gaitspace/controllers/forward_metrics.h"
-#include "gaitspace/controllers/pd_controller.h"
-#include "gaitspace/controllers/root_assist_controller.h"
-#include "gaitspace/controllers/stable_pd_controller.h"
-#include "gaitspace/controllers/whole_body_controller.h"
+#include "controllers/balance_feedback_controller.h"
+#include "controllers/forward_check.h"
+#include "controllers/forward_metrics.h"
+#include "controllers/pd_controller.h"
+#include "controllers/root_assist_controller.h"
+#include "controllers/stable_pd_controller.h"
+#include "controllers/whole_body_controller.h"
 #include "gaitspace/physics/check.h"
 #include "mujoco_warning_test.h"
 #include "test_paths.h"

@@ -1,7 +1,7 @@
 // subject.h: the one pipeline. A subject's verdict is the one its steps give when run by hand
 // (measure, forward tier, judge once); options bind at creation; bad input is an error naming
 // the subject; a clip's gait is found once and serves the humanoid and every reference.
-#include "gaitspace/controllers/subject.h"
+#include "controllers/subject.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,7 +1,7 @@
 // Known-answer tests of the whole-body tracker's contact law (issue 14): a plan made with
 // MuJoCo's own soft-contact law is what MuJoCo then simulates; without a floor, tracking is
 // exact; a trajectory MuJoCo itself produced is tracked back without assist. On a shared clip.
-#include "gaitspace/controllers/whole_body_controller.h"
+#include "controllers/whole_body_controller.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "gaitspace/controllers/rollout.h"
+#include "controllers/rollout.h"
 #include "gaitspace/physics/check.h"
 #include "mujoco_warning_test.h"
 #include "test_paths.h"

@@ -1,6 +1,6 @@
 // experiment_config.h: bad configs named by file, line and key; the shipped configs parse; the
 // commands an experiment runs.
-#include "gaitspace/experiments/experiment_config.h"
+#include "experiments/experiment_config.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

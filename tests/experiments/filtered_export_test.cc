@@ -2,7 +2,7 @@
 // gait set and selection.json recording the weights and metrics each was chosen on; a set that
 // is not the sweep's is refused.
 #include "point_rows.h"
-#include "gaitspace/experiments/filtered_export.h"
+#include "experiments/filtered_export.h"
 
 #include <filesystem>
 
@@ -11,7 +11,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "gaitspace/experiments/weight_sampler.h"
+#include "experiments/weight_sampler.h"
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/motion/motion.h"

@@ -1,12 +1,12 @@
 // html_report.h: the page's sections and figures, that it is self-contained (no script, no
 // address but SVG's namespace), escaping, errors, and which rows get a thumbnail.
 #include "point_rows.h"
-#include "gaitspace/experiments/html_report.h"
+#include "experiments/html_report.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "gaitspace/experiments/weight_sampler.h"
+#include "experiments/weight_sampler.h"
 #include "gaitspace/physics/metrics.h"
 #include "sweep_fixtures.h"
 

@@ -2,7 +2,7 @@
 // tolerance, with far fewer evaluations than a grid of that step, handles a ray plausible
 // everywhere and one implausible at its origin, evaluates a shared origin once and stops when
 // asked to.
-#include "gaitspace/experiments/limit_search.h"
+#include "experiments/limit_search.h"
 
 #include <cmath>
 #include <cstdio>

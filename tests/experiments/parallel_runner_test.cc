@@ -1,6 +1,6 @@
 // parallel_runner.h: results arrive in index order for any number of threads, and a delivery
 // that refuses its result (a row the disk cannot take) stops the run with nothing after it.
-#include "gaitspace/experiments/parallel_runner.h"
+#include "experiments/parallel_runner.h"
 
 #include <vector>
 

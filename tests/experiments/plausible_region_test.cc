@@ -1,10 +1,10 @@
 // plausible_region.h: 4-connected regions of plausible grid cells and the hull checks.
 #include "point_rows.h"
-#include "gaitspace/experiments/plausible_region.h"
+#include "experiments/plausible_region.h"
 
 #include <gtest/gtest.h>
 
-#include "gaitspace/experiments/weight_sampler.h"
+#include "experiments/weight_sampler.h"
 #include "gaitspace/physics/metrics.h"
 
 namespace gaitspace::experiments {

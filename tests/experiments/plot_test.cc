@@ -1,15 +1,15 @@
 // plot_canvas.h, plot_charts.h, plot_results.h: SVG and PNG of the same primitives, the limit
 // and boundary placement, and which chart a sweep's rows give (1-D vs 2-D detection, errors).
 #include "point_rows.h"
-#include "gaitspace/experiments/plot_results.h"
+#include "experiments/plot_results.h"
 
 #include <lodepng.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "gaitspace/experiments/plot_charts.h"
-#include "gaitspace/experiments/weight_sampler.h"
+#include "experiments/plot_charts.h"
+#include "experiments/weight_sampler.h"
 #include "gaitspace/physics/metrics.h"
 #include "temp_files.h"
 

@@ -1,6 +1,6 @@
 // presets.h: both preset forms, every bad input named by file and line, and JUnit XML with one
 // test case per preset and the reasons as failure text.
-#include "gaitspace/experiments/presets.h"
+#include "experiments/presets.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
 // results_csv.h: the header, rows that read back to the same bytes, a torn last line dropped
 // (as kill -9 mid-write leaves it) and cut off before appending, errors naming file and line.
-#include "gaitspace/experiments/results_csv.h"
+#include "experiments/results_csv.h"
 
 #include <cmath>
 #include <fstream>

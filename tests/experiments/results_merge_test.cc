@@ -1,11 +1,11 @@
 // results_merge.h: the shards of a sweep merge into the unsharded file byte for byte; shards of
 // another sweep, duplicate ids and missing shards are refused.
-#include "gaitspace/experiments/results_merge.h"
+#include "experiments/results_merge.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "gaitspace/experiments/sweep.h"
+#include "experiments/sweep.h"
 #include "sweep_fixtures.h"
 #include "temp_files.h"
 

@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "gaitspace/experiments/sweep.h"
+#include "experiments/sweep.h"
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/motion/procedural_walker.h"
 #include "walks.h"

@@ -1,7 +1,7 @@
 // sweep_metadata.h: the metadata line reads back to the same fields, the threshold table
 // survives its one-token form exactly, differences are found by field, and bad lines are
 // refused.
-#include "gaitspace/experiments/sweep_metadata.h"
+#include "experiments/sweep_metadata.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

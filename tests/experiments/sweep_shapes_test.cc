@@ -1,11 +1,11 @@
 // sweep_shapes.h: which lines and grids rows lie on, the origin of a line, and the limit each
 // way from it (the rows of a limit search give its bracket back).
 #include "point_rows.h"
-#include "gaitspace/experiments/sweep_shapes.h"
+#include "experiments/sweep_shapes.h"
 
 #include <gtest/gtest.h>
 
-#include "gaitspace/experiments/weight_sampler.h"
+#include "experiments/weight_sampler.h"
 #include "gaitspace/physics/metrics.h"
 
 namespace gaitspace::experiments {

@@ -1,6 +1,6 @@
 // sweep_summary.h: the JSON a user's script reads: counts, plausible fraction, and per ray the
 // limit (null when none) with its bracket, weights and samples.
-#include "gaitspace/experiments/sweep_summary.h"
+#include "experiments/sweep_summary.h"
 
 #include <nlohmann/json.hpp>
 

@@ -2,7 +2,7 @@
 // jittered timing, then real checks of the procedural walker's gaits), a stopped sweep leaves a
 // prefix that --resume completes to the uninterrupted file, and files of another sweep are
 // refused.
-#include "gaitspace/experiments/sweep.h"
+#include "experiments/sweep.h"
 
 #include <algorithm>
 

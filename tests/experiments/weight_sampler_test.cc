@@ -1,6 +1,6 @@
 // weight_sampler.h: every invalid input first, then counts, endpoints, keys and the Halton
 // sequence's determinism.
-#include "gaitspace/experiments/weight_sampler.h"
+#include "experiments/weight_sampler.h"
 
 #include <cmath>
 #include <set>

@@ -28,10 +28,10 @@ set(parsers
   src/gaitspace/gait/gait_blend.cc gaitspace_gait_runtime
   src/gaitspace/physics/verdict.cc gaitspace_physics
   src/gaitspace/base/exact_number.cc gaitspace_base
-  src/gaitspace/experiments/experiment_config.cc gaitspace_experiments
-  src/gaitspace/experiments/presets.cc gaitspace_experiments
-  src/gaitspace/experiments/results_csv.cc gaitspace_experiments
-  src/gaitspace/experiments/sweep_metadata.cc gaitspace_experiments)
+  experiments/experiment_config.cc gaitspace_experiments
+  experiments/presets.cc gaitspace_experiments
+  experiments/results_csv.cc gaitspace_experiments
+  experiments/sweep_metadata.cc gaitspace_experiments)
 while(parsers)
   list(POP_FRONT parsers file library)
   set_source_files_properties(${PROJECT_SOURCE_DIR}/${file} TARGET_DIRECTORY ${library}

@@ -8,8 +8,8 @@
 #include <string_view>
 #include <vector>
 
-#include "gaitspace/experiments/experiment_config.h"
-#include "gaitspace/experiments/presets.h"
+#include "experiments/experiment_config.h"
+#include "experiments/presets.h"
 #include "gaitspace/physics/verdict.h"
 
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "gaitspace/experiments/results_csv.h"
+#include "experiments/results_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace gaitspace::experiments;

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "gaitspace/experiments/sweep_metadata.h"
+#include "experiments/sweep_metadata.h"
 #include "gaitspace/gait/gait_blend.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

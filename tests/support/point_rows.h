@@ -8,8 +8,8 @@
 #include <utility>
 #include <vector>
 
-#include "gaitspace/experiments/point_result.h"
-#include "gaitspace/experiments/weight_sampler.h"
+#include "experiments/point_result.h"
+#include "experiments/weight_sampler.h"
 #include "gaitspace/physics/metrics.h"
 
 namespace gaitspace::testing {

@@ -8,7 +8,7 @@
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/gait/gait_set.h"
-#include "gaitspace/controllers/subject.h"
+#include "controllers/subject.h"
 #include "gaitspace/physics/judged_motion.h"
 
 namespace gaitspace::cli {

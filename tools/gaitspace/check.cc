@@ -13,8 +13,8 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/controllers/controller_registry.h"
-#include "gaitspace/controllers/subject.h"
+#include "controllers/controller_registry.h"
+#include "controllers/subject.h"
 #include "gaitspace/motion/bvh_writer.h"
 #include "judge_flags.h"
 

@@ -20,7 +20,7 @@
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/procedural_walker.h"
-#include "gaitspace/controllers/subject.h"
+#include "controllers/subject.h"
 
 namespace gaitspace::cli {
 

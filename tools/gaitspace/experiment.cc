@@ -14,9 +14,9 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/experiments/experiment_config.h"
-#include "gaitspace/experiments/experiment_report.h"
-#include "gaitspace/experiments/results_csv.h"
+#include "experiments/experiment_config.h"
+#include "experiments/experiment_report.h"
+#include "experiments/results_csv.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/bvh_writer.h"

@@ -6,7 +6,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/experiments/filtered_export.h"
+#include "experiments/filtered_export.h"
 #include "gaitspace/motion/bvh_reader.h"
 
 namespace gaitspace::cli {

@@ -1,6 +1,6 @@
 #include "judge_flags.h"
 
-#include "gaitspace/controllers/forward_check.h"
+#include "controllers/forward_check.h"
 #include "gaitspace/base/exact_number.h"
 #include "gaitspace/physics/verdict.h"
 

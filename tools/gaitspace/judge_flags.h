@@ -10,8 +10,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "gaitspace/controllers/subject.h"
-#include "gaitspace/experiments/sweep_metadata.h"
+#include "controllers/subject.h"
+#include "experiments/sweep_metadata.h"
 #include "gaitspace/base/expected.h"
 
 namespace gaitspace::cli {

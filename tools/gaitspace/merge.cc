@@ -5,7 +5,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/experiments/results_merge.h"
+#include "experiments/results_merge.h"
 
 namespace gaitspace::cli {
 

@@ -6,8 +6,8 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/experiments/plot_results.h"
-#include "gaitspace/experiments/results_csv.h"
+#include "experiments/plot_results.h"
+#include "experiments/results_csv.h"
 
 namespace gaitspace::cli {
 

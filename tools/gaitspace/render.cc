@@ -6,7 +6,7 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/controllers/controller_registry.h"
+#include "controllers/controller_registry.h"
 #include "gaitspace/render/render_job.h"
 
 namespace gaitspace::cli {

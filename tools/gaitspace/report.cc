@@ -12,9 +12,9 @@
 
 #include "cli_util.h"
 #include "commands.h"
-#include "gaitspace/experiments/html_report.h"
-#include "gaitspace/experiments/results_csv.h"
-#include "gaitspace/experiments/sweep_metadata.h"
+#include "experiments/html_report.h"
+#include "experiments/results_csv.h"
+#include "experiments/sweep_metadata.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/bvh_writer.h"
 #include "gaitspace/render/render_job.h"

@@ -16,7 +16,7 @@
 #include "camera_input.h"
 #include "gaitspace/base/expected.h"
 #include "gaitspace/render/scene_renderer.h"
-#include "gaitspace/controllers/subject.h"
+#include "controllers/subject.h"
 #include "gaitspace/render/walk_scene.h"
 #include "simulation.h"
 #include "verdict_worker.h"

@@ -7,7 +7,7 @@
 #include <mujoco/mujoco.h>
 
 #include "app.h"
-#include "gaitspace/controllers/controller_registry.h"
+#include "controllers/controller_registry.h"
 
 namespace {
 

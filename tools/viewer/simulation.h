@@ -20,7 +20,7 @@
 
 #include "gaitspace/base/expected.h"
 #include "gaitspace/render/tracked_motion.h"
-#include "gaitspace/controllers/subject.h"
+#include "controllers/subject.h"
 
 namespace gaitspace::viewer {
 

@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "gaitspace/controllers/subject.h"
+#include "controllers/subject.h"
 
 namespace gaitspace::viewer {
 

@@ -11,7 +11,7 @@
 #include "gaitspace/render/offscreen_context.h"
 #include "gaitspace/render/playback.h"
 #include "gaitspace/render/scene_renderer.h"
-#include "gaitspace/controllers/subject.h"
+#include "controllers/subject.h"
 
 namespace gaitspace::render {
 

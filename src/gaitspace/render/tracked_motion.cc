@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <utility>
 
-#include "gaitspace/controllers/controller_registry.h"
-#include "gaitspace/controllers/forward_metrics.h"
-#include "gaitspace/controllers/rollout.h"
+#include "controllers/controller_registry.h"
+#include "controllers/forward_metrics.h"
+#include "controllers/rollout.h"
 
 namespace gaitspace::render {
 
