@@ -72,6 +72,13 @@ for f in "$tmp"/exp/blend_*.bvh; do
   [[ -e $f ]] || continue
   run "check exported $(basename "$f")" 0 "$bin" check "$f"
 done
+# A sweep judged with raw feet exports raw feet (the motion it judged): each file is `blend --feet raw`'s.
+run "raw-feet sweep" "0|1" "$bin" sweep "$tmp/set.json" --line normal:tired --range 0:1 --step 1 --cycles 1 --controller none --feet raw --quiet -o "$tmp/raw.csv"
+run "export raw" 0 "$bin" export "$tmp/raw.csv" --plausible -o "$tmp/exp_raw" --set "$tmp/set.json" --cycles 1
+check "export raw feet" 'import json, sys; d = json.load(open(sys.argv[1])); assert d["blends"] and all(b["feet"] == "raw" for b in d["blends"]), d["blends"]' "$tmp/exp_raw/selection.json"
+first_raw=$(python3 -c 'import json, sys; b = json.load(open(sys.argv[1]))["blends"][0]; print(b["bvh"], b["key"])' "$tmp/exp_raw/selection.json")
+run "blend raw" 0 "$bin" blend "$tmp/set.json" --weights "${first_raw#* }" --feet raw --cycles 1 --bvh "$tmp/blend_raw.bvh"
+cmp -s "$tmp/exp_raw/${first_raw%% *}" "$tmp/blend_raw.bvh" && ok || bad "export of a raw-feet sweep is not blend --feet raw"
 run "export huge margin" 0 "$bin" export "$tmp/full.csv" --plausible --min-margin 2 -o "$tmp/exp2" --set "$tmp/set.json" --cycles 1
 check "export none" 'import json, sys; assert json.load(open(sys.argv[1]))["exported"] == 0' "$tmp/exp2/selection.json"
 "$bin" fit "$data/walk_normal.bvh" "$data/walk_tired.bvh" --name normal --name tired --pcs 3 -o "$tmp/set3.json" >/dev/null 2>&1
