@@ -3,10 +3,10 @@
 # shown"): runs two builds of the `gaitspace` binary on the same inputs and compares what they
 # write, byte for byte: `check --json` of real clips and blends (every tier, and with
 # --controller none / --feet raw), sweep CSVs (line, grid, presets, limits; forward tier on and off),
-# `blend --bvh`, `export`, the demo's output and files, and every --help text. A --help of the
+# `fit` of real takes, `blend --bvh`, `export`, the demo's output and files, and every --help text. A --help of the
 # new build may add lines (new flags) but not lose or change one.
 #
-# Usage: scripts/same_outputs.sh OLD/gaitspace NEW/gaitspace [SHARED_DATA]   (about 4 minutes)
+# Usage: scripts/same_outputs.sh OLD/gaitspace NEW/gaitspace [SHARED_DATA]   (about 2 minutes)
 # Exit 0 when every output agrees; 1 with the differences listed.
 set -euo pipefail
 old=$(realpath "$1") new=$(realpath "$2")
@@ -40,6 +40,9 @@ set=$work/real.json walker=$work/demo_set/walks.json
 names=$(python3 -c 'import json,sys; print(",".join(g["name"] for g in json.load(open(sys.argv[1]))["gaits"]))' "$set")
 g0=${names%%,*} rest=${names#*,} g1=${rest%%,*}
 
+run fit_b2 fit "$b2"/dataset-2_walk_elderly_001.bvh "$b2"/dataset-2_walk_active_003.bvh -o fit_b2.json --json
+run fit_b1 fit "$b1"/dataset-1_walk_happy_002.bvh -o fit_b1.json --json
+run fit_cmu fit "$cmu" -o fit_cmu.json --json
 run check_clip_b2 check --json "$b2"/dataset-2_walk_elderly_004.bvh
 run check_clip_b1 check --json "$b1"/dataset-1_walk_old_002.bvh --cycles 4
 run check_clip_cmu check --json "$cmu" --cycles 4 --controller none

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -354,241 +355,293 @@ std::string FourierFitSummary::BriefReport() const {
          (starts_failed ? " (" + std::to_string(starts_failed) + " failed)" : std::string());
 }
 
+namespace {
+
+// FitFourier's numbered phases (see the header), sharing the series and what each finds.
+class FourierFitter {
+ public:
+  FourierFitter(const FourierFitOptions& options, double dt, FourierFitSummary* sum)
+      : options(options), dt(dt), sum(*sum) {}
+
+  Expected<FourierFit> Run(const Eigen::MatrixXd& coefficients) {
+    if (Status st = Prepare(coefficients); !st) return Error{st.error()};
+    if (Status st = Scan(); !st) return Error{st.error()};
+    ChooseStarts();
+    if (Status st = Refine(); !st) return Error{st.error()};
+    return Pick();
+  }
+
+ private:
+  // 0. The options and the series checked; the series scaled to 1 (c).
+  Status Prepare(const Eigen::MatrixXd& coefficients) {
+    std::string why;
+    if (!options.IsValid(&why)) return Error{why};
+    if (!std::isfinite(dt) || !(dt > 0)) return Error{"sample interval dt must be finite and > 0, got " + Num(dt)};
+    n = static_cast<int>(coefficients.rows());
+    num_k = static_cast<int>(coefficients.cols());
+    if (n < 1 || num_k < 1) {
+      return Error{"coefficients are " + std::to_string(n) + " x " + std::to_string(num_k) +
+                   ": need at least one sample and one component"};
+    }
+    if (n > kMaxSamples) {
+      return Error{"series of " + std::to_string(n) + " samples is longer than the supported " +
+                   std::to_string(kMaxSamples)};
+    }
+    sets = options.harmonics;
+    if (sets.empty()) {
+      if (num_k > 4) {
+        return Error{"options.harmonics is empty and K = " + std::to_string(num_k) +
+                     " > 4: the paper form covers 4 components; give S_k for every component"};
+      }
+      sets = PaperHarmonics(num_k);
+    }
+    if (static_cast<int>(sets.size()) != num_k) {
+      return Error{"options.harmonics has " + std::to_string(sets.size()) + " sets but coefficients have " +
+                   std::to_string(num_k) + " columns (K)"};
+    }
+    for (int k = 0; k < num_k; ++k) {
+      for (int i = 0; i < n; ++i) {
+        if (!std::isfinite(coefficients(i, k))) {
+          return Error{"coefficients(" + std::to_string(i) + ", " + std::to_string(k) + ") is not finite"};
+        }
+      }
+    }
+    const double duration = n * dt;
+    if (duration < 2 * options.min_period_s) {
+      return Error{"series of " + std::to_string(n) + " samples (" + Num(duration) +
+                   " s) is too short for two cycles of min_period_s = " + Num(options.min_period_s) + " s"};
+    }
+    hmax = 0;
+    for (const std::vector<int>& s : sets) hmax = std::max(hmax, *std::max_element(s.begin(), s.end()));
+    w_lo = kTwoPi / std::min(options.max_period_s, duration);
+    w_hi = kTwoPi / options.min_period_s;
+    if (hmax * w_hi * dt > kNyquistFraction * kPi) {
+      return Error{"harmonic " + std::to_string(hmax) + " at min_period_s = " + Num(options.min_period_s) + " s (" +
+                   Num(hmax / options.min_period_s) + " Hz) exceeds " + Num(kNyquistFraction) +
+                   " of the Nyquist frequency (" + Num(0.5 / dt) + " Hz)"};
+    }
+    scale = coefficients.cwiseAbs().maxCoeff();
+    if (!(scale > 0)) return Error{"coefficients are all zero: nothing to fit"};
+    c = coefficients / scale;
+    sst_k = c.colwise().squaredNorm().transpose();
+    sst = sst_k.sum();
+    return Status::Ok();
+  }
+
+  Status Scan() {
+    // 1. Scan: the FFT grid, plus the dense local grid around initial_period_s.
+    const double min_m = std::max(4.0 * hmax * n, kMinGridPoints * kTwoPi / ((w_hi - w_lo) * dt));
+    int m = 1;
+    while (m < min_m && m < kMaxFftSize) m *= 2;
+    while (m < n) m *= 2;
+    dw_grid = kTwoPi / (m * dt);
+    const int j_lo = static_cast<int>(std::ceil(w_lo / dw_grid));
+    const int j_hi = static_cast<int>(std::floor(w_hi / dw_grid));
+    grid = FftScan(c, dt, hmax, sst, sets, m, std::max(j_lo, 1), j_hi);
+    DirectProjector scan_projector(c, 0.0, dt, hmax, sst, sets);
+    w0 = 0;
+    if (options.initial_period_s) {
+      w0 = std::clamp(kTwoPi / *options.initial_period_s, w_lo, w_hi);
+      for (int u = -kLocalGridHalfWidth; u <= kLocalGridHalfWidth; ++u) {
+        const double w = w0 + 0.25 * u * dw_grid;
+        if (w >= w_lo && w <= w_hi) grid.emplace_back(w, scan_projector.Cost(w, nullptr));
+      }
+      std::sort(grid.begin(), grid.end());
+      // A local point may coincide with an FFT one; neighbours must differ for the parabola.
+      grid.erase(std::unique(grid.begin(), grid.end(),
+                             [&](const auto& a, const auto& b) { return b.first - a.first < 1e-9 * dw_grid; }),
+                 grid.end());
+    }
+    if (grid.empty()) return Error{"internal: empty frequency grid"};
+    return Status::Ok();
+  }
+
+  void ChooseStarts() {
+    // 2. Starts: local minima of the projected cost, parabola-refined.
+    const int num_grid = static_cast<int>(grid.size());
+    std::vector<int> minima;
+    for (int i = 0; i < num_grid; ++i) {
+      const double v = grid[static_cast<size_t>(i)].second;
+      const bool left = i == 0 || v <= grid[static_cast<size_t>(i - 1)].second;
+      const bool right = i == num_grid - 1 || v < grid[static_cast<size_t>(i + 1)].second;
+      if (left && right) minima.push_back(i);
+    }
+    std::sort(minima.begin(), minima.end(),
+              [&](int a, int b) { return grid[static_cast<size_t>(a)].second < grid[static_cast<size_t>(b)].second; });
+    std::vector<int> chosen(minima.begin(), minima.begin() + std::min<size_t>(minima.size(), options.num_starts));
+    int near_initial = -1;
+    if (options.initial_period_s) {
+      // The best local minimum within the local window, or else its lowest point.
+      const double half = (kLocalGridHalfWidth + 1) * 0.25 * dw_grid;
+      for (int i : minima) {
+        if (std::abs(grid[static_cast<size_t>(i)].first - w0) <= half) {
+          near_initial = i;
+          break;
+        }
+      }
+      if (near_initial < 0) {
+        for (int i = 0; i < num_grid; ++i) {
+          if (std::abs(grid[static_cast<size_t>(i)].first - w0) > half) continue;
+          if (near_initial < 0 || grid[static_cast<size_t>(i)].second < grid[static_cast<size_t>(near_initial)].second) {
+            near_initial = i;
+          }
+        }
+      }
+      if (near_initial >= 0 && std::find(chosen.begin(), chosen.end(), near_initial) == chosen.end()) {
+        chosen.push_back(near_initial);
+      }
+    }
+
+    t_mid = 0.5 * (n - 1) * dt;
+    DirectProjector start_projector(c, -t_mid, dt, hmax, sst, sets);
+    for (int i : chosen) {
+      Start s;
+      s.w = grid[static_cast<size_t>(i)].first;
+      if (i > 0 && i < num_grid - 1) {
+        const double x0 = grid[static_cast<size_t>(i - 1)].first, y0 = grid[static_cast<size_t>(i - 1)].second;
+        const double x1 = grid[static_cast<size_t>(i)].first, y1 = grid[static_cast<size_t>(i)].second;
+        const double x2 = grid[static_cast<size_t>(i + 1)].first, y2 = grid[static_cast<size_t>(i + 1)].second;
+        const double d01 = (y1 - y0) / (x1 - x0), d12 = (y2 - y1) / (x2 - x1);
+        const double curv = (d12 - d01) / (x2 - x0);
+        if (curv > 0) {
+          // The parabola y0 + d01 (x - x0) + curv (x - x0) (x - x1) through the three points has
+          // its vertex where d01 + curv (2 x - x0 - x1) = 0.
+          const double xv = 0.5 * (x0 + x1) - d01 / (2 * curv);
+          if (xv > x0 && xv < x2) s.w = xv;
+        }
+      }
+      s.lin.resize(static_cast<size_t>(num_k));
+      s.cost = std::min(start_projector.Cost(s.w, &s.lin), grid[static_cast<size_t>(i)].second);
+      starts.push_back(std::move(s));
+    }
+    std::stable_sort(starts.begin(), starts.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
+    sum.candidates = static_cast<int>(starts.size());
+  }
+
+  Status Refine() {
+    // 3. Ceres refinement of each start.
+    int num_lin = 0;
+    for (const std::vector<int>& s : sets) num_lin += 2 * static_cast<int>(s.size());
+    const double tie_fraction = std::max(kTieFraction, 2.0 * std::sqrt(2.0 * num_lin) / (static_cast<double>(n) * num_k));
+    tie_tolerance = [this, tie_fraction](double best) { return std::max(tie_fraction * best, kTieFloor * sst); };
+
+    ceres::Solver::Options solver_options;
+    solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+    solver_options.max_num_iterations = options.max_iterations;
+    solver_options.function_tolerance = 1e-12;
+    solver_options.parameter_tolerance = 1e-12;
+    solver_options.gradient_tolerance = 1e-14;
+    solver_options.logging_type = ceres::SILENT;
+    solver_options.minimizer_progress_to_stdout = false;
+    solver_options.num_threads = 1;
+
+    std::string last_failure;
+    best_sse = std::numeric_limits<double>::infinity();
+    for (Start& s : starts) {
+      if (std::isfinite(best_sse)) {
+        const double lower_bound = sst - (sst - s.cost) / kEnergyBound;
+        if (lower_bound > best_sse + tie_tolerance(best_sse)) continue;
+      }
+      Refined r;
+      r.w = s.w;
+      r.lin = std::move(s.lin);
+      ceres::Problem problem;
+      for (int k = 0; k < num_k; ++k) {
+        problem.AddResidualBlock(new ComponentCost(c.col(k).data(), n, -t_mid, dt, sets[static_cast<size_t>(k)]), nullptr,
+                                 &r.w, r.lin[static_cast<size_t>(k)].data());
+      }
+      problem.SetParameterLowerBound(&r.w, 0, w_lo);
+      problem.SetParameterUpperBound(&r.w, 0, w_hi);
+      ceres::Solve(solver_options, &problem, &r.summary);
+      ++sum.starts_tried;
+      bool finite = std::isfinite(r.w) && std::isfinite(r.summary.final_cost);
+      for (const std::vector<double>& l : r.lin) {
+        for (double v : l) finite = finite && std::isfinite(v);
+      }
+      if (!r.summary.IsSolutionUsable() || !finite) {
+        ++sum.starts_failed;
+        last_failure = finite ? r.summary.message : "non-finite parameters or cost";
+        continue;
+      }
+      r.sse = 2 * r.summary.final_cost;
+      best_sse = std::min(best_sse, r.sse);
+      refined.push_back(std::move(r));
+    }
+    if (refined.empty()) {
+      return Error{"Fourier fit failed numerically: all " + std::to_string(sum.starts_tried) +
+                   " Ceres runs failed (last: " + last_failure + ")"};
+    }
+    return Status::Ok();
+  }
+
+  // 4. The fit picked among the refined ones, in the input's scale.
+  FourierFit Pick() const {
+    // Sub-harmonic rule: the highest w among the fits tied with the best.
+    const Refined* pick = nullptr;
+    for (const Refined& r : refined) {
+      if (r.sse <= best_sse + tie_tolerance(best_sse) && (!pick || r.w > pick->w)) pick = &r;
+    }
+
+    FourierFit fit;
+    fit.omega = pick->w;
+    double sse_total = 0;
+    for (int k = 0; k < num_k; ++k) {
+      FourierComponent comp;
+      comp.harmonics = sets[static_cast<size_t>(k)];
+      const std::vector<double>& l = pick->lin[static_cast<size_t>(k)];
+      for (size_t j = 0; j < comp.harmonics.size(); ++j) {
+        const double alpha = l[2 * j], beta = l[2 * j + 1];
+        const double a = std::hypot(alpha, beta);
+        comp.amplitude.push_back(a * scale);
+        comp.phase.push_back(a > 0 ? WrapPhase(std::atan2(beta, alpha) - comp.harmonics[j] * fit.omega * t_mid) : 0.0);
+      }
+      double sse = 0;
+      for (int i = 0; i < n; ++i) {
+        double v = 0;
+        for (size_t j = 0; j < comp.harmonics.size(); ++j) {
+          v += comp.amplitude[j] / scale * std::sin(comp.harmonics[j] * fit.omega * (i * dt) + comp.phase[j]);
+        }
+        sse += (v - c(i, k)) * (v - c(i, k));
+      }
+      sse_total += sse;
+      comp.r2 = sst_k(k) > 0 ? 1.0 - sse / sst_k(k) : 1.0;
+      fit.components.push_back(std::move(comp));
+    }
+    sum.converged = pick->summary.termination_type == ceres::CONVERGENCE;
+    sum.initial_cost = pick->summary.initial_cost * scale * scale;
+    sum.final_cost = pick->summary.final_cost * scale * scale;
+    sum.r2 = 1.0 - sse_total / sst;
+    sum.ceres_brief_report = pick->summary.BriefReport();
+    return fit;
+  }
+
+  const FourierFitOptions& options;
+  const double dt;
+  FourierFitSummary& sum;
+  int n = 0, num_k = 0, hmax = 0;
+  std::vector<std::vector<int>> sets;  // (num_k) harmonics of each component
+  double w_lo = 0, w_hi = 0;           // rad/s, the frequencies searched
+  double scale = 0;                    // max |coefficient|
+  Eigen::MatrixXd c;                   // (n x num_k) the coefficients / scale
+  Eigen::VectorXd sst_k;               // (num_k) sum of squares of each column of c
+  double sst = 0;
+  double dw_grid = 0, w0 = 0;          // the scan's grid step; the initial period's w (or 0)
+  std::vector<std::pair<double, double>> grid;  // (w, projected cost), ascending w
+  double t_mid = 0;                    // the series' middle time (the starts' phase origin)
+  std::vector<Start> starts;
+  std::vector<Refined> refined;
+  double best_sse = 0;
+  std::function<double(double)> tie_tolerance;  // the sse within which fits are tied
+};
+
+}  // namespace
+
 Expected<FourierFit> FitFourier(const Eigen::MatrixXd& coefficients, double dt, const FourierFitOptions& options,
                                 FourierFitSummary* summary) {
   FourierFitSummary local_summary;
   FourierFitSummary& sum = summary ? *summary : local_summary;
   sum = FourierFitSummary{};
-
-  std::string why;
-  if (!options.IsValid(&why)) return Error{why};
-  if (!std::isfinite(dt) || !(dt > 0)) return Error{"sample interval dt must be finite and > 0, got " + Num(dt)};
-  const int n = static_cast<int>(coefficients.rows());
-  const int num_k = static_cast<int>(coefficients.cols());
-  if (n < 1 || num_k < 1) {
-    return Error{"coefficients are " + std::to_string(n) + " x " + std::to_string(num_k) +
-                 ": need at least one sample and one component"};
-  }
-  if (n > kMaxSamples) {
-    return Error{"series of " + std::to_string(n) + " samples is longer than the supported " +
-                 std::to_string(kMaxSamples)};
-  }
-  std::vector<std::vector<int>> sets = options.harmonics;
-  if (sets.empty()) {
-    if (num_k > 4) {
-      return Error{"options.harmonics is empty and K = " + std::to_string(num_k) +
-                   " > 4: the paper form covers 4 components; give S_k for every component"};
-    }
-    sets = PaperHarmonics(num_k);
-  }
-  if (static_cast<int>(sets.size()) != num_k) {
-    return Error{"options.harmonics has " + std::to_string(sets.size()) + " sets but coefficients have " +
-                 std::to_string(num_k) + " columns (K)"};
-  }
-  for (int k = 0; k < num_k; ++k) {
-    for (int i = 0; i < n; ++i) {
-      if (!std::isfinite(coefficients(i, k))) {
-        return Error{"coefficients(" + std::to_string(i) + ", " + std::to_string(k) + ") is not finite"};
-      }
-    }
-  }
-  const double duration = n * dt;
-  if (duration < 2 * options.min_period_s) {
-    return Error{"series of " + std::to_string(n) + " samples (" + Num(duration) +
-                 " s) is too short for two cycles of min_period_s = " + Num(options.min_period_s) + " s"};
-  }
-  int hmax = 0;
-  for (const std::vector<int>& s : sets) hmax = std::max(hmax, *std::max_element(s.begin(), s.end()));
-  const double w_lo = kTwoPi / std::min(options.max_period_s, duration);
-  const double w_hi = kTwoPi / options.min_period_s;
-  if (hmax * w_hi * dt > kNyquistFraction * kPi) {
-    return Error{"harmonic " + std::to_string(hmax) + " at min_period_s = " + Num(options.min_period_s) + " s (" +
-                 Num(hmax / options.min_period_s) + " Hz) exceeds " + Num(kNyquistFraction) +
-                 " of the Nyquist frequency (" + Num(0.5 / dt) + " Hz)"};
-  }
-  const double scale = coefficients.cwiseAbs().maxCoeff();
-  if (!(scale > 0)) return Error{"coefficients are all zero: nothing to fit"};
-  const Eigen::MatrixXd c = coefficients / scale;
-  const Eigen::VectorXd sst_k = c.colwise().squaredNorm().transpose();
-  const double sst = sst_k.sum();
-
-  // 1. Scan: the FFT grid, plus the dense local grid around initial_period_s.
-  const double min_m = std::max(4.0 * hmax * n, kMinGridPoints * kTwoPi / ((w_hi - w_lo) * dt));
-  int m = 1;
-  while (m < min_m && m < kMaxFftSize) m *= 2;
-  while (m < n) m *= 2;
-  const double dw_grid = kTwoPi / (m * dt);
-  const int j_lo = static_cast<int>(std::ceil(w_lo / dw_grid));
-  const int j_hi = static_cast<int>(std::floor(w_hi / dw_grid));
-  std::vector<std::pair<double, double>> grid = FftScan(c, dt, hmax, sst, sets, m, std::max(j_lo, 1), j_hi);
-  DirectProjector scan_projector(c, 0.0, dt, hmax, sst, sets);
-  double w0 = 0;
-  if (options.initial_period_s) {
-    w0 = std::clamp(kTwoPi / *options.initial_period_s, w_lo, w_hi);
-    for (int u = -kLocalGridHalfWidth; u <= kLocalGridHalfWidth; ++u) {
-      const double w = w0 + 0.25 * u * dw_grid;
-      if (w >= w_lo && w <= w_hi) grid.emplace_back(w, scan_projector.Cost(w, nullptr));
-    }
-    std::sort(grid.begin(), grid.end());
-    // A local point may coincide with an FFT one; neighbours must differ for the parabola.
-    grid.erase(std::unique(grid.begin(), grid.end(),
-                           [&](const auto& a, const auto& b) { return b.first - a.first < 1e-9 * dw_grid; }),
-               grid.end());
-  }
-  const int num_grid = static_cast<int>(grid.size());
-  if (num_grid == 0) return Error{"internal: empty frequency grid"};
-
-  // 2. Starts: local minima of the projected cost, parabola-refined.
-  std::vector<int> minima;
-  for (int i = 0; i < num_grid; ++i) {
-    const double v = grid[static_cast<size_t>(i)].second;
-    const bool left = i == 0 || v <= grid[static_cast<size_t>(i - 1)].second;
-    const bool right = i == num_grid - 1 || v < grid[static_cast<size_t>(i + 1)].second;
-    if (left && right) minima.push_back(i);
-  }
-  std::sort(minima.begin(), minima.end(),
-            [&](int a, int b) { return grid[static_cast<size_t>(a)].second < grid[static_cast<size_t>(b)].second; });
-  std::vector<int> chosen(minima.begin(), minima.begin() + std::min<size_t>(minima.size(), options.num_starts));
-  int near_initial = -1;
-  if (options.initial_period_s) {
-    // The best local minimum within the local window, or else its lowest point.
-    const double half = (kLocalGridHalfWidth + 1) * 0.25 * dw_grid;
-    for (int i : minima) {
-      if (std::abs(grid[static_cast<size_t>(i)].first - w0) <= half) {
-        near_initial = i;
-        break;
-      }
-    }
-    if (near_initial < 0) {
-      for (int i = 0; i < num_grid; ++i) {
-        if (std::abs(grid[static_cast<size_t>(i)].first - w0) > half) continue;
-        if (near_initial < 0 || grid[static_cast<size_t>(i)].second < grid[static_cast<size_t>(near_initial)].second) {
-          near_initial = i;
-        }
-      }
-    }
-    if (near_initial >= 0 && std::find(chosen.begin(), chosen.end(), near_initial) == chosen.end()) {
-      chosen.push_back(near_initial);
-    }
-  }
-
-  const double t_mid = 0.5 * (n - 1) * dt;
-  DirectProjector start_projector(c, -t_mid, dt, hmax, sst, sets);
-  std::vector<Start> starts;
-  for (int i : chosen) {
-    Start s;
-    s.w = grid[static_cast<size_t>(i)].first;
-    if (i > 0 && i < num_grid - 1) {
-      const double x0 = grid[static_cast<size_t>(i - 1)].first, y0 = grid[static_cast<size_t>(i - 1)].second;
-      const double x1 = grid[static_cast<size_t>(i)].first, y1 = grid[static_cast<size_t>(i)].second;
-      const double x2 = grid[static_cast<size_t>(i + 1)].first, y2 = grid[static_cast<size_t>(i + 1)].second;
-      const double d01 = (y1 - y0) / (x1 - x0), d12 = (y2 - y1) / (x2 - x1);
-      const double curv = (d12 - d01) / (x2 - x0);
-      if (curv > 0) {
-        // The parabola y0 + d01 (x - x0) + curv (x - x0) (x - x1) through the three points has
-        // its vertex where d01 + curv (2 x - x0 - x1) = 0.
-        const double xv = 0.5 * (x0 + x1) - d01 / (2 * curv);
-        if (xv > x0 && xv < x2) s.w = xv;
-      }
-    }
-    s.lin.resize(static_cast<size_t>(num_k));
-    s.cost = std::min(start_projector.Cost(s.w, &s.lin), grid[static_cast<size_t>(i)].second);
-    starts.push_back(std::move(s));
-  }
-  std::stable_sort(starts.begin(), starts.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
-  sum.candidates = static_cast<int>(starts.size());
-
-  // 3. Ceres refinement of each start.
-  int num_lin = 0;
-  for (const std::vector<int>& s : sets) num_lin += 2 * static_cast<int>(s.size());
-  const double tie_fraction = std::max(kTieFraction, 2.0 * std::sqrt(2.0 * num_lin) / (static_cast<double>(n) * num_k));
-  auto tie_tolerance = [&](double best_sse) { return std::max(tie_fraction * best_sse, kTieFloor * sst); };
-
-  ceres::Solver::Options solver_options;
-  solver_options.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  solver_options.max_num_iterations = options.max_iterations;
-  solver_options.function_tolerance = 1e-12;
-  solver_options.parameter_tolerance = 1e-12;
-  solver_options.gradient_tolerance = 1e-14;
-  solver_options.logging_type = ceres::SILENT;
-  solver_options.minimizer_progress_to_stdout = false;
-  solver_options.num_threads = 1;
-
-  std::vector<Refined> refined;
-  std::string last_failure;
-  double best_sse = std::numeric_limits<double>::infinity();
-  for (Start& s : starts) {
-    if (std::isfinite(best_sse)) {
-      const double lower_bound = sst - (sst - s.cost) / kEnergyBound;
-      if (lower_bound > best_sse + tie_tolerance(best_sse)) continue;
-    }
-    Refined r;
-    r.w = s.w;
-    r.lin = std::move(s.lin);
-    ceres::Problem problem;
-    for (int k = 0; k < num_k; ++k) {
-      problem.AddResidualBlock(new ComponentCost(c.col(k).data(), n, -t_mid, dt, sets[static_cast<size_t>(k)]), nullptr,
-                               &r.w, r.lin[static_cast<size_t>(k)].data());
-    }
-    problem.SetParameterLowerBound(&r.w, 0, w_lo);
-    problem.SetParameterUpperBound(&r.w, 0, w_hi);
-    ceres::Solve(solver_options, &problem, &r.summary);
-    ++sum.starts_tried;
-    bool finite = std::isfinite(r.w) && std::isfinite(r.summary.final_cost);
-    for (const std::vector<double>& l : r.lin) {
-      for (double v : l) finite = finite && std::isfinite(v);
-    }
-    if (!r.summary.IsSolutionUsable() || !finite) {
-      ++sum.starts_failed;
-      last_failure = finite ? r.summary.message : "non-finite parameters or cost";
-      continue;
-    }
-    r.sse = 2 * r.summary.final_cost;
-    best_sse = std::min(best_sse, r.sse);
-    refined.push_back(std::move(r));
-  }
-  if (refined.empty()) {
-    return Error{"Fourier fit failed numerically: all " + std::to_string(sum.starts_tried) +
-                 " Ceres runs failed (last: " + last_failure + ")"};
-  }
-
-  // Sub-harmonic rule: the highest w among the fits tied with the best.
-  const Refined* pick = nullptr;
-  for (const Refined& r : refined) {
-    if (r.sse <= best_sse + tie_tolerance(best_sse) && (!pick || r.w > pick->w)) pick = &r;
-  }
-
-  FourierFit fit;
-  fit.omega = pick->w;
-  double sse_total = 0;
-  for (int k = 0; k < num_k; ++k) {
-    FourierComponent comp;
-    comp.harmonics = sets[static_cast<size_t>(k)];
-    const std::vector<double>& l = pick->lin[static_cast<size_t>(k)];
-    for (size_t j = 0; j < comp.harmonics.size(); ++j) {
-      const double alpha = l[2 * j], beta = l[2 * j + 1];
-      const double a = std::hypot(alpha, beta);
-      comp.amplitude.push_back(a * scale);
-      comp.phase.push_back(a > 0 ? WrapPhase(std::atan2(beta, alpha) - comp.harmonics[j] * fit.omega * t_mid) : 0.0);
-    }
-    double sse = 0;
-    for (int i = 0; i < n; ++i) {
-      double v = 0;
-      for (size_t j = 0; j < comp.harmonics.size(); ++j) {
-        v += comp.amplitude[j] / scale * std::sin(comp.harmonics[j] * fit.omega * (i * dt) + comp.phase[j]);
-      }
-      sse += (v - c(i, k)) * (v - c(i, k));
-    }
-    sse_total += sse;
-    comp.r2 = sst_k(k) > 0 ? 1.0 - sse / sst_k(k) : 1.0;
-    fit.components.push_back(std::move(comp));
-  }
-  sum.converged = pick->summary.termination_type == ceres::CONVERGENCE;
-  sum.initial_cost = pick->summary.initial_cost * scale * scale;
-  sum.final_cost = pick->summary.final_cost * scale * scale;
-  sum.r2 = 1.0 - sse_total / sst;
-  sum.ceres_brief_report = pick->summary.BriefReport();
-  return fit;
+  return FourierFitter(options, dt, &sum).Run(coefficients);
 }
 
 }  // namespace gaitspace::gait
