@@ -27,22 +27,21 @@ bool JudgeOptions::IsValid(std::string* error) const {
   return check.IsValid(error) && (!forward || forward->IsValid(error));
 }
 
-Expected<Subject> Subject::FromSet(gait::GaitSet set, JudgeOptions options, std::string name) {
-  Subject s;
-  s.name_ = std::move(name);
-  s.options_ = std::move(options);
-  s.set_ = std::move(set);
+Expected<Subject> Subject::Built(Subject s) {
   if (Status st = s.Build(); !st) return Error{st.error()};
   return s;
 }
 
+Expected<Subject> Subject::FromSet(gait::GaitSet set, JudgeOptions options, std::string name) {
+  Subject s(std::move(options), std::move(name));
+  s.set_ = std::move(set);
+  return Built(std::move(s));
+}
+
 Expected<Subject> Subject::FromClip(motion::Motion clip, JudgeOptions options, std::string name) {
-  Subject s;
-  s.name_ = std::move(name);
-  s.options_ = std::move(options);
+  Subject s(std::move(options), std::move(name));
   s.clip_ = std::move(clip);
-  if (Status st = s.Build(); !st) return Error{st.error()};
-  return s;
+  return Built(std::move(s));
 }
 
 Expected<Subject> Subject::Load(const std::string& path, JudgeOptions options,

@@ -16,6 +16,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -102,7 +103,9 @@ class Subject {
                                                const gait::GaitSamplingOptions& sampling) const;
 
  private:
-  Subject() = default;
+  Subject(JudgeOptions options, std::string name) : name_(std::move(name)), options_(std::move(options)) {}
+  // `s` with its set or clip given, built (humanoid, model, a clip's gait).
+  static Expected<Subject> Built(Subject s);
   Status Build();
 
   std::string name_;

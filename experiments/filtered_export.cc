@@ -94,12 +94,7 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
   // (metadata feet=raw), on the humanoid of its mass.
   controllers::JudgeOptions judge;
   judge.forward.reset();
-  if (const std::string* feet = csv.metadata.Get("feet"); feet && *feet == "raw") judge.check.contact_cleanup.reset();
-  if (const std::string* mass = csv.metadata.Get("mass")) {
-    double kg = 0;
-    if (!base::ParseExact(*mass, &kg)) return Error{o.csv_path + ":1: metadata mass '" + *mass + "' is not a number"};
-    judge.check.humanoid.total_mass_kg = kg;
-  }
+  if (Status st = ApplyJudgeFields(csv.metadata, &judge.check); !st) return Error{o.csv_path + ":1: " + st.error()};
   Expected<controllers::Subject> subject = controllers::Subject::FromSet(set, judge, o.set_path);
   if (!subject) return Error{subject.error()};
   std::vector<ExportedBlend> chosen;

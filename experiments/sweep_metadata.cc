@@ -169,4 +169,22 @@ Expected<physics::ThresholdTable> MetadataThresholds(const SweepMetadata& metada
   return ParseThresholdField(*t);
 }
 
+void SetJudgeFields(const std::string& controller, const physics::CheckOptions& check, SweepMetadata* metadata) {
+  metadata->Set("controller", controller);
+  if (check.humanoid.total_mass_kg != physics::HumanoidOptions{}.total_mass_kg) {
+    metadata->Set("mass", base::FormatExact(check.humanoid.total_mass_kg));
+  }
+  if (!check.contact_cleanup) metadata->Set("feet", "raw");
+}
+
+Status ApplyJudgeFields(const SweepMetadata& metadata, physics::CheckOptions* check) {
+  if (const std::string* feet = metadata.Get("feet"); feet && *feet == "raw") check->contact_cleanup.reset();
+  if (const std::string* mass = metadata.Get("mass")) {
+    double kg = 0;
+    if (!base::ParseExact(*mass, &kg)) return Error{"metadata mass '" + *mass + "' is not a number"};
+    check->humanoid.total_mass_kg = kg;
+  }
+  return Status::Ok();
+}
+
 }  // namespace gaitspace::experiments

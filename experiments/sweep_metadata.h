@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "gaitspace/base/expected.h"
+#include "gaitspace/physics/check.h"
 #include "gaitspace/physics/verdict.h"
 
 namespace gaitspace::experiments {
@@ -59,6 +60,13 @@ Expected<physics::ThresholdTable> ParseThresholdField(std::string_view value);
 // The metadata of a sweep: cycles, set fingerprint, thresholds, and shard when count > 1.
 SweepMetadata MakeSweepMetadata(int cycles, std::string_view set_bytes, const physics::ThresholdTable& thresholds,
                                 int shard_index = 0, int shard_count = 1);
+
+// The judging fields besides cycles and thresholds: `controller` (the forward tier's name, or
+// none) always; `mass` and `feet` (raw) only when `check` differs from the defaults (70 kg, feet
+// cleaned), so that a sweep with the defaults writes the line it wrote before they were fields.
+void SetJudgeFields(const std::string& controller, const physics::CheckOptions& check, SweepMetadata* metadata);
+// Those fields applied to `check` (absent: the defaults). Errors: a mass that is not a number.
+Status ApplyJudgeFields(const SweepMetadata& metadata, physics::CheckOptions* check);
 
 // The thresholds recorded in a results CSV's metadata, or the defaults when it has none.
 Expected<physics::ThresholdTable> MetadataThresholds(const SweepMetadata& metadata);

@@ -1,7 +1,6 @@
 #include "judge_flags.h"
 
 #include "controllers/forward_check.h"
-#include "gaitspace/base/exact_number.h"
 #include "gaitspace/physics/verdict.h"
 
 namespace gaitspace::cli {
@@ -73,14 +72,6 @@ Expected<controllers::JudgeOptions> JudgeFlags::ToOptions() const {
   }
   if (std::string why; !o.IsValid(&why)) return Error{why};
   return o;
-}
-
-void JudgeFlags::RecordIn(experiments::SweepMetadata* metadata) const {
-  metadata->Set("controller", controller);
-  if (mass != kDefaultMassKg) {
-    metadata->Set("mass", base::FormatExact(mass));
-  }
-  if (feet != "clean") metadata->Set("feet", feet);
 }
 
 }  // namespace gaitspace::cli

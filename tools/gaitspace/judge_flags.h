@@ -1,7 +1,7 @@
 // The judging flags `check` and `sweep` share (issue 15): each flag is defined once here and
 // registered by each command where its help lists it; ToOptions turns them into the one
 // controllers::JudgeOptions the pipeline (controllers/subject.h) takes, and a sweep records
-// them in its CSV's metadata line (RecordIn) so that a row's key with these flags reproduces its
+// them in its CSV's metadata line (experiments::SetJudgeFields) so that a row's key with these flags reproduces its
 // verdict through `check`.
 #pragma once
 
@@ -11,13 +11,12 @@
 #include <CLI/CLI.hpp>
 
 #include "controllers/subject.h"
-#include "experiments/sweep_metadata.h"
 #include "gaitspace/base/expected.h"
 
 namespace gaitspace::cli {
 
 struct JudgeFlags {
-  static constexpr double kDefaultMassKg = 70.0;
+  static constexpr double kDefaultMassKg = 70.0;  // physics::HumanoidOptions' default
   int cycles = 10;
   double mass = kDefaultMassKg;
   std::string thresholds;  // a TOML file over the defaults, or empty
@@ -43,10 +42,6 @@ struct JudgeFlags {
   // and contact law), the thresholds for it (DefaultThresholdsFor, then the file's), mass,
   // strides, feet, a clip's segment and speed. Errors: the thresholds file's, invalid options.
   Expected<controllers::JudgeOptions> ToOptions() const;
-  // The sweep's metadata fields of these flags besides cycles and thresholds (MakeSweepMetadata
-  // writes those): controller always; mass and feet when not the default (files of sweeps
-  // before they were flags then read as the default they were judged with).
-  void RecordIn(experiments::SweepMetadata* metadata) const;
 };
 
 }  // namespace gaitspace::cli

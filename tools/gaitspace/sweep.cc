@@ -338,7 +338,7 @@ int RunSweep(const SweepArgs& a) {
   options.jobs = jobs;
   options.metadata =
       experiments::MakeSweepMetadata(a.judge.cycles, *set_bytes, judge->check.thresholds, shard_index, shard_count);
-  a.judge.RecordIn(&options.metadata);
+  experiments::SetJudgeFields(a.judge.controller, judge->check, &options.metadata);
   options.shard_index = shard_index;
   options.shard_count = shard_count;
   options.stop = &g_stop;
