@@ -42,6 +42,17 @@ function(gaitspace_target_defaults target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror)
 endfunction()
 
+include(GNUInstallDirs)
+# gaitspace_public_headers(TARGET EXPORT_NAME BASE_DIR HEADER...): the target's public headers
+# (paths relative to its folder; installed below BASE_DIR's layout, and all in the umbrella
+# src/gaitspace/gaitspace.h) and its installed name, gaitspace::EXPORT_NAME. BASE_DIR is its
+# include root. Headers of its folder not listed are internals: never installed, and no public
+# header may include one (tests/install).
+function(gaitspace_public_headers target export_name base)
+  target_sources(${target} PUBLIC FILE_SET HEADERS BASE_DIRS ${base} FILES ${ARGN})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+endfunction()
+
 # The floors, each linking only those before it (docs/architecture.md).
 add_subdirectory(src/gaitspace/base)
 add_subdirectory(src/gaitspace/motion)
@@ -54,6 +65,7 @@ add_subdirectory(tools/gaitspace)
 if(GAITSPACE_BUILD_VIEWER)
   add_subdirectory(tools/viewer)
 endif()
+include(cmake/install.cmake)
 
 if(GAITSPACE_BUILD_TESTS)
   enable_testing()

@@ -15,5 +15,8 @@ add_library(gaitspace_controllers
   whole_body_controller.cc
 )
 target_link_libraries(gaitspace_controllers PUBLIC gaitspace_physics)
-target_include_directories(gaitspace_controllers PUBLIC ${PROJECT_SOURCE_DIR})
+gaitspace_public_headers(gaitspace_controllers controllers ${PROJECT_SOURCE_DIR}
+  balance_feedback_controller.h controller.h controller_registry.h forward_check.h
+  forward_metrics.h pd_controller.h rollout.h root_assist_controller.h stable_pd_controller.h
+  subject.h whole_body_controller.h)
 gaitspace_target_defaults(gaitspace_controllers)

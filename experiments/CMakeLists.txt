@@ -29,9 +29,13 @@ add_library(gaitspace_experiments
   sweep_shapes.cc
   sweep_summary.cc
   weight_sampler.cc
+  weight_shape.cc
+  weight_shape_kinds.cc
 )
 target_link_libraries(gaitspace_experiments PUBLIC gaitspace_controllers gaitspace_physics Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)
 target_include_directories(gaitspace_experiments SYSTEM PRIVATE ${GAITSPACE_STB_INCLUDE})
-target_include_directories(gaitspace_experiments PUBLIC ${PROJECT_SOURCE_DIR})
+gaitspace_public_headers(gaitspace_experiments experiments ${PROJECT_SOURCE_DIR}
+  limit_search.h point_result.h presets.h results_csv.h sweep.h sweep_metadata.h weight_sampler.h
+  weight_shape.h)
 gaitspace_target_defaults(gaitspace_experiments)

@@ -179,10 +179,14 @@ Expected<ExperimentConfig> ParseExperimentConfig(std::string_view text, std::str
     if (!c.controller.empty() && c.controller != "whole_body" && c.controller != "none") {
       return Error{where + "controller: expected whole_body or none"};
     }
-    const size_t want = c.mode == "line" || c.mode == "grid" ? 2 : c.mode == "direction" ? 1 : 0;
-    if (c.mode != "limits" && c.mode != "line" && c.mode != "direction" && c.mode != "grid" && c.mode != "samples") {
-      return Error{where + "mode: expected limits, line, direction, grid or samples"};
+    const WeightShapeKind* kind = FindWeightShape(c.mode);
+    if (c.mode != "limits" && !kind) {
+      std::string modes = "limits";
+      const std::span<const WeightShapeKind> kinds = AllWeightShapes();
+      for (size_t k = 0; k < kinds.size(); ++k) modes += (k + 1 == kinds.size() ? " or " : ", ") + std::string(kinds[k].name);
+      return Error{where + "mode: expected " + modes};
     }
+    const size_t want = kind ? static_cast<size_t>(kind->num_gaits) : 0;
     if (c.gaits.size() != want) return Error{where + "gaits: mode " + c.mode + " needs " + std::to_string(want) + " gaits"};
   }
   if (plots) {
@@ -218,6 +222,10 @@ Expected<ExperimentConfig> ReadExperimentConfig(const std::string& path) {
   return ParseExperimentConfig(*text, path, dir.empty() ? "." : dir, shared);
 }
 
+WeightShape ExperimentShape(const ExperimentConfig& c) {
+  return {FindWeightShape(c.mode), c.gaits, c.samples.value_or(64)};
+}
+
 std::string ExperimentSetPath(const ExperimentConfig& c, const std::string& out_dir) {
   return c.set_file.empty() ? (fs::path(out_dir) / "set.json").string() : c.set_file;
 }
@@ -243,14 +251,9 @@ std::vector<ExperimentStep> SweepSteps(const ExperimentConfig& c, const std::vec
     a.insert(a.end(), {"--limits", "--origin", c.origin});
     if (c.max_weight) a.insert(a.end(), {"--max-weight", Num(*c.max_weight)});
     if (c.tolerance) a.insert(a.end(), {"--tolerance", Num(*c.tolerance)});
-  } else if (c.mode == "line") {
-    a.insert(a.end(), {"--line", c.gaits[0] + ":" + c.gaits[1]});
-  } else if (c.mode == "grid") {
-    a.insert(a.end(), {"--grid", c.gaits[0] + "," + c.gaits[1]});
-  } else if (c.mode == "direction") {
-    a.insert(a.end(), {"--direction", c.gaits[0]});
   } else {
-    a.insert(a.end(), {"--samples", std::to_string(c.samples.value_or(64))});
+    const std::vector<std::string> shape = ExperimentShape(c).Args();
+    a.insert(a.end(), shape.begin(), shape.end());
   }
   if (c.range) a.insert(a.end(), {"--range", Num(c.range->first) + ":" + Num(c.range->second)});
   if (c.step) a.insert(a.end(), {"--step", Num(*c.step)});
@@ -263,7 +266,8 @@ std::vector<ExperimentStep> SweepSteps(const ExperimentConfig& c, const std::vec
   std::vector<ExperimentStep> steps = {sweep};
 
   // Plots: a limit search gives one line per other gait (from an origin gait) or one direction
-  // per gait (from the average); a grid one heat map; other sweeps what plot detects.
+  // per gait (from the average); a surface (grid) one heat map, x and y as the config orders its
+  // gaits; other sweeps what plot detects.
   std::vector<std::vector<std::string>> selections;
   if (c.mode == "limits") {
     for (const std::string& g : names) {
@@ -271,8 +275,8 @@ std::vector<ExperimentStep> SweepSteps(const ExperimentConfig& c, const std::vec
       selections.push_back(c.origin == "average" ? std::vector<std::string>{"--direction", g}
                                                  : std::vector<std::string>{"--line", c.origin + ":" + g});
     }
-  } else if (c.mode == "grid") {
-    selections.push_back({"--grid", c.gaits[0] + "," + c.gaits[1]});  // x and y as the config orders them
+  } else if (ExperimentShape(c).kind->dims == 2) {
+    selections.push_back(ExperimentShape(c).Args());
   } else {
     selections.push_back({});
   }

@@ -10,8 +10,8 @@
 //   file = "some/set.json"                  # an existing set
 //   fit_args = ["--pcs", "8"]               # extra `fit` options (optional)
 //   [sweep]
-//   mode = "limits" | "line" | "direction" | "grid" | "samples"
-//   gaits = ["elderly", "active"]           # line A:B, grid A,B (two), direction G (one)
+//   mode = "limits" | "line" | "direction" | "grid" | "samples"   # limits or a weight shape (weight_shape.h)
+//   gaits = ["elderly", "active"]           # the shape's gaits: line A:B, grid A,B (two), direction G (one)
 //   origin = "normal"                       # limits: "average" (default) or a gait
 //   range = [-1.0, 2.5]   step = 0.25   samples = 64   max_weight = 3.0   tolerance = 0.05
 //   cycles = 10   jobs = 2   thresholds = "file.toml"
@@ -32,6 +32,7 @@
 #include <string_view>
 #include <vector>
 
+#include "experiments/weight_shape.h"
 #include "gaitspace/base/expected.h"
 
 namespace gaitspace::experiments {
@@ -41,7 +42,7 @@ struct ExperimentConfig {
   std::vector<std::string> clip_globs;  // resolved paths (globs not expanded)
   std::string set_file;                 // resolved, or empty when clips are fitted
   std::vector<std::string> fit_args;
-  std::string mode;
+  std::string mode;  // "limits" or a WeightShapeKind's name
   std::vector<std::string> gaits;
   std::string origin = "average";
   std::optional<std::pair<double, double>> range;
@@ -55,6 +56,9 @@ struct ExperimentConfig {
   std::optional<double> export_min_margin, export_fps;
   std::optional<int> export_cycles;
 };
+
+// The weight shape of a config whose mode is not "limits" (samples: `samples`, default 64).
+WeightShape ExperimentShape(const ExperimentConfig& c);
 
 // `config_dir` resolves relative paths; `shared_dir` replaces "{shared}".
 Expected<ExperimentConfig> ParseExperimentConfig(std::string_view text, std::string_view source,

@@ -10,6 +10,7 @@
 #include "experiments/plausible_region.h"
 #include "experiments/report_text.h"
 #include "experiments/weight_sampler.h"
+#include "experiments/weight_shape.h"
 
 namespace gaitspace::experiments {
 
@@ -95,7 +96,7 @@ Expected<std::string> ExperimentReport(const ExperimentConfig& c, const std::str
           std::to_string(s.at("unstable").get<int>()) + ", errors " + std::to_string(s.at("errors").get<int>()) + "; " +
           FormatNumber("%.1f", s.at("wall_time_s").get<double>()) + " s on " + std::to_string(s.at("jobs").get<int>()) + " jobs.\n\n";
     if (c.mode == "limits") md += LimitTable(c, s, csv);
-    if (c.mode == "grid") md += RegionText(c, csv);
+    if (const WeightShapeKind* kind = FindWeightShape(c.mode); kind && kind->dims == 2) md += RegionText(c, csv);
     return md;
   } catch (const nlohmann::json::exception& e) {
     return Error{"summary: " + std::string(e.what())};

@@ -140,8 +140,10 @@ std::string FitSection(const HtmlReportInput& in) {
   return s;
 }
 
-Expected<std::string> Figure(const ResultsCsvContents& csv, const HtmlReportInput& in, PlotRequest request,
+Expected<std::string> Figure(const ResultsCsvContents& csv, const HtmlReportInput& in, const WeightShape& shape,
                              const std::vector<const PointResult*>& rows, const std::string& caption) {
+  PlotRequest request;
+  request.shape = shape;
   request.metric = in.metric.empty() ? MostFailing(rows) : in.metric;
   request.source = in.csv_path;
   Expected<PlotOutcome> plot = PlotResults(csv, request);
@@ -229,12 +231,12 @@ Expected<std::string> HtmlReport(const HtmlReportInput& in) {
                  std::to_string(region->triangle.plausible) + " of " + std::to_string(region->triangle.points) +
                  " grid points plausible" + (region->triangle.in_one_region ? ", all in one region." : ".");
     }
-    Expected<std::string> fig = Figure(csv, in, g.request, rows, caption);
+    Expected<std::string> fig = Figure(csv, in, g.shape, rows, caption);
     if (!fig) return std::move(fig).take_error();
     h += *fig;
   }
   for (const SweepLine& l : shapes.lines) {
-    Expected<std::string> fig = Figure(csv, in, l.request, l.rows, "Along " + Esc(l.name) + ", " + std::to_string(l.t.size()) + " points.");
+    Expected<std::string> fig = Figure(csv, in, l.shape, l.rows, "Along " + Esc(l.name) + ", " + std::to_string(l.t.size()) + " points.");
     if (!fig) return std::move(fig).take_error();
     h += *fig;
   }

@@ -8,16 +8,6 @@ namespace gaitspace::experiments {
 
 namespace {
 
-constexpr double kOnLine = 1e-9;  // |w_A + w_B - 1| of a row on line A -> B (plot_results.cc's)
-
-bool OthersZero(const PointResult& row, int a, int b) {
-  for (size_t g = 0; g < row.weights.size(); ++g) {
-    const int gi = static_cast<int>(g);
-    if (gi != a && gi != b && row.weights[g] != 0) return false;
-  }
-  return true;
-}
-
 // Walks out from t = 0 over the rows of one way (ordered from the origin outwards).
 WayLimit Walk(const std::vector<const PointResult*>& rows, const std::vector<double>& t, bool origin_plausible) {
   WayLimit w;
@@ -56,23 +46,50 @@ void Finish(SweepLine& line) {
   line.down = Walk(down, td, origin_ok);
 }
 
-// The rows selected by `on`, keyed by t (first row of each t, by ascending t).
-template <typename On, typename T>
-SweepLine Collect(const ResultsCsvContents& csv, On on, T tof) {
+// The rows on `shape` over `cols`, keyed by t (the first row of each t, by ascending t).
+SweepLine Collect(const ResultsCsvContents& csv, const WeightShape& shape, const std::vector<int>& cols) {
   std::vector<std::pair<double, const PointResult*>> at;
   std::set<double> seen;
   for (const PointResult& row : csv.rows) {
-    if (!on(row)) continue;
-    const double t = tof(row) + 0.0;  // -0 -> +0
+    const auto p = shape.Locate(cols, row.weights);
+    if (!p) continue;
+    const double t = (*p)[0] + 0.0;  // -0 -> +0
     if (seen.insert(t).second) at.emplace_back(t, &row);
   }
   std::stable_sort(at.begin(), at.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
   SweepLine line;
+  line.shape = shape;
+  line.name = shape.Labels().name;
   for (const auto& [t, row] : at) {
     line.t.push_back(t);
     line.rows.push_back(row);
   }
   return line;
+}
+
+WeightShape On(const WeightShapeKind& kind, const ResultsCsvContents& csv, const std::vector<int>& cols) {
+  WeightShape s{&kind, {}, 0};
+  for (int c : cols) s.gaits.push_back(csv.gait_names[static_cast<size_t>(c)]);
+  return s;
+}
+
+// Every k columns of n, ascending, in lexicographic order.
+std::vector<std::vector<int>> Combinations(int n, int k) {
+  std::vector<std::vector<int>> out;
+  std::vector<int> c;
+  auto rec = [&](auto& self, int from) -> void {
+    if (static_cast<int>(c.size()) == k) {
+      out.push_back(c);
+      return;
+    }
+    for (int i = from; i < n; ++i) {
+      c.push_back(i);
+      self(self, i + 1);
+      c.pop_back();
+    }
+  };
+  rec(rec, 0);
+  return out;
 }
 
 }  // namespace
@@ -90,54 +107,49 @@ const char* WayStatusName(WayStatus status) {
 SweepShapes FindSweepShapes(const ResultsCsvContents& csv, int min_line_points) {
   SweepShapes out;
   const int n = static_cast<int>(csv.gait_names.size());
-  auto keep = [&](SweepLine line) {
-    if (static_cast<int>(line.t.size()) < min_line_points) return;
-    Finish(line);
-    out.lines.push_back(std::move(line));
-  };
-  for (int g = 0; g < n; ++g) {
-    SweepLine line = Collect(
-        csv, [&](const PointResult& r) { return OthersZero(r, g, -1); }, [&](const PointResult& r) { return r.weights[g]; });
-    line.name = "w_" + csv.gait_names[g];
-    line.request.direction = csv.gait_names[g];
-    keep(std::move(line));
+  std::vector<const WeightShapeKind*> curves;
+  for (const WeightShapeKind& kind : AllWeightShapes()) {
+    if (kind.dims == 1) curves.push_back(&kind);
   }
-  // Each pair's rows once: the line A -> B and B -> A hold the same rows. The origin is the
-  // gait on the most lines (a limit search from O has O on every one), ties the set's order.
-  auto pair_line = [&](int a, int b) {
-    SweepLine line = Collect(
-        csv, [&](const PointResult& r) { return OthersZero(r, a, b) && std::abs(r.weights[a] + r.weights[b] - 1) < kOnLine; },
-        [&](const PointResult& r) { return r.weights[b]; });
-    line.name = csv.gait_names[a] + " -> " + csv.gait_names[b];
-    line.request.line = csv.gait_names[a] + ":" + csv.gait_names[b];
-    return line;
-  };
-  std::vector<std::pair<int, int>> pairs;
-  std::vector<int> on_lines(static_cast<size_t>(n), 0);
-  for (int a = 0; a < n; ++a) {
-    for (int b = a + 1; b < n; ++b) {
-      if (static_cast<int>(pair_line(a, b).t.size()) < min_line_points) continue;
-      pairs.emplace_back(a, b);
-      ++on_lines[a], ++on_lines[b];
+  std::stable_sort(curves.begin(), curves.end(), [](const auto* p, const auto* q) { return p->num_gaits < q->num_gaits; });
+  for (const WeightShapeKind* kind : curves) {
+    // First every set of columns with enough points, counting the curves each gait is on; then
+    // each two-gait curve from the gait on more of them (its rows are the same either way).
+    std::vector<std::vector<int>> found;
+    std::vector<int> on_curves(static_cast<size_t>(n), 0);
+    for (std::vector<int>& cols : Combinations(n, kind->num_gaits)) {
+      if (static_cast<int>(Collect(csv, On(*kind, csv, cols), cols).t.size()) < min_line_points) continue;
+      for (int c : cols) ++on_curves[static_cast<size_t>(c)];
+      found.push_back(std::move(cols));
+    }
+    for (std::vector<int>& cols : found) {
+      if (cols.size() == 2 && on_curves[static_cast<size_t>(cols[1])] > on_curves[static_cast<size_t>(cols[0])]) {
+        std::swap(cols[0], cols[1]);
+      }
+      SweepLine line = Collect(csv, On(*kind, csv, cols), cols);
+      Finish(line);
+      out.lines.push_back(std::move(line));
     }
   }
-  for (const auto& [a, b] : pairs) keep(on_lines[b] > on_lines[a] ? pair_line(b, a) : pair_line(a, b));
-  for (int a = 0; a < n; ++a) {
-    for (int b = a + 1; b < n; ++b) {
+  for (const WeightShapeKind& kind : AllWeightShapes()) {
+    if (kind.dims != 2) continue;
+    for (const std::vector<int>& cols : Combinations(n, kind.num_gaits)) {
+      const WeightShape shape = On(kind, csv, cols);
       std::set<double> xs, ys;
       std::set<std::pair<double, double>> cells;
       for (const PointResult& r : csv.rows) {
-        if (!OthersZero(r, a, b)) continue;
-        xs.insert(r.weights[a] + 0.0);
-        ys.insert(r.weights[b] + 0.0);
-        cells.insert({r.weights[a] + 0.0, r.weights[b] + 0.0});
+        const auto p = shape.Locate(cols, r.weights);
+        if (!p) continue;
+        xs.insert((*p)[0] + 0.0);
+        ys.insert((*p)[1] + 0.0);
+        cells.insert({(*p)[0] + 0.0, (*p)[1] + 0.0});
       }
       if (xs.size() < 3 || ys.size() < 3 || 2 * cells.size() < xs.size() * ys.size()) continue;
       SweepGrid grid;
-      grid.name = csv.gait_names[a] + " x " + csv.gait_names[b];
-      grid.request.grid = csv.gait_names[a] + "," + csv.gait_names[b];
-      grid.a = a;
-      grid.b = b;
+      grid.name = shape.Labels().name;
+      grid.shape = shape;
+      grid.a = cols[0];
+      grid.b = cols[1];
       grid.points = static_cast<int>(cells.size());
       out.grids.push_back(std::move(grid));
     }

@@ -1,11 +1,15 @@
 // The lines and grids a sweep's rows lie on, found from the weights alone (no summary needed),
 // and where plausibility ends along each line (the report's limits table, html_report.h).
 //
-//   direction G: rows with every weight but w_G zero; t = w_G, origin the average (t = 0);
-//   line A -> B: rows with w_A = 1 - t, w_B = t, every other weight zero; origin A (t = 0), the
-//                gait of the pair on more lines (a limit search from O: O), else the first;
-//   grid A x B:  rows with every weight but w_A, w_B zero, at least 3 distinct values of each,
-//                filling at least half of their cross product (a line is not a grid).
+// Every curve and surface kind of the registry (weight_shape.h) is tried over every set of its
+// number of gaits (ascending columns), and a row is on a shape when WeightShape::Locate places it:
+//
+//   lines (curves): at least `min_line_points` distinct t; a curve over two gaits (line A -> B)
+//                   holds the same rows both ways and starts from the gait on more such curves
+//                   (a limit search from O: O), else the first. Curves over fewer gaits come
+//                   first (directions, then lines), then by kind and columns;
+//   grids (surfaces): at least 3 distinct values of each parameter, filling at least half of
+//                   their cross product (a line is not a grid).
 //
 // A `sweep --line/--direction/--grid` or `--limits` (from the average: directions; from a gait
 // O: lines O -> G) thus comes back as what it swept. Halton samples lie on none.
@@ -18,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "experiments/plot_results.h"
 #include "experiments/results_csv.h"
+#include "experiments/weight_shape.h"
 
 namespace gaitspace::experiments {
 
@@ -41,8 +45,8 @@ struct WayLimit {
 };
 
 struct SweepLine {
-  std::string name;     // "w_tired" (direction) or "normal -> tired"
-  PlotRequest request;  // direction or line set (source and metric left empty)
+  std::string name;     // "w_tired" (direction) or "normal -> tired": the shape's Labels().name
+  WeightShape shape;    // a curve (dims 1): the plot's selection
   std::vector<const PointResult*> rows;  // by ascending t, one per t
   std::vector<double> t;                 // (rows.size())
   const PointResult* origin = nullptr;   // the row at t = 0, if measured
@@ -51,7 +55,7 @@ struct SweepLine {
 
 struct SweepGrid {
   std::string name;     // "normal x tired"
-  PlotRequest request;  // grid set
+  WeightShape shape;    // a surface (dims 2)
   int a = -1, b = -1;   // gait columns
   int points = 0;
 };

@@ -3,14 +3,8 @@
 // A point holds one weight per gait of the set, in the set's order, the weights of
 // gait::BlendGaits: P = (1 - sum w) p_avg + sum w_i p_i = p_avg + sum w_i (p_i - p_avg). All zero
 // is the average gait, a one-hot 1 is that gait, a one-hot w is the average moved w times that
-// gait's deviation from it (w > 1 or w < 0 extrapolates). The samplers:
-//
-//   line A:B      w_A = 1 - t, w_B = t, the rest 0   (t = 0 is gait A, t = 1 gait B)
-//   direction G   w_G = t, the rest 0                 (from the average along G's deviation)
-//   grid A,B      w_A = s, w_B = t, the rest 0; s and t over the same range, s outer (row-major)
-//   halton        N points of the Halton sequence in the box [lo, hi]^num_gaits: coordinate d
-//                 of point i (i = 1..N) is the radical inverse of i in the d-th prime base
-//                 (2, 3, 5, ...), scaled to [lo, hi]; deterministic, low discrepancy.
+// gait's deviation from it (w > 1 or w < 0 extrapolates). The shapes that sample them (line,
+// direction, grid, Halton samples) are in weight_shape.h.
 //
 // Range values are lo + i * step for i = 0..n-1 (never accumulated, so they do not drift), with
 // n = floor((hi - lo) / step + 1e-9) + 1: both ends are in when (hi - lo) / step is whole.
@@ -54,22 +48,6 @@ struct WeightRange {
 
 // "LO:HI" (e.g. "-1:2.5") into lo and hi of `range`; the message names `what` (e.g. "--range").
 Status ParseInterval(std::string_view text, std::string_view what, WeightRange* range);
-
-enum class SamplerKind { kLine, kDirection, kGrid, kHalton };
-
-struct SamplerOptions {
-  SamplerKind kind = SamplerKind::kLine;
-  // line: {A, B}; direction: {G}; grid: {A, B} (distinct); halton: empty (every gait).
-  std::vector<std::string> gaits;
-  WeightRange range;
-  int count = 0;  // halton: number of points, 1..kMaxPoints
-  // The shape of the options (names are checked against a set by SamplePoints).
-  bool IsValid(std::string* error) const;
-};
-
-// The points, ids 0..n-1. Errors: invalid options, a gait name the set does not have (the
-// message lists the set's names), more than kMaxPoints points.
-Expected<std::vector<WeightPoint>> SamplePoints(std::span<const std::string> set_names, const SamplerOptions& options);
 
 // The radical inverse of `index` in `base` (>= 2): the digits of index mirrored about the point.
 double RadicalInverse(unsigned long long index, int base);

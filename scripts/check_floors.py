@@ -8,6 +8,9 @@ the other). Third-party headers are kept to their floors too: nothing below phys
 MuJoCo, only the fit includes Ceres (the gait runtime links neither), only render and the viewer
 include GL, and base includes none of Eigen, MuJoCo, Ceres or GL.
 
+The umbrella src/gaitspace/gaitspace.h (the installed public API) sits above every floor but
+render and tools.
+
 Usage: scripts/check_floors.py [ROOT]   (exit 0 clean; 1 with every offending line listed)
 """
 import pathlib
@@ -15,7 +18,7 @@ import re
 import sys
 
 FLOORS = {"base": 0, "motion": 1, "gait": 2, "physics": 3, "controllers": 4, "experiments": 5, "render": 5,
-          "tools": 6}
+          "api": 6, "tools": 7}
 # Offline gait files (the fit): the only ones that may include Ceres. The rest of gait/ is the
 # runtime library (src/gaitspace/gait/CMakeLists.txt).
 GAIT_OFFLINE = {"foot_contact", "fourier_fit", "gait_fit", "pca", "phase_alignment", "gait_cycles", "gait_events",
@@ -25,6 +28,8 @@ INCLUDE = re.compile(r'^\s*#\s*include\s*[<"]([^>"]+)[>"]')
 
 def floor_of(path: pathlib.Path, root: pathlib.Path) -> str | None:
     rel = path.relative_to(root).parts
+    if rel == ("src", "gaitspace", "gaitspace.h"):
+        return "api"  # the installed umbrella: every public header, above the floors but render
     if rel[:2] == ("src", "gaitspace") and len(rel) > 3:
         return rel[2]
     if rel[0] in ("tools", "controllers", "experiments"):
@@ -63,6 +68,8 @@ def main() -> int:
                     problems.append(f"{where}: not a floor's header")
                 elif target != floor and (FLOORS[target] >= FLOORS[floor]):
                     problems.append(f"{where}: points up (or sideways) a floor")
+                elif floor == "api" and target == "render":
+                    problems.append(f"{where}: the public API has no render floor (EGL: the tool's own)")
             elif parts[0] == "mujoco" and FLOORS[floor] < FLOORS["physics"]:
                 problems.append(f"{where}: MuJoCo below physics")
             elif parts[0] == "ceres" and not (floor == "gait" and path.stem in GAIT_OFFLINE):

@@ -3,7 +3,8 @@
 # shown"): runs two builds of the `gaitspace` binary on the same inputs and compares what they
 # write, byte for byte: `check --json` of real clips and blends (every tier, and with
 # --controller none / --feet raw), sweep CSVs (line, grid, presets, limits; forward tier on and off),
-# `fit` of real takes, `blend --bvh`, `export`, the demo's output and files, and every --help text. A --help of the
+# `fit` of real takes, `blend --bvh`, `export`, the demo's output and files, every weight shape
+# through sweep, plot, report and experiment, and every --help text. A --help of the
 # new build may add lines (new flags) but not lose or change one.
 #
 # Usage: scripts/same_outputs.sh OLD/gaitspace NEW/gaitspace [SHARED_DATA]   (about 2 minutes)
@@ -61,11 +62,34 @@ run sweep_limits sweep "$walker" --limits --max-weight 1.5 --tolerance 0.25 --cy
 run blend_bvh blend "$set" --weights "$g1=1.5" --bvh blend.bvh
 run export export "$work/old/grid.csv" --plausible --set "$walker" -o exported --cycles 2
 run demo demo -o demo
+# Every weight shape (experiments/weight_shape.h) through sweep, plot, report and experiment.
+run sweep_direction sweep "$walker" --direction proud --range -1:2 --step 1 --cycles 2 --controller none -o dir.csv --jobs 2 --quiet
+run sweep_samples sweep "$walker" --samples 4 --range -1:2 --cycles 2 --controller none -o samples.csv --jobs 2 --quiet
+run sweep_bad_shape sweep "$walker" --line tired:sleepy --range 0:1 --step 1 -o bad.csv --quiet
+run plot_detect plot line.csv --metric id_residual_mean_bw -o plot_detect.svg
+run plot_line plot line.csv --metric id_residual_mean_bw --line "$g1:$g0" -o plot_line.svg
+run plot_grid plot grid.csv --metric id_loaded_slide_m_per_m --grid proud,tired -o plot_grid.png
+run plot_direction plot limits.csv --metric id_residual_mean_bw --direction tired -o plot_direction.svg
+run plot_samples plot samples.csv --metric id_residual_mean_bw -o plot_samples.svg
+run plot_unknown plot line.csv --metric id_residual_mean_bw --line "$g0:nobody" -o plot_unknown.svg
+run report_grid report grid.csv "$walker" -o report_grid.html --thumbnails 0 --quiet
+run report_limits report limits.csv -o report_limits.html --quiet
+printf 'name = "shapes"\n[set]\nfile = "%s"\n[sweep]\nmode = "grid"\ngaits = ["proud", "tired"]\nrange = [-1.0, 1.0]\nstep = 1.0\ncycles = 2\njobs = 2\ncontroller = "none"\n[plots]\nmetrics = ["id_residual_mean_bw"]\nformats = ["svg", "png"]\n' "$walker" >"$work/shapes.toml"
+run experiment_grid experiment "$work/shapes.toml" -o experiment_grid
+printf 'name = "bad"\n[set]\nfile = "%s"\n[sweep]\nmode = "circle"\n' "$walker" >"$work/bad.toml"
+run experiment_bad_mode experiment "$work/bad.toml" -o experiment_bad
 
 # --help of the tool and of every subcommand.
 subcommands=$("$old" --help | awk '/^SUBCOMMANDS:/{on=1; next} on && NF {print $1}')
 run help --help
 for s in $subcommands; do run "help_$s" "$s" --help; done
+
+wall_time_blanked() {
+  case $1 in
+    *.png) cat "$1" ;;
+    *) sed -E -e '/"wall_time_s"/d' -e 's/[0-9.]+ s on [0-9]+ jobs/T s on N jobs/' "$1" ;;
+  esac
+}
 
 status=0
 cd "$work/old"
@@ -83,6 +107,11 @@ missing = [line for line in old if not any(line == n for n in it)]
 sys.exit(1 if missing else 0)
 EOF
       then echo "DIFFERS (--help lost or changed a line): $f"; { diff "$f" "$n" | head -20 || true; }; status=1; fi ;;
+    ./experiment*)
+      # An experiment reports its sweep's wall time (summary.json, report.md, its output): the one
+      # thing that differs from run to run, so it is blanked out on both sides.
+      if ! cmp -s <(wall_time_blanked "$f") <(wall_time_blanked "$n"); then
+        echo "DIFFERS: $f"; { diff <(wall_time_blanked "$f") <(wall_time_blanked "$n") | head -20 || true; }; status=1; fi ;;
     *)
       if ! cmp -s "$f" "$n"; then echo "DIFFERS: $f"; { diff <(head -c 4000 "$f") <(head -c 4000 "$n") | head -20 || true; }; status=1; fi ;;
   esac

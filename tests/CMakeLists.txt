@@ -92,6 +92,16 @@ target_link_libraries(gait_test PRIVATE gaitspace_gait)
 # The floors of docs/architecture.md: no include points up a floor.
 add_test(NAME layout.floors COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_floors.py ${PROJECT_SOURCE_DIR})
 
+# The installed library (issue 17): install into a temporary prefix, then an out-of-tree
+# program through the CMake package and through pkg-config (tests/install/install_test.sh). Not
+# under the sanitizers: the consumer is a plain build, and the sanitized libraries would need
+# its link to carry the sanitizer runtime.
+if(NOT GAITSPACE_SANITIZE)
+  add_test(NAME install.consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${GAITSPACE_SHARED_DATA})
+endif()
+
 # The CLI contract (exit codes, one-line errors) checked on the real binary.
 add_test(NAME cli.contract
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gaitspace> ${GAITSPACE_SHARED_CLIPS}
@@ -113,6 +123,7 @@ gaitspace_add_test(experiments_test
   experiments/sweep_summary_test.cc
   experiments/sweep_test.cc
   experiments/weight_sampler_test.cc
+  experiments/weight_shape_test.cc
 )
 target_link_libraries(experiments_test PRIVATE gaitspace_experiments nlohmann_json::nlohmann_json ${GAITSPACE_LODEPNG})
 

@@ -31,18 +31,17 @@ PointResult Row(int id, std::vector<double> w, bool plausible) {
 PlotRequest Req(std::string metric, std::string line = "", std::string grid = "") {
   PlotRequest r;
   r.metric = std::move(metric);
-  r.line = std::move(line);
-  r.grid = std::move(grid);
+  for (const auto& [kind, text] : {std::pair{"line", line}, std::pair{"grid", grid}}) {
+    if (text.empty()) continue;
+    Expected<WeightShape> s = WeightShape::Parse(*FindWeightShape(kind), text);
+    EXPECT_TRUE(s.ok()) << s.error();
+    if (s.ok()) r.shape = *s;
+  }
   r.source = "x.csv";
   return r;
 }
 
-ResultsCsvContents Csv(std::vector<PointResult> rows) {
-  ResultsCsvContents c;
-  c.gait_names = kNames;
-  c.rows = std::move(rows);
-  return c;
-}
+ResultsCsvContents Csv(std::vector<PointResult> rows) { return gaitspace::testing::RowsCsv(kNames, std::move(rows)); }
 
 TEST(PlotTest, BadRequestsAreRefused) {
   const ResultsCsvContents line = Csv({Row(0, {1, 0, 0}, true), Row(1, {0.5, 0.5, 0}, false)});

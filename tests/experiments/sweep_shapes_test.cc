@@ -17,12 +17,7 @@ PointResult Row(int id, std::vector<double> w, bool plausible, std::string reaso
   return gaitspace::testing::PointRow(kNames, id, std::move(w), plausible, reason);
 }
 
-ResultsCsvContents Csv(std::vector<PointResult> rows) {
-  ResultsCsvContents c;
-  c.gait_names = kNames;
-  c.rows = std::move(rows);
-  return c;
-}
+ResultsCsvContents Csv(std::vector<PointResult> rows) { return gaitspace::testing::RowsCsv(kNames, std::move(rows)); }
 
 TEST(SweepShapesTest, LimitSearchFromTheAverageGivesItsBracketsBack) {
   // Rays +b and -b from the average, in the limit search's order (bracket steps, bisection).
@@ -36,7 +31,7 @@ TEST(SweepShapesTest, LimitSearchFromTheAverageGivesItsBracketsBack) {
   EXPECT_TRUE(s.grids.empty());
   const SweepLine& l = s.lines[0];
   EXPECT_EQ(l.name, "w_b");
-  EXPECT_EQ(l.request.direction, "b");
+  EXPECT_EQ(l.shape.Args(), (std::vector<std::string>{"--direction", "b"}));
   EXPECT_EQ(l.t, (std::vector<double>{-1.0, -0.5, 0, 0.5, 1.0, 1.25, 1.375, 1.5}));
   ASSERT_NE(l.origin, nullptr);
   EXPECT_EQ(l.origin->id, 0);
@@ -83,7 +78,7 @@ TEST(SweepShapesTest, LinesFromAGaitTakeItAsTheirOrigin) {
   const SweepShapes s = FindSweepShapes(csv);
   ASSERT_EQ(s.lines.size(), 2u);
   EXPECT_EQ(s.lines[0].name, "c -> a");  // c is on both lines, a and b on one each
-  EXPECT_EQ(s.lines[0].request.line, "c:a");
+  EXPECT_EQ(s.lines[0].shape.Args(), (std::vector<std::string>{"--line", "c:a"}));
   EXPECT_EQ(s.lines[1].name, "c -> b");
   EXPECT_EQ(s.lines[0].up.status, WayStatus::kLimit);
   EXPECT_EQ(s.lines[0].up.last_plausible_t, 0.5);
@@ -101,7 +96,7 @@ TEST(SweepShapesTest, GridsAndScatteredSamples) {
   const SweepShapes s = FindSweepShapes(grid);
   ASSERT_EQ(s.grids.size(), 1u);
   EXPECT_EQ(s.grids[0].name, "a x b");
-  EXPECT_EQ(s.grids[0].request.grid, "a,b");
+  EXPECT_EQ(s.grids[0].shape.Args(), (std::vector<std::string>{"--grid", "a,b"}));
   EXPECT_EQ(s.grids[0].points, 9);
   // Its axes and its anti-diagonal (the hull a-b) are lines too.
   std::vector<std::string> names;

@@ -26,6 +26,7 @@
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/procedural_walker.h"
 #include "test_paths.h"
+#include "walks.h"
 
 namespace gaitspace::gait {
 namespace {
@@ -40,16 +41,11 @@ const GaitSet& WalkerSet() {
   static const GaitSet* set = [] {
     auto* s = new GaitSet;
     for (const std::string& name : motion::WalkStyleNames()) {
-      motion::WalkOptions o;
-      o.style = *motion::WalkStyleByName(name);
-      o.cycles = 4;
-      o.fps = 30;
-      Expected<motion::Motion> walk = motion::SynthesizeWalk(o);
-      EXPECT_TRUE(walk.ok()) << walk.error();
+      const motion::Motion walk = testing::Walk(*motion::WalkStyleByName(name), 4, 30);
       GaitFitOptions fo;
       fo.name = name;
       fo.space = s->space;
-      Expected<GaitModel> g = FitGait(*walk, fo);
+      Expected<GaitModel> g = FitGait(walk, fo);
       EXPECT_TRUE(g.ok()) << g.error();
       EXPECT_TRUE(s->Add(std::move(g).value()).ok());
     }
@@ -194,6 +190,17 @@ void Compare(const GaitSet& set, const CrowdPoseEvaluator& e, int c, const std::
   EXPECT_EQ(r, e.num_rotations());
   EXPECT_EQ(a, e.num_angles());
   ++err->checked;
+}
+
+// Evaluates the crowd once at `phases` and compares every character with the double reference
+// of its weights (weights[c]), into *err.
+void EvaluateAndCompare(const GaitSet& set, CrowdPoseEvaluator& e, const std::vector<std::vector<double>>& weights,
+                        const std::vector<double>& phases, Errors* err, bool check_position = true) {
+  Outputs out(e);
+  ASSERT_TRUE(e.Evaluate(phases, out.view()).ok());
+  for (size_t c = 0; c < phases.size(); ++c) {
+    Compare(set, e, static_cast<int>(c), weights[c], phases[c], out, err, check_position);
+  }
 }
 
 void ExpectWithinTolerance(const Errors& err, const std::string& label) {
@@ -374,11 +381,7 @@ TEST(CrowdPoseTest, MatchesTheDoubleReferenceOnTheWalkerIncludingExtrapolation) 
     std::vector<double> p = phases;
     Errors err;
     for (int step = 0; step < 8; ++step) {
-      Outputs out(*e);
-      ASSERT_TRUE(e->Evaluate(p, out.view()).ok());
-      for (int c = 0; c < n; ++c) {
-        Compare(set, *e, c, weights[static_cast<size_t>(c)], p[static_cast<size_t>(c)], out, &err);
-      }
+      EvaluateAndCompare(set, *e, weights, p, &err);
       e->AdvancePhases(0.1, p);
     }
     ExpectWithinTolerance(err, Label("walker, 5 gaits, weights -1..2.5", kernel));
@@ -395,12 +398,8 @@ TEST(CrowdPoseTest, FarAlongTheWalkRotationsStayExact) {
   for (int c = 0; c < 16; ++c) phases.push_back((c % 2 ? -1.0 : 1.0) * (1e5 + 0.37 * c));
   for (CrowdPoseKernel kernel : Kernels()) {
     ASSERT_TRUE(e->SetKernel(kernel).ok());
-    Outputs out(*e);
-    ASSERT_TRUE(e->Evaluate(phases, out.view()).ok());
     Errors err;
-    for (int c = 0; c < 16; ++c) {
-      Compare(set, *e, c, std::vector<double>(5, 0.0), phases[static_cast<size_t>(c)], out, &err, false);
-    }
+    EvaluateAndCompare(set, *e, std::vector<std::vector<double>>(16, std::vector<double>(5, 0.0)), phases, &err, false);
     ExpectWithinTolerance(err, Label("walker, phases +-1e5 strides", kernel));
   }
 }
@@ -428,12 +427,8 @@ TEST(CrowdPoseTest, ChannelAnglesHarmonicsAndRotationsBeyondPi) {
     }
     for (CrowdPoseKernel kernel : Kernels()) {
       ASSERT_TRUE(e->SetKernel(kernel).ok());
-      Outputs out(*e);
-      ASSERT_TRUE(e->Evaluate(phases, out.view()).ok());
       Errors err;
-      for (int c = 0; c < n; ++c) {
-        Compare(set, *e, c, weights[static_cast<size_t>(c)], phases[static_cast<size_t>(c)], out, &err);
-      }
+      EvaluateAndCompare(set, *e, weights, phases, &err);
       ExpectWithinTolerance(err, Label(harmonics == 3 ? "synthetic rig, H = 3" : "synthetic rig, H = 6", kernel));
       EXPECT_GT(err.beyond_pi, 0) << "the exact fallback was not exercised";
     }
@@ -552,12 +547,8 @@ TEST(CrowdPoseTest, MatchesTheDoubleReferenceOnTheSharedClips) {
   }
   for (CrowdPoseKernel kernel : Kernels()) {
     ASSERT_TRUE(e->SetKernel(kernel).ok());
-    Outputs out(*e);
-    ASSERT_TRUE(e->Evaluate(phases, out.view()).ok());
     Errors err;
-    for (int c = 0; c < n; ++c) {
-      Compare(set, *e, c, weights[static_cast<size_t>(c)], phases[static_cast<size_t>(c)], out, &err);
-    }
+    EvaluateAndCompare(set, *e, weights, phases, &err);
     ExpectWithinTolerance(err, Label("shared clips, 28 gaits, weights -1..2.5", kernel));
   }
 }

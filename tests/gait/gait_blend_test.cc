@@ -21,8 +21,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-double PhaseDistance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
-
+using testing::PhaseDistance;
 motion::Motion Walk(const std::string& style) { return testing::Walk(*motion::WalkStyleByName(style), 4, 30); }
 
 // normal, brisk (paper form) and slow (three harmonics per component) in one posture space.

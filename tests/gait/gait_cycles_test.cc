@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,18 @@ motion::Motion InPlace(const motion::Motion& walk) {
 }
 
 double PostureRmsDeg(const GaitModel& a, const GaitModel& b);
+
+// `m` fitted with `o` (into o.space), its period and speed within the relative tolerances of
+// `want`'s; nullopt (and a test failure) if the fit fails.
+std::optional<GaitModel> FitLike(const motion::Motion& m, const GaitFitOptions& o, const GaitFitSummary& want,
+                                 double period_tol, double speed_tol, GaitFitSummary* s) {
+  Expected<GaitModel> g = FitGait(m, o, s);
+  EXPECT_TRUE(g.ok()) << g.error();
+  if (!g) return std::nullopt;
+  EXPECT_NEAR(s->period_s, want.period_s, period_tol * want.period_s);
+  EXPECT_NEAR(s->speed_mps, want.speed_mps, speed_tol * want.speed_mps);
+  return std::move(g).value();
+}
 
 // Every heel strike DetectGaitEvents finds in a walker clip is within `tolerance` of a stride
 // of a planned one (right at t = kT, left half a stride later), and each foot has five or more.
@@ -283,10 +296,8 @@ TEST(GaitCyclesTest, CurvedWalksAreStraightenedIntoTheirGait) {
     // The root's steps projected on the averaged path: 0.4 / 1.1 / 2.4 % short at 15 / 45 / 90 deg/s.
     EXPECT_NEAR(c->segment.speed_mps, style.speed_mps, 0.03 * style.speed_mps);
     GaitFitSummary s;
-    Expected<GaitModel> curved = FitGait(m, o, &s);
-    ASSERT_TRUE(curved.ok()) << curved.error();
-    EXPECT_NEAR(s.period_s, straight_s.period_s, 0.01 * straight_s.period_s);
-    EXPECT_NEAR(s.speed_mps, straight_s.speed_mps, 0.03 * straight_s.speed_mps);
+    const std::optional<GaitModel> curved = FitLike(m, o, straight_s, 0.01, 0.03, &s);
+    ASSERT_TRUE(curved);
     const double rms = PostureRmsDeg(*straight, *curved);
     std::printf("[ measured ] walk bent at %.0f deg/s: period %+.2f%%, speed %+.2f%%, posture rms %.2f deg\n", deg_s,
                 100 * (s.period_s / straight_s.period_s - 1), 100 * (s.speed_mps / straight_s.speed_mps - 1), rms);
@@ -484,12 +495,10 @@ TEST(GaitCyclesTest, LoopAndInPlaceVersionsOfRealTakesFitLikeTheTake) {
     EXPECT_TRUE(lc->segment.loop) << lc->rule;
     EXPECT_EQ(lc->segment.num_cycles, 1);
     EXPECT_NEAR(lc->segment.period_s, stride * dt, 0.5 * dt);
-    GaitFitSummary loop_s;
-    Expected<GaitModel> looped = FitGait(loop, o, &loop_s);
-    ASSERT_TRUE(looped.ok()) << looped.error();
     // One real stride against the mean of the take's: within the take's own stride-to-stride spread.
-    EXPECT_NEAR(loop_s.period_s, full_s.period_s, 0.05 * full_s.period_s);
-    EXPECT_NEAR(loop_s.speed_mps, full_s.speed_mps, 0.08 * full_s.speed_mps);
+    GaitFitSummary loop_s;
+    const std::optional<GaitModel> looped = FitLike(loop, o, full_s, 0.05, 0.08, &loop_s);
+    ASSERT_TRUE(looped);
     const double loop_rms = PostureRmsDeg(*full, *looped);
 
     // In place: the same strides, speed from the feet.

@@ -26,12 +26,16 @@
 namespace gaitspace::gait {
 namespace {
 
+using ::testing::AllOf;
+using ::testing::Ge;
+using ::testing::Gt;
 using ::testing::HasSubstr;
+using ::testing::Le;
+using ::testing::Lt;
 
 constexpr double kPi = std::numbers::pi;
 
-double PhaseDistance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
-
+using testing::PhaseDistance;
 using testing::Walk;
 using testing::Frames;
 
@@ -168,17 +172,13 @@ TEST(GaitFitTest, WalkerPresetsRecoverPeriodAndSpeed) {
     EXPECT_LE(s.first_frame + s.num_frames, walk.clip.num_frames);
     // A smooth periodic walk: four components hold most of the variance, and the paper's
     // sines fit them well.
-    EXPECT_GT(s.variance_explained, 0.8);
-    EXPECT_LE(s.variance_explained, 1.0);
-    EXPECT_GT(s.fit_r2, 0.8);
-    EXPECT_LE(s.fit_r2, 1.0);
-    EXPECT_GT(s.rms_angle_error_deg, 0.0);
-    EXPECT_LT(s.rms_angle_error_deg, 8.0);
+    EXPECT_THAT(s.variance_explained, AllOf(Gt(0.8), Le(1.0)));
+    EXPECT_THAT(s.fit_r2, AllOf(Gt(0.8), Le(1.0)));
+    EXPECT_THAT(s.rms_angle_error_deg, AllOf(Gt(0.0), Lt(8.0)));
     EXPECT_LT(s.rms_position_error_m, 0.06);
     EXPECT_GT(s.compression_ratio, 1.0);
     EXPECT_TRUE(s.fourier.converged);
-    EXPECT_GE(s.left_heel_strike_phase, 0.0);
-    EXPECT_LT(s.left_heel_strike_phase, 1.0);
+    EXPECT_THAT(s.left_heel_strike_phase, AllOf(Ge(0.0), Lt(1.0)));
     EXPECT_THAT(s.BriefReport(), HasSubstr("strides"));
   }
 }
@@ -205,8 +205,7 @@ TEST(GaitFitTest, ModelHasThePapersStructure) {
     ASSERT_EQ(c.phase.size(), c.harmonics.size());
     for (size_t i = 0; i < c.amplitude.size(); ++i) {
       EXPECT_GE(c.amplitude[i], 0.0);
-      EXPECT_GT(c.phase[i], -kPi - 1e-12);
-      EXPECT_LE(c.phase[i], kPi + 1e-12);
+      EXPECT_THAT(c.phase[i], AllOf(Gt(-kPi - 1e-12), Le(kPi + 1e-12)));
     }
   }
   // The Series is the model: p0 + sum_k e_k a sin(2 pi h phase + f).
@@ -659,18 +658,15 @@ TEST(GaitFitTest, EverySharedClipFits) {
     ASSERT_TRUE(b.ok()) << b.error();
     // Measured: variance 86-93 %, paper R2 0.48-0.93, H = 3 R2 0.87-0.99, rms 4.1-10.3 deg
     // and 47-122 mm, period 0.96-1.18 s, speed 0.64-1.46 m/s.
-    EXPECT_GT(paper.variance_explained, 0.8);
-    EXPECT_LE(paper.variance_explained, 1.0);
+    EXPECT_THAT(paper.variance_explained, AllOf(Gt(0.8), Le(1.0)));
     EXPECT_GT(paper.fit_r2, 0.3);
     EXPECT_GT(h3.fit_r2, 0.85);
     EXPECT_GE(h3.fit_r2, paper.fit_r2 - 1e-9);
     EXPECT_LT(paper.rms_angle_error_deg, 12.0);
     EXPECT_LT(paper.rms_position_error_m, 0.15);
     EXPECT_GE(paper.num_cycles, 4);
-    EXPECT_GT(paper.period_s, 0.9);
-    EXPECT_LT(paper.period_s, 1.6);
-    EXPECT_GT(paper.speed_mps, 0.5);
-    EXPECT_LT(paper.speed_mps, 1.6);
+    EXPECT_THAT(paper.period_s, AllOf(Gt(0.9), Lt(1.6)));
+    EXPECT_THAT(paper.speed_mps, AllOf(Gt(0.5), Lt(1.6)));
     // The aligned model's left heel strike is at phase 0.
     Expected<HeelStrikes> h = FindHeelStrikes(a->Series(), *a->space);
     ASSERT_TRUE(h.ok()) << h.error();
@@ -679,8 +675,7 @@ TEST(GaitFitTest, EverySharedClipFits) {
     EXPECT_LT(paper.stance_foot_error_m, 0.25);
     EXPECT_LT(h3.stance_foot_error_m, paper.stance_foot_error_m + 0.01);
     EXPECT_EQ(paper.data_skate_m_per_m, h3.data_skate_m_per_m);
-    EXPECT_GT(paper.data_skate_m_per_m, 0.0);
-    EXPECT_LT(paper.data_skate_m_per_m, 0.5);
+    EXPECT_THAT(paper.data_skate_m_per_m, AllOf(Gt(0.0), Lt(0.5)));
     EXPECT_GT(paper.model_skate_m_per_m, 0.0);
     stance_paper.Add(paper.stance_foot_error_m);
     stance_h3.Add(h3.stance_foot_error_m);

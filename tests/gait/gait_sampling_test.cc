@@ -13,6 +13,7 @@
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/motion/forward_kinematics.h"
 #include "gaitspace/motion/procedural_walker.h"
+#include "walks.h"
 
 namespace gaitspace::gait {
 namespace {
@@ -25,16 +26,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // The walker fitted once (H = 3 harmonics, 6 components) and shared by the tests below.
 const GaitModel& WalkerGait() {
   static const GaitModel* model = [] {
-    motion::WalkOptions o;
-    o.cycles = 4;
-    o.fps = 30;
-    Expected<motion::Motion> walk = motion::SynthesizeWalk(o);
-    EXPECT_TRUE(walk.ok()) << walk.error();
     GaitFitOptions fo;
     fo.name = "walker";
     fo.num_components = 6;
     fo.harmonics = 3;
-    Expected<GaitModel> m = FitGait(*walk, fo);
+    Expected<GaitModel> m = FitGait(testing::Walk(motion::WalkStyle{}, 4, 30), fo);
     EXPECT_TRUE(m.ok()) << m.error();
     return new GaitModel(std::move(m).value());
   }();

@@ -26,9 +26,7 @@ using ::testing::HasSubstr;
 
 constexpr double kPi = std::numbers::pi;
 
-// Distance between two phases on the unit circle, in strides (in [0, 0.5]).
-double PhaseDistance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
-
+using testing::PhaseDistance;
 using testing::Walk;
 
 // The walker's exact gait as a PostureSeries: one stride sampled at N frames, each posture

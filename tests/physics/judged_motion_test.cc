@@ -34,12 +34,24 @@ TwoStyles FitTwoStyles() {
   return out;
 }
 
-TEST(JudgedMotion, WithoutACleanUpItIsTheSampledBlend) {
-  const TwoStyles two = FitTwoStyles();
-  ASSERT_TRUE(two.body.model);
-  const gait::GaitSet& set = two.set;
-  const Humanoid* h = &two.body.humanoid;
-  const MjModelPtr* m = &two.body.model;
+// The two styles fitted once for every test (a fit of two real takes takes seconds).
+class JudgedMotionTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { two_ = new TwoStyles(FitTwoStyles()); }
+  static void TearDownTestSuite() {
+    delete two_;
+    two_ = nullptr;
+  }
+  void SetUp() override { ASSERT_TRUE(two_->body.model); }
+
+  static TwoStyles* two_;
+  const gait::GaitSet& set = two_->set;
+  const Humanoid* h = &two_->body.humanoid;
+  const MjModelPtr* m = &two_->body.model;
+};
+TwoStyles* JudgedMotionTest::two_ = nullptr;
+
+TEST_F(JudgedMotionTest, WithoutACleanUpItIsTheSampledBlend) {
   Expected<gait::PostureSeries> s = gait::BlendGaits(set, std::vector<double>{0.5, 0.5});
   ASSERT_TRUE(s.ok()) << s.error();
   gait::GaitSamplingOptions so;
@@ -54,12 +66,7 @@ TEST(JudgedMotion, WithoutACleanUpItIsTheSampledBlend) {
 // Each input written cleaned and checked as a clip gets the verdict `check` gave the gait, and
 // the raw blend written as a clip is no better. Measured (4 strides): happy 0.042 bw as a gait,
 // 0.033 as the cleaned clip, 0.101 as the raw clip; active 0.029 / 0.029 / 0.032.
-TEST(JudgedMotion, TheCleanedClipIsJudgedAsTheGaitWas) {
-  const TwoStyles two = FitTwoStyles();
-  ASSERT_TRUE(two.body.model);
-  const gait::GaitSet& set = two.set;
-  const Humanoid* h = &two.body.humanoid;
-  const MjModelPtr* m = &two.body.model;
+TEST_F(JudgedMotionTest, TheCleanedClipIsJudgedAsTheGaitWas) {
   for (size_t i = 0; i < 2; ++i) {
     SCOPED_TRACE(set.gaits[i].name);
     std::vector<double> w(2, 0.0);
@@ -97,10 +104,7 @@ TEST(JudgedMotion, TheCleanedClipIsJudgedAsTheGaitWas) {
 // cleaned and raw, written with 4 and with 10 strides (seamless loops: a clip of 4 is played on
 // to the 10 judged) get one verdict, their residual mean within 0.01 bw or 15 %. Measured: within
 // 0.004 bw but happy's raw blend (it skids): 0.238 bw at 4 strides, 0.212 at 10, both implausible.
-TEST(JudgedMotion, FourAndTenStridesOfOneBlendAgree) {
-  const TwoStyles two = FitTwoStyles();
-  ASSERT_TRUE(two.body.model);
-  const gait::GaitSet& set = two.set;
+TEST_F(JudgedMotionTest, FourAndTenStridesOfOneBlendAgree) {
   for (const std::vector<double>& w : std::vector<std::vector<double>>{{1, 0}, {0, 1}, {0.5, 0.5}}) {
     Expected<gait::PostureSeries> s = gait::BlendGaits(set, w);
     ASSERT_TRUE(s.ok()) << s.error();
@@ -112,7 +116,7 @@ TEST(JudgedMotion, FourAndTenStridesOfOneBlendAgree) {
       for (const int cycles : {4, 10}) {
         gait::GaitSamplingOptions so;
         so.cycles = cycles;
-        Expected<JudgedMotion> j = SampleJudgedGait(two.body.humanoid, two.body.model.get(), *s, *set.space, so, cleanup);
+        Expected<JudgedMotion> j = SampleJudgedGait(*h, m->get(), *s, *set.space, so, cleanup);
         ASSERT_TRUE(j.ok()) << j.error();
         r.push_back(testing::CheckClipOrDie(j->motion));
       }

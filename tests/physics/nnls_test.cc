@@ -130,13 +130,20 @@ struct BruteForce {
   double cost = kInf;
   Eigen::VectorXd x;
 };
-BruteForce SolveByEnumeration(const Problem& p) {
-  const int m = static_cast<int>(p.a.rows());
-  const int n = static_cast<int>(p.a.cols());
+
+// |A x - b|^2 + lambda |x|^2 is the plain problem for [A; sqrt(lambda) I], [b; 0].
+std::pair<Eigen::MatrixXd, Eigen::VectorXd> Augmented(const Problem& p) {
+  const Eigen::Index m = p.a.rows(), n = p.a.cols();
   Eigen::MatrixXd a(m + n, n);
   a << p.a, std::sqrt(p.lambda) * Eigen::MatrixXd::Identity(n, n);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(m + n);
   b.head(m) = p.b;
+  return {a, b};
+}
+
+BruteForce SolveByEnumeration(const Problem& p) {
+  const int n = static_cast<int>(p.a.cols());
+  const auto [a, b] = Augmented(p);
   BruteForce best;
   for (unsigned mask = 0; mask < (1u << p.num_bounded); ++mask) {
     std::vector<int> cols;
@@ -145,7 +152,7 @@ BruteForce SolveByEnumeration(const Problem& p) {
     }
     Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
     if (!cols.empty()) {
-      Eigen::MatrixXd sub(m + n, static_cast<int>(cols.size()));
+      Eigen::MatrixXd sub(a.rows(), static_cast<int>(cols.size()));
       for (size_t k = 0; k < cols.size(); ++k) sub.col(static_cast<int>(k)) = a.col(cols[k]);
       const Eigen::VectorXd z = Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd>(sub).solve(b);
       for (size_t k = 0; k < cols.size(); ++k) x(cols[k]) = z(static_cast<int>(k));
@@ -332,12 +339,7 @@ TEST(NnlsSolverTest, TikhonovEqualsAugmentedRows) {
   for (int trial = 0; trial < 20; ++trial) {
     Problem p = RandomProblem(rng, 12, 10, trial % 5);
     p.lambda = 0.3;
-    const int m = static_cast<int>(p.a.rows());
-    const int n = static_cast<int>(p.a.cols());
-    Eigen::MatrixXd a(m + n, n);
-    a << p.a, std::sqrt(p.lambda) * Eigen::MatrixXd::Identity(n, n);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(m + n);
-    b.head(m) = p.b;
+    const auto [a, b] = Augmented(p);
     NnlsSolver tikhonov(WithLambda(p.lambda)), plain;
     Eigen::VectorXd x1, x2;
     NnlsSummary s1, s2;

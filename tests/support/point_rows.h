@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "experiments/point_result.h"
+#include "experiments/results_csv.h"
 #include "experiments/weight_sampler.h"
 #include "gaitspace/physics/metrics.h"
 
@@ -38,6 +39,14 @@ inline experiments::PointResult PointRow(const std::vector<std::string>& names, 
 // Sets a metric of a row by name (which must be one of physics::AllMetrics()).
 inline void SetMetric(experiments::PointResult* r, std::string_view name, double value) {
   r->metrics[static_cast<size_t>(physics::FindMetric(name) - physics::AllMetrics().data())] = value;
+}
+
+// A sweep's contents: these rows over these gaits, no metadata.
+inline experiments::ResultsCsvContents RowsCsv(std::vector<std::string> names, std::vector<experiments::PointResult> rows) {
+  experiments::ResultsCsvContents c;
+  c.gait_names = std::move(names);
+  c.rows = std::move(rows);
+  return c;
 }
 
 }  // namespace gaitspace::testing

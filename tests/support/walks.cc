@@ -1,5 +1,7 @@
 #include "walks.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace gaitspace::testing {
@@ -14,6 +16,8 @@ motion::Motion Walk(const motion::WalkStyle& style, int cycles, double fps, doub
   EXPECT_TRUE(m.ok()) << m.error();
   return m.ok() ? std::move(m).value() : motion::Motion{};
 }
+
+double PhaseDistance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
 
 motion::Motion Frames(const motion::Motion& m, int first, int count) {
   EXPECT_TRUE(first >= 0 && count >= 0 && first + count <= m.clip.num_frames) << first << "+" << count;

@@ -10,6 +10,8 @@ namespace gaitspace::testing {
 motion::Motion Walk(const motion::WalkStyle& style, int cycles, double fps, double stature_m = 1.75);
 // Frames [first, first + count) of a motion.
 motion::Motion Frames(const motion::Motion& m, int first, int count);
+// Distance between two gait phases on the unit circle, in strides (in [0, 0.5]).
+double PhaseDistance(double a, double b);
 // The walk with its first frame held `before` frames in front and its last `after` frames at
 // the end: standing still around the walk.
 motion::Motion StandAround(const motion::Motion& walk, int before, int after);

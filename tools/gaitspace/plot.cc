@@ -16,12 +16,21 @@ namespace {
 struct PlotArgs {
   std::string csv, out;
   experiments::PlotRequest request;
+  // The argument of each plottable weight shape's flag, by kind; empty when not given.
+  std::vector<std::pair<const experiments::WeightShapeKind*, std::string>> shapes;
 };
 
 int RunPlot(PlotArgs a) {
   Expected<experiments::ResultsCsvContents> csv = experiments::ReadResultsCsv(a.csv);
   if (!csv) return Fail(csv.error());
   a.request.source = a.csv;
+  for (const auto& [kind, text] : a.shapes) {
+    if (text.empty()) continue;
+    if (a.request.shape) return Fail("plot: give at most one of " + experiments::WeightShapeFlags(true));
+    Expected<experiments::WeightShape> shape = experiments::WeightShape::Parse(*kind, text);
+    if (!shape) return Fail(shape.error());
+    a.request.shape = std::move(shape).value();
+  }
   Expected<experiments::PlotOutcome> plot = experiments::PlotResults(*csv, a.request);
   if (!plot) return Fail(plot.error());
   const std::string out = a.out.empty() ? a.csv + "." + a.request.metric + ".svg" : a.out;
@@ -38,9 +47,10 @@ void RegisterPlot(CLI::App& app, Runner* run) {
   sub->add_option("csv", a->csv, "Results CSV of `gaitspace sweep`")->required();
   sub->add_option("--metric", a->request.metric, "Metric to show (see `check --print-thresholds`)")->required();
   sub->add_option("-o,--output", a->out, "FILE.svg or FILE.png (default: CSV.METRIC.svg)");
-  sub->add_option("--line", a->request.line, "A:B: plot the rows on the line from A to B");
-  sub->add_option("--direction", a->request.direction, "G: plot the rows along G's direction from the average");
-  sub->add_option("--grid", a->request.grid, "A,B: plot the rows of the grid over A and B");
+  for (const experiments::WeightShapeKind& kind : experiments::AllWeightShapes()) {
+    if (!kind.plot_help.empty()) a->shapes.emplace_back(&kind, "");
+  }
+  for (auto& [kind, text] : a->shapes) sub->add_option("--" + std::string(kind->name), text, std::string(kind->plot_help));
   sub->callback([a, run] { *run = [a] { return RunPlot(*a); }; });
 }
 

@@ -1,5 +1,6 @@
-// gaitspace sweep SET.json (--line A:B | --direction G | --grid A,B | --samples N | --limits |
-// --presets P.toml [--junit OUT.xml]) -o OUT.csv [--shard i/N]: judge many blends of a gait set in parallel (experiments/sweep.h), one CSV row per
+// gaitspace sweep SET.json (--line A:B | --direction G | --grid A,B | --samples N: a weight shape,
+// experiments/weight_shape.h | --limits | --presets P.toml [--junit OUT.xml]) -o OUT.csv
+// [--shard i/N]: judge many blends of a gait set in parallel (experiments/sweep.h), one CSV row per
 // finished point, flushed; --resume continues a killed run; Ctrl-C stops cleanly (exit 130).
 // Exit 0 every point plausible (--limits: every ray found its limit or stayed plausible),
 // 1 some implausible or failed, 2 bad input.
@@ -23,6 +24,7 @@
 #include "experiments/sweep.h"
 #include "experiments/sweep_summary.h"
 #include "experiments/weight_sampler.h"
+#include "experiments/weight_shape.h"
 #include "gaitspace/gait/gait_set.h"
 #include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/bvh_writer.h"
@@ -62,8 +64,9 @@ void InstallSignalHandlers() {
 
 struct SweepArgs {
   std::string set;
-  std::string line, direction, grid;
-  int samples = 0;
+  // The argument of each weight shape's flag (experiments::AllWeightShapes() order), empty when
+  // not given.
+  std::vector<std::string> shapes = std::vector<std::string>(experiments::AllWeightShapes().size());
   bool limits = false;
   std::string origin = "average";
   std::string range;
@@ -146,36 +149,21 @@ Status MergeRanks(const std::string& out_csv, const Ranks& ranks, experiments::S
   return Status::Ok();
 }
 
-// The sampler options of the mode given, or an error naming the option.
-Expected<experiments::SamplerOptions> SamplerFromArgs(const SweepArgs& a) {
-  experiments::SamplerOptions o;
-  auto split = [](const std::string& text, char sep) {
-    std::vector<std::string> parts;
-    size_t start = 0;
-    for (size_t at; (at = text.find(sep, start)) != std::string::npos; start = at + 1) parts.push_back(text.substr(start, at - start));
-    parts.push_back(text.substr(start));
-    return parts;
-  };
-  if (!a.line.empty()) {
-    o.kind = experiments::SamplerKind::kLine;
-    o.gaits = split(a.line, ':');
-  } else if (!a.direction.empty()) {
-    o.kind = experiments::SamplerKind::kDirection;
-    o.gaits = {a.direction};
-  } else if (!a.grid.empty()) {
-    o.kind = experiments::SamplerKind::kGrid;
-    o.gaits = split(a.grid, ',');
-  } else {
-    o.kind = experiments::SamplerKind::kHalton;
-    o.count = a.samples;
-  }
+// The shape given, its range and its step, or an error naming the option.
+Expected<std::pair<experiments::WeightShape, experiments::WeightRange>> ShapeFromArgs(const SweepArgs& a) {
+  const std::span<const experiments::WeightShapeKind> kinds = experiments::AllWeightShapes();
+  size_t k = 0;
+  while (k < kinds.size() && a.shapes[k].empty()) ++k;
+  Expected<experiments::WeightShape> shape = experiments::WeightShape::Parse(kinds[k], a.shapes[k]);
+  if (!shape) return std::move(shape).take_error();
+  experiments::WeightRange range;
   if (a.range.empty()) return Error{"--range LO:HI is required"};
-  if (Status st = experiments::ParseInterval(a.range, "--range", &o.range); !st) return Error{st.error()};
-  if (o.kind != experiments::SamplerKind::kHalton) {
+  if (Status st = experiments::ParseInterval(a.range, "--range", &range); !st) return Error{st.error()};
+  if (kinds[k].dims > 0) {
     if (a.step <= 0) return Error{"--step S (> 0) is required"};
-    o.range.step = a.step;
+    range.step = a.step;
   }
-  return o;
+  return std::make_pair(std::move(shape).value(), range);
 }
 
 // What to sweep (phase 2 of RunSweep): the mode's points, presets or limit rays, every name and
@@ -217,12 +205,12 @@ Expected<SweepPlan> PlanSweep(const SweepArgs& a, const gait::GaitSet& set, cons
       plan.points.push_back(experiments::MakePoint(static_cast<int>(plan.points.size()), names, preset.weights));
     }
   } else {
-    Expected<experiments::SamplerOptions> so = SamplerFromArgs(a);
-    if (!so) return std::move(so).take_error();
-    Expected<std::vector<experiments::WeightPoint>> p = experiments::SamplePoints(names, *so);
+    Expected<std::pair<experiments::WeightShape, experiments::WeightRange>> shape = ShapeFromArgs(a);
+    if (!shape) return std::move(shape).take_error();
+    Expected<std::vector<experiments::WeightPoint>> p = shape->first.Sample(names, shape->second);
     if (!p) return Error{a.set + ": " + p.error()};
     plan.points = std::move(p).value();
-    plan.mode = !a.line.empty() ? "line" : !a.direction.empty() ? "direction" : !a.grid.empty() ? "grid" : "samples";
+    plan.mode = shape->first.kind->name;
   }
   return plan;
 }
@@ -295,8 +283,9 @@ int ReportSweep(const SweepArgs& a, const experiments::SweepSummary& summary, bo
 }
 
 int RunSweep(const SweepArgs& a) {
-  const int modes = !a.line.empty() + !a.direction.empty() + !a.grid.empty() + (a.samples > 0) + a.limits + !a.presets.empty();
-  if (modes != 1) return Fail("sweep: give exactly one of --line, --direction, --grid, --samples, --limits, --presets");
+  const int modes = static_cast<int>(std::count_if(a.shapes.begin(), a.shapes.end(), [](const std::string& s) { return !s.empty(); })) +
+                    a.limits + !a.presets.empty();
+  if (modes != 1) return Fail("sweep: give exactly one of " + experiments::WeightShapeFlags() + ", --limits, --presets");
   if (!a.junit.empty() && a.presets.empty()) return Fail("--junit needs --presets (one test case per preset)");
   if (a.out_csv.empty() && a.presets.empty()) return Fail("sweep: -o OUT.csv is required");
   // Presets for CI: the CSV goes next to the JUnit file unless -o names one.
@@ -381,12 +370,15 @@ int RunSweep(const SweepArgs& a) {
 
 void RegisterSweep(CLI::App& app, Runner* run) {
   auto a = std::make_shared<SweepArgs>();
-  CLI::App* sub = app.add_subcommand("sweep", "Judge many blends of a gait set (line, direction, grid, samples, limits)");
+  std::string shapes;
+  for (const experiments::WeightShapeKind& k : experiments::AllWeightShapes()) shapes += std::string(k.name) + ", ";
+  CLI::App* sub = app.add_subcommand("sweep", "Judge many blends of a gait set (" + shapes + "limits)");
   sub->add_option("set", a->set, "Gait set JSON")->required();
-  sub->add_option("--line", a->line, "A:B: w_A = 1 - t, w_B = t for t over --range");
-  sub->add_option("--direction", a->direction, "NAME: w_NAME = t (the average moved along NAME's deviation)");
-  sub->add_option("--grid", a->grid, "A,B: w_A = s, w_B = t, s and t over --range");
-  sub->add_option("--samples", a->samples, "N Halton points in the box --range ^ gaits")->check(CLI::Range(1, 1000000));
+  for (size_t k = 0; k < a->shapes.size(); ++k) {
+    const experiments::WeightShapeKind& kind = experiments::AllWeightShapes()[k];
+    CLI::Option* o = sub->add_option("--" + std::string(kind.name), a->shapes[k], std::string(kind.sweep_help));
+    if (kind.num_gaits == 0) o->type_name("INT")->check(CLI::Range(1, experiments::kMaxPoints));  // a point count
+  }
   sub->add_flag("--limits", a->limits, "Search the extrapolation limit along every gait's direction, both ways");
   sub->add_option("--origin", a->origin, "--limits from 'average' or from gait NAME toward each other gait")
       ->capture_default_str();

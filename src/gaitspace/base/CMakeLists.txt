@@ -10,7 +10,8 @@ add_library(gaitspace_base
   text_file.cc
   xml_escape.cc
 )
-target_include_directories(gaitspace_base PUBLIC ${PROJECT_SOURCE_DIR}/src)
+gaitspace_public_headers(gaitspace_base base ${PROJECT_SOURCE_DIR}/src
+  expected.h text_file.h)
 target_include_directories(gaitspace_base SYSTEM PRIVATE ${GAITSPACE_LODEPNG_INCLUDE})
 target_link_libraries(gaitspace_base PRIVATE ${GAITSPACE_LODEPNG})
 gaitspace_target_defaults(gaitspace_base)

@@ -14,6 +14,9 @@ add_library(gaitspace_gait_runtime
 )
 target_link_libraries(gaitspace_gait_runtime PUBLIC gaitspace_motion PRIVATE nlohmann_json::nlohmann_json)
 gaitspace_target_defaults(gaitspace_gait_runtime)
+gaitspace_public_headers(gaitspace_gait_runtime gait_runtime ${PROJECT_SOURCE_DIR}/src
+  crowd_pose.h gait_blend.h gait_model.h gait_sampling.h gait_set.h posture_series.h
+  posture_space.h)
 
 # The offline part: finding the gait in a clip and fitting models (PCA, Fourier fit with Ceres).
 add_library(gaitspace_gait
@@ -29,3 +32,5 @@ add_library(gaitspace_gait
 )
 target_link_libraries(gaitspace_gait PUBLIC gaitspace_gait_runtime PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 gaitspace_target_defaults(gaitspace_gait)
+gaitspace_public_headers(gaitspace_gait gait ${PROJECT_SOURCE_DIR}/src
+  fourier_fit.h gait_cycles.h gait_events.h gait_fit.h walk_segment.h)

@@ -11,6 +11,8 @@ add_library(gaitspace_motion
   procedural_walker.cc
   root_motion.cc
 )
-target_include_directories(gaitspace_motion PUBLIC ${PROJECT_SOURCE_DIR}/src)
+gaitspace_public_headers(gaitspace_motion motion ${PROJECT_SOURCE_DIR}/src
+  bvh_document.h bvh_reader.h bvh_writer.h clip.h conventions.h forward_kinematics.h motion.h
+  procedural_walker.h skeleton.h walker_skeleton.h)
 target_link_libraries(gaitspace_motion PUBLIC gaitspace_base Eigen3::Eigen)
 gaitspace_target_defaults(gaitspace_motion)

@@ -26,3 +26,6 @@ target_link_libraries(gaitspace_physics PUBLIC gaitspace_gait gaitspace_motion $
 target_include_directories(gaitspace_physics SYSTEM PUBLIC ${MUJOCO_INCLUDE_DIR})
 target_compile_definitions(gaitspace_physics PRIVATE GAITSPACE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 gaitspace_target_defaults(gaitspace_physics)
+gaitspace_public_headers(gaitspace_physics physics ${PROJECT_SOURCE_DIR}/src
+  body_topology.h check.h contact_cleanup.h foot_fit.h humanoid.h inverse_dynamics.h
+  judged_motion.h kinematic_metrics.h metrics.h nnls.h reference.h segment_table.h verdict.h)

@@ -456,33 +456,10 @@ class CleanupRun {
     // 4. IK per frame and foot, warm-started from the previous frame's solution moved by the
     // input's own change of the leg; Gauss-Newton on |e|^2 + mu |q - q_in|^2 to kSolveTolerance.
     Reference out = in;
-    ContactCleanupSummary sum;
     sum.stance_phases[0] = static_cast<int>(phases[0].size());
     sum.stance_phases[1] = static_cast<int>(phases[1].size());
-    const double pos_tol = options.ik_position_tolerance_m;
-    const double rot_tol = options.ik_orientation_tolerance_deg / kRadToDeg;
-    RowJac jacp(3, nv), jacr(3, nv);
+    SizeScratch();
     Eigen::VectorXd q(nq);
-    double correction_sum = 0;
-    long correction_n = 0;
-    int first_failure = -1;
-    std::array<bool, 2> changed_any = {false, false};
-    struct IkScratch {
-      Eigen::MatrixXd J, W;
-      Eigen::VectorXd d0, rhs, dq;
-      Eigen::LDLT<Eigen::MatrixXd> H_ldlt;
-    };
-    std::array<IkScratch, 2> scratch;
-    for (size_t s = 0; s < 2; ++s) {
-      const long k = static_cast<long>(feet[s].leg_dofs.size());
-      scratch[s].J.resize(6, k);
-      scratch[s].W.resize(k, k);
-      scratch[s].d0.resize(k);
-      scratch[s].rhs.resize(k);
-      scratch[s].dq.resize(k);
-      // H_ldlt sizes itself on its first compute (assigning a size-reserved LDLT copies its
-      // unset ComputationInfo: undefined behaviour UBSan reports).
-    }
     for (int t = 0; t < n; ++t) {
       bool any = false;
       q = in.qpos.col(t);
@@ -496,133 +473,25 @@ class CleanupRun {
         if (c_t.squaredNorm() == 0 && yaw == 0 && dz == 0 && root_drop == 0) continue;
         any = true;
         changed_any[s] = true;
-        const Foot& f = feet[s];
-        Eigen::Vector3d p_goal = p_in[s][static_cast<size_t>(t)] + Eigen::Vector3d(c_t.x(), c_t.y(), dz);
-        // The reach limit: the correction may lengthen the leg (hip to ankle) only up to
-        // kReachMargin_m short of straight, softly (tanh), so the IK never has to pass the
-        // stretched knee's singularity; what it cannot hold is reported.
-        {
-          const Eigen::Vector3d h = hip[s][static_cast<size_t>(t)] - Eigen::Vector3d(0, 0, root_drop);
-          const double l_in = (p_in[s][static_cast<size_t>(t)] - Eigen::Vector3d(0, 0, root_drop) - h).norm();
-          const double l_goal = (p_goal - h).norm();
-          if (l_goal > l_in) {
-            // The room left to lengthen, softly positive (softplus over kReachSoftness_m): a
-            // hard max(0, .) turned the limit on in one frame where the input's own leg passes
-            // the margin (0.25 mm of goal in 2 ms: a 1000 rad/s^2 hip spike at heel strike).
-            const double slack = (f.length_m - kReachMargin_m - l_in) / kReachSoftness_m;
-            const double room = kReachSoftness_m * (slack > 30 ? slack : std::log1p(std::exp(slack)));
-            const double l_new = l_in + room * std::tanh((l_goal - l_in) / room);
-            const Eigen::Vector3d limited = h + (p_goal - h) * (l_new / l_goal);
-            const double given_up = (limited - p_goal).norm();
-            if (given_up > pos_tol) {
-              ++sum.reach_limited_frames;
-              if (first_failure < 0) first_failure = t;
-            }
-            sum.max_reach_shortfall_m = std::max(sum.max_reach_shortfall_m, given_up);
-            p_goal = limited;
-          }
-        }
+        const Eigen::Vector3d p_goal =
+            ReachLimited(s, t, p_in[s][static_cast<size_t>(t)] + Eigen::Vector3d(c_t.x(), c_t.y(), dz), root_drop);
         const Eigen::Matrix3d R_goal =
             Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_in[s][static_cast<size_t>(t)].toRotationMatrix();
         // Warm start: this leg as solved at t - 1, moved by the input's change from t - 1 to t.
         if (t > 0) {
-          LegDifference(humanoid, f.leg_joints, in.qpos.col(t - 1).data(), in.qpos.col(t).data(), &scratch[s].dq);
+          LegDifference(humanoid, feet[s].leg_joints, in.qpos.col(t - 1).data(), in.qpos.col(t).data(), &scratch[s].dq);
           for (int i = 0; i < nq; ++i) {
-            if (f.qpos_mask[static_cast<size_t>(i)]) q[i] = out.qpos(i, t - 1);
+            if (feet[s].qpos_mask[static_cast<size_t>(i)]) q[i] = out.qpos(i, t - 1);
           }
-          LegIntegrate(humanoid, f.leg_joints, scratch[s].dq, q.data());
+          LegIntegrate(humanoid, feet[s].leg_joints, scratch[s].dq, q.data());
         }
-        const int k = static_cast<int>(f.leg_dofs.size());
-        // Per-foot scratch, sized once (this loop runs for every frame and foot).
-        Eigen::MatrixXd& J = scratch[s].J;
-        Eigen::VectorXd& d0 = scratch[s].d0;
-        Eigen::LDLT<Eigen::MatrixXd>& H_ldlt = scratch[s].H_ldlt;
-        Eigen::MatrixXd& W = scratch[s].W;  // the regularisation (mu, the knee's off-axis directions more)
-        Eigen::Matrix<double, 6, 1> e;
-        const double mu = options.ik_damping * options.ik_damping;
-        double pos_err = 0, rot_err = 0, last_err_norm = 0;
-        for (int it = 0;; ++it) {
-          mju_copy(d->qpos, q.data(), nq);
-          mj_kinematics(m, d.get());
-          const Eigen::Vector3d e_p = p_goal - BodyPosition(d.get(), f.body);
-          const Eigen::Vector3d e_r = RotationVector(R_goal * BodyRotation(d.get(), f.body).transpose());
-          pos_err = e_p.norm();
-          rot_err = e_r.norm();
-          if (it == options.ik_iterations) break;
-          // The Jacobian and the factorization once per frame (a chord iteration): within one
-          // frame's correction (< 1 mm, warm-started) the leg's Jacobian barely changes, and
-          // mj_comPos + mj_jacBody were most of an iteration's cost. Refreshed if a step makes
-          // the error grow by more than kRefreshSlack_m (a failed step): near the solution the damped
-          // objective may trade a nanometre of error for the pose, which is no failed step (it
-          // refreshed 0.8 times more per frame and foot for nothing).
-          const double err_norm = std::hypot(pos_err, kRotationScale_m * rot_err);
-          if (it == 0 || err_norm > last_err_norm + kRefreshSlack_m) {
-            mj_comPos(m, d.get());
-            mj_jacBody(m, d.get(), jacp.data(), jacr.data(), f.body);
-            for (int c = 0; c < k; ++c) {
-              J.block<3, 1>(0, c) = jacp.col(f.leg_dofs[static_cast<size_t>(c)]);
-              J.block<3, 1>(3, c) = kRotationScale_m * jacr.col(f.leg_dofs[static_cast<size_t>(c)]);
-            }
-            W = mu * Eigen::MatrixXd::Identity(k, k);
-            if (f.knee_column >= 0) W.block<3, 3>(f.knee_column, f.knee_column) = f.knee_weight;
-            H_ldlt.compute(J.transpose() * J + W);
-          }
-          last_err_norm = err_norm;
-          // Clamped errors (Buss & Kim 2005) for the first, large steps.
-          e.head<3>() = e_p.norm() > kMaxStep_m ? Eigen::Vector3d(e_p * (kMaxStep_m / e_p.norm())) : e_p;
-          e.tail<3>() = kRotationScale_m * (e_r.norm() > kMaxStep_rad ? Eigen::Vector3d(e_r * (kMaxStep_rad / e_r.norm())) : e_r);
-          // d0: from the current leg pose to the input's, in the joints' tangent spaces.
-          LegDifference(humanoid, f.leg_joints, q.data(), in.qpos.col(t).data(), &d0);
-          // Gauss-Newton step of min |e|^2 + mu |q - q_in|^2: a strictly convex problem near the
-          // solution, so the solution is a smooth function of the goal and of the input pose even
-          // where the stretched leg is nearly singular (there it gives up a little of the goal
-          // instead of swinging the knee), and does not depend on the warm start.
-          Eigen::VectorXd& rhs = scratch[s].rhs;
-          Eigen::VectorXd& dq = scratch[s].dq;
-          rhs.noalias() = J.transpose() * e;
-          rhs.noalias() += W * d0;
-          dq = H_ldlt.solve(rhs);
-          LegIntegrate(humanoid, f.leg_joints, dq, q.data());
-          // qacc is a second difference over dt: converge far below what it would amplify.
-          if (dq.norm() <= kSolveTolerance) break;
-        }
-        if (pos_err > pos_tol || rot_err > rot_tol) {
-          sum.ik_converged = false;
-          ++sum.ik_unconverged_frames;
-          if (first_failure < 0) first_failure = t;
-        }
-        sum.max_ik_position_error_m = std::max(sum.max_ik_position_error_m, pos_err);
-        sum.max_ik_orientation_error_deg = std::max(sum.max_ik_orientation_error_deg, rot_err * kRadToDeg);
-        const double c = (BodyPosition(d.get(), f.body) - p_in[s][static_cast<size_t>(t)]).norm();
-        sum.max_correction_m = std::max(sum.max_correction_m, c);
-        correction_sum += c;
-        ++correction_n;
+        SolveLeg(s, t, p_goal, R_goal, &q);
       }
       if (!q.allFinite()) return Error{"the clean-up is not finite at t = " + std::to_string(t * dt) + " s"};
       out.qpos.col(t) = q;
       if (!any) continue;
       ++sum.corrected_frames;
-      // How far each leg joint turned.
-      for (const Foot& f : feet) {
-        for (size_t ji = 0; ji <= f.leg_joints.size(); ++ji) {
-          const int j = ji < f.leg_joints.size() ? f.leg_joints[ji] : f.toe_joint;
-          if (j < 0) continue;
-          const HumanoidJoint& hj = humanoid.joints[static_cast<size_t>(j)];
-          double change = 0;
-          if (hj.kind == JointKind::kBall) {
-            const Eigen::Quaterniond a(in.qpos(hj.qpos_address, t), in.qpos(hj.qpos_address + 1, t),
-                                       in.qpos(hj.qpos_address + 2, t), in.qpos(hj.qpos_address + 3, t));
-            const Eigen::Quaterniond b(q[hj.qpos_address], q[hj.qpos_address + 1], q[hj.qpos_address + 2],
-                                       q[hj.qpos_address + 3]);
-            change = a.angularDistance(b);
-          } else {
-            for (int i = 0; i < hj.num_dofs; ++i) {
-              change = std::max(change, std::abs(q[hj.qpos_address + i] - in.qpos(hj.qpos_address + i, t)));
-            }
-          }
-          sum.max_joint_change_deg = std::max(sum.max_joint_change_deg, change * kRadToDeg);
-        }
-      }
+      MeasureJointChange(t, q);
     }
     sum.mean_correction_m = correction_n > 0 ? correction_sum / static_cast<double>(correction_n) : 0.0;
     if (summary) *summary = sum;
@@ -632,14 +501,155 @@ class CleanupRun {
                     "the planted feet are beyond the legs' reach (root lowered up to %.3f m): the foot cannot be held within "
                     "%.3f m (worst %.4f m short, %d (frame, foot) pairs more than %.3f m short, first at t = %.3f s, "
                     "IK %d unconverged)",
-                    sum.max_root_drop_m, options.max_unheld_m, sum.max_reach_shortfall_m, sum.reach_limited_frames, pos_tol,
-                    first_failure * dt, sum.ik_unconverged_frames);
+                    sum.max_root_drop_m, options.max_unheld_m, sum.max_reach_shortfall_m, sum.reach_limited_frames,
+                    options.ik_position_tolerance_m, first_failure * dt, sum.ik_unconverged_frames);
       return Error{buf};
     }
 
     Differentiate(changed_any, sum.max_root_drop_m > 0, &out);
     if (!out.qvel.allFinite() || !out.qacc.allFinite()) return Error{"the cleaned velocities are not finite"};
     return out;
+  }
+
+  // 4a. The per-foot IK scratch, sized once (the IK runs for every frame and foot).
+  void SizeScratch() {
+    jacp.resize(3, nv);
+    jacr.resize(3, nv);
+    for (size_t s = 0; s < 2; ++s) {
+      const long k = static_cast<long>(feet[s].leg_dofs.size());
+      scratch[s].J.resize(6, k);
+      scratch[s].W.resize(k, k);
+      scratch[s].d0.resize(k);
+      scratch[s].rhs.resize(k);
+      scratch[s].dq.resize(k);
+      // H_ldlt sizes itself on its first compute (assigning a size-reserved LDLT copies its
+      // unset ComputationInfo: undefined behaviour UBSan reports).
+    }
+  }
+
+  // 4b. Foot s's goal at frame t within the leg's reach (the root lowered by root_drop).
+  Eigen::Vector3d ReachLimited(size_t s, int t, Eigen::Vector3d p_goal, double root_drop) {
+    const Foot& f = feet[s];
+    const double pos_tol = options.ik_position_tolerance_m;
+    // The reach limit: the correction may lengthen the leg (hip to ankle) only up to
+    // kReachMargin_m short of straight, softly (tanh), so the IK never has to pass the
+    // stretched knee's singularity; what it cannot hold is reported.
+    const Eigen::Vector3d h = hip[s][static_cast<size_t>(t)] - Eigen::Vector3d(0, 0, root_drop);
+    const double l_in = (p_in[s][static_cast<size_t>(t)] - Eigen::Vector3d(0, 0, root_drop) - h).norm();
+    const double l_goal = (p_goal - h).norm();
+    if (l_goal > l_in) {
+      // The room left to lengthen, softly positive (softplus over kReachSoftness_m): a
+      // hard max(0, .) turned the limit on in one frame where the input's own leg passes
+      // the margin (0.25 mm of goal in 2 ms: a 1000 rad/s^2 hip spike at heel strike).
+      const double slack = (f.length_m - kReachMargin_m - l_in) / kReachSoftness_m;
+      const double room = kReachSoftness_m * (slack > 30 ? slack : std::log1p(std::exp(slack)));
+      const double l_new = l_in + room * std::tanh((l_goal - l_in) / room);
+      const Eigen::Vector3d limited = h + (p_goal - h) * (l_new / l_goal);
+      const double given_up = (limited - p_goal).norm();
+      if (given_up > pos_tol) {
+        ++sum.reach_limited_frames;
+        if (first_failure < 0) first_failure = t;
+      }
+      sum.max_reach_shortfall_m = std::max(sum.max_reach_shortfall_m, given_up);
+      p_goal = limited;
+    }
+    return p_goal;
+  }
+
+  // 4c. The IK of foot s at frame t from *q (warm-started), and its errors and correction.
+  void SolveLeg(size_t s, int t, const Eigen::Vector3d& p_goal, const Eigen::Matrix3d& R_goal, Eigen::VectorXd* q_out) {
+    const Foot& f = feet[s];
+    Eigen::VectorXd& q = *q_out;
+    const double pos_tol = options.ik_position_tolerance_m;
+    const double rot_tol = options.ik_orientation_tolerance_deg / kRadToDeg;
+    const int k = static_cast<int>(f.leg_dofs.size());
+    Eigen::MatrixXd& J = scratch[s].J;
+    Eigen::VectorXd& d0 = scratch[s].d0;
+    Eigen::LDLT<Eigen::MatrixXd>& H_ldlt = scratch[s].H_ldlt;
+    Eigen::MatrixXd& W = scratch[s].W;  // the regularisation (mu, the knee's off-axis directions more)
+    Eigen::Matrix<double, 6, 1> e;
+    const double mu = options.ik_damping * options.ik_damping;
+    double pos_err = 0, rot_err = 0, last_err_norm = 0;
+    for (int it = 0;; ++it) {
+      mju_copy(d->qpos, q.data(), nq);
+      mj_kinematics(m, d.get());
+      const Eigen::Vector3d e_p = p_goal - BodyPosition(d.get(), f.body);
+      const Eigen::Vector3d e_r = RotationVector(R_goal * BodyRotation(d.get(), f.body).transpose());
+      pos_err = e_p.norm();
+      rot_err = e_r.norm();
+      if (it == options.ik_iterations) break;
+      // The Jacobian and the factorization once per frame (a chord iteration): within one
+      // frame's correction (< 1 mm, warm-started) the leg's Jacobian barely changes, and
+      // mj_comPos + mj_jacBody were most of an iteration's cost. Refreshed if a step makes
+      // the error grow by more than kRefreshSlack_m (a failed step): near the solution the damped
+      // objective may trade a nanometre of error for the pose, which is no failed step (it
+      // refreshed 0.8 times more per frame and foot for nothing).
+      const double err_norm = std::hypot(pos_err, kRotationScale_m * rot_err);
+      if (it == 0 || err_norm > last_err_norm + kRefreshSlack_m) {
+        mj_comPos(m, d.get());
+        mj_jacBody(m, d.get(), jacp.data(), jacr.data(), f.body);
+        for (int c = 0; c < k; ++c) {
+          J.block<3, 1>(0, c) = jacp.col(f.leg_dofs[static_cast<size_t>(c)]);
+          J.block<3, 1>(3, c) = kRotationScale_m * jacr.col(f.leg_dofs[static_cast<size_t>(c)]);
+        }
+        W = mu * Eigen::MatrixXd::Identity(k, k);
+        if (f.knee_column >= 0) W.block<3, 3>(f.knee_column, f.knee_column) = f.knee_weight;
+        H_ldlt.compute(J.transpose() * J + W);
+      }
+      last_err_norm = err_norm;
+      // Clamped errors (Buss & Kim 2005) for the first, large steps.
+      e.head<3>() = e_p.norm() > kMaxStep_m ? Eigen::Vector3d(e_p * (kMaxStep_m / e_p.norm())) : e_p;
+      e.tail<3>() = kRotationScale_m * (e_r.norm() > kMaxStep_rad ? Eigen::Vector3d(e_r * (kMaxStep_rad / e_r.norm())) : e_r);
+      // d0: from the current leg pose to the input's, in the joints' tangent spaces.
+      LegDifference(humanoid, f.leg_joints, q.data(), in.qpos.col(t).data(), &d0);
+      // Gauss-Newton step of min |e|^2 + mu |q - q_in|^2: a strictly convex problem near the
+      // solution, so the solution is a smooth function of the goal and of the input pose even
+      // where the stretched leg is nearly singular (there it gives up a little of the goal
+      // instead of swinging the knee), and does not depend on the warm start.
+      Eigen::VectorXd& rhs = scratch[s].rhs;
+      Eigen::VectorXd& dq = scratch[s].dq;
+      rhs.noalias() = J.transpose() * e;
+      rhs.noalias() += W * d0;
+      dq = H_ldlt.solve(rhs);
+      LegIntegrate(humanoid, f.leg_joints, dq, q.data());
+      // qacc is a second difference over dt: converge far below what it would amplify.
+      if (dq.norm() <= kSolveTolerance) break;
+    }
+    if (pos_err > pos_tol || rot_err > rot_tol) {
+      sum.ik_converged = false;
+      ++sum.ik_unconverged_frames;
+      if (first_failure < 0) first_failure = t;
+    }
+    sum.max_ik_position_error_m = std::max(sum.max_ik_position_error_m, pos_err);
+    sum.max_ik_orientation_error_deg = std::max(sum.max_ik_orientation_error_deg, rot_err * kRadToDeg);
+    const double c = (BodyPosition(d.get(), f.body) - p_in[s][static_cast<size_t>(t)]).norm();
+    sum.max_correction_m = std::max(sum.max_correction_m, c);
+    correction_sum += c;
+    ++correction_n;
+  }
+
+  // 4d. How far each leg joint of the corrected frame t turned.
+  void MeasureJointChange(int t, const Eigen::VectorXd& q) {
+    for (const Foot& f : feet) {
+      for (size_t ji = 0; ji <= f.leg_joints.size(); ++ji) {
+        const int j = ji < f.leg_joints.size() ? f.leg_joints[ji] : f.toe_joint;
+        if (j < 0) continue;
+        const HumanoidJoint& hj = humanoid.joints[static_cast<size_t>(j)];
+        double change = 0;
+        if (hj.kind == JointKind::kBall) {
+          const Eigen::Quaterniond a(in.qpos(hj.qpos_address, t), in.qpos(hj.qpos_address + 1, t),
+                                     in.qpos(hj.qpos_address + 2, t), in.qpos(hj.qpos_address + 3, t));
+          const Eigen::Quaterniond b(q[hj.qpos_address], q[hj.qpos_address + 1], q[hj.qpos_address + 2],
+                                     q[hj.qpos_address + 3]);
+          change = a.angularDistance(b);
+        } else {
+          for (int i = 0; i < hj.num_dofs; ++i) {
+            change = std::max(change, std::abs(q[hj.qpos_address + i] - in.qpos(hj.qpos_address + i, t)));
+          }
+        }
+        sum.max_joint_change_deg = std::max(sum.max_joint_change_deg, change * kRadToDeg);
+      }
+    }
   }
 
   // 5. qvel and qacc of the changed legs (and of the root, if dropped) from the cleaned qpos.
@@ -706,6 +716,20 @@ class CleanupRun {
   // 3b. The root's drop, and its z in qpos and qvel.
   std::vector<double> drop;
   int root_z_qpos = -1, root_z_dof = -1;
+  // 4. The IK's scratch and what it measured: the summary, the first failing frame, the mean
+  // correction's sum and count, the feet it changed.
+  struct IkScratch {
+    Eigen::MatrixXd J, W;
+    Eigen::VectorXd d0, rhs, dq;
+    Eigen::LDLT<Eigen::MatrixXd> H_ldlt;
+  };
+  std::array<IkScratch, 2> scratch;
+  RowJac jacp, jacr;
+  ContactCleanupSummary sum;
+  int first_failure = -1;
+  double correction_sum = 0;
+  long correction_n = 0;
+  std::array<bool, 2> changed_any = {false, false};
 };
 
 }  // namespace

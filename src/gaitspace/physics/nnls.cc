@@ -190,64 +190,74 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   return Solve(A, b, num_bounded, weights, {}, x, summary);
 }
 
-Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
-                         int num_bounded, std::span<const double> weights, std::span<const double> targets,
-                         Eigen::VectorXd* x, NnlsSummary* summary) {
-  assert(x != nullptr && summary != nullptr);
-  *summary = NnlsSummary{};
+// One Solve's inputs (views, valid during the call) and the per-variable terms they define.
+struct NnlsSolver::Problem {
+  const Eigen::Ref<const Eigen::MatrixXd>& A;
+  const Eigen::Ref<const Eigen::VectorXd>& b;
+  int num_bounded;
+  std::span<const double> weights, targets;
+  double lambda_all;  // options.regularization
+
+  int m() const { return static_cast<int>(A.rows()); }
+  int n() const { return static_cast<int>(A.cols()); }
+  // t_j: where the solve's own weight on j pulls it (0 without targets).
+  double Target(int j) const { return targets.empty() ? 0.0 : targets[static_cast<size_t>(j)]; }
+  // w_j t_j, the target term of the normal equations (the options' weight pulls to 0).
+  double Pull(int j) const {
+    return targets.empty() ? 0.0 : weights[static_cast<size_t>(j)] * targets[static_cast<size_t>(j)];
+  }
+  // lambda_j: the options' weight on every variable plus this solve's own weight on j.
+  double Lambda(int j) const { return lambda_all + (weights.empty() ? 0.0 : weights[static_cast<size_t>(j)]); }
+};
+
+Status NnlsSolver::Validate(const Problem& q) const {
   std::string why;
   if (!options_.IsValid(&why)) return Error{why};
-  const int m = static_cast<int>(A.rows());
-  const int n = static_cast<int>(A.cols());
-  if (b.size() != m) {
-    return Error{"A is " + std::to_string(m) + " x " + std::to_string(n) + " but b has " + std::to_string(b.size()) +
+  const int m = q.m(), n = q.n();
+  if (q.b.size() != m) {
+    return Error{"A is " + std::to_string(m) + " x " + std::to_string(n) + " but b has " + std::to_string(q.b.size()) +
                  " rows"};
   }
-  if (num_bounded < 0 || num_bounded > n) {
-    return Error{"num_bounded = " + std::to_string(num_bounded) + " is outside [0, " + std::to_string(n) + "]"};
+  if (q.num_bounded < 0 || q.num_bounded > n) {
+    return Error{"num_bounded = " + std::to_string(q.num_bounded) + " is outside [0, " + std::to_string(n) + "]"};
   }
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < m; ++i) {
-      if (!std::isfinite(A(i, j))) {
-        return Error{"A(" + std::to_string(i) + ", " + std::to_string(j) + ") is not finite: " + Num(A(i, j))};
+      if (!std::isfinite(q.A(i, j))) {
+        return Error{"A(" + std::to_string(i) + ", " + std::to_string(j) + ") is not finite: " + Num(q.A(i, j))};
       }
     }
   }
   for (int i = 0; i < m; ++i) {
-    if (!std::isfinite(b(i))) return Error{"b(" + std::to_string(i) + ") is not finite: " + Num(b(i))};
+    if (!std::isfinite(q.b(i))) return Error{"b(" + std::to_string(i) + ") is not finite: " + Num(q.b(i))};
   }
-  if (!weights.empty() && weights.size() != static_cast<size_t>(n)) {
-    return Error{"A has " + std::to_string(n) + " columns but " + std::to_string(weights.size()) + " weights"};
+  if (!q.weights.empty() && q.weights.size() != static_cast<size_t>(n)) {
+    return Error{"A has " + std::to_string(n) + " columns but " + std::to_string(q.weights.size()) + " weights"};
   }
-  for (size_t j = 0; j < weights.size(); ++j) {
-    if (!std::isfinite(weights[j]) || !(weights[j] >= 0)) {
-      return Error{"weight " + std::to_string(j) + " must be finite and >= 0, got " + Num(weights[j])};
+  for (size_t j = 0; j < q.weights.size(); ++j) {
+    if (!std::isfinite(q.weights[j]) || !(q.weights[j] >= 0)) {
+      return Error{"weight " + std::to_string(j) + " must be finite and >= 0, got " + Num(q.weights[j])};
     }
   }
-  if (!targets.empty() && (weights.empty() || targets.size() != static_cast<size_t>(n))) {
-    return Error{"A has " + std::to_string(n) + " columns but " + std::to_string(targets.size()) +
+  if (!q.targets.empty() && (q.weights.empty() || q.targets.size() != static_cast<size_t>(n))) {
+    return Error{"A has " + std::to_string(n) + " columns but " + std::to_string(q.targets.size()) +
                  " targets (targets need weights)"};
   }
-  for (size_t j = 0; j < targets.size(); ++j) {
-    if (!std::isfinite(targets[j])) return Error{"target " + std::to_string(j) + " is not finite: " + Num(targets[j])};
+  for (size_t j = 0; j < q.targets.size(); ++j) {
+    if (!std::isfinite(q.targets[j])) return Error{"target " + std::to_string(j) + " is not finite: " + Num(q.targets[j])};
   }
-  Reserve(m, n);
-  const double lambda_all = options_.regularization;
-  // t_j: where the solve's own weight on j pulls it (0 without targets).
-  auto target = [&](int j) { return targets.empty() ? 0.0 : targets[static_cast<size_t>(j)]; };
-  // w_j t_j, the target term of the normal equations (the options' weight pulls to 0).
-  auto pull = [&](int j) { return targets.empty() ? 0.0 : weights[static_cast<size_t>(j)] * targets[static_cast<size_t>(j)]; };
-  // lambda_j: the options' weight on every variable plus this solve's own weight on j.
-  auto lambda = [&](int j) { return lambda_all + (weights.empty() ? 0.0 : weights[static_cast<size_t>(j)]); };
-  const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : 3 * n + 10;
+  return Status::Ok();
+}
 
+Expected<double> NnlsSolver::FormNormalEquations(const Problem& q) {
+  const int m = q.m(), n = q.n();
   // Scaled normal equations. Only the lower triangle is computed, then mirrored.
   auto gram = gram_.topLeftCorner(n, n);
   gram.setZero();
   // (Eigen's products do not accept empty operands backed by null data.)
-  if (m > 0 && n > 0) gram.selfadjointView<Eigen::Lower>().rankUpdate(A.transpose());
+  if (m > 0 && n > 0) gram.selfadjointView<Eigen::Lower>().rankUpdate(q.A.transpose());
   for (int j = 0; j < n; ++j) {
-    const double g = gram(j, j) + lambda(j);
+    const double g = gram(j, j) + q.Lambda(j);
     if (!std::isfinite(g)) return Error{"A^T A overflows at column " + std::to_string(j) + ": rescale the problem"};
     scale_(j) = g > 0 ? 1 / std::sqrt(g) : 1.0;
     gram(j, j) = g;
@@ -259,17 +269,16 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
     }
   }
   rhs_.head(n).setZero();
-  if (m > 0 && n > 0) rhs_.head(n).noalias() = A.transpose() * b;
-  for (int j = 0; j < n && !targets.empty(); ++j) rhs_(j) += pull(j);
+  if (m > 0 && n > 0) rhs_.head(n).noalias() = q.A.transpose() * q.b;
+  for (int j = 0; j < n && !q.targets.empty(); ++j) rhs_(j) += q.Pull(j);
   rhs_.head(n).array() *= scale_.head(n).array();
   // |b| of the problem with the targets as rows: [A; diag(sqrt w)] x ~ [b; sqrt(w) t].
-  double b_norm2 = b.squaredNorm();
-  for (int j = 0; j < n && !targets.empty(); ++j) b_norm2 += pull(j) * target(j);
-  const double b_norm = std::sqrt(b_norm2);
-  const double threshold = options_.tolerance * b_norm;
-  const int nb = num_bounded;
-  const bool reduced = options_.eliminate_free && nb > 0 && nb < n && EliminateFree(nb, n);
+  double b_norm2 = q.b.squaredNorm();
+  for (int j = 0; j < n && !q.targets.empty(); ++j) b_norm2 += q.Pull(j) * q.Target(j);
+  return std::sqrt(b_norm2);
+}
 
+bool NnlsSolver::StartPassiveSet(int num_bounded, int n, bool reduced, int max_iterations, int* iterations) {
   p_ = 0;
   y_.head(n).setZero();
   std::fill_n(passive_.begin(), n, 0);
@@ -277,19 +286,16 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
   if (!reduced) {
     for (int j = num_bounded; j < n; ++j) AddToFactor(j);
   }
-  summary->warm_started = options_.warm_start && last_n_ == n && last_num_bounded_ == num_bounded;
-  if (summary->warm_started) {
+  const bool warm = options_.warm_start && last_n_ == n && last_num_bounded_ == num_bounded;
+  if (warm) {
     for (int j = 0; j < num_bounded; ++j) {
       if (last_passive_[j]) AddToFactor(j);
     }
   }
-  int iterations = 0;
-  NnlsSummary::Termination termination = NnlsSummary::Termination::kIterationLimit;
-
   // Initial subproblem. Bounded variables of y_ are 0, so stepping towards z_ stays at y_ and
   // every warm-start variable with a non-positive value is dropped at once.
   SolvePassive();
-  ++iterations;
+  ++*iterations;
   for (;;) {
     bool dropped = false;
     for (int k = p_ - 1; k >= 0; --k) {
@@ -299,9 +305,9 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
       }
     }
     if (!dropped) break;
-    if (iterations >= max_iterations) break;
+    if (*iterations >= max_iterations) break;
     SolvePassive();
-    ++iterations;
+    ++*iterations;
   }
   bool feasible_z = true;
   for (int k = 0; k < p_; ++k) feasible_z = feasible_z && (order_[k] >= num_bounded || z_(order_[k]) > 0);
@@ -311,21 +317,62 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
     // Iteration limit inside the warm-start repair: z_ is not feasible, y_ = 0 is.
     for (int k = 0; k < p_; ++k) y_(order_[k]) = 0;
   }
+  return feasible_z;
+}
 
-  bool limit_hit = !feasible_z;
-  while (!limit_hit) {
+bool NnlsSolver::StepToFeasible(int num_bounded, int max_iterations, int* iterations) {
+  for (;;) {
+    double alpha = 1;
+    int blocking = -1;
+    for (int k = 0; k < p_; ++k) {
+      const int j = order_[k];
+      if (j < num_bounded && !(z_(j) > 0)) {
+        const double a = y_(j) / (y_(j) - z_(j));
+        if (a < alpha || blocking < 0) {
+          alpha = a;
+          blocking = j;
+        }
+      }
+    }
+    if (blocking < 0) {
+      for (int k = 0; k < p_; ++k) y_(order_[k]) = z_(order_[k]);
+      return true;
+    }
+    alpha = std::clamp(alpha, 0.0, 1.0);
+    for (int k = 0; k < p_; ++k) {
+      const int j = order_[k];
+      y_(j) += alpha * (z_(j) - y_(j));
+    }
+    y_(blocking) = 0;
+    for (int k = p_ - 1; k >= 0; --k) {
+      const int j = order_[k];
+      if (j < num_bounded && !(y_(j) > 0)) {
+        y_(j) = 0;
+        RemoveFromFactor(k);
+      }
+    }
+    if (*iterations >= max_iterations) return false;
+    SolvePassive();
+    ++*iterations;
+  }
+}
+
+NnlsSummary::Termination NnlsSolver::ActiveSetLoop(const Problem& q, bool reduced, double threshold, int max_iterations,
+                                                   int* iterations) {
+  const int m = q.m(), n = q.n(), nb = q.num_bounded;
+  for (;;) {
     // Scaled negative gradient w_j = D_j a_j^T r for bounded variables at zero (x_j = 0 there);
     // with the free variables eliminated, w_B = s - S y_B (the free part is optimal for y_B).
     if (reduced) {
       work_.head(nb).noalias() = gram_.topLeftCorner(nb, nb).selfadjointView<Eigen::Lower>() * y_.head(nb);
     } else {
-      ComputeResidual(A, b, n);
+      ComputeResidual(q.A, q.b, n);
     }
     int enter = -1;
     double best = threshold;
-    for (int j = 0; j < num_bounded; ++j) {
+    for (int j = 0; j < nb; ++j) {
       if (passive_[j] || rejected_[j]) continue;
-      const double w = reduced ? rhs_(j) - work_(j) : scale_(j) * (A.col(j).dot(residual_.head(m)) + pull(j));
+      const double w = reduced ? rhs_(j) - work_(j) : scale_(j) * (q.A.col(j).dot(residual_.head(m)) + q.Pull(j));
       if (w > best) {
         best = w;
         enter = j;
@@ -333,14 +380,13 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
     }
     if (enter < 0) {
       bool any_rejected = false;
-      for (int j = 0; j < num_bounded; ++j) any_rejected = any_rejected || rejected_[j];
-      termination = any_rejected ? NnlsSummary::Termination::kStalled : NnlsSummary::Termination::kConverged;
-      break;
+      for (int j = 0; j < nb; ++j) any_rejected = any_rejected || rejected_[j];
+      return any_rejected ? NnlsSummary::Termination::kStalled : NnlsSummary::Termination::kConverged;
     }
-    if (iterations >= max_iterations) break;
+    if (*iterations >= max_iterations) return NnlsSummary::Termination::kIterationLimit;
     AddToFactor(enter);
     SolvePassive();
-    ++iterations;
+    ++*iterations;
     if (!(z_(enter) > 0)) {
       // Lawson & Hanson's anti-cycling rule: a variable that would leave at once (rounding:
       // its gradient said it should grow) is rejected until the passive set changes.
@@ -350,81 +396,75 @@ Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen
     }
     std::fill_n(rejected_.begin(), n, 0);
     // Inner loop: step from y_ towards z_ until z_ is feasible.
-    for (;;) {
-      double alpha = 1;
-      int blocking = -1;
-      for (int k = 0; k < p_; ++k) {
-        const int j = order_[k];
-        if (j < num_bounded && !(z_(j) > 0)) {
-          const double a = y_(j) / (y_(j) - z_(j));
-          if (a < alpha || blocking < 0) {
-            alpha = a;
-            blocking = j;
-          }
-        }
-      }
-      if (blocking < 0) {
-        for (int k = 0; k < p_; ++k) y_(order_[k]) = z_(order_[k]);
-        break;
-      }
-      alpha = std::clamp(alpha, 0.0, 1.0);
-      for (int k = 0; k < p_; ++k) {
-        const int j = order_[k];
-        y_(j) += alpha * (z_(j) - y_(j));
-      }
-      y_(blocking) = 0;
-      for (int k = p_ - 1; k >= 0; --k) {
-        const int j = order_[k];
-        if (j < num_bounded && !(y_(j) > 0)) {
-          y_(j) = 0;
-          RemoveFromFactor(k);
-        }
-      }
-      if (iterations >= max_iterations) {
-        limit_hit = true;
-        break;
-      }
-      SolvePassive();
-      ++iterations;
-    }
+    if (!StepToFeasible(nb, max_iterations, iterations)) return NnlsSummary::Termination::kIterationLimit;
   }
+}
 
+void NnlsSolver::RecoverFree(int nb, int n) {
   // The free variables of the final iterate: y_F = L_FF^-T (u - T y_B).
-  if (reduced) {
-    work_.head(n - nb) = free_u_.head(n - nb);
-    work_.head(n - nb).noalias() -= free_t_.topLeftCorner(n - nb, nb) * y_.head(nb);
-    free_factor_.topLeftCorner(n - nb, n - nb).triangularView<Eigen::Lower>().adjoint().solveInPlace(work_.head(n - nb));
-    y_.segment(nb, n - nb) = work_.head(n - nb);
-  }
+  work_.head(n - nb) = free_u_.head(n - nb);
+  work_.head(n - nb).noalias() -= free_t_.topLeftCorner(n - nb, nb) * y_.head(nb);
+  free_factor_.topLeftCorner(n - nb, n - nb).triangularView<Eigen::Lower>().adjoint().solveInPlace(work_.head(n - nb));
+  y_.segment(nb, n - nb) = work_.head(n - nb);
+}
 
-  // Report on the final iterate.
-  ComputeResidual(A, b, n);
+Status NnlsSolver::Report(const Problem& q, double b_norm, NnlsSummary* summary) {
+  const int m = q.m(), n = q.n();
+  ComputeResidual(q.A, q.b, n);
   double kkt = 0;
   for (int j = 0; j < n; ++j) {
     const double xj = scale_(j) * y_(j);
-    const double g = -scale_(j) * (A.col(j).dot(residual_.head(m)) - lambda(j) * xj + pull(j));
-    kkt = std::max(kkt, j < num_bounded && !(y_(j) > 0) ? std::max(0.0, -g) : std::abs(g));
+    const double g = -scale_(j) * (q.A.col(j).dot(residual_.head(m)) - q.Lambda(j) * xj + q.Pull(j));
+    kkt = std::max(kkt, j < q.num_bounded && !(y_(j) > 0) ? std::max(0.0, -g) : std::abs(g));
   }
   const double residual_norm = residual_.head(m).norm();
   double penalty = 0;  // sum_j lambda_j x_j^2
   for (int j = 0; j < n; ++j) {
     const double xj = scale_(j) * y_(j);
-    penalty += lambda_all * xj * xj;
-    if (!weights.empty()) penalty += weights[static_cast<size_t>(j)] * (xj - target(j)) * (xj - target(j));
+    penalty += q.lambda_all * xj * xj;
+    if (!q.weights.empty()) penalty += q.weights[static_cast<size_t>(j)] * (xj - q.Target(j)) * (xj - q.Target(j));
   }
   if (!std::isfinite(residual_norm) || !std::isfinite(penalty) || !y_.head(n).allFinite()) {
-    return Error{"NNLS numerical failure: non-finite iterate after " + std::to_string(iterations) + " iterations"};
+    return Error{"NNLS numerical failure: non-finite iterate after " + std::to_string(summary->iterations) +
+                 " iterations"};
   }
-  summary->termination = termination;
-  summary->free_eliminated = reduced;
-  summary->converged = termination == NnlsSummary::Termination::kConverged;
-  summary->iterations = iterations;
-  summary->num_bounded = num_bounded;
-  for (int j = 0; j < num_bounded; ++j) summary->num_positive += y_(j) > 0 ? 1 : 0;
+  summary->converged = summary->termination == NnlsSummary::Termination::kConverged;
+  summary->num_bounded = q.num_bounded;
+  for (int j = 0; j < q.num_bounded; ++j) summary->num_positive += y_(j) > 0 ? 1 : 0;
   summary->residual_norm = residual_norm;
   summary->cost = residual_norm * residual_norm + penalty;
   summary->kkt_violation = b_norm > 0 ? kkt / b_norm : kkt;
+  return Status::Ok();
+}
 
+Status NnlsSolver::Solve(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::VectorXd>& b,
+                         int num_bounded, std::span<const double> weights, std::span<const double> targets,
+                         Eigen::VectorXd* x, NnlsSummary* summary) {
+  assert(x != nullptr && summary != nullptr);
+  *summary = NnlsSummary{};
+  const Problem q{A, b, num_bounded, weights, targets, options_.regularization};
+  // 0. Check the inputs.
+  if (Status st = Validate(q); !st) return st;
+  const int m = q.m(), n = q.n(), nb = num_bounded;
+  Reserve(m, n);
+  const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : 3 * n + 10;
+  // 1. The scaled normal equations, and the free variables eliminated when that is well posed.
+  Expected<double> b_norm = FormNormalEquations(q);
+  if (!b_norm) return std::move(b_norm).take_error();
+  const double threshold = options_.tolerance * *b_norm;
+  const bool reduced = options_.eliminate_free && nb > 0 && nb < n && EliminateFree(nb, n);
+  // 2. The first passive set (the free variables, and the warm start's), made feasible.
+  summary->warm_started = options_.warm_start && last_n_ == n && last_num_bounded_ == num_bounded;
+  int iterations = 0;
+  const bool feasible = StartPassiveSet(nb, n, reduced, max_iterations, &iterations);
+  // 3. Lawson & Hanson's active-set iterations.
+  summary->termination = feasible ? ActiveSetLoop(q, reduced, threshold, max_iterations, &iterations)
+                                  : NnlsSummary::Termination::kIterationLimit;
+  summary->iterations = iterations;
+  summary->free_eliminated = reduced;
+  // 4. The free variables back, then 5. the report on the final iterate.
+  if (reduced) RecoverFree(nb, n);
+  if (Status st = Report(q, *b_norm, summary); !st) return st;
   x->resize(n);
   *x = scale_.head(n).cwiseProduct(y_.head(n));
   last_passive_.resize(std::max<size_t>(last_passive_.size(), static_cast<size_t>(n)));

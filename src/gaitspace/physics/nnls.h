@@ -147,6 +147,24 @@ class NnlsSolver {
   // free ones [nb, n) eliminated; false (nothing changed) if the free block is ill-conditioned.
   bool EliminateFree(int nb, int n);
 
+  // The phases of Solve, in order.
+  struct Problem;
+  Status Validate(const Problem& q) const;
+  // gram_, scale_ and rhs_; returns |b| of the problem with the target rows.
+  Expected<double> FormNormalEquations(const Problem& q);
+  // The free (unless reduced) and warm-start variables in P, then dropped until z_ is feasible;
+  // false when the iteration cap came first (y_ = 0 then).
+  bool StartPassiveSet(int num_bounded, int n, bool reduced, int max_iterations, int* iterations);
+  // The outer loop: the most violating variable enters until none does or the cap is hit.
+  NnlsSummary::Termination ActiveSetLoop(const Problem& q, bool reduced, double threshold, int max_iterations,
+                                         int* iterations);
+  // The inner loop: steps from y_ towards z_, dropping blocking variables, until z_ is
+  // feasible (true) or the cap is hit (false).
+  bool StepToFeasible(int num_bounded, int max_iterations, int* iterations);
+  void RecoverFree(int nb, int n);  // y_F from y_B after EliminateFree
+  // Residual, cost and KKT violation of the final iterate into *summary; an error if not finite.
+  Status Report(const Problem& q, double b_norm, NnlsSummary* summary);
+
   NnlsOptions options_;
   // Workspace, capacity >= the largest problem seen; only the leading (n x n), n or m part is used.
   Eigen::MatrixXd gram_;        // (n x n) D (A^T A + Lambda) D, both triangles
