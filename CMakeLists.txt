@@ -6,6 +6,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# Position-independent static libraries: the Python module and users' shared libraries link them.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(GAITSPACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GAITSPACE_BUILD_VIEWER "Build the GLFW + Dear ImGui viewer (tools/viewer/)" ON)
@@ -13,6 +15,7 @@ option(GAITSPACE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GAITSPACE_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(GAITSPACE_MPI "Run sweeps under mpirun, one shard per rank (needs OpenMPI: libopenmpi-dev openmpi-bin)" OFF)
 option(GAITSPACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GAITSPACE_PYTHON "Build the Python module (python/: needs pybind11-dev python3-dev python3-numpy)" OFF)
 set(GAITSPACE_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder holding the shared real motion-capture clips (read by tests and benchmarks)")
 
@@ -66,6 +69,14 @@ if(GAITSPACE_BUILD_VIEWER)
   add_subdirectory(tools/viewer)
 endif()
 include(cmake/install.cmake)
+if(GAITSPACE_PYTHON)
+  # Debian's python3 (its numpy and pytest), not a pyenv or venv interpreter found first.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module REQUIRED)
+  add_subdirectory(python)
+endif()
 
 if(GAITSPACE_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/motion/bvh_reader.h"
 #include "gaitspace/motion/bvh_writer.h"
+#include "gaitspace/motion/gltf_writer.h"
 #include "gaitspace/motion/motion.h"
 #include "controllers/subject.h"
 #include "gaitspace/base/exact_number.h"
@@ -24,6 +25,8 @@ double Relative(double room, double bound) { return bound != 0 ? room / std::abs
 
 // An export into a folder that holds an earlier one replaces it: the earlier selection's BVH
 // files and set.json go first, so no blend of another selection is left behind.
+constexpr char kGltfFile[] = "blends.glb";  // --format gltf: every blend, one animation each
+
 Status RemovePreviousExport(const std::string& dir) {
   const std::filesystem::path sel = std::filesystem::path(dir) / "selection.json";
   std::error_code ec;
@@ -32,10 +35,14 @@ Status RemovePreviousExport(const std::string& dir) {
   if (!text) return Error{text.error()};
   try {
     const nlohmann::json previous = nlohmann::json::parse(*text);  // kept alive over the loop
+    std::vector<std::string> files;  // BVH exports name a file per blend, glTF ones one file
     for (const nlohmann::json& b : previous.at("blends")) {
-      const std::string bvh = b.at("bvh").get<std::string>();
-      if (bvh.find('/') != std::string::npos) return Error{sel.string() + ": bvh '" + bvh + "' is not a file name"};
-      std::filesystem::remove(std::filesystem::path(dir) / bvh, ec);
+      if (b.contains("bvh")) files.push_back(b.at("bvh").get<std::string>());
+    }
+    if (previous.contains("gltf")) files.push_back(previous.at("gltf").get<std::string>());
+    for (const std::string& f : files) {
+      if (f.find('/') != std::string::npos) return Error{sel.string() + ": '" + f + "' is not a file name"};
+      std::filesystem::remove(std::filesystem::path(dir) / f, ec);
     }
   } catch (const nlohmann::json::exception& e) {
     return Error{sel.string() + ": not an export's selection (" + std::string(e.what()) + ")"};
@@ -68,6 +75,7 @@ bool ExportOptions::IsValid(std::string* error) const {
   };
   if (out_dir.empty()) return fail("export: no output folder given (-o DIR/)");
   if (!std::isfinite(min_margin)) return fail("--min-margin must be a finite number");
+  if (format != "bvh" && format != "gltf") return fail("--format: expected bvh or gltf, not '" + format + "'");
   gait::GaitSamplingOptions so;
   so.cycles = cycles;
   so.fps = fps;
@@ -98,6 +106,7 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
   Expected<controllers::Subject> subject = controllers::Subject::FromSet(set, judge, o.set_path);
   if (!subject) return Error{subject.error()};
   std::vector<ExportedBlend> chosen;
+  std::vector<motion::Motion> motions;  // glTF: every blend, written as one file at the end
   gait::GaitSet out_set;
   nlohmann::json blends = nlohmann::json::array();
   const std::span<const physics::MetricInfo> all = physics::AllMetrics();
@@ -114,8 +123,10 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
     Expected<physics::JudgedMotion> m = subject->SampleJudged(row.weights, so);
     if (!m) return Error{o.csv_path + ": row " + std::to_string(row.id) + ": " + m.error()};
     const std::string bvh = e.name + ".bvh";
-    if (Status st = motion::WriteMotion((std::filesystem::path(o.out_dir) / bvh).string(), m->motion); !st) {
-      return Error{st.error()};
+    if (o.format == "bvh") {
+      if (Status st = motion::WriteMotion((std::filesystem::path(o.out_dir) / bvh).string(), m->motion); !st) {
+        return Error{st.error()};
+      }
     }
     if (Status st = out_set.Add(gait::GaitModel::FromSeries(e.name, set.space, *blend)); !st) return Error{st.error()};
     nlohmann::json weights = nlohmann::json::object(), metrics = nlohmann::json::object();
@@ -124,17 +135,29 @@ Expected<std::vector<ExportedBlend>> ExportPlausible(const ResultsCsvContents& c
       if (row.metrics[i]) metrics[std::string(all[i].name)] = *row.metrics[i];
     }
     blends.push_back({{"name", e.name}, {"id", row.id}, {"key", row.key}, {"weights", weights}, {"margin", *margin},
-                      {"verdict", std::string(PointVerdictName(row.verdict))}, {"metrics", metrics}, {"bvh", bvh},
+                      {"verdict", std::string(PointVerdictName(row.verdict))}, {"metrics", metrics},
+                      {o.format == "bvh" ? "bvh" : "animation", o.format == "bvh" ? bvh : e.name},
                       {"feet", m->cleaned ? std::string("cleaned") : m->why.empty() ? std::string("raw") : "raw: " + m->why}});
     chosen.push_back(e);
+    if (o.format == "gltf") motions.push_back(std::move(m->motion));
+  }
+  const std::filesystem::path dir(o.out_dir);
+  if (o.format == "gltf" && !motions.empty()) {
+    std::vector<motion::GltfAnimation> animations;
+    for (size_t i = 0; i < motions.size(); ++i) animations.push_back({chosen[i].name, &motions[i].clip});
+    const std::string glb = (dir / kGltfFile).string();
+    if (Status st = motion::WriteGltfFile(glb, motions[0].skeleton, motions[0].source.up, animations); !st) {
+      return Error{st.error()};
+    }
   }
   nlohmann::json meta = nlohmann::json::object();
   for (const auto& [n, v] : csv.metadata.fields) meta[n] = v;
   const nlohmann::json selection = {{"source_csv", o.csv_path}, {"set", o.set_path},     {"sweep_metadata", meta},
                                     {"min_margin", o.min_margin}, {"cycles", o.cycles}, {"fps", o.fps},
                                     {"rows", csv.rows.size()},    {"exported", chosen.size()}, {"blends", blends}};
-  const std::filesystem::path dir(o.out_dir);
-  if (Status st = base::WriteTextFile((dir / "selection.json").string(), selection.dump(2) + "\n"); !st) return Error{st.error()};
+  nlohmann::json written = selection;
+  if (o.format == "gltf" && !motions.empty()) written["gltf"] = kGltfFile;
+  if (Status st = base::WriteTextFile((dir / "selection.json").string(), written.dump(2) + "\n"); !st) return Error{st.error()};
   if (!chosen.empty()) {
     if (Status st = gait::WriteGaitSet((dir / "set.json").string(), out_set); !st) return Error{st.error()};
   }

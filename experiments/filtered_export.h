@@ -1,5 +1,5 @@
 // The physically filtered gait set (issue 5, item 5): every plausible row of a sweep with at
-// least a given margin, written as BVH (N strides) for an engine or a crowd system, plus
+// least a given margin, written as BVH or glTF (N strides) for an engine or a crowd system, plus
 // `set.json` (the selected blends as a gait set, one gait per blend) and `selection.json` (for
 // each: name, id, key, weights, margin, verdict and every metric it was chosen on, with the
 // sweep's metadata and the export's options). An earlier export in the same folder (its
@@ -31,6 +31,9 @@ struct ExportOptions {
   double min_margin = 0;
   int cycles = 4;        // strides per BVH
   double fps = 30;
+  // "bvh": one BLEND.bvh each; "gltf": one blends.glb (glTF 2.0, motion/gltf_writer.h) with an
+  // animation per blend, named as the blend (selection.json: "gltf", and "animation" per blend).
+  std::string format = "bvh";
   bool IsValid(std::string* error) const;
 };
 

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs gaitspace's Debian 12 dependencies and builds the release preset into build/.
+# Installs gaitspace's Debian 12 dependencies and builds the release preset into build/, with
+# the Python module (build/python).
 # Usage: ./scripts/setup.sh            (as root, or with sudo available)
 #        GAITSPACE_SKIP_APT=1 ./scripts/setup.sh   (dependencies already installed)
 set -euo pipefail
@@ -19,6 +20,10 @@ packages=(
   libstb-dev
   # the HTML report's test loads it in headless Chromium
   chromium
+  # the Python module (GAITSPACE_PYTHON, below) and its pytest
+  pybind11-dev python3-dev python3-numpy python3-pytest
+  # the glTF test runs the Khronos validator (npm: gltf-validator, below)
+  nodejs
 )
 
 if [[ "${GAITSPACE_SKIP_APT:-0}" != 1 ]]; then
@@ -29,5 +34,8 @@ if [[ "${GAITSPACE_SKIP_APT:-0}" != 1 ]]; then
   $sudo apt-get install -y -qq --no-install-recommends "${packages[@]}" >/dev/null
 fi
 
-cmake --preset release >/dev/null
+# The Khronos glTF validator for ctest gltf.validator, pinned by tests/gltf/package-lock.json.
+npm ci --prefix tests/gltf --no-audit --no-fund --silent
+
+cmake --preset release -DGAITSPACE_PYTHON=ON >/dev/null
 cmake --build --preset release -j "$(nproc)"

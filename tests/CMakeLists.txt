@@ -33,11 +33,13 @@ gaitspace_add_test(motion_test
   motion/conventions_test.cc
   motion/euler_test.cc
   motion/forward_kinematics_test.cc
+  motion/gltf_writer_test.cc
   motion/procedural_walker_test.cc
   motion/shared_clips_test.cc
   motion/shipped_data_test.cc
   motion/skeleton_test.cc
 )
+target_link_libraries(motion_test PRIVATE nlohmann_json::nlohmann_json)  # the glTF test reads the JSON chunk
 gaitspace_add_test(gait_test
   gait/crowd_pose_test.cc
   gait/foot_contact_test.cc
@@ -101,6 +103,19 @@ if(NOT GAITSPACE_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
             ${GAITSPACE_SHARED_DATA})
 endif()
+
+# The Python module (GAITSPACE_PYTHON): pytest on the shared takes, against the tool's outputs.
+if(GAITSPACE_PYTHON)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GAITSPACE_BIN=$<TARGET_FILE:gaitspace>;GAITSPACE_SHARED_DATA=${GAITSPACE_SHARED_DATA}")
+endif()
+
+# glTF output through the Khronos validator (npm ci --prefix tests/gltf: scripts/setup.sh).
+add_test(NAME gltf.validator
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gltf/gltf_test.sh $<TARGET_FILE:gaitspace>
+          ${CMAKE_CURRENT_SOURCE_DIR}/gltf/node_modules ${GAITSPACE_SHARED_DATA})
 
 # The CLI contract (exit codes, one-line errors) checked on the real binary.
 add_test(NAME cli.contract

@@ -17,6 +17,7 @@
 #include "gaitspace/motion/clip.h"
 #include "gaitspace/motion/conventions.h"
 #include "gaitspace/motion/forward_kinematics.h"
+#include "gaitspace/motion/gltf_writer.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/procedural_walker.h"
 #include "gaitspace/motion/skeleton.h"

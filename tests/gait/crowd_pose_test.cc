@@ -25,6 +25,7 @@
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/procedural_walker.h"
+#include "non_finite.h"
 #include "test_paths.h"
 #include "walks.h"
 
@@ -32,9 +33,6 @@ namespace gaitspace::gait {
 namespace {
 
 using ::testing::HasSubstr;
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The walker's five styles fitted (paper form) in one posture space.
 const GaitSet& WalkerSet() {
@@ -212,6 +210,21 @@ void ExpectWithinTolerance(const Errors& err, const std::string& label) {
   EXPECT_LT(err.unit_norm, 1e-5) << what;
   EXPECT_LT(err.position_m, 1e-5) << what;
   EXPECT_LT(err.angle_rad, 1e-5) << what;
+}
+
+// Every kernel in turn evaluates the crowd once and is compared with the double reference
+// (within tolerance); returns the fewest reference rotations beyond pi any kernel met.
+int ExpectEveryKernelMatches(const GaitSet& set, CrowdPoseEvaluator* e, const std::vector<std::vector<double>>& weights,
+                             const std::vector<double>& phases, const char* what) {
+  int beyond_pi = std::numeric_limits<int>::max();
+  for (CrowdPoseKernel kernel : Kernels()) {
+    EXPECT_TRUE(e->SetKernel(kernel).ok());
+    Errors err;
+    EvaluateAndCompare(set, *e, weights, phases, &err);
+    ExpectWithinTolerance(err, Label(what, kernel));
+    beyond_pi = std::min(beyond_pi, err.beyond_pi);
+  }
+  return beyond_pi;
 }
 
 // ---------------------------------------------------------------------------- invalid inputs
@@ -425,13 +438,9 @@ TEST(CrowdPoseTest, ChannelAnglesHarmonicsAndRotationsBeyondPi) {
       weights.push_back(w);
       phases.push_back(up(engine));
     }
-    for (CrowdPoseKernel kernel : Kernels()) {
-      ASSERT_TRUE(e->SetKernel(kernel).ok());
-      Errors err;
-      EvaluateAndCompare(set, *e, weights, phases, &err);
-      ExpectWithinTolerance(err, Label(harmonics == 3 ? "synthetic rig, H = 3" : "synthetic rig, H = 6", kernel));
-      EXPECT_GT(err.beyond_pi, 0) << "the exact fallback was not exercised";
-    }
+    const int beyond_pi = ExpectEveryKernelMatches(set, &*e, weights, phases,
+                                                   harmonics == 3 ? "synthetic rig, H = 3" : "synthetic rig, H = 6");
+    EXPECT_GT(beyond_pi, 0) << "the exact fallback was not exercised";
   }
 }
 
@@ -545,12 +554,7 @@ TEST(CrowdPoseTest, MatchesTheDoubleReferenceOnTheSharedClips) {
     weights.push_back(w);
     phases.push_back(up(engine));
   }
-  for (CrowdPoseKernel kernel : Kernels()) {
-    ASSERT_TRUE(e->SetKernel(kernel).ok());
-    Errors err;
-    EvaluateAndCompare(set, *e, weights, phases, &err);
-    ExpectWithinTolerance(err, Label("shared clips, 28 gaits, weights -1..2.5", kernel));
-  }
+  ExpectEveryKernelMatches(set, &*e, weights, phases, "shared clips, 28 gaits, weights -1..2.5");
 }
 
 TEST(CrowdPoseTest, SameInputsGiveBitIdenticalOutputs) {

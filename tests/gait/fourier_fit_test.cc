@@ -11,14 +11,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "non_finite.h"
+
 namespace gaitspace::gait {
 namespace {
 
 using ::testing::HasSubstr;
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A known model: harmonics, amplitudes and phases per component, shared omega.
 struct Truth {

@@ -20,6 +20,7 @@
 #include "gaitspace/gait/stride_period.h"
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/procedural_walker.h"
+#include "non_finite.h"
 #include "rerig.h"
 #include "test_paths.h"
 #include "walks.h"
@@ -32,7 +33,6 @@ using ::testing::HasSubstr;
 using testing::Frames;
 using testing::StandAround;
 using testing::Walk;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The body root's horizontal position channels held at their first value: root motion removed,
 // as game engines expect (the walker is Y up, so X and Z).

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,17 @@ PostureDifference MaxDifference(const PostureSeries& a, const PostureSeries& b, 
     d.rotation_rad = std::max(d.rotation_rad, diff.tail(diff.size() - 3).cwiseAbs().maxCoeff());
   }
   return d;
+}
+
+// The default walker (cycles strides at 30 fps) fitted with the default options under `name`;
+// nullopt (and a test failure) if the fit fails.
+std::optional<GaitModel> FitWalker(int cycles, const std::string& name) {
+  GaitFitOptions o;
+  o.name = name;
+  Expected<GaitModel> m = FitGait(Walk(motion::WalkStyle(), cycles, 30), o);
+  EXPECT_TRUE(m.ok()) << m.error();
+  if (!m) return std::nullopt;
+  return std::move(m).value();
 }
 
 TEST(GaitFitTest, OptionsNameTheBadField) {
@@ -150,9 +162,8 @@ TEST(GaitFitTest, RejectsInvalidOptionsAndClips) {
 }
 
 TEST(GaitFitTest, WalkerPresetsRecoverPeriodAndSpeed) {
-  for (const std::string& name : motion::WalkStyleNames()) {
+  for (const auto& [name, style] : testing::WalkStyles()) {
     SCOPED_TRACE(name);
-    const motion::WalkStyle style = *motion::WalkStyleByName(name);
     const motion::Motion walk = Walk(style, 5, 30);
     GaitFitOptions o;
     o.name = name;
@@ -184,11 +195,8 @@ TEST(GaitFitTest, WalkerPresetsRecoverPeriodAndSpeed) {
 }
 
 TEST(GaitFitTest, ModelHasThePapersStructure) {
-  const motion::Motion walk = Walk(motion::WalkStyle(), 4, 30);
-  GaitFitOptions o;
-  o.name = "normal";
-  Expected<GaitModel> m = FitGait(walk, o);
-  ASSERT_TRUE(m.ok()) << m.error();
+  const std::optional<GaitModel> m = FitWalker(4, "normal");
+  ASSERT_TRUE(m);
   EXPECT_EQ(m->name, "normal");
   ASSERT_TRUE(m->space);
   const int dim = m->space->dimension();
@@ -221,8 +229,8 @@ TEST(GaitFitTest, ModelHasThePapersStructure) {
     EXPECT_LT((series.Evaluate(phase) - p).cwiseAbs().maxCoeff(), 1e-12) << phase;
   }
   // Fitting is deterministic: bit-identical models.
-  Expected<GaitModel> again = FitGait(walk, o);
-  ASSERT_TRUE(again.ok());
+  const std::optional<GaitModel> again = FitWalker(4, "normal");
+  ASSERT_TRUE(again);
   EXPECT_EQ(again->frequency_hz, m->frequency_hz);
   EXPECT_EQ(again->mean, m->mean);
   for (size_t k = 0; k < 4; ++k) {
@@ -363,11 +371,8 @@ TEST(GaitFitTest, DISABLED_BlendingAGaitWithATimeShiftedCopyOfItselfReturnsTheGa
 // phase_alignment.cc, which refines the strike on the continuous series, 5e-6-3.4e-5 rad).
 // The shifts are off the 1/200 sampling grid on purpose.
 TEST(GaitFitTest, ReAligningAnExactShiftedCopyReturnsTheGait) {
-  const motion::Motion walk = Walk(motion::WalkStyle(), 5, 30);
-  GaitFitOptions o;
-  o.name = "a";
-  Expected<GaitModel> a = FitGait(walk, o);
-  ASSERT_TRUE(a.ok()) << a.error();
+  const std::optional<GaitModel> a = FitWalker(5, "a");
+  ASSERT_TRUE(a);
   double worst = 0;
   for (double d : {0.0123, 0.3037, 0.6171, 0.9011}) {
     GaitModel b = *a;
@@ -588,18 +593,15 @@ TEST(GaitFitTest, TheFourTakesOfEachSharedStyleFitTogether) {
 }
 
 TEST(GaitFitTest, OtherRigsRecoverTheWalkersPeriodAndSpeed) {
-  motion::WalkOptions o;
-  o.cycles = 4;
-  o.fps = 60;
-  const motion::Motion walk = *motion::SynthesizeWalk(o);
-  const double period = motion::StridePeriod(o.style);
-  for (const motion::Motion& rig : {testing::CmuLikeRig(walk), testing::NineteenJointRig(walk)}) {
+  const motion::Motion walk = Walk(motion::WalkStyle{}, 4, 60);
+  const double period = motion::StridePeriod(motion::WalkStyle{});
+  for (const motion::Motion& rig : testing::OtherRigs(walk)) {
     SCOPED_TRACE(rig.skeleton.num_joints());
     GaitFitSummary s;
     Expected<GaitModel> m = FitGait(rig, {}, &s);
     ASSERT_TRUE(m.ok()) << m.error();
     EXPECT_NEAR(s.period_s, period, 0.01 * period);
-    EXPECT_NEAR(s.speed_mps, o.style.speed_mps, 0.01 * o.style.speed_mps);
+    EXPECT_NEAR(s.speed_mps, motion::WalkStyle{}.speed_mps, 0.01 * motion::WalkStyle{}.speed_mps);
     EXPECT_GT(s.variance_explained, 0.8);
     EXPECT_GT(s.fit_r2, 0.8);
     EXPECT_LT(s.rms_position_error_m, 0.06);

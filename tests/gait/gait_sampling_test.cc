@@ -13,15 +13,13 @@
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/motion/forward_kinematics.h"
 #include "gaitspace/motion/procedural_walker.h"
+#include "non_finite.h"
 #include "walks.h"
 
 namespace gaitspace::gait {
 namespace {
 
 using ::testing::HasSubstr;
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // The walker fitted once (H = 3 harmonics, 6 components) and shared by the tests below.
 const GaitModel& WalkerGait() {

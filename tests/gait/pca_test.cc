@@ -10,13 +10,12 @@
 #include <gtest/gtest.h>
 #include <Eigen/Core>
 
+#include "non_finite.h"
+
 namespace gaitspace::gait {
 namespace {
 
 using ::testing::HasSubstr;
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Uniform samples in [-1, 1] from a fixed-seed engine (same on every standard library).
 Eigen::MatrixXd RandomMatrix(int rows, int cols, unsigned seed) {

@@ -117,9 +117,8 @@ TEST(PhaseAlignmentTest, RejectsASkeletonWithoutTwoFeet) {
 }
 
 TEST(PhaseAlignmentTest, FindsTheWalkersHeelStrikesAtTheirKnownPhases) {
-  for (const std::string& name : motion::WalkStyleNames()) {
+  for (const auto& [name, style] : testing::WalkStyles()) {
     SCOPED_TRACE(name);
-    const motion::WalkStyle style = *motion::WalkStyleByName(name);
     // Ground truth: the right stance starts at t = 0, the left half a stride later.
     const double period = motion::StridePeriod(style);
     ASSERT_FALSE(motion::FootInStance(style, motion::Side::kLeft, 0.5 * period - 1e-6));
@@ -171,9 +170,8 @@ TEST(PhaseAlignmentTest, HeelStrikesMoveWithTheGaitsPhaseOrigin) {
 }
 
 TEST(PhaseAlignmentTest, FittedWalkerIsAlignedAtItsLeftHeelStrike) {
-  for (const std::string& name : motion::WalkStyleNames()) {
+  for (const auto& [name, style] : testing::WalkStyles()) {
     SCOPED_TRACE(name);
-    const motion::WalkStyle style = *motion::WalkStyleByName(name);
     const motion::Motion walk = Walk(style, 5, 30);
     const double period = motion::StridePeriod(style);
     // The paper form (K = 4, harmonics 1, 1, 2, 2) and a richer model (K = 10, H = 4).
@@ -201,12 +199,9 @@ TEST(PhaseAlignmentTest, FittedWalkerIsAlignedAtItsLeftHeelStrike) {
 }
 
 TEST(PhaseAlignmentTest, OtherRigsFindTheSameHeelStrikes) {
-  motion::WalkOptions o;
-  o.cycles = 4;
-  o.fps = 60;
-  const motion::Motion walk = *motion::SynthesizeWalk(o);
-  const double period = motion::StridePeriod(o.style);
-  for (const motion::Motion& rig : {testing::CmuLikeRig(walk), testing::NineteenJointRig(walk)}) {
+  const motion::Motion walk = Walk(motion::WalkStyle{}, 4, 60);
+  const double period = motion::StridePeriod(motion::WalkStyle{});
+  for (const motion::Motion& rig : testing::OtherRigs(walk)) {
     SCOPED_TRACE(rig.skeleton.num_joints());
     GaitFitOptions fo;
     fo.name = "rig";

@@ -15,6 +15,7 @@
 #include "gaitspace/motion/body_measures.h"
 #include "gaitspace/motion/forward_kinematics.h"
 #include "gaitspace/motion/procedural_walker.h"
+#include "non_finite.h"
 #include "test_paths.h"
 #include "walks.h"
 
@@ -24,15 +25,12 @@ namespace {
 using ::testing::HasSubstr;
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 using testing::Walk;
 using testing::Frames;
 using testing::StandAround;
 
 int BodyRoot(const motion::Motion& m) { return motion::MeasureBody({m.skeleton, m.clip}, m.X_WS()).body_root; }
-
-
 
 Eigen::Vector3d BodyRootIn(const motion::Motion& m, int body_root, int f, const CanonicalFrame& frame) {
   Eigen::Matrix3Xd p;
@@ -139,9 +137,8 @@ TEST(WalkSegmentTest, TooShortAClipNamesTheStridesFound) {
 }
 
 TEST(WalkSegmentTest, WalkerSegmentIsWholeStridesAtTheStyleSpeedHeadingAlongPlusX) {
-  for (const std::string& name : motion::WalkStyleNames()) {
+  for (const auto& [name, style] : testing::WalkStyles()) {
     SCOPED_TRACE(name);
-    const motion::WalkStyle style = *motion::WalkStyleByName(name);
     const int cycles = 6;
     const motion::Motion m = Walk(style, cycles, 60);
     const int root = BodyRoot(m);
@@ -181,11 +178,9 @@ TEST(WalkSegmentTest, WalkerSegmentIsWholeStridesAtTheStyleSpeedHeadingAlongPlus
 
 TEST(WalkSegmentTest, StandingStillBeforeAndAfterIsLeftOut) {
   const motion::WalkStyle style;
-  const double period = motion::StridePeriod(style);
-  const double fps = 30;
-  const motion::Motion walk = Walk(style, 5, fps);
-  const int before = 60, after = 45;
-  const motion::Motion m = StandAround(walk, before, after);
+  const double period = motion::StridePeriod(style), fps = 30;
+  const int before = 60, after = 45;  // frames standing still
+  const motion::Motion walk = Walk(style, 5, fps), m = StandAround(walk, before, after);
   Expected<WalkSegment> s = FindWalkSegment(m, BodyRoot(m), period);
   ASSERT_TRUE(s.ok()) << s.error();
   ExpectWellFormed(*s, m, period);

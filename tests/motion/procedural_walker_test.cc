@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <set>
 #include <string>
@@ -206,6 +207,20 @@ TEST(ProceduralWalkerTest, RejectsAnUnknownStyleName) {
   ASSERT_FALSE(s.ok());
   EXPECT_THAT(s.error(), HasSubstr("moonwalk")) << s.error();
   EXPECT_THAT(s.error(), HasSubstr("normal")) << s.error();
+}
+
+TEST(ProceduralWalkerTest, NormalIsTheDefaultStyleAndEveryNameIsValid) {
+  const WalkStyle normal = *WalkStyleByName("normal"), defaults;
+  EXPECT_EQ(std::memcmp(&normal, &defaults, sizeof(WalkStyle)), 0);  // doubles only: no padding
+  std::vector<std::string> all = WalkStyleNames();
+  for (const std::string& n : RunStyleNames()) all.push_back(n);
+  for (const std::string& n : all) {
+    Expected<WalkStyle> s = WalkStyleByName(n);
+    ASSERT_TRUE(s.ok()) << n;
+    std::string why;
+    EXPECT_TRUE(s->IsValid(&why)) << n << ": " << why;
+    EXPECT_EQ(IsRun(*s), n == "jog" || n == "run") << n;
+  }
 }
 
 // 2. Presets and skeleton.

@@ -14,10 +14,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-using testing::BuildOrDie;
-using testing::HeldReference;
-using testing::StandingWalker;
-
 TEST(KinematicMetricsTest, OptionsRejectABadBand) {
   for (double bad : {0.0, -0.01, 0.2, std::nan("")}) {
     KinematicOptions o;
@@ -30,10 +26,10 @@ TEST(KinematicMetricsTest, OptionsRejectABadBand) {
 }
 
 TEST(KinematicMetricsTest, StandingFeetAreFlatOnTheFloor) {
-  const motion::Motion stand = StandingWalker();
-  testing::Built b = BuildOrDie(stand);
+  const motion::Motion stand = testing::StandingWalker();
+  testing::Built b = testing::BuildOrDie(stand);
   MjDataPtr d(mj_makeData(b.model.get()));
-  Reference r = HeldReference(b.humanoid, b.model.get(), stand, 1.0, Eigen::Vector3d(0.5, 0, 0));
+  Reference r = testing::HeldReference(b.humanoid, b.model.get(), stand, 1.0, Eigen::Vector3d(0.5, 0, 0));
   const MetricSet s = KinematicMetrics(b.humanoid, b.model.get(), d.get(), r);
   EXPECT_NEAR(*s.Get("penetration_m"), 0.0, 1e-9);
   EXPECT_NEAR(*s.Get("float_m"), 0.0, 1e-9);
@@ -44,11 +40,11 @@ TEST(KinematicMetricsTest, StandingFeetAreFlatOnTheFloor) {
 // The standing body slid along +X at 0.5 m/s: every sole point is on the floor and travels as
 // far as the body, so skate is exactly 1 m per metre walked.
 TEST(KinematicMetricsTest, DraggedFeetSkateOneMetrePerMetre) {
-  const motion::Motion stand = StandingWalker();
-  testing::Built b = BuildOrDie(stand);
+  const motion::Motion stand = testing::StandingWalker();
+  testing::Built b = testing::BuildOrDie(stand);
   MjDataPtr d(mj_makeData(b.model.get()));
   for (const Eigen::Vector3d& v : {Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0.3, -0.4, 0)}) {
-    const Reference r = HeldReference(b.humanoid, b.model.get(), stand, 1.0, v);
+    const Reference r = testing::HeldReference(b.humanoid, b.model.get(), stand, 1.0, v);
     const MetricSet s = KinematicMetrics(b.humanoid, b.model.get(), d.get(), r);
     EXPECT_NEAR(*s.Get("skate_m_per_m"), 1.0, 1e-9);
   }
@@ -56,10 +52,10 @@ TEST(KinematicMetricsTest, DraggedFeetSkateOneMetrePerMetre) {
 
 // Held 7 cm up: the lowest point floats 7 cm, no frame touches; pushed 4 cm down: 4 cm deep.
 TEST(KinematicMetricsTest, HeldHighFloatsAndPushedDownPenetrates) {
-  const motion::Motion stand = StandingWalker();
-  testing::Built b = BuildOrDie(stand);
+  const motion::Motion stand = testing::StandingWalker();
+  testing::Built b = testing::BuildOrDie(stand);
   MjDataPtr d(mj_makeData(b.model.get()));
-  Reference r = HeldReference(b.humanoid, b.model.get(), stand, 0.5);
+  Reference r = testing::HeldReference(b.humanoid, b.model.get(), stand, 0.5);
   r.speed_mps = 1.0;  // a nominal walking speed, so that skate is defined
   Reference up = r, down = r;
   up.qpos.row(2).array() += 0.07;

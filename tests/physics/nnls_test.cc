@@ -18,14 +18,13 @@
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 
+#include "non_finite.h"
+
 namespace gaitspace::physics {
 namespace {
 
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Uniform samples in [-1, 1] from a fixed-seed engine (same on every standard library).
 class Rng {

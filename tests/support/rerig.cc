@@ -294,4 +294,6 @@ Motion NineteenJointRig(const Motion& walk) {
   return std::move(out).value();
 }
 
+std::vector<motion::Motion> OtherRigs(const motion::Motion& walk) { return {CmuLikeRig(walk), NineteenJointRig(walk)}; }
+
 }  // namespace gaitspace::testing

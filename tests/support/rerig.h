@@ -4,8 +4,8 @@
 #pragma once
 
 #include <functional>
-
 #include <string>
+#include <vector>
 
 #include "gaitspace/base/expected.h"
 #include "gaitspace/motion/euler.h"
@@ -46,5 +46,7 @@ motion::Motion Curved(const motion::Motion& in, double heading_yaw, double yaw_r
 motion::Motion CmuLikeRig(const motion::Motion& walk);
 // The walker re-rigged to 19 joints (no toe joints), ZXY channels, metres, Z up.
 motion::Motion NineteenJointRig(const motion::Motion& walk);
+// Both re-rigs of the walker's `walk`: {CmuLikeRig, NineteenJointRig}.
+std::vector<motion::Motion> OtherRigs(const motion::Motion& walk);
 
 }  // namespace gaitspace::testing

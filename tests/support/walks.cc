@@ -19,6 +19,16 @@ motion::Motion Walk(const motion::WalkStyle& style, int cycles, double fps, doub
 
 double PhaseDistance(double a, double b) { return std::abs(std::remainder(a - b, 1.0)); }
 
+std::vector<std::pair<std::string, motion::WalkStyle>> WalkStyles() {
+  std::vector<std::pair<std::string, motion::WalkStyle>> out;
+  for (const std::string& name : motion::WalkStyleNames()) {
+    Expected<motion::WalkStyle> s = motion::WalkStyleByName(name);
+    EXPECT_TRUE(s.ok()) << name;
+    if (s) out.emplace_back(name, *s);
+  }
+  return out;
+}
+
 motion::Motion Frames(const motion::Motion& m, int first, int count) {
   EXPECT_TRUE(first >= 0 && count >= 0 && first + count <= m.clip.num_frames) << first << "+" << count;
   motion::Motion out = m;

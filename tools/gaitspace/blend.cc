@@ -1,5 +1,5 @@
 // gaitspace blend SET.json --weights NAME=W,...: blend or extrapolate gaits; write the blend as
-// a gait set and/or as BVH.
+// a gait set, as BVH and/or as glTF 2.0 (.glb, one animation named by the weights).
 #include <cstdio>
 #include <memory>
 
@@ -8,6 +8,7 @@
 #include "gaitspace/gait/gait_blend.h"
 #include "gaitspace/gait/gait_sampling.h"
 #include "gaitspace/gait/gait_set.h"
+#include "gaitspace/motion/gltf_writer.h"
 #include "controllers/subject.h"
 #include "gaitspace/physics/judged_motion.h"
 
@@ -20,6 +21,7 @@ struct BlendArgs {
   std::string weights;
   std::string out_json;
   std::string out_bvh;
+  std::string out_gltf;
   std::string name = "blend";
   int cycles = 4;
   double fps = 30.0;
@@ -40,7 +42,7 @@ int RunBlend(const BlendArgs& args) {
     if (Status st = out.Add(gait::GaitModel::FromSeries(args.name, set->space, *blend)); !st) return Fail(st.error());
     if (Status st = gait::WriteGaitSet(args.out_json, out); !st) return Fail(st.error());
   }
-  if (!args.out_bvh.empty()) {
+  if (!args.out_bvh.empty() || !args.out_gltf.empty()) {
     gait::GaitSamplingOptions so;
     so.cycles = args.cycles;
     so.fps = args.fps;
@@ -60,7 +62,15 @@ int RunBlend(const BlendArgs& args) {
       if (!m->why.empty()) std::fprintf(stderr, "blend: %s: the BVH holds the raw blend\n", m->why.c_str());
       out = std::move(m->motion);
     }
-    if (Status st = motion::WriteMotion(args.out_bvh, out); !st) return Fail(st.error());
+    if (!args.out_bvh.empty()) {
+      if (Status st = motion::WriteMotion(args.out_bvh, out); !st) return Fail(st.error());
+    }
+    if (!args.out_gltf.empty()) {
+      const motion::GltfAnimation animation{args.weights, &out.clip};
+      if (Status st = motion::WriteGltfFile(args.out_gltf, out.skeleton, out.source.up, {&animation, 1}); !st) {
+        return Fail(st.error());
+      }
+    }
   }
   return kExitOk;
 }
@@ -75,6 +85,8 @@ void RegisterBlend(CLI::App& app, Runner* run) {
   sub->add_option("-o,--output", a->out_json, "Write the blend as a one-gait set");
   sub->add_option("--name", a->name, "Name of the blended gait in --output")->capture_default_str();
   sub->add_option("--bvh", a->out_bvh, "Write the blend as BVH (source skeleton and conventions)");
+  sub->add_option("--gltf", a->out_gltf,
+                  "Write the blend as glTF 2.0 (OUT.glb: skinned skeleton, one animation; metres, Y up; as --bvh)");
   sub->add_option("--cycles", a->cycles, "Strides in the BVH")->capture_default_str()->check(CLI::Range(1, 10000));
   sub->add_option("--fps", a->fps, "Frames per second of the BVH")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
   sub->add_option("--feet", a->feet, "clean: the BVH holds the motion `check` judges (feet planted by leg IK); raw: the blend as fitted")

@@ -50,6 +50,10 @@ void RegisterExport(CLI::App& app, Runner* run) {
   sub->add_option("--set", a->options.set_path, "The gait set the sweep judged")->required();
   sub->add_option("--cycles", a->options.cycles, "Strides per BVH")->capture_default_str();
   sub->add_option("--fps", a->options.fps, "Frames per second of the BVH")->capture_default_str();
+  sub->add_option("--format", a->options.format,
+                  "bvh: BLEND.bvh per blend; gltf: one blends.glb (glTF 2.0), an animation per blend")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"bvh", "gltf"}));
   sub->callback([a, run] { *run = [a] { return RunExport(*a); }; });
 }
 

@@ -586,101 +586,33 @@ std::vector<std::string> RunStyleNames() { return {"jog", "run"}; }
 
 bool IsRun(const WalkStyle& style) { return style.duty_factor < 0.5; }
 
+namespace {
+
+// The named styles, every WalkStyle field in declaration order (normal is WalkStyle{}).
+//   brisk: fast and long-striding, big arm swing; slow: a stroll, short steps, small swing;
+//   tired: bent forward, wide-based, shuffling (flatter feet), arms hanging; proud: upright
+//   (leaning back a little), high steps, big arm swing; jog and run: flight phases (duty factor
+//   < 0.5), legs and arms bent.
+struct NamedStyle {
+  std::string_view name;
+  WalkStyle style;
+};
+constexpr NamedStyle kStyles[] = {
+    // speed cadence width duty  lean  knee   heel off   toe  arm elbow bounce sway yaw roll tilt chest toe-out
+    {"normal", {1.3, 110, 0.12, 0.62, 4, 0.05, 27, 0.5, 40, 20, 15, 0.024, 0.025, 5, 3, 2, 4, 5}},
+    {"brisk", {1.7, 125, 0.12, 0.60, 6, 0.06, 28, 0.5, 45, 30, 35, 0.025, 0.02, 7, 4, 2, 6, 5}},
+    {"slow", {0.8, 90, 0.12, 0.66, 4, 0.045, 20, 0.55, 30, 12, 12, 0.013, 0.03, 3, 2, 2, 2, 5}},
+    {"tired", {0.9, 96, 0.15, 0.66, 14, 0.035, 15, 0.6, 25, 8, 10, 0.01, 0.04, 3, 5, 6, 2, 8}},
+    {"proud", {1.35, 116, 0.10, 0.62, -3, 0.08, 28, 0.5, 40, 28, 20, 0.022, 0.02, 6, 2, 0, 6, 10}},
+    {"jog", {2.3, 160, 0.07, 0.42, 6, 0.11, 14, 0.4, 35, 28, 75, 0.024, 0.01, 6, 4, 2, 6, 3}},
+    {"run", {3.2, 170, 0.07, 0.36, 8, 0.16, 10, 0.4, 40, 35, 85, 0.024, 0.01, 8, 4, 2, 8, 3}},
+};
+
+}  // namespace
+
 Expected<WalkStyle> WalkStyleByName(std::string_view name) {
-  WalkStyle s;  // "normal": an adult's comfortable walk
-  if (name == "normal") return s;
-  if (name == "brisk") {  // fast and long-striding, big arm swing
-    s.speed_mps = 1.7;
-    s.cadence_steps_per_min = 125;
-    s.duty_factor = 0.60;
-    s.trunk_lean_deg = 6;
-    s.knee_lift_m = 0.06;
-    s.heel_strike_deg = 28;
-    s.toe_off_deg = 45;
-    s.arm_swing_deg = 30;
-    s.elbow_flex_deg = 35;
-    s.bounce_m = 0.025;
-    s.hip_sway_m = 0.02;
-    s.pelvis_yaw_deg = 7;
-    s.pelvis_roll_deg = 4;
-    s.chest_yaw_deg = 6;
-    return s;
-  }
-  if (name == "slow") {  // a stroll: short steps, small swing
-    s.speed_mps = 0.8;
-    s.cadence_steps_per_min = 90;
-    s.duty_factor = 0.66;
-    s.knee_lift_m = 0.045;
-    s.heel_strike_deg = 20;
-    s.heel_off_fraction = 0.55;
-    s.toe_off_deg = 30;
-    s.arm_swing_deg = 12;
-    s.elbow_flex_deg = 12;
-    s.bounce_m = 0.013;
-    s.hip_sway_m = 0.03;
-    s.pelvis_yaw_deg = 3;
-    s.pelvis_roll_deg = 2;
-    s.chest_yaw_deg = 2;
-    return s;
-  }
-  if (name == "tired") {  // bent forward, wide-based, shuffling (flatter feet), arms hanging
-    s.speed_mps = 0.9;
-    s.cadence_steps_per_min = 96;
-    s.step_width_m = 0.15;
-    s.duty_factor = 0.66;
-    s.trunk_lean_deg = 14;
-    s.knee_lift_m = 0.035;
-    s.heel_strike_deg = 15;
-    s.heel_off_fraction = 0.6;
-    s.toe_off_deg = 25;
-    s.arm_swing_deg = 8;
-    s.elbow_flex_deg = 10;
-    s.bounce_m = 0.01;
-    s.hip_sway_m = 0.04;
-    s.pelvis_yaw_deg = 3;
-    s.pelvis_roll_deg = 5;
-    s.pelvis_tilt_deg = 6;
-    s.chest_yaw_deg = 2;
-    s.toe_out_deg = 8;
-    return s;
-  }
-  if (name == "proud") {  // upright (leaning back a little), high steps, big arm swing
-    s.speed_mps = 1.35;
-    s.cadence_steps_per_min = 116;
-    s.step_width_m = 0.10;
-    s.trunk_lean_deg = -3;
-    s.knee_lift_m = 0.08;
-    s.heel_strike_deg = 28;
-    s.arm_swing_deg = 28;
-    s.elbow_flex_deg = 20;
-    s.bounce_m = 0.022;
-    s.hip_sway_m = 0.02;
-    s.pelvis_yaw_deg = 6;
-    s.pelvis_roll_deg = 2;
-    s.pelvis_tilt_deg = 0;
-    s.chest_yaw_deg = 6;
-    s.toe_out_deg = 10;
-    return s;
-  }
-  if (name == "jog" || name == "run") {  // flight phases: duty factor < 0.5, legs and arms bent
-    const bool run = name == "run";
-    s.speed_mps = run ? 3.2 : 2.3;
-    s.cadence_steps_per_min = run ? 170 : 160;
-    s.duty_factor = run ? 0.36 : 0.42;
-    s.step_width_m = 0.07;
-    s.trunk_lean_deg = run ? 8 : 6;
-    s.knee_lift_m = run ? 0.16 : 0.11;
-    s.heel_strike_deg = run ? 10 : 14;
-    s.heel_off_fraction = 0.4;
-    s.toe_off_deg = run ? 40 : 35;
-    s.arm_swing_deg = run ? 35 : 28;
-    s.elbow_flex_deg = run ? 85 : 75;
-    s.hip_sway_m = 0.01;
-    s.pelvis_yaw_deg = run ? 8 : 6;
-    s.pelvis_roll_deg = 4;
-    s.chest_yaw_deg = run ? 8 : 6;
-    s.toe_out_deg = 3;
-    return s;
+  for (const NamedStyle& s : kStyles) {
+    if (s.name == name) return s.style;
   }
   std::string known;
   for (const std::string& n : WalkStyleNames()) known += (known.empty() ? "" : ", ") + n;
