@@ -12,9 +12,9 @@
 //  BM_CrowdCollapsed/G/N/kernel  the evaluator: one float Fourier series per character (SIMD
 //                         blocks); kernel 0 = the best this CPU has, 1 baseline x86-64 (SSE2),
 //                         2 AVX2 + FMA, 3 AVX-512 (label: the kernel that ran).
-//  BM_CrowdNaive/G/N      the baseline: per character, every gait's GaitModel evaluated in
-//                         double (mean + sum_k e_k a sin(2 pi h phase + f)), blended with
-//                         P = (1 - sum w) p_avg + sum w_i p_i, exp map with Eigen::AngleAxisd.
+//  BM_CrowdNaive/G/N      the baseline (gait/crowd_baseline.h, as `gaitspace crowd` reports it):
+//                         per character, every gait's GaitModel evaluated in double, blended,
+//                         exp map with Eigen::AngleAxisd.
 //  BM_CrowdSetWeights/G   the one-off cost of collapsing one character's weights.
 #include <benchmark/benchmark.h>
 
@@ -30,6 +30,7 @@
 
 #include <Eigen/Geometry>
 
+#include "gaitspace/gait/crowd_baseline.h"
 #include "gaitspace/gait/crowd_pose.h"
 #include "gaitspace/gait/gait_fit.h"
 #include "gaitspace/gait/gait_set.h"
@@ -39,9 +40,7 @@ namespace {
 
 using gaitspace::gait::CrowdPoseEvaluator;
 using gaitspace::gait::CrowdPoseOutput;
-using gaitspace::gait::GaitModel;
 using gaitspace::gait::GaitSet;
-using gaitspace::gait::PostureBlock;
 
 constexpr double kDt = 1.0 / 60.0;
 
@@ -179,118 +178,6 @@ void BM_CrowdCollapsed(benchmark::State& state) {
   state.counters["beyond_pi"] = static_cast<double>(beyond) / static_cast<double>(rotations.size() / 4);
 }
 
-// The baseline: every gait evaluated per character, in double.
-struct NaiveCrowd {
-  struct Gait {
-    Eigen::VectorXd mean;        // (m)
-    Eigen::MatrixXd directions;  // (m x terms): e_k, one column per (component, harmonic)
-    std::vector<int> harmonic;   // (terms)
-    std::vector<double> amplitude, phase;  // (terms)
-  };
-  std::vector<Gait> gaits;
-  std::vector<PostureBlock> blocks;
-  std::vector<Eigen::Quaterniond> references;  // per rotation block
-  std::vector<double> weights;                 // (N x G)
-  std::vector<double> stride_m;                // (N)
-  std::vector<double> frequency_hz;            // (N)
-  int num_rotations = 0, num_angles = 0;
-
-  NaiveCrowd(const GaitSet& set, std::vector<double> w, int n) : weights(std::move(w)) {
-    for (const GaitModel& g : set.gaits) {
-      Gait out;
-      out.mean = g.mean;
-      int terms = 0;
-      for (const auto& c : g.components) terms += static_cast<int>(c.harmonics.size());
-      out.directions.resize(g.mean.size(), terms);
-      int t = 0;
-      for (const auto& c : g.components) {
-        for (size_t i = 0; i < c.harmonics.size(); ++i, ++t) {
-          out.directions.col(t) = c.direction;
-          out.harmonic.push_back(c.harmonics[i]);
-          out.amplitude.push_back(c.amplitude[i]);
-          out.phase.push_back(c.phase[i]);
-        }
-      }
-      gaits.push_back(std::move(out));
-    }
-    for (const PostureBlock& b : set.space->blocks()) {
-      blocks.push_back(b);
-      if (b.kind == PostureBlock::Kind::kRootOrientation || b.kind == PostureBlock::Kind::kJointRotation) {
-        references.emplace_back(set.space->reference(b.joint));
-        ++num_rotations;
-      } else if (b.kind == PostureBlock::Kind::kChannelAngle) {
-        ++num_angles;
-      }
-    }
-    const size_t num_gaits = set.gaits.size();
-    for (int c = 0; c < n; ++c) {
-      double sum = 0, f = 0, v = 0;
-      for (size_t i = 0; i < num_gaits; ++i) sum += weights[c * num_gaits + i];
-      for (size_t i = 0; i < num_gaits; ++i) {
-        const double k = weights[c * num_gaits + i] + (1 - sum) / static_cast<double>(num_gaits);
-        f += k * set.gaits[i].frequency_hz;
-        v += k * set.gaits[i].speed_mps;
-      }
-      frequency_hz.push_back(f);
-      stride_m.push_back(v / f);
-    }
-  }
-
-  void Evaluate(const std::vector<double>& phases, float* rotations, float* positions, float* angles,
-                Eigen::VectorXd* p_avg, Eigen::VectorXd* p_w, Eigen::VectorXd* p) const {
-    const size_t num_gaits = gaits.size();
-    for (size_t c = 0; c < phases.size(); ++c) {
-      const double phase = phases[c];
-      p_avg->setZero();
-      p_w->setZero();
-      double sum = 0;
-      for (size_t i = 0; i < num_gaits; ++i) {
-        const Gait& g = gaits[i];
-        *p = g.mean;
-        for (size_t t = 0; t < g.harmonic.size(); ++t) {
-          p->noalias() += (g.amplitude[t] * std::sin(2 * std::numbers::pi * g.harmonic[t] * phase + g.phase[t])) *
-                          g.directions.col(static_cast<Eigen::Index>(t));
-        }
-        const double w = weights[c * num_gaits + i];
-        sum += w;
-        *p_avg += *p;
-        *p_w += w * *p;
-      }
-      *p = ((1 - sum) / static_cast<double>(num_gaits)) * *p_avg + *p_w;
-      int r = 0, a = 0;
-      for (const PostureBlock& b : blocks) {
-        switch (b.kind) {
-          case PostureBlock::Kind::kRootPosition: {
-            float* out = positions + 3 * c;
-            out[0] = static_cast<float>((*p)[b.column + 1] + stride_m[c] * phase);
-            out[1] = static_cast<float>((*p)[b.column + 2]);
-            out[2] = static_cast<float>((*p)[b.column]);
-            break;
-          }
-          case PostureBlock::Kind::kRootOrientation:
-          case PostureBlock::Kind::kJointRotation: {
-            const Eigen::Vector3d v = p->segment<3>(b.column);
-            const double angle = v.norm();
-            const Eigen::Quaterniond e =
-                angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, v / angle)) : Eigen::Quaterniond::Identity();
-            const Eigen::Quaterniond q = references[static_cast<size_t>(r)] * e;
-            float* out = rotations + (c * num_rotations + r) * 4;
-            out[0] = static_cast<float>(q.w());
-            out[1] = static_cast<float>(q.x());
-            out[2] = static_cast<float>(q.y());
-            out[3] = static_cast<float>(q.z());
-            ++r;
-            break;
-          }
-          case PostureBlock::Kind::kChannelAngle:
-            angles[c * num_angles + a++] = static_cast<float>((*p)[b.column]);
-            break;
-        }
-      }
-    }
-  }
-};
-
 void BM_CrowdNaive(benchmark::State& state) {
   const int num_gaits = static_cast<int>(state.range(0));
   const int n = static_cast<int>(state.range(1));
@@ -300,13 +187,16 @@ void BM_CrowdNaive(benchmark::State& state) {
     state.SkipWithError(error.c_str());
     return;
   }
-  const NaiveCrowd crowd(set, RandomWeights(n, num_gaits), n);
+  const std::vector<double> weights = RandomWeights(n, num_gaits);
+  auto crowd = gaitspace::gait::NaiveCrowdPose::Create(set, weights, n);
+  if (!crowd) {
+    state.SkipWithError(crowd.error().c_str());
+    return;
+  }
   std::vector<double> phases = RandomPhases(n);
-  std::vector<float> rotations(static_cast<size_t>(n) * crowd.num_rotations * 4);
+  std::vector<float> rotations(static_cast<size_t>(n) * crowd->num_rotations() * 4);
   std::vector<float> positions(static_cast<size_t>(n) * 3);
-  std::vector<float> angles(static_cast<size_t>(n) * crowd.num_angles);
-  const Eigen::Index m = set.space->dimension();
-  Eigen::VectorXd p_avg(m), p_w(m), p(m);
+  std::vector<float> angles(static_cast<size_t>(n) * crowd->num_angles());
   {
     // Both compute the same poses: the largest angle between their quaternions (rad).
     auto evaluator = CrowdPoseEvaluator::Create(set, n);
@@ -315,7 +205,7 @@ void BM_CrowdNaive(benchmark::State& state) {
       return;
     }
     for (int c = 0; c < n; ++c) {
-      auto st = evaluator->SetWeights(c, std::span(crowd.weights).subspan(static_cast<size_t>(c) * num_gaits, num_gaits));
+      auto st = evaluator->SetWeights(c, std::span(weights).subspan(static_cast<size_t>(c) * num_gaits, num_gaits));
       if (!st) {
         state.SkipWithError(st.error().c_str());
         return;
@@ -326,7 +216,7 @@ void BM_CrowdNaive(benchmark::State& state) {
       state.SkipWithError("Evaluate failed");
       return;
     }
-    crowd.Evaluate(phases, rotations.data(), positions.data(), angles.data(), &p_avg, &p_w, &p);
+    crowd->Evaluate(phases, {rotations, positions, angles});
     double worst = 0;
     for (size_t k = 0; k < rotations.size(); k += 4) {
       const Eigen::Quaterniond a(rotations[k], rotations[k + 1], rotations[k + 2], rotations[k + 3]);
@@ -337,8 +227,8 @@ void BM_CrowdNaive(benchmark::State& state) {
     state.counters["vs_collapsed_rad"] = worst;
   }
   for (auto _ : state) {
-    for (size_t c = 0; c < phases.size(); ++c) phases[c] += kDt * crowd.frequency_hz[c];
-    crowd.Evaluate(phases, rotations.data(), positions.data(), angles.data(), &p_avg, &p_w, &p);
+    crowd->AdvancePhases(kDt, phases);
+    crowd->Evaluate(phases, {rotations, positions, angles});
     benchmark::DoNotOptimize(rotations.data());
     benchmark::ClobberMemory();
   }

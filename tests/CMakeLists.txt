@@ -41,6 +41,7 @@ gaitspace_add_test(motion_test
 )
 target_link_libraries(motion_test PRIVATE nlohmann_json::nlohmann_json)  # the glTF test reads the JSON chunk
 gaitspace_add_test(gait_test
+  gait/crowd_baseline_test.cc
   gait/crowd_pose_test.cc
   gait/foot_contact_test.cc
   gait/fourier_fit_test.cc

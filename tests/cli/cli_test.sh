@@ -12,7 +12,7 @@ check() { run "$@"; }  # check NAME EXPECTED_EXIT COMMAND...
 [[ -d $clips ]] || { echo "shared clips missing: $clips"; exit 1; }
 
 check "top help" 0 "$bin" --help
-for sub in info convert synth demo fit blend check sweep plot export merge experiment report render; do check "$sub --help" 0 "$bin" "$sub" --help; done
+for sub in info convert synth demo fit blend check sweep plot export merge experiment report render crowd; do check "$sub --help" 0 "$bin" "$sub" --help; done
 # `view` runs the viewer binary beside gaitspace; a build without it (the sanitized one) says so.
 if [[ -x $(dirname "$bin")/gaitspace-viewer ]]; then
   check "view --help" 0 "$bin" view --help
@@ -112,6 +112,19 @@ check "blend to bvh" 0 "$bin" blend "$tmp/set.json" --weights normal=0.5,elderly
 check "info blend bvh" 0 "$bin" info --json "$tmp/blend.bvh"
 check "blend of the blend set" 0 "$bin" blend "$tmp/blend.json" --weights blend=1
 check "extrapolate" 0 "$bin" blend "$tmp/set.json" --weights elderly=2.5 --bvh "$tmp/x.bvh"
+# crowd: the evaluator against the naive per-gait baseline, bad input refused.
+check "crowd --help" 0 "$bin" crowd --help
+check "crowd without weights" 2 "$bin" crowd "$tmp/set.json"
+one_line_error "crowd mode message" "exactly one of --weights and --random"
+check "crowd unknown gait" 2 "$bin" crowd "$tmp/set.json" --weights tired=1
+one_line_error "crowd unknown gait message" "unknown gait 'tired'"
+check "crowd no characters" 2 "$bin" crowd "$tmp/set.json" --random --characters 0
+check "crowd bad range" 2 "$bin" crowd "$tmp/set.json" --random --range 2:1
+check "crowd random" 0 "$bin" crowd "$tmp/set.json" --random --characters 200 --seconds 0.5 --json
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["characters"]==200 and d["gaits"]==2 and d["frames"]==30 and d["poses_per_s"]>d["baseline_poses_per_s"]>0 and d["max_angle_vs_baseline_rad"]<1e-4, d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL crowd --json fields"; cat "$tmp/out"; fi
+check "crowd one blend" 0 "$bin" crowd "$tmp/set.json" --weights elderly=1.5 --characters 100 --seconds 0.2
+grep -qE '^crowd: 100 characters x 12 frames .* 2 gaits: .* poses/s' "$tmp/out" && ok || bad "crowd summary line: $(cat "$tmp/out")"
 check "blend unknown gait" 2 "$bin" blend "$tmp/set.json" --weights tired=1
 one_line_error "unknown gait message" "unknown gait 'tired' \\(the set has: normal, elderly\\)"
 check "blend bad weight" 2 "$bin" blend "$tmp/set.json" --weights normal=abc

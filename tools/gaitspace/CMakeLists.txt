@@ -10,6 +10,7 @@ add_executable(gaitspace
   check.cc
   cli_util.cc
   convert.cc
+  crowd.cc
   demo.cc
   fit.cc
   info.cc

@@ -31,5 +31,6 @@ void RegisterReport(CLI::App& app, Runner* run);
 void RegisterExport(CLI::App& app, Runner* run);
 void RegisterMerge(CLI::App& app, Runner* run);
 void RegisterExperiment(CLI::App& app, Runner* run);
+void RegisterCrowd(CLI::App& app, Runner* run);
 
 }  // namespace gaitspace::cli

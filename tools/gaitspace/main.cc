@@ -37,6 +37,7 @@ int RunCommandLine(const std::vector<std::string>& args) {
   RegisterExport(app, &run);
   RegisterMerge(app, &run);
   RegisterExperiment(app, &run);
+  RegisterCrowd(app, &run);
   RegisterDemo(app, &run);
   RegisterRender(app, &run);
   RegisterView(app, &run);

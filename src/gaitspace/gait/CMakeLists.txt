@@ -4,6 +4,7 @@ find_package(Ceres 2.1 REQUIRED)
 # and evaluate crowds, with neither Ceres nor MuJoCo: what an engine that only plays gaits links.
 # Its headers only name the fit's plain summaries (gait_fit.h's structs), never its code.
 add_library(gaitspace_gait_runtime
+  crowd_baseline.cc
   crowd_pose.cc
   gait_blend.cc
   gait_model.cc
