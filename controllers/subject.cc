@@ -92,15 +92,15 @@ Expected<std::vector<double>> Subject::ParseWeights(const std::string& text) con
     if (!text.empty()) return Error{name_ + ": --weights applies to a gait set (SET.json), not to a clip"};
     return std::vector<double>{};
   }
-  std::vector<double> weights(set_->gaits.size(), 0.0);
-  if (text.empty()) return weights;
+  if (text.empty()) return std::vector<double>(set_->gaits.size(), 0.0);
   Expected<std::vector<gait::GaitWeight>> parsed = gait::ParseWeights(text);
   if (!parsed) return std::move(parsed).take_error();
-  // BlendGaits owns the rules for names (unknown, repeated) and their message.
-  if (Expected<gait::PostureSeries> check = gait::BlendGaits(*set_, *parsed); !check) {
+  // gait_blend.h owns the rules for names (unknown, repeated) and blends, and their messages.
+  Expected<std::vector<double>> weights = gait::WeightsInSetOrder(*set_, *parsed);
+  if (!weights) return Error{name_ + ": " + weights.error()};
+  if (Expected<gait::PostureSeries> check = gait::BlendGaits(*set_, *weights); !check) {
     return Error{name_ + ": " + check.error()};
   }
-  for (const gait::GaitWeight& w : *parsed) weights[static_cast<size_t>(set_->Find(w.name))] = w.weight;
   return weights;
 }
 

@@ -275,8 +275,8 @@ std::vector<ExperimentStep> SweepSteps(const ExperimentConfig& c, const std::vec
       selections.push_back(c.origin == "average" ? std::vector<std::string>{"--direction", g}
                                                  : std::vector<std::string>{"--line", c.origin + ":" + g});
     }
-  } else if (ExperimentShape(c).kind->dims == 2) {
-    selections.push_back(ExperimentShape(c).Args());
+  } else if (const WeightShape shape = ExperimentShape(c); shape.kind->dims == 2) {
+    selections.push_back(shape.Args());
   } else {
     selections.push_back({});
   }

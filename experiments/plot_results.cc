@@ -23,9 +23,8 @@ struct Selection {
 };
 
 Selection Loose(const char* kind, const ResultsCsvContents& csv, std::vector<int> cols) {
-  Selection s{{FindWeightShape(kind), {}, 0}, std::move(cols), true};
-  for (int c : s.cols) s.shape.gaits.push_back(csv.gait_names[static_cast<size_t>(c)]);
-  return s;
+  WeightShape shape = WeightShape::OverColumns(*FindWeightShape(kind), csv.gait_names, cols);
+  return Selection{std::move(shape), std::move(cols), true};
 }
 
 Expected<Selection> Select(const ResultsCsvContents& csv, const PlotRequest& r) {

@@ -67,12 +67,6 @@ SweepLine Collect(const ResultsCsvContents& csv, const WeightShape& shape, const
   return line;
 }
 
-WeightShape On(const WeightShapeKind& kind, const ResultsCsvContents& csv, const std::vector<int>& cols) {
-  WeightShape s{&kind, {}, 0};
-  for (int c : cols) s.gaits.push_back(csv.gait_names[static_cast<size_t>(c)]);
-  return s;
-}
-
 // Every k columns of n, ascending, in lexicographic order.
 std::vector<std::vector<int>> Combinations(int n, int k) {
   std::vector<std::vector<int>> out;
@@ -118,7 +112,7 @@ SweepShapes FindSweepShapes(const ResultsCsvContents& csv, int min_line_points) 
     std::vector<std::vector<int>> found;
     std::vector<int> on_curves(static_cast<size_t>(n), 0);
     for (std::vector<int>& cols : Combinations(n, kind->num_gaits)) {
-      if (static_cast<int>(Collect(csv, On(*kind, csv, cols), cols).t.size()) < min_line_points) continue;
+      if (static_cast<int>(Collect(csv, WeightShape::OverColumns(*kind, csv.gait_names, cols), cols).t.size()) < min_line_points) continue;
       for (int c : cols) ++on_curves[static_cast<size_t>(c)];
       found.push_back(std::move(cols));
     }
@@ -126,7 +120,7 @@ SweepShapes FindSweepShapes(const ResultsCsvContents& csv, int min_line_points) 
       if (cols.size() == 2 && on_curves[static_cast<size_t>(cols[1])] > on_curves[static_cast<size_t>(cols[0])]) {
         std::swap(cols[0], cols[1]);
       }
-      SweepLine line = Collect(csv, On(*kind, csv, cols), cols);
+      SweepLine line = Collect(csv, WeightShape::OverColumns(*kind, csv.gait_names, cols), cols);
       Finish(line);
       out.lines.push_back(std::move(line));
     }
@@ -134,7 +128,7 @@ SweepShapes FindSweepShapes(const ResultsCsvContents& csv, int min_line_points) 
   for (const WeightShapeKind& kind : AllWeightShapes()) {
     if (kind.dims != 2) continue;
     for (const std::vector<int>& cols : Combinations(n, kind.num_gaits)) {
-      const WeightShape shape = On(kind, csv, cols);
+      const WeightShape shape = WeightShape::OverColumns(kind, csv.gait_names, cols);
       std::set<double> xs, ys;
       std::set<std::pair<double, double>> cells;
       for (const PointResult& r : csv.rows) {

@@ -76,6 +76,13 @@ Expected<WeightShape> WeightShape::Parse(const WeightShapeKind& kind, std::strin
   return s;
 }
 
+WeightShape WeightShape::OverColumns(const WeightShapeKind& kind, std::span<const std::string> names,
+                                     std::span<const int> cols) {
+  WeightShape s{&kind, {}, 0};
+  for (int c : cols) s.gaits.push_back(names[static_cast<size_t>(c)]);
+  return s;
+}
+
 std::string WeightShape::Flag() const { return "--" + std::string(kind->name); }
 
 std::string WeightShape::Format() const {

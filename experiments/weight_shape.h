@@ -77,6 +77,8 @@ struct WeightShape {
 
   // "A:B" for kind line, ...; errors name the flag: "--line: 'a' is not A:B".
   static Expected<WeightShape> Parse(const WeightShapeKind& kind, std::string_view argument);
+  // The shape of `kind` over the gaits names[cols[i]] (the inverse of Columns).
+  static WeightShape OverColumns(const WeightShapeKind& kind, std::span<const std::string> names, std::span<const int> cols);
   std::string Flag() const;                 // "--line"
   std::string Format() const;               // the argument
   std::vector<std::string> Args() const;    // {Flag(), Format()}: a sweep's or plot's selection

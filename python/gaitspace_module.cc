@@ -111,15 +111,11 @@ py::dict ResultDict(const physics::CheckResult& r) {
   return d;
 }
 
-// "NAME=W,..." or {name: w}: one weight per gait of the set (missing names weigh 0).
+// {name: w}: one weight per gait of the set (missing names weigh 0).
 std::vector<double> Weights(const gait::GaitSet& set, const std::map<std::string, double>& w) {
-  std::vector<double> out(set.gaits.size(), 0.0);
-  for (const auto& [name, value] : w) {
-    const int g = set.Find(name);
-    if (g < 0) throw py::value_error("unknown gait '" + name + "'");
-    out[static_cast<size_t>(g)] = value;
-  }
-  return out;
+  std::vector<gait::GaitWeight> named;
+  for (const auto& [name, value] : w) named.push_back({name, value});
+  return Take(gait::WeightsInSetOrder(set, named));
 }
 
 gait::GaitSet Fit(const std::vector<std::string>& paths, const std::vector<std::string>& names, int pcs, int harmonics) {

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <memory>
 #include <random>
+#include <span>
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -49,7 +50,7 @@ struct Poses {
 };
 
 // Largest angle (rad) between the two evaluations' quaternions (sign-free).
-double WorstAngle(const std::vector<float>& a, const std::vector<float>& b) {
+double WorstAngle(std::span<const float> a, std::span<const float> b) {
   double worst = 0;
   for (size_t k = 0; k + 3 < std::min(a.size(), b.size()); k += 4) {
     const Eigen::Quaterniond p(a[k], a[k + 1], a[k + 2], a[k + 3]), q(b[k], b[k + 1], b[k + 2], b[k + 3]);
@@ -76,13 +77,9 @@ int RunCrowd(const CrowdArgs& a) {
   } else {
     Expected<std::vector<gait::GaitWeight>> parsed = gait::ParseWeights(a.weights);
     if (!parsed) return Fail(parsed.error());
-    std::vector<double> one(g, 0.0);
-    for (const gait::GaitWeight& w : *parsed) {
-      const int i = set->Find(w.name);
-      if (i < 0) return Fail(a.set + ": unknown gait '" + w.name + "'");
-      one[static_cast<size_t>(i)] = w.weight;
-    }
-    for (size_t c = 0; c < n; ++c) std::copy(one.begin(), one.end(), weights.begin() + static_cast<std::ptrdiff_t>(c * g));
+    Expected<std::vector<double>> one = gait::WeightsInSetOrder(*set, *parsed);
+    if (!one) return Fail(a.set + ": " + one.error());
+    for (size_t c = 0; c < n; ++c) std::copy(one->begin(), one->end(), weights.begin() + static_cast<std::ptrdiff_t>(c * g));
   }
   std::vector<double> phases(n);
   std::uniform_real_distribution<double> up(0.0, 1.0);
@@ -106,8 +103,7 @@ int RunCrowd(const CrowdArgs& a) {
   std::vector<double> slow_phases(phases.begin(), phases.begin() + nb);
   if (Status st = crowd->Evaluate(phases, fast.view()); !st) return Fail(st.error());
   naive->Evaluate(slow_phases, slow.view());
-  const double worst = WorstAngle(std::vector<float>(fast.rotations.begin(), fast.rotations.begin() + static_cast<std::ptrdiff_t>(slow.rotations.size())),
-                                  slow.rotations);
+  const double worst = WorstAngle(fast.rotations, slow.rotations);  // the baseline's characters come first
 
   auto start = Clock::now();
   for (int f = 0; f < frames; ++f) {

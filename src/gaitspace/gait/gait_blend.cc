@@ -69,7 +69,7 @@ Expected<PostureSeries> BlendGaits(const GaitSet& set, const std::vector<double>
   return out;
 }
 
-Expected<PostureSeries> BlendGaits(const GaitSet& set, const std::vector<GaitWeight>& weights) {
+Expected<std::vector<double>> WeightsInSetOrder(const GaitSet& set, const std::vector<GaitWeight>& weights) {
   std::vector<double> w(set.gaits.size(), 0.0);
   std::vector<bool> seen(set.gaits.size(), false);
   for (const GaitWeight& gw : weights) {
@@ -83,7 +83,13 @@ Expected<PostureSeries> BlendGaits(const GaitSet& set, const std::vector<GaitWei
     seen[static_cast<size_t>(i)] = true;
     w[static_cast<size_t>(i)] = gw.weight;
   }
-  return BlendGaits(set, w);
+  return w;
+}
+
+Expected<PostureSeries> BlendGaits(const GaitSet& set, const std::vector<GaitWeight>& weights) {
+  Expected<std::vector<double>> w = WeightsInSetOrder(set, weights);
+  if (!w) return std::move(w).take_error();
+  return BlendGaits(set, *w);
 }
 
 }  // namespace gaitspace::gait

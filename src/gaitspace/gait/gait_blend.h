@@ -32,6 +32,10 @@ Expected<std::vector<GaitWeight>> ParseWeights(std::string_view text);
 // weights far outside the set.
 inline constexpr double kMaxStrideFrequencyHz = 5.0;
 
+// One weight per gait of the set, in the set's order (missing names weigh 0). Errors: an
+// unknown or repeated name (the message lists the set's names).
+Expected<std::vector<double>> WeightsInSetOrder(const GaitSet& set, const std::vector<GaitWeight>& weights);
+
 // Errors: an unknown or repeated name (the message lists the set's names), or a blend whose
 // stride frequency is not in (0, kMaxStrideFrequencyHz].
 Expected<PostureSeries> BlendGaits(const GaitSet& set, const std::vector<GaitWeight>& weights);
