@@ -12,6 +12,12 @@
 //  BM_CrowdCollapsed/G/N/kernel  the evaluator: one float Fourier series per character (SIMD
 //                         blocks); kernel 0 = the best this CPU has, 1 baseline x86-64 (SSE2),
 //                         2 AVX2 + FMA, 3 AVX-512 (label: the kernel that ran).
+//  BM_CrowdShared/G/N/B/shared  N characters over B blends (character c has blend c mod B):
+//                         shared = 1 puts them on B shared series (AddSharedWeights +
+//                         UseShared: a pose table each), shared = 0 gives every character its
+//                         own copy of its blend's series, as BM_CrowdCollapsed does (the rate
+//                         before series could be shared). Counter bytes_per_character =
+//                         state_bytes() / N, tables included.
 //  BM_CrowdNaive/G/N      the baseline (gait/crowd_baseline.h, as `gaitspace crowd` reports it):
 //                         per character, every gait's GaitModel evaluated in double, blended,
 //                         exp map with Eigen::AngleAxisd.
@@ -24,6 +30,7 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -119,22 +126,48 @@ std::vector<double> RandomPhases(int num_characters) {
   return out;
 }
 
+// The G-gait subset in *set and an evaluator of n characters on it; nullopt (the benchmark
+// skipped with the reason) on failure.
+std::optional<CrowdPoseEvaluator> MakeEvaluator(benchmark::State& state, int num_gaits, int n, GaitSet* set) {
+  std::string error;
+  if (!Subset(num_gaits, set, &error)) {
+    state.SkipWithError(error.c_str());
+    return std::nullopt;
+  }
+  auto evaluator = CrowdPoseEvaluator::Create(*set, n);
+  if (!evaluator) {
+    state.SkipWithError(evaluator.error().c_str());
+    return std::nullopt;
+  }
+  return std::move(evaluator).value();
+}
+
+// The timed loop: every iteration advances each phase by dt f_c and poses every character from
+// random start phases. The last poses' rotations are left in *rotations.
+void TimeEvaluate(benchmark::State& state, const CrowdPoseEvaluator& e, std::vector<float>* rotations) {
+  const int n = e.num_characters();
+  std::vector<double> phases = RandomPhases(n);
+  rotations->assign(static_cast<size_t>(n) * e.num_rotations() * 4, 0.0f);
+  std::vector<float> positions(static_cast<size_t>(n) * 3);
+  std::vector<float> angles(static_cast<size_t>(n) * e.num_angles());
+  const CrowdPoseOutput out{*rotations, positions, angles};
+  for (auto _ : state) {
+    e.AdvancePhases(kDt, phases);
+    if (!e.Evaluate(phases, out)) state.SkipWithError("Evaluate failed");
+    benchmark::DoNotOptimize(rotations->data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+
 // Arguments: G, N and the kernel (CrowdPoseKernel as int; 0 = auto).
 void BM_CrowdCollapsed(benchmark::State& state) {
   const int num_gaits = static_cast<int>(state.range(0));
   const int n = static_cast<int>(state.range(1));
   const auto kernel = static_cast<gaitspace::gait::CrowdPoseKernel>(state.range(2));
   GaitSet set;
-  std::string error;
-  if (!Subset(num_gaits, &set, &error)) {
-    state.SkipWithError(error.c_str());
-    return;
-  }
-  auto evaluator = CrowdPoseEvaluator::Create(set, n);
-  if (!evaluator) {
-    state.SkipWithError(evaluator.error().c_str());
-    return;
-  }
+  std::optional<CrowdPoseEvaluator> evaluator = MakeEvaluator(state, num_gaits, n, &set);
+  if (!evaluator) return;
   if (auto st = evaluator->SetKernel(kernel); !st) {
     state.SkipWithError(st.error().c_str());
     return;
@@ -148,18 +181,8 @@ void BM_CrowdCollapsed(benchmark::State& state) {
       return;
     }
   }
-  std::vector<double> phases = RandomPhases(n);
-  std::vector<float> rotations(static_cast<size_t>(n) * evaluator->num_rotations() * 4);
-  std::vector<float> positions(static_cast<size_t>(n) * 3);
-  std::vector<float> angles(static_cast<size_t>(n) * evaluator->num_angles());
-  const CrowdPoseOutput out{rotations, positions, angles};
-  for (auto _ : state) {
-    evaluator->AdvancePhases(kDt, phases);
-    if (!evaluator->Evaluate(phases, out)) state.SkipWithError("Evaluate failed");
-    benchmark::DoNotOptimize(rotations.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations() * n);
+  std::vector<float> rotations;
+  TimeEvaluate(state, *evaluator, &rotations);
   state.counters["rotations"] = evaluator->num_rotations();
   state.counters["harmonics"] = evaluator->harmonics();
   // Share of joint rotations with |v| > pi (the slower exp-map lanes): exp(v) = ref^-1 q has
@@ -176,6 +199,40 @@ void BM_CrowdCollapsed(benchmark::State& state) {
     beyond += (references[(k / 4) % references.size()].conjugate() * q).w() < 0;
   }
   state.counters["beyond_pi"] = static_cast<double>(beyond) / static_cast<double>(rotations.size() / 4);
+}
+
+// Arguments: G, N, B, shared (0/1).
+void BM_CrowdShared(benchmark::State& state) {
+  const int num_gaits = static_cast<int>(state.range(0));
+  const int n = static_cast<int>(state.range(1));
+  const int num_blends = static_cast<int>(state.range(2));
+  const bool shared = state.range(3) != 0;
+  GaitSet set;
+  std::optional<CrowdPoseEvaluator> evaluator = MakeEvaluator(state, num_gaits, n, &set);
+  if (!evaluator) return;
+  state.SetLabel(CrowdPoseEvaluator::KernelName(evaluator->kernel()));
+  const std::vector<double> weights = RandomWeights(num_blends, num_gaits);
+  auto blend = [&](int b) { return std::span(weights).subspan(static_cast<size_t>(b) * num_gaits, num_gaits); };
+  std::vector<int> tables;
+  for (int b = 0; shared && b < num_blends; ++b) {
+    auto t = evaluator->AddSharedWeights(blend(b));
+    if (!t) {
+      state.SkipWithError(t.error().c_str());
+      return;
+    }
+    tables.push_back(*t);
+  }
+  for (int c = 0; c < n; ++c) {
+    auto st = shared ? evaluator->UseShared(c, tables[static_cast<size_t>(c % num_blends)])
+                     : evaluator->SetWeights(c, blend(c % num_blends));
+    if (!st) {
+      state.SkipWithError(st.error().c_str());
+      return;
+    }
+  }
+  std::vector<float> rotations;
+  TimeEvaluate(state, *evaluator, &rotations);
+  state.counters["bytes_per_character"] = static_cast<double>(evaluator->state_bytes()) / n;
 }
 
 void BM_CrowdNaive(benchmark::State& state) {
@@ -280,6 +337,17 @@ void CollapsedArgs(benchmark::internal::Benchmark* b) {
 }
 
 BENCHMARK(BM_CrowdCollapsed)->Apply(CollapsedArgs)->Unit(benchmark::kMicrosecond);
+// Shared against own series: G = 7, N = 1k / 10k, one blend or 16.
+void SharedArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"G", "N", "B", "shared"});
+  for (int n : {1000, 10000}) {
+    for (int blends : {1, 16}) {
+      for (int shared : {0, 1}) b->Args({7, n, blends, shared});
+    }
+  }
+}
+
+BENCHMARK(BM_CrowdShared)->Apply(SharedArgs)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CrowdNaive)->Apply(CrowdArgs)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CrowdSetWeights)->ArgName("G")->Arg(2)->Arg(7)->Arg(20)->Arg(28);
 

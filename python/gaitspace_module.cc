@@ -262,6 +262,14 @@ PYBIND11_MODULE(gaitspace, m) {
            [](gait::CrowdPoseEvaluator& e, int c, const std::vector<double>& w) { Check(e.SetWeights(c, w)); },
            py::arg("character"), py::arg("weights"), "Weights in the set's order")
       .def(
+          "add_shared",
+          [](gait::CrowdPoseEvaluator& e, const std::vector<double>& w) { return Take(e.AddSharedWeights(w)); },
+          py::arg("weights"), "A blend many characters share (one series and pose table); its index")
+      .def("use_shared", [](gait::CrowdPoseEvaluator& e, int c, int t) { Check(e.UseShared(c, t)); },
+           py::arg("character"), py::arg("shared"), "Gives the character a shared blend (add_shared's index)")
+      .def_property_readonly("state_bytes", &gait::CrowdPoseEvaluator::state_bytes,
+                             "Bytes of per-character state, own series and shared tables")
+      .def(
           "evaluate",
           [](const gait::CrowdPoseEvaluator& e, py::array_t<double, py::array::c_style | py::array::forcecast> phases,
              py::array rotations, py::array root_positions, py::array angles) {

@@ -124,7 +124,16 @@ check "crowd random" 0 "$bin" crowd "$tmp/set.json" --random --characters 200 --
 if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["characters"]==200 and d["gaits"]==2 and d["frames"]==30 and d["poses_per_s"]>d["baseline_poses_per_s"]>0 and d["max_angle_vs_baseline_rad"]<1e-4, d' "$tmp/out"; then
   passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL crowd --json fields"; cat "$tmp/out"; fi
 check "crowd one blend" 0 "$bin" crowd "$tmp/set.json" --weights elderly=1.5 --characters 100 --seconds 0.2
-grep -qE '^crowd: 100 characters x 12 frames .* 2 gaits: .* poses/s' "$tmp/out" && ok || bad "crowd summary line: $(cat "$tmp/out")"
+grep -qE '^crowd: 100 characters x 12 frames .* 2 gaits, 1 shared series \([0-9]+ B/character\): .* poses/s' "$tmp/out" && ok || bad "crowd summary line: $(cat "$tmp/out")"
+check "crowd one blend, own series" 0 "$bin" crowd "$tmp/set.json" --weights elderly=1.5 --characters 100 --seconds 0.2 --own-series
+grep -qE ' 2 gaits, a series each \([0-9]+ B/character\): ' "$tmp/out" && ok || bad "crowd own-series line: $(cat "$tmp/out")"
+# 8 shared blends over 3000 characters: 24 B each plus 9 tables (~170 KB each here), far below a
+# series each (~1.9 KB).
+check "crowd shared blends" 0 "$bin" crowd "$tmp/set.json" --random --blends 8 --characters 3000 --seconds 0.1 --json
+if python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["shared_series"]==8 and d["bytes_per_character"]<1000 and d["max_angle_vs_baseline_rad"]<1e-4, d' "$tmp/out"; then
+  passed=$((passed + 1)); else failed=$((failed + 1)); echo "FAIL crowd --blends fields"; cat "$tmp/out"; fi
+check "crowd blends without random" 2 "$bin" crowd "$tmp/set.json" --weights elderly=1 --blends 3
+one_line_error "crowd blends message" "--blends needs --random"
 check "blend unknown gait" 2 "$bin" blend "$tmp/set.json" --weights tired=1
 one_line_error "unknown gait message" "unknown gait 'tired' \\(the set has: normal, elderly\\)"
 check "blend bad weight" 2 "$bin" blend "$tmp/set.json" --weights normal=abc

@@ -212,17 +212,44 @@ void ExpectWithinTolerance(const Errors& err, const std::string& label) {
   EXPECT_LT(err.angle_rad, 1e-5) << what;
 }
 
-// Every kernel in turn evaluates the crowd once and is compared with the double reference
-// (within tolerance); returns the fewest reference rotations beyond pi any kernel met.
+// How a pass places the characters' series: as the caller set them (each its own), every other
+// character (even ones) on a shared series of its weights, or all of them shared.
+enum class Sharing { kOwn, kEveryOther, kAll };
+constexpr Sharing kSharings[] = {Sharing::kOwn, Sharing::kEveryOther, Sharing::kAll};
+const char* SharingName(Sharing s) { return s == Sharing::kOwn ? "own" : s == Sharing::kEveryOther ? "half shared" : "shared"; }
+
+// Moves characters onto shared series of their weights[c] (one each) or back onto their own,
+// as `sharing` says.
+void Share(CrowdPoseEvaluator* e, const std::vector<std::vector<double>>& weights, Sharing sharing) {
+  for (int c = 0; c < static_cast<int>(weights.size()); ++c) {
+    const bool shared = sharing == Sharing::kAll || (sharing == Sharing::kEveryOther && c % 2 == 0);
+    if (!shared) {
+      ASSERT_TRUE(e->SetWeights(c, weights[static_cast<size_t>(c)]).ok());
+      ASSERT_EQ(e->shared_of(c), -1);
+      continue;
+    }
+    Expected<int> t = e->AddSharedWeights(weights[static_cast<size_t>(c)]);
+    ASSERT_TRUE(t.ok()) << t.error();
+    ASSERT_TRUE(e->UseShared(c, *t).ok());
+    ASSERT_EQ(e->shared_of(c), *t);
+  }
+}
+
+// Every sharing in turn (own, half and all characters on shared series) with every kernel:
+// the crowd evaluated once and compared with the double reference (within tolerance); returns
+// the fewest reference rotations beyond pi any pass met.
 int ExpectEveryKernelMatches(const GaitSet& set, CrowdPoseEvaluator* e, const std::vector<std::vector<double>>& weights,
                              const std::vector<double>& phases, const char* what) {
   int beyond_pi = std::numeric_limits<int>::max();
-  for (CrowdPoseKernel kernel : Kernels()) {
-    EXPECT_TRUE(e->SetKernel(kernel).ok());
-    Errors err;
-    EvaluateAndCompare(set, *e, weights, phases, &err);
-    ExpectWithinTolerance(err, Label(what, kernel));
-    beyond_pi = std::min(beyond_pi, err.beyond_pi);
+  for (Sharing sharing : kSharings) {
+    Share(e, weights, sharing);
+    for (CrowdPoseKernel kernel : Kernels()) {
+      EXPECT_TRUE(e->SetKernel(kernel).ok());
+      Errors err;
+      EvaluateAndCompare(set, *e, weights, phases, &err);
+      ExpectWithinTolerance(err, Label((std::string(what) + ", " + SharingName(sharing)).c_str(), kernel));
+      beyond_pi = std::min(beyond_pi, err.beyond_pi);
+    }
   }
   return beyond_pi;
 }
@@ -310,6 +337,41 @@ TEST(CrowdPoseTest, SetSeriesRejectsSeriesOfAnotherShape) {
   EXPECT_FALSE(e->SetSeries(0, s).ok());
 }
 
+TEST(CrowdPoseTest, SharedSeriesRejectBadWeightsSeriesAndIndices) {
+  const GaitSet& set = WalkerSet();
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, 6);
+  ASSERT_TRUE(e.ok()) << e.error();
+  EXPECT_EQ(e->num_shared(), 1);  // the average gait, everyone's at the start
+  for (int c = 0; c < 6; ++c) EXPECT_EQ(e->shared_of(c), 0);
+  EXPECT_FALSE(e->AddSharedWeights(std::vector<double>{0.5, 0.5}).ok());
+  Expected<int> nan = e->AddSharedWeights(std::vector<double>{0.5, kNaN, 0, 0, 0});
+  ASSERT_FALSE(nan.ok());
+  EXPECT_THAT(nan.error(), HasSubstr("brisk")) << nan.error();
+  std::vector<double> backwards(5, 0.0);
+  backwards[static_cast<size_t>(set.Find("slow"))] = 4;
+  backwards[static_cast<size_t>(set.Find("brisk"))] = -3;
+  EXPECT_FALSE(e->AddSharedWeights(backwards).ok());
+  PostureSeries s = *BlendGaits(set, std::vector<double>(5, 0.2));
+  s.frequency_hz = 0;
+  EXPECT_FALSE(e->AddSharedSeries(s).ok());
+  EXPECT_FALSE(e->AddSharedSeries(s.WithHarmonics(e->harmonics() + 1)).ok());
+  EXPECT_EQ(e->num_shared(), 1);  // nothing added by the failures
+
+  Expected<int> t = e->AddSharedWeights(std::vector<double>{0.5, 0.0, 0.0, 0.5, 0.0});
+  ASSERT_TRUE(t.ok()) << t.error();
+  EXPECT_EQ(*t, 1);
+  Status bad_shared = e->UseShared(2, 2);
+  ASSERT_FALSE(bad_shared.ok());
+  EXPECT_THAT(bad_shared.error(), HasSubstr("shared series 2")) << bad_shared.error();
+  EXPECT_FALSE(e->UseShared(2, -1).ok());
+  EXPECT_FALSE(e->UseShared(6, 1).ok());
+  EXPECT_FALSE(e->UseShared(-1, 1).ok());
+  EXPECT_EQ(e->shared_of(2), 0);
+  ASSERT_TRUE(e->UseShared(2, 1).ok());
+  EXPECT_EQ(e->shared_of(2), 1);
+  EXPECT_DOUBLE_EQ(e->frequency_hz(2), BlendGaits(set, std::vector<double>{0.5, 0.0, 0.0, 0.5, 0.0})->frequency_hz);
+}
+
 TEST(CrowdPoseTest, EvaluateRejectsArraysOfTheWrongSizeAndWritesNothing) {
   Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(WalkerSet(), 5);
   ASSERT_TRUE(e.ok()) << e.error();
@@ -389,15 +451,18 @@ TEST(CrowdPoseTest, MatchesTheDoubleReferenceOnTheWalkerIncludingExtrapolation) 
   phases[2] = -0.375;
   phases[3] = 0.5;
   phases[4] = 1.0 - 1e-12;
-  for (CrowdPoseKernel kernel : Kernels()) {
-    ASSERT_TRUE(e->SetKernel(kernel).ok());
-    std::vector<double> p = phases;
-    Errors err;
-    for (int step = 0; step < 8; ++step) {
-      EvaluateAndCompare(set, *e, weights, p, &err);
-      e->AdvancePhases(0.1, p);
+  for (Sharing sharing : kSharings) {
+    Share(&*e, weights, sharing);
+    for (CrowdPoseKernel kernel : Kernels()) {
+      ASSERT_TRUE(e->SetKernel(kernel).ok());
+      std::vector<double> p = phases;
+      Errors err;
+      for (int step = 0; step < 8; ++step) {
+        EvaluateAndCompare(set, *e, weights, p, &err);
+        e->AdvancePhases(0.1, p);
+      }
+      ExpectWithinTolerance(err, Label((std::string("walker, 5 gaits, weights -1..2.5, ") + SharingName(sharing)).c_str(), kernel));
     }
-    ExpectWithinTolerance(err, Label("walker, 5 gaits, weights -1..2.5", kernel));
   }
 }
 
@@ -409,11 +474,15 @@ TEST(CrowdPoseTest, FarAlongTheWalkRotationsStayExact) {
   ASSERT_TRUE(e.ok()) << e.error();
   std::vector<double> phases;
   for (int c = 0; c < 16; ++c) phases.push_back((c % 2 ? -1.0 : 1.0) * (1e5 + 0.37 * c));
-  for (CrowdPoseKernel kernel : Kernels()) {
-    ASSERT_TRUE(e->SetKernel(kernel).ok());
-    Errors err;
-    EvaluateAndCompare(set, *e, std::vector<std::vector<double>>(16, std::vector<double>(5, 0.0)), phases, &err, false);
-    ExpectWithinTolerance(err, Label("walker, phases +-1e5 strides", kernel));
+  const std::vector<std::vector<double>> average(16, std::vector<double>(5, 0.0));
+  for (Sharing sharing : kSharings) {
+    Share(&*e, average, sharing);
+    for (CrowdPoseKernel kernel : Kernels()) {
+      ASSERT_TRUE(e->SetKernel(kernel).ok());
+      Errors err;
+      EvaluateAndCompare(set, *e, average, phases, &err, false);
+      ExpectWithinTolerance(err, Label((std::string("walker, phases +-1e5 strides, ") + SharingName(sharing)).c_str(), kernel));
+    }
   }
 }
 
@@ -519,6 +588,58 @@ TEST(CrowdPoseTest, StartsAsTheAverageGaitAndSetSeriesMatchesSetWeights) {
   EXPECT_DOUBLE_EQ(e->speed_mps(4), e->speed_mps(5));
 }
 
+TEST(CrowdPoseTest, SharedAndOwnSeriesOfOneBlendAgreeOverTheStride) {
+  const GaitSet& set = WalkerSet();
+  const std::vector<double> w = {1.5, -0.25, 0.0, 0.75, -0.5};
+  const int n = 200;  // character 2k its own series, 2k + 1 the shared one, same phase
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, n);
+  ASSERT_TRUE(e.ok()) << e.error();
+  Expected<int> t = e->AddSharedWeights(w);
+  ASSERT_TRUE(t.ok()) << t.error();
+  std::vector<double> phases;
+  for (int c = 0; c < n; ++c) {
+    ASSERT_TRUE(c % 2 == 0 ? e->SetWeights(c, w).ok() : e->UseShared(c, *t).ok());
+    phases.push_back(-1.0 + 0.02 * (c / 2) + 1e-4 * (c / 2 % 7));  // across samples and strides
+  }
+  EXPECT_DOUBLE_EQ(e->frequency_hz(0), e->frequency_hz(1));
+  for (CrowdPoseKernel kernel : Kernels()) {
+    ASSERT_TRUE(e->SetKernel(kernel).ok());
+    Outputs out(*e);
+    ASSERT_TRUE(e->Evaluate(phases, out.view()).ok());
+    const size_t per = static_cast<size_t>(e->num_rotations()) * 4;
+    double worst = 0, worst_root = 0;
+    for (size_t c = 0; c < static_cast<size_t>(n); c += 2) {
+      for (size_t k = 0; k < per; ++k) worst = std::max(worst, double{std::abs(out.rotations[c * per + k] - out.rotations[(c + 1) * per + k])});
+      for (size_t k = 0; k < 3; ++k) worst_root = std::max(worst_root, double{std::abs(out.positions[3 * c + k] - out.positions[3 * (c + 1) + k])});
+    }
+    std::printf("[ crowd    ] own vs shared series, one blend, 100 phases [%s]: quaternions %.3g, root %.3g m\n",
+                CrowdPoseEvaluator::KernelName(kernel), worst, worst_root);
+    EXPECT_LT(worst, 1e-6) << CrowdPoseEvaluator::KernelName(kernel);
+    EXPECT_LT(worst_root, 1e-6) << CrowdPoseEvaluator::KernelName(kernel);
+  }
+}
+
+TEST(CrowdPoseTest, ACharacterOnASharedSeriesHoldsAtMost64Bytes) {
+  const GaitSet& set = WalkerSet();
+  Expected<CrowdPoseEvaluator> small = CrowdPoseEvaluator::Create(set, 1000);
+  Expected<CrowdPoseEvaluator> large = CrowdPoseEvaluator::Create(set, 11000);
+  ASSERT_TRUE(small.ok() && large.ok());
+  // Both hold the same one table; the difference is 10000 characters' state.
+  const double per_character = static_cast<double>(large->state_bytes() - small->state_bytes()) / 10000.0;
+  std::printf("[ crowd    ] state per character on a shared series: %.1f bytes; the table %zu bytes\n", per_character,
+              small->state_bytes() - 1000 * static_cast<size_t>(per_character));
+  EXPECT_LE(per_character, 64.0);
+
+  // Their own series cost each (2H + 1) m floats; freed slots are reused.
+  const std::vector<double> w = {0.5, 0.0, 0.0, 0.5, 0.0};
+  for (int c = 0; c < 1000; ++c) ASSERT_TRUE(small->SetWeights(c, w).ok());
+  const size_t own = small->state_bytes();
+  EXPECT_GE(own, 1000 * static_cast<size_t>(small->dimension()) * (2 * small->harmonics() + 1) * sizeof(float));
+  for (int c = 0; c < 1000; c += 3) ASSERT_TRUE(small->UseShared(c, 0).ok());
+  for (int c = 999; c >= 0; c -= 3) ASSERT_TRUE(small->SetWeights(c, w).ok());
+  EXPECT_LE(small->state_bytes(), own + 1000 * sizeof(int));  // no new blocks, only the free list's room
+}
+
 TEST(CrowdPoseTest, MatchesTheDoubleReferenceOnTheSharedClips) {
   const std::vector<std::string> paths = testing::SharedClipPaths();
   ASSERT_FALSE(paths.empty()) << "no clips in " << testing::SharedClipsDir();
@@ -568,7 +689,12 @@ TEST(CrowdPoseTest, SameInputsGiveBitIdenticalOutputs) {
     for (int c = 0; c < n; ++c) {
       std::vector<double> w(5);
       for (double& x : w) x = uw(engine) / 3.0;
-      EXPECT_TRUE(e->SetWeights(c, w).ok());
+      if (c % 3 == 0) {  // a third on shared series
+        Expected<int> t = e->AddSharedWeights(w);
+        EXPECT_TRUE(t.ok() && e->UseShared(c, *t).ok());
+      } else {
+        EXPECT_TRUE(e->SetWeights(c, w).ok());
+      }
     }
     return std::move(e).value();
   };
@@ -611,18 +737,23 @@ TEST(CrowdPoseTest, AutoPicksTheBestSupportedKernel) {
 }
 
 TEST(CrowdPoseTest, NonFinitePhasesGiveNonFinitePosesForThatCharacterOnly) {
-  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(WalkerSet(), 3);
+  // Characters 0-2 on the shared average, 3-5 with series of their own.
+  Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(WalkerSet(), 6);
   ASSERT_TRUE(e.ok()) << e.error();
+  for (int c = 3; c < 6; ++c) ASSERT_TRUE(e->SetWeights(c, std::vector<double>(5, 0.0)).ok());
   Outputs out(*e);
-  ASSERT_TRUE(e->Evaluate(std::vector<double>{0.2, kNaN, kInf}, out.view()).ok());
+  ASSERT_TRUE(e->Evaluate(std::vector<double>{0.2, kNaN, kInf, 0.2, -kInf, kNaN}, out.view()).ok());
   const size_t per = static_cast<size_t>(e->num_rotations()) * 4;
-  for (size_t k = 0; k < per; ++k) {
-    EXPECT_TRUE(std::isfinite(out.rotations[k]));
-    EXPECT_FALSE(std::isfinite(out.rotations[per + k]));
-    EXPECT_FALSE(std::isfinite(out.rotations[2 * per + k]));
+  for (size_t first : {size_t{0}, size_t{3}}) {
+    for (size_t k = 0; k < per; ++k) {
+      EXPECT_TRUE(std::isfinite(out.rotations[first * per + k]));
+      EXPECT_FALSE(std::isfinite(out.rotations[(first + 1) * per + k]));
+      EXPECT_FALSE(std::isfinite(out.rotations[(first + 2) * per + k]));
+    }
+    EXPECT_TRUE(std::isfinite(out.positions[3 * first]));
+    EXPECT_FALSE(std::isfinite(out.positions[3 * (first + 1)]));
+    EXPECT_FALSE(std::isfinite(out.positions[3 * (first + 2)]));
   }
-  EXPECT_FALSE(std::isfinite(out.positions[3]));
-  EXPECT_FALSE(std::isfinite(out.positions[6]));
 }
 
 }  // namespace

@@ -124,3 +124,30 @@ def test_crowd_fills_numpy_arrays_in_place(fitted):
     assert np.array_equal(r1[0], rotations[0])
     with pytest.raises(ValueError, match="float32"):
         crowd.evaluate(phases, rotations.astype(np.float64), roots, angles)  # a copy would be written, not refused
+
+
+def test_crowd_shares_one_series_between_characters(fitted):
+    s, _ = fitted
+    n = 300
+    crowd = gs.Crowd(s, n)
+    own = crowd.state_bytes
+    w = [1.25, -0.25]
+    t = crowd.add_shared(w)
+    assert t == 1  # shared series 0 is the average gait, everyone's at the start
+    for c in range(n):
+        crowd.use_shared(c, t)
+    # Character 0 of a crowd with the blend of its own: the same pose to float accuracy.
+    single = gs.Crowd(s, 1)
+    single.set_weights(0, w)
+    assert single.state_bytes > 0
+    phases = np.linspace(-2.0, 3.0, n)
+    rotations = np.zeros((n, crowd.num_rotations, 4), dtype=np.float32)
+    crowd.evaluate(phases, rotations, np.zeros((n, 3), np.float32), np.zeros((n, crowd.num_angles), np.float32))
+    for c in (0, 77, n - 1):
+        r1 = np.zeros((1, single.num_rotations, 4), dtype=np.float32)
+        single.evaluate(phases[c:c + 1], r1, np.zeros((1, 3), np.float32), np.zeros((1, single.num_angles), np.float32))
+        assert np.abs(r1[0] - rotations[c]).max() < 1e-5
+    # One more table, no series per character: the state grew by the table alone.
+    assert crowd.state_bytes - own < 400_000
+    with pytest.raises(ValueError, match="shared series 5"):
+        crowd.use_shared(0, 5)

@@ -1,8 +1,9 @@
-// gaitspace crowd SET.json --characters N --seconds S [--fps F] [--weights NAME=W,... | --random
-// [--range LO:HI] [--seed K]] [--json]: evaluates a crowd of N walkers for S seconds with the
-// crowd evaluator (gait/crowd_pose.h) and reports its poses per second against the naive
-// per-gait baseline (gait/crowd_baseline.h) on the same characters, and how far the two poses
-// are apart. Exit 0 done, 2 bad input.
+// gaitspace crowd SET.json --characters N --seconds S [--fps F] [--weights NAME=W,... [--own-series]
+// | --random [--range LO:HI] [--seed K] [--blends B]] [--json]: evaluates a crowd of N walkers
+// for S seconds with the crowd evaluator (gait/crowd_pose.h) and reports its poses per second
+// against the naive per-gait baseline (gait/crowd_baseline.h) on the same characters, and how far
+// the two poses are apart. Characters with one blend share its series (--weights, --blends);
+// --own-series gives each its own copy, the rate without sharing. Exit 0 done, 2 bad input.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,6 +36,8 @@ struct CrowdArgs {
   bool random = false;
   std::string range = "-0.5:1.5";
   unsigned seed = 1;
+  int blends = 0;           // --random: 0 = every character its own weights, else B shared blends
+  bool own_series = false;  // no sharing, even of one blend
   int baseline_characters = 1000;
   bool json = false;
 };
@@ -64,22 +67,31 @@ int RunCrowd(const CrowdArgs& a) {
   if (a.random == !a.weights.empty()) return Fail("crowd: give exactly one of --weights and --random");
   Expected<gait::GaitSet> set = gait::ReadGaitSet(a.set);
   if (!set) return Fail(set.error());
+  if (a.blends > 0 && !a.random) return Fail("crowd: --blends needs --random");
   const size_t g = set->gaits.size(), n = static_cast<size_t>(a.characters);
-  // Every character's weights, in the set's order.
-  std::vector<double> weights(n * g, 0.0);
+  // The distinct blends (in the set's order) and each character's: character c has blend c mod B.
+  std::vector<double> blends;
   std::mt19937_64 rng(a.seed);
   if (a.random) {
     experiments::WeightRange r;
     if (Status st = experiments::ParseInterval(a.range, "--range", &r); !st) return Fail(st.error());
     if (!(r.lo <= r.hi)) return Fail("--range: LO must not exceed HI");
     std::uniform_real_distribution<double> u(r.lo, r.hi);
-    for (double& w : weights) w = u(rng);
+    blends.resize((a.blends > 0 ? static_cast<size_t>(a.blends) : n) * g);
+    for (double& w : blends) w = u(rng);
   } else {
     Expected<std::vector<gait::GaitWeight>> parsed = gait::ParseWeights(a.weights);
     if (!parsed) return Fail(parsed.error());
     Expected<std::vector<double>> one = gait::WeightsInSetOrder(*set, *parsed);
     if (!one) return Fail(a.set + ": " + one.error());
-    for (size_t c = 0; c < n; ++c) std::copy(one->begin(), one->end(), weights.begin() + static_cast<std::ptrdiff_t>(c * g));
+    blends = std::move(one).value();
+  }
+  const size_t num_blends = blends.size() / g;
+  const bool share = num_blends < n && !a.own_series;
+  std::vector<double> weights(n * g);
+  for (size_t c = 0; c < n; ++c) {
+    std::copy_n(blends.begin() + static_cast<std::ptrdiff_t>(c % num_blends * g), g,
+                weights.begin() + static_cast<std::ptrdiff_t>(c * g));
   }
   std::vector<double> phases(n);
   std::uniform_real_distribution<double> up(0.0, 1.0);
@@ -87,10 +99,17 @@ int RunCrowd(const CrowdArgs& a) {
 
   Expected<gait::CrowdPoseEvaluator> crowd = gait::CrowdPoseEvaluator::Create(*set, a.characters);
   if (!crowd) return Fail(a.set + ": " + crowd.error());
+  std::vector<int> shared;  // blend b's shared series
+  for (size_t b = 0; share && b < num_blends; ++b) {
+    Expected<int> t = crowd->AddSharedWeights(std::span(blends).subspan(b * g, g));
+    if (!t) return Fail(a.set + ": blend " + std::to_string(b) + ": " + t.error());
+    shared.push_back(*t);
+  }
   for (size_t c = 0; c < n; ++c) {
-    if (Status st = crowd->SetWeights(static_cast<int>(c), std::span(weights).subspan(c * g, g)); !st) {
-      return Fail(a.set + ": character " + std::to_string(c) + ": " + st.error());
-    }
+    const int character = static_cast<int>(c);
+    Status st = share ? crowd->UseShared(character, shared[c % num_blends])
+                      : crowd->SetWeights(character, std::span(weights).subspan(c * g, g));
+    if (!st) return Fail(a.set + ": character " + std::to_string(c) + ": " + st.error());
   }
   const int frames = std::max(1, static_cast<int>(std::lround(a.seconds * a.fps)));
   const double dt = 1.0 / a.fps;
@@ -129,13 +148,16 @@ int RunCrowd(const CrowdArgs& a) {
                               {"kernel", gait::CrowdPoseEvaluator::KernelName(crowd->kernel())},
                               {"poses_per_s", rate}, {"baseline_poses_per_s", base}, {"speedup", rate / base},
                               {"baseline_characters", nb}, {"baseline_frames", slow_frames},
-                              {"max_angle_vs_baseline_rad", worst}};
+                              {"max_angle_vs_baseline_rad", worst}, {"shared_series", share ? num_blends : 0},
+                              {"bytes_per_character", static_cast<double>(crowd->state_bytes()) / static_cast<double>(n)}};
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("crowd: %zu characters x %d frames (%.3g s at %g fps), %zu gaits: %.3g poses/s on one core (%s kernel); "
-                "naive per-gait baseline %.3g poses/s (%.1fx); poses agree to %.2g rad\n",
-                n, frames, frames / a.fps, a.fps, g, rate, gait::CrowdPoseEvaluator::KernelName(crowd->kernel()), base,
-                rate / base, worst);
+    const std::string series = share ? std::to_string(num_blends) + " shared series" : "a series each";
+    std::printf("crowd: %zu characters x %d frames (%.3g s at %g fps), %zu gaits, %s (%.0f B/character): %.3g poses/s "
+                "on one core (%s kernel); naive per-gait baseline %.3g poses/s (%.1fx); poses agree to %.2g rad\n",
+                n, frames, frames / a.fps, a.fps, g, series.c_str(),
+                static_cast<double>(crowd->state_bytes()) / static_cast<double>(n), rate,
+                gait::CrowdPoseEvaluator::KernelName(crowd->kernel()), base, rate / base, worst);
   }
   return kExitOk;
 }
@@ -149,10 +171,14 @@ void RegisterCrowd(CLI::App& app, Runner* run) {
   sub->add_option("--characters", a->characters, "Characters in the crowd")->capture_default_str()->check(CLI::Range(1, gait::CrowdPoseEvaluator::kMaxCharacters));
   sub->add_option("--seconds", a->seconds, "Seconds of walk to evaluate")->capture_default_str()->check(CLI::Range(0.001, 3600.0));
   sub->add_option("--fps", a->fps, "Frames per second")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
-  sub->add_option("--weights", a->weights, "NAME=W,...: every character the same blend");
+  sub->add_option("--weights", a->weights, "NAME=W,...: every character the same blend (one shared series)");
   sub->add_flag("--random", a->random, "Every character its own weights, uniform in --range per gait");
   sub->add_option("--range", a->range, "LO:HI of --random's weights")->capture_default_str();
   sub->add_option("--seed", a->seed, "Seed of --random's weights and of the start phases")->capture_default_str();
+  sub->add_option("--blends", a->blends, "--random: B random blends, shared (character c has blend c mod B); 0: one each")
+      ->capture_default_str()
+      ->check(CLI::Range(0, gait::CrowdPoseEvaluator::kMaxCharacters));
+  sub->add_flag("--own-series", a->own_series, "Every character its own copy of its blend's series (no sharing)");
   sub->add_option("--baseline-characters", a->baseline_characters, "Characters the naive baseline evaluates (it is ~20x slower)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -76,9 +77,9 @@ struct KernelArgs {
   const float* blocks = nullptr;  // (num_blocks x rows_per_block x kL)
   int rows_per_block = 0;         // dimension * terms
   int harmonics = 0;
-  const double* stride_m = nullptr;  // (num_blocks * kL)
-  const double* phases = nullptr;    // (num_characters)
-  int num_characters = 0;
+  const double* stride_m = nullptr;        // (num_blocks * kL)
+  const int* slot_characters = nullptr;    // (num_blocks * kL): the lane's character, -1 none
+  const double* phases = nullptr;          // (num_characters)
   int num_blocks = 0;
   int root_column = 0;
   const int* rotation_columns = nullptr;  // (num_rotations)
@@ -88,6 +89,7 @@ struct KernelArgs {
   int num_angles = 0;
   bool prefetch = false;
   float* basis = nullptr;  // scratch: ((2 harmonics + 1) x kL)
+  float* discard = nullptr;  // scratch: (num_rotations x 4 + 3 + num_angles), free lanes' outputs
   float* rotations = nullptr;
   float* root_positions = nullptr;
   float* angles = nullptr;
@@ -115,13 +117,23 @@ template <int kTerms>
 GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
   const int terms = kTerms > 0 ? kTerms : 2 * a.harmonics + 1;
   const int first = b * kL;
-  const int valid = std::min(kL, a.num_characters - first);
+  const int* character = a.slot_characters + first;  // lanes of free slots (-1) are not written
   const float* __restrict block = a.blocks + static_cast<size_t>(b) * a.rows_per_block * kL;
   float* __restrict basis = a.basis;
 
   alignas(64) double phase[kL];
-  for (int l = 0; l < kL; ++l) phase[l] = 0.0;
-  for (int l = 0; l < valid; ++l) phase[l] = a.phases[first + l];
+  for (int l = 0; l < kL; ++l) phase[l] = character[l] >= 0 ? a.phases[character[l]] : 0.0;
+  // Each lane's outputs; a free lane writes into the discard scratch (no branch per write).
+  float* rotation_out[kL];
+  float* root_out[kL];
+  float* angle_out[kL];
+  for (int l = 0; l < kL; ++l) {
+    const size_t c = static_cast<size_t>(character[l]);
+    const bool used = character[l] >= 0;
+    rotation_out[l] = used ? a.rotations + c * a.num_rotations * 4 : a.discard;
+    root_out[l] = used ? a.root_positions + c * 3 : a.discard + a.num_rotations * 4;
+    angle_out[l] = used ? a.angles + c * a.num_angles : a.discard + a.num_rotations * 4 + 3;
+  }
 
   // Harmonic 1: the phase reduced exactly (in double) to x in [-pi/4, pi/4] and a quadrant q in
   // {-2, ..., 2}, sin 2 pi phase = sin(x + q pi / 2). Two loops, each of one width of lanes.
@@ -169,15 +181,14 @@ GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
     EvaluateCoordinate<kTerms>(row + coordinate_stride, basis, terms, vx);
     EvaluateCoordinate<kTerms>(row + 2 * coordinate_stride, basis, terms, vy);
     const double* stride = a.stride_m + first;
-    float* out = a.root_positions + static_cast<size_t>(first) * 3;
-    for (int l = 0; l < valid; ++l) {
-      out[3 * l + 0] = static_cast<float>(static_cast<double>(vx[l]) + stride[l] * phase[l]);
-      out[3 * l + 1] = vy[l];
-      out[3 * l + 2] = vz[l];
+    for (int l = 0; l < kL; ++l) {
+      float* out = root_out[l];
+      out[0] = static_cast<float>(static_cast<double>(vx[l]) + stride[l] * phase[l]);
+      out[1] = vy[l];
+      out[2] = vz[l];
     }
   }
 
-  const size_t rotation_stride = static_cast<size_t>(a.num_rotations) * 4;
   for (int r = 0; r < a.num_rotations; ++r) {
     const float* row = block + static_cast<size_t>(a.rotation_columns[r]) * coordinate_stride;
     if (a.prefetch && b + 1 < a.num_blocks) {
@@ -261,14 +272,12 @@ GAITSPACE_INLINE void EvaluateBlock(const KernelArgs& a, int b) {
         q[4 * l + 3] = Select(big, z_big, q[4 * l + 3]);
       }
     }
-    float* out = a.rotations + static_cast<size_t>(first) * rotation_stride + 4 * static_cast<size_t>(r);
-    for (int l = 0; l < valid; ++l) std::memcpy(out + l * rotation_stride, q + 4 * l, 4 * sizeof(float));
+    for (int l = 0; l < kL; ++l) std::memcpy(rotation_out[l] + 4 * r, q + 4 * l, 4 * sizeof(float));
   }
 
   for (int k = 0; k < a.num_angles; ++k) {
     EvaluateCoordinate<kTerms>(block + static_cast<size_t>(a.angle_columns[k]) * coordinate_stride, basis, terms, vx);
-    float* out = a.angles + static_cast<size_t>(first) * a.num_angles + k;
-    for (int l = 0; l < valid; ++l) out[static_cast<size_t>(l) * a.num_angles] = vx[l];
+    for (int l = 0; l < kL; ++l) angle_out[l][k] = vx[l];
   }
 }
 
@@ -297,10 +306,101 @@ GAITSPACE_INLINE void RunKernelBody(const KernelArgs& a) {
   }
 }
 
+// Characters on a shared series: their poses interpolated from its table.
+struct TableArgs {
+  const int* shared_of = nullptr;  // (num_characters): the table, -1 = own series (skipped)
+  const double* phases = nullptr;  // (num_characters)
+  int num_characters = 0;
+  const float* tables = nullptr;      // (num_shared x table_rows x row_floats)
+  const double* stride_m = nullptr;   // (num_shared)
+  int table_samples = 0;
+  int table_rows = 0;
+  int row_floats = 0;
+  int num_rotations = 0;
+  int rotation_vectors = 0;  // ceil(4 num_rotations / kL): the row's rotation part, padded
+  int num_angles = 0;
+  float* rotations = nullptr;
+  float* root_positions = nullptr;
+  float* angles = nullptr;
+};
+
+// out = sum_k w[k] row_k over n floats, rows `stride` floats apart.
+GAITSPACE_INLINE void Interpolate(const float* __restrict row, size_t stride, const float* __restrict w, int n,
+                                  float* __restrict out) {
+  const float w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3];
+  for (int j = 0; j < n; ++j) {
+    out[j] = w0 * row[j] + w1 * row[stride + j] + w2 * row[2 * stride + j] + w3 * row[3 * stride + j];
+  }
+}
+
+// The same for kL floats.
+GAITSPACE_INLINE void InterpolateLanes(const float* __restrict row, size_t stride, float w0, float w1, float w2, float w3,
+                                       float* __restrict out) {
+  for (int j = 0; j < kL; ++j) {
+    out[j] = w0 * row[j] + w1 * row[stride + j] + w2 * row[2 * stride + j] + w3 * row[3 * stride + j];
+  }
+}
+
+// Writes whole vectors of kL floats for each character's rotations, up to kL - 1 floats into
+// the next character's: the next character is written after (by this loop or by the own-series
+// kernel, which runs second); only the last ones, whose vectors would pass the array's end, take
+// the exact-length loop.
+GAITSPACE_INLINE void RunTableBody(const TableArgs& a) {
+  const size_t row_floats = static_cast<size_t>(a.row_floats);
+  const int rotation_floats = 4 * a.num_rotations;
+  const size_t rotations_size = static_cast<size_t>(a.num_characters) * rotation_floats;
+  const size_t padded_rotations = static_cast<size_t>(a.rotation_vectors) * kL;
+  for (int c = 0; c < a.num_characters; ++c) {
+    const int t = a.shared_of[c];
+    if (t < 0) continue;
+    const double phase = a.phases[c];
+    float* rotations = a.rotations + static_cast<size_t>(c) * rotation_floats;
+    float* root = a.root_positions + static_cast<size_t>(c) * 3;
+    float* angles = a.angles + static_cast<size_t>(c) * a.num_angles;
+    if (!std::isfinite(phase)) {
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      std::fill(rotations, rotations + rotation_floats, nan);
+      std::fill(root, root + 3, nan);
+      std::fill(angles, angles + a.num_angles, nan);
+      continue;
+    }
+    // Samples i - 1 .. i + 2 (table rows i .. i + 3) around u = the stride's fraction x samples;
+    // cubic Lagrange weights at s = u - i in [0, 1].
+    const double u = (phase - std::floor(phase)) * a.table_samples;
+    const int i = std::min(static_cast<int>(u), a.table_samples - 1);
+    const float s = static_cast<float>(u - i);
+    const float sp = s + 1.0f, sm = s - 1.0f, sm2 = s - 2.0f;
+    const float w[4] = {-s * sm * sm2 * (1.0f / 6.0f), sp * sm * sm2 * 0.5f, -sp * s * sm2 * 0.5f,
+                        sp * s * sm * (1.0f / 6.0f)};
+    const float* row = a.tables + (static_cast<size_t>(t) * a.table_rows + i) * row_floats;
+    if (static_cast<size_t>(c) * rotation_floats + padded_rotations <= rotations_size) {
+      for (int v = 0; v < a.rotation_vectors; ++v) {
+        InterpolateLanes(row + v * kL, row_floats, w[0], w[1], w[2], w[3], rotations + v * kL);
+      }
+    } else {
+      Interpolate(row, row_floats, w, rotation_floats, rotations);
+    }
+    const float* rest = row + padded_rotations;  // root x (forward residual), y, z, angles
+    alignas(64) float near[kL];  // its first vector: the root and up to kL - 3 angles
+    InterpolateLanes(rest, row_floats, w[0], w[1], w[2], w[3], near);
+    root[0] = static_cast<float>(static_cast<double>(near[0]) + a.stride_m[t] * phase);
+    root[1] = near[1];
+    root[2] = near[2];
+    const int near_angles = std::min(a.num_angles, kL - 3);
+    for (int k = 0; k < near_angles; ++k) angles[k] = near[3 + k];
+    if (a.num_angles > near_angles) {
+      Interpolate(rest + kL, row_floats, w, a.num_angles - near_angles, angles + near_angles);
+    }
+  }
+}
+
 void RunBaseline(const KernelArgs& a) { RunKernelBody(a); }
+void RunTableBaseline(const TableArgs& a) { RunTableBody(a); }
 #if defined(GAITSPACE_CROWD_X86)
 GAITSPACE_TARGET_AVX2 void RunAvx2(const KernelArgs& a) { RunKernelBody(a); }
 GAITSPACE_TARGET_AVX512 void RunAvx512(const KernelArgs& a) { RunKernelBody(a); }
+GAITSPACE_TARGET_AVX2 void RunTableAvx2(const TableArgs& a) { RunTableBody(a); }
+GAITSPACE_TARGET_AVX512 void RunTableAvx512(const TableArgs& a) { RunTableBody(a); }
 #endif
 
 bool AllFinite(const Eigen::MatrixXd& m) { return m.allFinite(); }
@@ -397,7 +497,10 @@ Expected<CrowdPoseEvaluator> CrowdPoseEvaluator::Create(const GaitSet& set, int 
         if (q.w() < 0) q.coeffs() = -q.coeffs();
         e.rotation_joints_.push_back(b.joint);
         e.rotation_columns_.push_back(b.column);
-        for (double x : {q.w(), q.x(), q.y(), q.z()}) e.references_.push_back(static_cast<float>(x));
+        for (double x : {q.w(), q.x(), q.y(), q.z()}) {
+          e.references_.push_back(static_cast<float>(x));
+          e.references_d_.push_back(x);
+        }
         break;
       }
       case PostureBlock::Kind::kChannelAngle:
@@ -431,35 +534,67 @@ Expected<CrowdPoseEvaluator> CrowdPoseEvaluator::Create(const GaitSet& set, int 
   e.scratch_rows_.assign(rows, 0.0);
   if (Status st = e.SetKernel(CrowdPoseKernel::kAuto); !st) return Error{st.error()};
 
-  const size_t num_blocks = (static_cast<size_t>(num_characters) + kL - 1) / kL;
-  e.blocks_.assign(num_blocks * rows, Lanes{});
-  e.frequency_hz_.assign(static_cast<size_t>(num_characters), 0.0);
-  e.speed_mps_.assign(static_cast<size_t>(num_characters), 0.0);
-  e.stride_m_.assign(num_blocks * kL, 0.0);
-  // Everyone starts as the average gait (all weights 0).
+  e.table_samples_ = 128 * harmonics;
+  e.table_rows_ = e.table_samples_ + 3;
+  // Row: the rotations, padded to whole vectors, then root and angles, padded.
+  e.row_floats_ = (4 * e.num_rotations() + kL - 1) / kL * kL + (3 + e.num_angles() + kL - 1) / kL * kL;
+  e.shared_of_.assign(static_cast<size_t>(num_characters), 0);
+  e.num_on_shared_ = num_characters;
+  e.slot_of_.assign(static_cast<size_t>(num_characters), -1);
+  // Everyone starts as the average gait (all weights 0), shared series 0.
   const std::vector<double> zeros(static_cast<size_t>(e.num_gaits_), 0.0);
-  if (Status st = e.SetWeights(0, zeros); !st) return Error{st.error()};
-  const std::vector<double> average = e.scratch_rows_;
-  for (int c = 1; c < num_characters; ++c) e.Store(c, average.data(), e.frequency_hz_[0], e.speed_mps_[0]);
+  Expected<int> average = e.AddSharedWeights(zeros);
+  if (!average) return Error{average.error()};
+  e.frequency_hz_.assign(static_cast<size_t>(num_characters), e.shared_[0].frequency_hz);
+  e.speed_mps_.assign(static_cast<size_t>(num_characters), e.shared_[0].speed_mps);
   return e;
 }
 
-void CrowdPoseEvaluator::Store(int character, const double* rows, double frequency_hz, double speed_mps) {
-  const size_t rows_per_block = static_cast<size_t>(dimension_) * terms_;
-  const size_t b = static_cast<size_t>(character) / kL;
-  const int lane = character % kL;
-  Lanes* block = blocks_.data() + b * rows_per_block;
-  for (size_t r = 0; r < rows_per_block; ++r) block[r].v[lane] = static_cast<float>(rows[r]);
-  frequency_hz_[static_cast<size_t>(character)] = frequency_hz;
-  speed_mps_[static_cast<size_t>(character)] = speed_mps;
-  stride_m_[static_cast<size_t>(character)] = speed_mps / frequency_hz;
+Status CrowdPoseEvaluator::CheckCharacter(int character) const {
+  if (character >= 0 && character < num_characters_) return Status::Ok();
+  return Error{"crowd pose: character " + std::to_string(character) + " is outside [0, " +
+               std::to_string(num_characters_) + ")"};
 }
 
-Status CrowdPoseEvaluator::SetWeights(int character, std::span<const double> weights) {
-  if (character < 0 || character >= num_characters_) {
-    return Error{"crowd pose: character " + std::to_string(character) + " is outside [0, " +
-                 std::to_string(num_characters_) + ")"};
+void CrowdPoseEvaluator::Store(int character, const double* rows, double frequency_hz, double speed_mps) {
+  const size_t c = static_cast<size_t>(character);
+  int slot = slot_of_[c];
+  if (slot < 0) {
+    if (!free_slots_.empty()) {
+      slot = free_slots_.back();
+      free_slots_.pop_back();
+    } else {
+      slot = used_slots_++;
+      if (static_cast<size_t>(slot) == slot_characters_.size()) {  // a new block
+        blocks_.resize(blocks_.size() + static_cast<size_t>(dimension_) * terms_);
+        slot_characters_.resize(slot_characters_.size() + kL, -1);
+        stride_m_.resize(stride_m_.size() + kL, 0.0);
+      }
+    }
+    slot_of_[c] = slot;
+    slot_characters_[static_cast<size_t>(slot)] = character;
+    --num_on_shared_;
   }
+  const size_t rows_per_block = static_cast<size_t>(dimension_) * terms_;
+  Lanes* block = blocks_.data() + static_cast<size_t>(slot / kL) * rows_per_block;
+  const int lane = slot % kL;
+  for (size_t r = 0; r < rows_per_block; ++r) block[r].v[lane] = static_cast<float>(rows[r]);
+  stride_m_[static_cast<size_t>(slot)] = speed_mps / frequency_hz;
+  shared_of_[c] = -1;
+  frequency_hz_[c] = frequency_hz;
+  speed_mps_[c] = speed_mps;
+}
+
+void CrowdPoseEvaluator::ReleaseSlot(int character) {
+  const size_t c = static_cast<size_t>(character);
+  const int slot = slot_of_[c];
+  if (slot < 0) return;
+  slot_characters_[static_cast<size_t>(slot)] = -1;
+  free_slots_.push_back(slot);
+  slot_of_[c] = -1;
+}
+
+Status CrowdPoseEvaluator::CollapseWeights(std::span<const double> weights, double* frequency_hz, double* speed_mps) {
   if (weights.size() != static_cast<size_t>(num_gaits_)) {
     return Error{"crowd pose: expected " + std::to_string(num_gaits_) + " weights (one per gait of the set), got " +
                  std::to_string(weights.size())};
@@ -492,15 +627,12 @@ Status CrowdPoseEvaluator::SetWeights(int character, std::span<const double> wei
   if (!(frequency > 0.0) || !std::isfinite(speed)) {
     return Error{"crowd pose: the blend's stride frequency is " + std::to_string(frequency) + " Hz: not a walk"};
   }
-  Store(character, out, frequency, speed);
+  *frequency_hz = frequency;
+  *speed_mps = speed;
   return Status::Ok();
 }
 
-Status CrowdPoseEvaluator::SetSeries(int character, const PostureSeries& series) {
-  if (character < 0 || character >= num_characters_) {
-    return Error{"crowd pose: character " + std::to_string(character) + " is outside [0, " +
-                 std::to_string(num_characters_) + ")"};
-  }
+Status CrowdPoseEvaluator::CopySeries(const PostureSeries& series) {
   if (series.dimension() != dimension_ || series.sine.rows() != dimension_ || series.cosine.rows() != dimension_ ||
       series.cosine.cols() != series.sine.cols()) {
     return Error{"crowd pose: the series has " + std::to_string(series.dimension()) + " coordinates, the space " +
@@ -527,8 +659,96 @@ Status CrowdPoseEvaluator::SetSeries(int character, const PostureSeries& series)
       row[2 * h + 2] = series.cosine(i, h);
     }
   }
+  return Status::Ok();
+}
+
+Status CrowdPoseEvaluator::SetWeights(int character, std::span<const double> weights) {
+  if (Status st = CheckCharacter(character); !st) return st;
+  double frequency = 0, speed = 0;
+  if (Status st = CollapseWeights(weights, &frequency, &speed); !st) return st;
+  Store(character, scratch_rows_.data(), frequency, speed);
+  return Status::Ok();
+}
+
+Status CrowdPoseEvaluator::SetSeries(int character, const PostureSeries& series) {
+  if (Status st = CheckCharacter(character); !st) return st;
+  if (Status st = CopySeries(series); !st) return st;
   Store(character, scratch_rows_.data(), series.frequency_hz, series.speed_mps);
   return Status::Ok();
+}
+
+Expected<int> CrowdPoseEvaluator::AddSharedWeights(std::span<const double> weights) {
+  double frequency = 0, speed = 0;
+  if (Status st = CollapseWeights(weights, &frequency, &speed); !st) return Error{st.error()};
+  return AddShared(scratch_rows_.data(), frequency, speed);
+}
+
+Expected<int> CrowdPoseEvaluator::AddSharedSeries(const PostureSeries& series) {
+  if (Status st = CopySeries(series); !st) return Error{st.error()};
+  return AddShared(scratch_rows_.data(), series.frequency_hz, series.speed_mps);
+}
+
+int CrowdPoseEvaluator::AddShared(const double* rows, double frequency_hz, double speed_mps) {
+  const int index = num_shared();
+  shared_.push_back({frequency_hz, speed_mps, speed_mps / frequency_hz});
+  const size_t row_floats = static_cast<size_t>(row_floats_);
+  tables_.resize(tables_.size() + static_cast<size_t>(table_rows_) * row_floats / kL, Lanes{});
+  float* table = tables_.data()->v + static_cast<size_t>(index) * table_rows_ * row_floats;
+  // Each sample in double: the series at its phase, exp(v) = (cos(|v|/2), sin(|v|/2)/|v| v)
+  // (continuous over the phase, as the kernel's), times the reference.
+  std::vector<double> basis(static_cast<size_t>(terms_));
+  auto coordinate = [&](int column) {
+    const double* r = rows + static_cast<size_t>(column) * terms_;
+    double x = 0;
+    for (int t = 0; t < terms_; ++t) x += r[t] * basis[static_cast<size_t>(t)];
+    return x;
+  };
+  for (int k = 0; k < table_rows_; ++k) {
+    const double phase = static_cast<double>(k - 1) / table_samples_;
+    basis[0] = 1.0;
+    for (int h = 1; h <= harmonics_; ++h) {
+      basis[static_cast<size_t>(2 * h - 1)] = std::sin(2.0 * std::numbers::pi * h * phase);
+      basis[static_cast<size_t>(2 * h)] = std::cos(2.0 * std::numbers::pi * h * phase);
+    }
+    float* out = table + static_cast<size_t>(k) * row_floats;
+    for (int r = 0; r < num_rotations(); ++r) {
+      const int column = rotation_columns_[static_cast<size_t>(r)];
+      const Eigen::Vector3d v(coordinate(column), coordinate(column + 1), coordinate(column + 2));
+      const double theta = v.norm();
+      const double s = theta > 1e-8 ? std::sin(0.5 * theta) / theta : 0.5 - theta * theta / 48.0;
+      const Eigen::Quaterniond e(std::cos(0.5 * theta), s * v.x(), s * v.y(), s * v.z());
+      const double* ref = references_d_.data() + 4 * static_cast<size_t>(r);
+      const Eigen::Quaterniond q = Eigen::Quaterniond(ref[0], ref[1], ref[2], ref[3]) * e;
+      for (int i = 0; i < 4; ++i) out[4 * r + i] = static_cast<float>(i == 0 ? q.w() : q.vec()[i - 1]);
+    }
+    float* root = out + (4 * num_rotations() + kL - 1) / kL * kL;
+    root[0] = static_cast<float>(coordinate(root_position_column_ + 1));  // forward residual
+    root[1] = static_cast<float>(coordinate(root_position_column_ + 2));
+    root[2] = static_cast<float>(coordinate(root_position_column_));
+    for (int a = 0; a < num_angles(); ++a) root[3 + a] = static_cast<float>(coordinate(angle_columns_[static_cast<size_t>(a)]));
+  }
+  return index;
+}
+
+Status CrowdPoseEvaluator::UseShared(int character, int shared) {
+  if (Status st = CheckCharacter(character); !st) return st;
+  if (shared < 0 || shared >= num_shared()) {
+    return Error{"crowd pose: shared series " + std::to_string(shared) + " is outside [0, " +
+                 std::to_string(num_shared()) + ")"};
+  }
+  if (slot_of_[static_cast<size_t>(character)] >= 0) ++num_on_shared_;
+  ReleaseSlot(character);
+  const size_t c = static_cast<size_t>(character);
+  shared_of_[c] = shared;
+  frequency_hz_[c] = shared_[static_cast<size_t>(shared)].frequency_hz;
+  speed_mps_[c] = shared_[static_cast<size_t>(shared)].speed_mps;
+  return Status::Ok();
+}
+
+size_t CrowdPoseEvaluator::state_bytes() const {
+  auto bytes = [](const auto& v) { return v.size() * sizeof(v[0]); };
+  return bytes(shared_of_) + bytes(frequency_hz_) + bytes(speed_mps_) + bytes(slot_of_) + bytes(blocks_) +
+         bytes(slot_characters_) + bytes(stride_m_) + bytes(free_slots_) + bytes(shared_) + bytes(tables_);
 }
 
 Status CrowdPoseEvaluator::Validate(std::span<const double> phases, const CrowdPoseOutput& output) const {
@@ -554,13 +774,13 @@ Status CrowdPoseEvaluator::Evaluate(std::span<const double> phases, const CrowdP
   if (Status st = Validate(phases, output); !st) return st;
   std::vector<Lanes> basis(static_cast<size_t>(terms_));
   KernelArgs a;
-  a.blocks = blocks_.data()->v;
+  a.blocks = blocks_.empty() ? nullptr : blocks_.data()->v;
   a.rows_per_block = dimension_ * terms_;
   a.harmonics = harmonics_;
   a.stride_m = stride_m_.data();
+  a.slot_characters = slot_characters_.data();
   a.phases = phases.data();
-  a.num_characters = num_characters_;
-  a.num_blocks = (num_characters_ + kL - 1) / kL;
+  a.num_blocks = static_cast<int>(slot_characters_.size() / kL);
   a.root_column = root_position_column_;
   a.rotation_columns = rotation_columns_.data();
   a.references = references_.data();
@@ -569,20 +789,43 @@ Status CrowdPoseEvaluator::Evaluate(std::span<const double> phases, const CrowdP
   a.num_angles = num_angles();
   a.prefetch = blocks_.size() * sizeof(Lanes) > kPrefetchBytes;
   a.basis = basis.data()->v;
+  std::vector<float> discard(static_cast<size_t>(num_rotations()) * 4 + 3 + static_cast<size_t>(num_angles()));
+  a.discard = discard.data();
   a.rotations = output.rotations.data();
   a.root_positions = output.root_positions.data();
   a.angles = output.angles.data();
+  std::vector<double> shared_stride(shared_.size());
+  for (size_t t = 0; t < shared_.size(); ++t) shared_stride[t] = shared_[t].stride_m;
+  TableArgs ta;
+  ta.shared_of = shared_of_.data();
+  ta.phases = phases.data();
+  ta.num_characters = num_characters_;
+  ta.tables = tables_.data()->v;
+  ta.stride_m = shared_stride.data();
+  ta.table_samples = table_samples_;
+  ta.table_rows = table_rows_;
+  ta.row_floats = row_floats_;
+  ta.num_rotations = num_rotations();
+  ta.rotation_vectors = (4 * num_rotations() + kL - 1) / kL;
+  ta.num_angles = num_angles();
+  ta.rotations = output.rotations.data();
+  ta.root_positions = output.root_positions.data();
+  ta.angles = output.angles.data();
+  // Shared series first (they may write into the next character's rotations), then the own.
   switch (kernel_) {
 #if defined(GAITSPACE_CROWD_X86)
     case CrowdPoseKernel::kAvx512:
-      RunAvx512(a);
+      if (num_on_shared_ > 0) RunTableAvx512(ta);
+      if (num_on_shared_ < num_characters_) RunAvx512(a);
       break;
     case CrowdPoseKernel::kAvx2:
-      RunAvx2(a);
+      if (num_on_shared_ > 0) RunTableAvx2(ta);
+      if (num_on_shared_ < num_characters_) RunAvx2(a);
       break;
 #endif
     default:
-      RunBaseline(a);
+      if (num_on_shared_ > 0) RunTableBaseline(ta);
+      if (num_on_shared_ < num_characters_) RunBaseline(a);
       break;
   }
   return Status::Ok();

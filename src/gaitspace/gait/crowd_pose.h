@@ -4,14 +4,14 @@
 // phases), plain data out (float arrays), sizes checked by Validate.
 //
 // Layout. SetWeights collapses a character's blend (BlendGaits' formula, weights in the set's
-// order) into one Fourier series in float: m = dimension() coordinates x (2H + 1) terms (the
-// constant, then sin and cos of harmonic h at terms 2h - 1 and 2h). Characters are grouped in
-// blocks of kBlockSize = 16, structure of arrays: block b holds, for coordinate i and term k,
-// the 16 characters' coefficients side by side at row i (2H + 1) + k, so a block is evaluated
-// with whole-register fused multiply-adds and read front to back once. The shared clips
-// (m = 66, H = 2): 1320 bytes per character.
+// order) into one Fourier series of its own in float: m = dimension() coordinates x (2H + 1)
+// terms (the constant, then sin and cos of harmonic h at terms 2h - 1 and 2h), in a slot. Slots
+// are grouped in blocks of kBlockSize = 16, structure of arrays: block b holds, for coordinate i
+// and term k, the 16 slots' coefficients side by side at row i (2H + 1) + k, so a block is
+// evaluated with whole-register fused multiply-adds and read front to back once. The shared
+// clips (m = 66, H = 2): 1320 bytes per character.
 //
-// Evaluate, per block of 16 characters:
+// Evaluate, per block of 16 slots:
 //  - one sincos of 2 pi phase (phase reduced exactly in double to a quadrant and [-pi/4, pi/4],
 //    then float polynomials), higher harmonics by the angle-addition recurrence;
 //  - every posture coordinate, constant + sum_h S_h sin + C_h cos;
@@ -33,6 +33,19 @@
 // (angle_channels()). Joints above the body root and position channels below it are static
 // (PostureSpace::static_values()) and not output. Quaternion signs follow exp(v) (w of the
 // reference taken >= 0), so they are continuous over the phase.
+//
+// Shared series. Characters that share a blend need not each hold its series: AddSharedWeights
+// (or AddSharedSeries) collapses the blend once and tabulates its poses, in double, at
+// table_samples() = 128 H phases over the stride (plus 3 for the wrap); UseShared gives a
+// character that blend, and Evaluate interpolates its pose from the table, cubic Lagrange through
+// the 4 nearest samples (error ~0.02 (2 pi h / samples)^4 of harmonic h's amplitude: 2e-7 rad on
+// the shared clips, as a series of its own). Such a character's whole state is its series and
+// slot indices, frequency and speed: 24 bytes. The table, (table_samples() + 3) x a padded row
+// of the outputs' floats (116 KB on the shared clips), serves any number. Interpolating is ~2x
+// as fast as a series of the character's own while the tables stay in L2 (bench/crowd_bench.cc
+// BM_CrowdShared). Create starts every character on shared series 0, the set's average gait;
+// SetWeights or SetSeries gives a character a series of its own (1320 bytes on the shared
+// clips), UseShared takes it away again.
 //
 // The hot loop is compiled three times, for AVX-512 (F/BW/DQ/VL), AVX2 + FMA and baseline
 // x86-64 (SSE2), and Create picks the best the CPU has (CrowdPoseKernel; SetKernel forces one).
@@ -75,8 +88,8 @@ class CrowdPoseEvaluator {
   static constexpr double kPolynomialMaxAngle = 3.14159265358979323846;
 
   // Errors: num_characters outside [1, kMaxCharacters], an empty set, a set without a posture
-  // space or whose gaits' sizes do not match it. Every character starts with all weights 0
-  // (the set's average gait).
+  // space or whose gaits' sizes do not match it. Every character starts with all weights 0 (the
+  // set's average gait) on shared series 0.
   static Expected<CrowdPoseEvaluator> Create(const GaitSet& set, int num_characters);
 
   // Collapses BlendGaits(set, weights) into character's series. weights: (num_gaits()), in the
@@ -87,6 +100,27 @@ class CrowdPoseEvaluator {
   // Any series of this space (dimension() rows, at most harmonics() harmonics, finite numbers,
   // positive frequency), e.g. a blend built elsewhere.
   Status SetSeries(int character, const PostureSeries& series);
+
+  // A blend for many characters (see Shared series above): collapsed and tabulated once, its
+  // index returned. Errors as SetWeights' and SetSeries'. Cost: SetWeights' + table_samples()
+  // double poses.
+  Expected<int> AddSharedWeights(std::span<const double> weights);
+  Expected<int> AddSharedSeries(const PostureSeries& series);
+  // Gives character the shared series `shared` (in [0, num_shared())), freeing its own series if
+  // it had one. Errors: either index out of range.
+  Status UseShared(int character, int shared);
+  // The shared series character uses, -1 if it has its own (character in [0, num_characters())).
+  int shared_of(int character) const {
+    assert(character >= 0 && character < num_characters_);
+    return shared_of_[static_cast<size_t>(character)];
+  }
+  int num_shared() const { return static_cast<int>(shared_.size()); }
+  // Samples of a shared series' table per stride (128 H).
+  int table_samples() const { return table_samples_; }
+  // Bytes the crowd's state holds: per character (index, frequency, speed), own series (their
+  // blocks, lane owners and strides, grown in blocks of kBlockSize and kept when freed) and
+  // shared tables. Set-wide constants (the gaits' series, the layout) are not counted.
+  size_t state_bytes() const;
 
   // Whether `kernel` can run here (kAuto and kBaseline always can); its name ("avx2", ...).
   static bool Supports(CrowdPoseKernel kernel);
@@ -133,7 +167,19 @@ class CrowdPoseEvaluator {
   struct alignas(64) Lanes {
     float v[kBlockSize];
   };
+  struct Shared {
+    double frequency_hz = 0, speed_mps = 0, stride_m = 0;
+  };
+  // Blends weights into scratch_rows_ (BlendGaits' formula), checked as SetWeights documents.
+  Status CollapseWeights(std::span<const double> weights, double* frequency_hz, double* speed_mps);
+  // Copies series into scratch_rows_, checked as SetSeries documents.
+  Status CopySeries(const PostureSeries& series);
+  Status CheckCharacter(int character) const;
+  // Character's own series from rows (dimension() * terms_), in its slot (taken if it had none).
   void Store(int character, const double* rows, double frequency_hz, double speed_mps);
+  void ReleaseSlot(int character);
+  // A shared series from rows: its table appended.
+  int AddShared(const double* rows, double frequency_hz, double speed_mps);
 
   CrowdPoseKernel kernel_ = CrowdPoseKernel::kBaseline;
   int num_characters_ = 0;
@@ -152,10 +198,27 @@ class CrowdPoseEvaluator {
   std::vector<double> gait_frequency_hz_, gait_speed_mps_;  // (num_gaits())
   std::vector<std::string> gait_names_;                     // (num_gaits())
   std::vector<double> scratch_rows_;   // (dimension() * terms_), SetWeights' accumulator
-  // The characters' series: block b, row r at blocks_[b * dimension() * terms_ + r].
-  std::vector<Lanes> blocks_;          // (num_blocks x dimension() * terms_)
+  std::vector<double> references_d_;   // (num_rotations() x 4): references_ in double
+  // Per character:
+  std::vector<int> shared_of_;                    // (num_characters): shared series, -1 = own
+  int num_on_shared_ = 0;                         // characters with shared_of_ >= 0
   std::vector<double> frequency_hz_, speed_mps_;  // (num_characters)
-  std::vector<double> stride_m_;       // (num_blocks * kBlockSize): speed / frequency, 0 padding
+  // Own series, one slot each: block b, row r at blocks_[b * dimension() * terms_ + r], lane
+  // = slot % kBlockSize.
+  std::vector<int> slot_of_;             // (num_characters): its slot, -1 = none
+  std::vector<Lanes> blocks_;            // (num_blocks x dimension() * terms_)
+  std::vector<int> slot_characters_;     // (num_blocks * kBlockSize): the slot's character, -1 free
+  std::vector<double> stride_m_;         // (num_blocks * kBlockSize): speed / frequency
+  std::vector<int> free_slots_;          // slots released by UseShared, reused last-in first
+  int used_slots_ = 0;                   // slots ever taken: [0, used_slots_)
+  // Shared series: table t, sample row k (phase (k - 1) / table_samples_) at
+  // tables_'s floats [(t * table_rows_ + k) * row_floats_]: rotations, root x (forward residual), y, z,
+  // angles, zero padding.
+  int table_samples_ = 0;
+  int table_rows_ = 0;                   // table_samples_ + 3
+  int row_floats_ = 0;                   // 4 num_rotations() + 3 + num_angles(), to kBlockSize
+  std::vector<Shared> shared_;           // (num_shared())
+  std::vector<Lanes> tables_;            // (num_shared() x table_rows_ x row_floats_ / kBlockSize)
 };
 
 }  // namespace gaitspace::gait
