@@ -3,8 +3,9 @@ include(GoogleTest)
 
 set(GAITSPACE_SHARED_CLIPS "${GAITSPACE_SHARED_DATA}/bandai-namco-walk")
 
-add_library(gaitspace_test_support STATIC support/random_skeleton.cc support/rerig.cc support/edits.cc support/test_paths.cc support/walks.cc)
-target_link_libraries(gaitspace_test_support PUBLIC gaitspace_motion GTest::gtest)
+add_library(gaitspace_test_support STATIC support/random_skeleton.cc support/rerig.cc support/edits.cc support/test_paths.cc support/walks.cc
+  support/synthetic_gaits.cc)
+target_link_libraries(gaitspace_test_support PUBLIC gaitspace_gait_runtime GTest::gtest)
 target_include_directories(gaitspace_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(gaitspace_test_support PRIVATE
   GAITSPACE_SHARED_CLIPS_DIR="${GAITSPACE_SHARED_CLIPS}"
@@ -42,6 +43,7 @@ gaitspace_add_test(motion_test
 target_link_libraries(motion_test PRIVATE nlohmann_json::nlohmann_json)  # the glTF test reads the JSON chunk
 gaitspace_add_test(gait_test
   gait/crowd_baseline_test.cc
+  gait/crowd_joints_test.cc
   gait/crowd_pose_test.cc
   gait/foot_contact_test.cc
   gait/fourier_fit_test.cc

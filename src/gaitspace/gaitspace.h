@@ -24,6 +24,7 @@
 #include "gaitspace/motion/walker_skeleton.h"
 
 // Gait: cycles, fitting, gait sets, blending, sampling, crowds
+#include "gaitspace/gait/crowd_joints.h"
 #include "gaitspace/gait/crowd_pose.h"
 #include "gaitspace/gait/fourier_fit.h"
 #include "gaitspace/gait/gait_blend.h"

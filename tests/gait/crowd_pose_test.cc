@@ -26,6 +26,7 @@
 #include "gaitspace/motion/motion.h"
 #include "gaitspace/motion/procedural_walker.h"
 #include "non_finite.h"
+#include "synthetic_gaits.h"
 #include "test_paths.h"
 #include "walks.h"
 
@@ -50,58 +51,6 @@ const GaitSet& WalkerSet() {
     return s;
   }();
   return *set;
-}
-
-// A rig with every block kind: a 3-rotation joint with position channels too (static), a
-// 1-rotation and a 2-rotation joint (channel angles), random references; hand-made gaits with
-// harmonics 1..num_harmonics and amplitudes large enough to carry rotations beyond pi.
-GaitSet SyntheticSet(int num_harmonics, unsigned seed) {
-  using motion::Channel;
-  std::vector<motion::Joint> joints(6);
-  const std::vector<Channel> six = {Channel::kXposition, Channel::kYposition, Channel::kZposition,
-                                    Channel::kZrotation, Channel::kXrotation, Channel::kYrotation};
-  joints[0] = {"Root", -1, Eigen::Vector3d::Zero(), six, 0, false};
-  joints[1] = {"Spine", 0, Eigen::Vector3d(0, 0.2, 0), {Channel::kZrotation, Channel::kXrotation, Channel::kYrotation}, 0,
-               false};
-  joints[2] = {"Knee", 1, Eigen::Vector3d(0, -0.4, 0), {Channel::kXrotation}, 0, false};
-  joints[3] = {"Elbow", 1, Eigen::Vector3d(0.3, 0, 0), {Channel::kZrotation, Channel::kYrotation}, 0, false};
-  joints[4] = {"Wrist", 3, Eigen::Vector3d(0.25, 0, 0), six, 0, false};
-  joints[5] = {"Wrist_End", 4, Eigen::Vector3d(0.1, 0, 0), {}, 0, true};
-  Expected<motion::Skeleton> sk = motion::Skeleton::Create(joints);
-  EXPECT_TRUE(sk.ok()) << sk.error();
-  std::mt19937 engine(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<Eigen::Matrix3d> references;
-  for (int j = 0; j < sk->num_joints(); ++j) {
-    references.push_back(Eigen::Quaterniond(u(engine), u(engine), u(engine), u(engine)).normalized().toRotationMatrix());
-  }
-  Expected<PostureSpace> space = PostureSpace::FromParts(*sk, motion::Conventions{}, 0, references,
-                                                         std::vector<double>(static_cast<size_t>(sk->num_channels()), 0.0));
-  EXPECT_TRUE(space.ok()) << space.error();
-  GaitSet set;
-  auto shared = std::make_shared<const PostureSpace>(std::move(space).value());
-  const int m = shared->dimension();
-  for (int g = 0; g < 3; ++g) {
-    GaitModel model;
-    model.name = "gait" + std::to_string(g);
-    model.space = shared;
-    model.frequency_hz = 0.9 + 0.1 * g;
-    model.speed_mps = 1.1 + 0.2 * g;
-    model.mean = Eigen::VectorXd::NullaryExpr(m, [&] { return 1.2 * u(engine); });
-    model.mean[0] = 0.9;  // root height
-    for (int k = 0; k < 3; ++k) {
-      GaitComponent c;
-      c.direction = Eigen::VectorXd::NullaryExpr(m, [&] { return u(engine); }).normalized();
-      for (int h = 1; h <= num_harmonics; ++h) {
-        c.harmonics.push_back(h);
-        c.amplitude.push_back(4.0 / h * (0.5 + 0.5 * std::abs(u(engine))));
-        c.phase.push_back(std::numbers::pi * u(engine));
-      }
-      model.components.push_back(std::move(c));
-    }
-    EXPECT_TRUE(set.Add(std::move(model)).ok());
-  }
-  return set;
 }
 
 // Every kernel this CPU can run.
@@ -489,7 +438,7 @@ TEST(CrowdPoseTest, FarAlongTheWalkRotationsStayExact) {
 TEST(CrowdPoseTest, ChannelAnglesHarmonicsAndRotationsBeyondPi) {
   // 3 harmonics (a compiled-in kernel) and 6 (the generic one).
   for (int harmonics : {3, 6}) {
-    const GaitSet set = SyntheticSet(harmonics, 5u + static_cast<unsigned>(harmonics));
+    const GaitSet set = testing::SyntheticGaitSet(harmonics, 5u + static_cast<unsigned>(harmonics));
     const int n = 50;
     Expected<CrowdPoseEvaluator> e = CrowdPoseEvaluator::Create(set, n);
     ASSERT_TRUE(e.ok()) << e.error();

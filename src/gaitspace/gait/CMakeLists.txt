@@ -5,6 +5,7 @@ find_package(Ceres 2.1 REQUIRED)
 # Its headers only name the fit's plain summaries (gait_fit.h's structs), never its code.
 add_library(gaitspace_gait_runtime
   crowd_baseline.cc
+  crowd_joints.cc
   crowd_pose.cc
   gait_blend.cc
   gait_model.cc
@@ -16,7 +17,7 @@ add_library(gaitspace_gait_runtime
 target_link_libraries(gaitspace_gait_runtime PUBLIC gaitspace_motion PRIVATE nlohmann_json::nlohmann_json)
 gaitspace_target_defaults(gaitspace_gait_runtime)
 gaitspace_public_headers(gaitspace_gait_runtime gait_runtime ${PROJECT_SOURCE_DIR}/src
-  crowd_pose.h gait_blend.h gait_model.h gait_sampling.h gait_set.h posture_series.h
+  crowd_joints.h crowd_pose.h gait_blend.h gait_model.h gait_sampling.h gait_set.h posture_series.h
   posture_space.h)
 
 # The offline part: finding the gait in a clip and fitting models (PCA, Fourier fit with Ceres).
