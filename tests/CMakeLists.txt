@@ -150,8 +150,8 @@ add_test(NAME cli.sweep_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_resume_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.sweep_resume PROPERTIES TIMEOUT 600)
 # Rendering and the viewer (issue 6). One gait set of the shipped walker's walks, fitted once.
-gaitspace_add_test(render_test render/render_job_test.cc)
-target_link_libraries(render_test PRIVATE gaitspace_render)
+gaitspace_add_test(render_test render/crowd_walk_test.cc render/instanced_bones_test.cc render/render_job_test.cc)
+target_link_libraries(render_test PRIVATE gaitspace_render gaitspace_gait ${OPENGL_LIBRARY})
 add_executable(png_probe render/png_probe.cc)
 target_link_libraries(png_probe PRIVATE gaitspace_render)
 gaitspace_target_defaults(png_probe)

@@ -35,6 +35,23 @@ grep -q "^physics: .*assist 0.00 bw" "$tmp/out" && ok || { bad "assist off: the 
 run "bad assist" 2 "$bin" render "$set_json" -o "$tmp/x.png" --mode physics --assist maybe
 one_line_error "bad assist" "--assist"
 
+# A crowd: 120 walkers on 2 plausible blends beside the humanoid, instanced: more than twice as
+# many coloured pixels as the humanoid alone, spread over both halves of the picture.
+run "png crowd" 0 "$bin" render "$set_json" -o "$tmp/crowd.png" --crowd 120 --crowd-blends 2 --crowd-tries 4 --no-overlays --no-text --size 480x320
+grep -qE '^crowd: 120 walkers on 2 plausible blends \(of [0-9]+ judged\), [0-9.]+ ms a frame to pose' "$tmp/out" && ok ||
+  { bad "crowd summary line"; cat "$tmp/out"; }
+run "png no crowd" 0 "$bin" render "$set_json" -o "$tmp/alone.png" --no-overlays --no-text --size 480x320
+read -r _ _ crowd_pixels _ < <("$probe" stats "$tmp/crowd.png")
+read -r _ _ alone_pixels _ < <("$probe" stats "$tmp/alone.png")
+read -r _ _ left _ < <("$probe" stats "$tmp/crowd.png" 0 0 240 320)
+read -r _ _ right _ < <("$probe" stats "$tmp/crowd.png" 240 0 480 320)
+(( crowd_pixels > 2 * alone_pixels && left > 500 && right > 500 )) && ok ||
+  bad "crowd: $crowd_pixels coloured pixels ($left left, $right right) vs $alone_pixels without"
+run "crowd of a clip" 2 "$bin" render "$(dirname "$set_json")/walk_normal.bvh" -o "$tmp/x.png" --crowd 10
+one_line_error "crowd of a clip" "--crowd needs a gait set"
+run "crowd bad tries" 2 "$bin" render "$set_json" -o "$tmp/x.png" --crowd 10 --crowd-blends 3 --crowd-tries 2
+one_line_error "crowd bad tries" "count <= tries"
+
 run "clip input" 0 "$bin" render "$(dirname "$set_json")/walk_normal.bvh" -o "$tmp/clip.png" --size 160x120 --quiet
 if command -v ffmpeg >/dev/null; then
   run "mp4" 0 "$bin" render "$set_json" --weights brisk=1 -o "$tmp/walk.mp4" --seconds 1 --size 320x240

@@ -1,5 +1,6 @@
 // gaitspace render (SET.json --weights NAME=W,... | CLIP.bvh) -o walk.mp4|frame.png: draw the
-// walk headless (no display: EGL surfaceless) with MuJoCo's renderer.
+// walk headless (no display: EGL surfaceless) with MuJoCo's renderer; --crowd N adds N walkers on
+// random plausible blends, drawn instanced.
 #include <csignal>
 #include <cstdio>
 #include <memory>
@@ -39,6 +40,10 @@ int RunRenderCommand(RenderArgs& a) {
                 r->frames, o.width, o.height, r->render_wall_s, r->frames_per_s(), r->prepare_wall_s,
                 r->gl_renderer.c_str());
     if (r->track) std::printf("physics: %s\n", r->track->BriefReport().c_str());
+    if (o.crowd > 0) {
+      std::printf("crowd: %d walkers on %d plausible blends (of %d judged), %.2f ms a frame to pose\n", o.crowd,
+                  r->crowd_blends, r->crowd_tried, r->crowd_ms);
+    }
   }
   return kExitOk;
 }
@@ -67,6 +72,16 @@ void RegisterRender(CLI::App& app, Runner* run) {
   sub->add_option("--at", o.at_s, "Time of a single PNG frame, s")->capture_default_str();
   sub->add_option("--size", a->size, "Image size WxH")->capture_default_str();
   sub->add_option("--fps", o.fps, "Frames per second")->capture_default_str();
+  sub->add_option("--crowd", o.crowd, "Sets: this many walkers on random plausible blends beside the humanoid (0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, render::CrowdWalkOptions::kMaxCharacters));
+  sub->add_option("--crowd-blends", o.crowd_blends.count, "The crowd's plausible blends (each judged by the check)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  sub->add_option("--crowd-tries", o.crowd_blends.tries, "Candidate blends judged at most (the average first, then random)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  sub->add_option("--crowd-seed", o.crowd_blends.seed, "Seed of the candidate blends")->capture_default_str();
   sub->add_flag("--no-overlays", a->no_overlays, "Hide the CoM, support polygon, ZMP and contact forces");
   sub->add_flag("--no-text", [o = &o](std::int64_t) { o->text = false; }, "Hide the mode / weights / time text");
   sub->add_flag("--quiet", a->quiet, "Print nothing on success");

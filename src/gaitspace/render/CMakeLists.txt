@@ -5,8 +5,11 @@ find_library(EGL_LIBRARY NAMES EGL REQUIRED)
 find_library(OPENGL_LIBRARY NAMES OpenGL GL REQUIRED)
 
 add_library(gaitspace_render
+  crowd_walk.cc
   image_output.cc
+  instanced_bones.cc
   offscreen_context.cc
+  plausible_blends.cc
   playback.cc
   render_job.cc
   scene_renderer.cc

@@ -49,7 +49,18 @@ class FrameDrawer {
 
   bool ok() const { return renderer_.offscreen_width() >= o_.width && renderer_.offscreen_height() >= o_.height; }
 
-  const std::vector<unsigned char>& Draw(double t) {
+  // Walks `crowd` beside the humanoid from now on (needs the GL context current).
+  Status AddCrowd(CrowdWalk crowd) {
+    Expected<std::unique_ptr<InstancedBones>> bones = InstancedBones::Create();
+    if (!bones) return Error{bones.error()};
+    bones_ = std::move(bones).value();
+    crowd_.emplace(std::move(crowd));
+    scene_.SetCrowdView(crowd_->extent_m());
+    return Status::Ok();
+  }
+  double crowd_ms() const { return crowd_frames_ > 0 ? crowd_ms_ / crowd_frames_ : 0.0; }
+
+  Expected<const std::vector<unsigned char>*> Draw(double t) {
     std::vector<Figure> figures;
     const bool both = o_.mode == RenderMode::kBoth;
     if (o_.mode != RenderMode::kPhysics) {
@@ -63,19 +74,36 @@ class FrameDrawer {
       }
     }
     const mjrRect viewport{0, 0, o_.width, o_.height};
-    scene_.Update(m_, input_.humanoid(), figures, o_.overlays, FollowPoint(input_.humanoid(), figures));
+    Eigen::Vector3d look_at = FollowPoint(input_.humanoid(), figures);
+    if (crowd_) look_at = 0.5 * (look_at + crowd_->Centre(t));
+    scene_.Update(m_, input_.humanoid(), figures, o_.overlays, look_at);
     renderer_.Render(viewport, scene_);
+    if (crowd_) {
+      if (Status st = crowd_->Bones(t, &bone_list_); !st) return Error{st.error()};
+      crowd_ms_ += crowd_->evaluate_ms() + crowd_->bones_ms();
+      ++crowd_frames_;
+      mjvScene* s = scene_.scene();
+      bones_->Draw(mjv_averageCamera(s->camera, s->camera + 1), viewport, bone_list_);
+    }
     if (o_.text) {
       char time[64];
       std::snprintf(time, sizeof time, "%.2f s", t);
       std::string mode = ModeName(o_.mode);
       if (o_.mode != RenderMode::kKinematic && o_.controller != "whole_body") mode += ", " + o_.controller;
       if (o_.mode != RenderMode::kKinematic && !o_.assist) mode += ", assist off";
-      renderer_.Text(viewport, "mode\nweights\ntime",
-                     mode + "\n" + (o_.weights.empty() ? "average" : o_.weights) + "\n" + time);
+      std::string labels = "mode\nweights\ntime";
+      std::string values = mode + "\n" + (o_.weights.empty() ? "average" : o_.weights) + "\n" + time;
+      if (crowd_) {
+        char line[96];
+        std::snprintf(line, sizeof line, "\n%d walkers, %d plausible blends", crowd_->num_characters(),
+                      crowd_->num_blends());
+        labels.append("\ncrowd");
+        values.append(line);
+      }
+      renderer_.Text(viewport, labels, values);
     }
     renderer_.ReadPixels(viewport, &rgb_);
-    return rgb_;
+    return &rgb_;
   }
 
  private:
@@ -88,6 +116,11 @@ class FrameDrawer {
   SceneRenderer renderer_;
   physics::MjDataPtr kin_, phys_;
   std::vector<unsigned char> rgb_;
+  std::optional<CrowdWalk> crowd_;
+  std::unique_ptr<InstancedBones> bones_;
+  std::vector<BoneInstance> bone_list_;
+  double crowd_ms_ = 0;
+  int crowd_frames_ = 0;
 };
 
 }  // namespace
@@ -143,6 +176,10 @@ bool RenderOptions::IsValid(std::string* error) const {
     *error = "render: --size must be WxH with each side in [16, 4096]";
   } else if (!(fps > 0 && fps <= 240)) {
     *error = "render: --fps must be in (0, 240]";
+  } else if (crowd < 0 || crowd > CrowdWalkOptions::kMaxCharacters) {
+    *error = "render: --crowd must be in [0, " + std::to_string(CrowdWalkOptions::kMaxCharacters) + "]";
+  } else if (crowd > 0 && !crowd_blends.IsValid(error)) {
+    *error = "render: " + *error;
   } else {
     return true;
   }
@@ -189,6 +226,23 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
   FrameDrawer drawer(*input, display.get(), ref->reference, sim, o);
   if (!drawer.ok()) return Error{"render: MuJoCo could not make a " + std::to_string(o.width) + "x" +
                                  std::to_string(o.height) + " offscreen framebuffer"};
+  if (o.crowd > 0) {
+    if (!input->set()) return Error{o.input + ": --crowd needs a gait set (a clip has no blends)"};
+    Expected<PlausibleBlends> blends = FindPlausibleBlends(*input, o.crowd_blends, [&](int tried, int found) {
+      std::fprintf(stderr, "gaitspace: render: crowd: judged %d of at most %d blends, %d plausible\n", tried,
+                   o.crowd_blends.tries, found);
+    });
+    if (!blends) return std::move(blends).take_error();
+    CrowdWalkOptions co;
+    co.characters = o.crowd;
+    co.floor_z_m = input->humanoid().floor_height_m;
+    co.beside_m = 1.0;
+    Expected<CrowdWalk> crowd = CrowdWalk::Create(*input->set(), blends->weights, co);
+    if (!crowd) return Error{o.input + ": " + crowd.error()};
+    if (Status st = drawer.AddCrowd(std::move(crowd).value()); !st) return Error{"render: " + st.error()};
+    summary.crowd_blends = static_cast<int>(blends->weights.size());
+    summary.crowd_tried = blends->tried;
+  }
   summary.prepare_wall_s = Since(t0);
 
   const Clock::time_point t1 = Clock::now();
@@ -201,7 +255,9 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
   }
   for (int i = 0; i < n; ++i) {
     const double t = kind == OutputKind::kPng ? o.at_s : i / o.fps;
-    const std::vector<unsigned char>& rgb = drawer.Draw(t);
+    Expected<const std::vector<unsigned char>*> drawn = drawer.Draw(t);
+    if (!drawn) return Error{o.input + ": " + drawn.error()};
+    const std::vector<unsigned char>& rgb = **drawn;
     Status st = kind == OutputKind::kVideo ? video->AddFrame(rgb)
                 : kind == OutputKind::kPng ? WritePng(o.output, rgb, o.width, o.height)
                                            : WritePng(FramePath(o.output, i), rgb, o.width, o.height);
@@ -212,6 +268,7 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
     if (Status st = video->Close(); !st) return Error{st.error()};
   }
   summary.render_wall_s = Since(t1);
+  summary.crowd_ms = drawer.crowd_ms();
   return summary;
 }
 

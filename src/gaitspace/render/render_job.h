@@ -6,12 +6,17 @@
 // tracker with its root assist following that reference live: tracked_motion.h), both (the two
 // side by side, 1 m apart; the physics figure is tinted blue). Frames are taken at t = i / fps
 // for i < seconds x fps; a single PNG is the frame at `at_s`. The camera follows the walker.
+// With a crowd (sets): `crowd` walkers on random plausible blends (plausible_blends.h) walk
+// beside the humanoid (crowd_walk.h), drawn as instanced bones (instanced_bones.h), and the
+// camera pulls back to show them.
 #pragma once
 
 #include <optional>
 #include <string>
 
 #include "gaitspace/base/expected.h"
+#include "gaitspace/render/crowd_walk.h"
+#include "gaitspace/render/plausible_blends.h"
 #include "gaitspace/render/tracked_motion.h"
 #include "gaitspace/render/walk_scene.h"
 
@@ -38,6 +43,8 @@ struct RenderOptions {
   bool text = true;      // mode, weights and time in the top-left corner
   bool assist = true;    // physics and both: the tracker's root residual (off: the walk on its own, until it falls)
   std::string controller = "whole_body";  // physics and both: the tracker (controllers/controller_registry.h)
+  int crowd = 0;                 // walkers beside the humanoid, 0: none; in [0, CrowdWalkOptions::kMaxCharacters]
+  PlausibleBlendOptions crowd_blends;  // how the crowd's blends are found
   bool IsValid(std::string* error) const;
 };
 
@@ -48,6 +55,8 @@ struct RenderSummary {
   std::string gl_renderer;
   std::string note;                  // e.g. why the feet were not cleaned
   std::optional<TrackSummary> track;  // physics and both modes
+  int crowd_blends = 0, crowd_tried = 0;  // with a crowd: the plausible blends it walks, of the candidates judged
+  double crowd_ms = 0;               // with a crowd: mean time per frame to pose it (evaluator, joints, bones)
   double frames_per_s() const { return render_wall_s > 0 ? frames / render_wall_s : 0; }
 };
 

@@ -47,6 +47,12 @@ void WalkScene::SetSideView(bool two_figures) {
   camera_.distance = two_figures ? 4.5 : 4.0;
 }
 
+void WalkScene::SetCrowdView(double extent_m) {
+  camera_.azimuth = 135;
+  camera_.elevation = -28;
+  camera_.distance = 3.0 + 0.9 * extent_m;
+}
+
 WalkScene::~WalkScene() { mjv_freeScene(&scene_); }
 
 mjvGeom* WalkScene::NewGeom() {

@@ -57,6 +57,8 @@ class WalkScene {
   // Side on (the walk goes left to right), or, for two figures side by side (kBothOffsetM
   // apart in y), at an angle from ahead so that neither hides the other.
   void SetSideView(bool two_figures);
+  // From ahead, to the side and above, far enough back for a crowd `extent_m` across.
+  void SetCrowdView(double extent_m);
 
   mjvScene* scene() { return &scene_; }
   mjvCamera* camera() { return &camera_; }
