@@ -50,6 +50,14 @@ shot "physics" "$tmp/p.png" --weights normal=1 --mode both
 read -r _ _ chromatic _ _ < <("$probe" stats "$tmp/p.png" 420 0 1280 800)
 (( chromatic > 2000 )) && ok || bad "both: $chromatic coloured pixels"
 
+# A crowd of 150 on 2 plausible blends, drawn instanced beside the humanoid: at least 8000 more
+# coloured pixels in the view than the humanoid alone (~50 each); the judging is reported on stderr.
+shot "crowd" "$tmp/c.png" --weights normal=1 --crowd 150 --crowd-blends 2 --crowd-tries 4
+read -r _ _ crowd_pixels _ _ < <("$probe" stats "$tmp/c.png" 420 0 1280 800)
+read -r _ _ alone_pixels _ _ < <("$probe" stats "$tmp/a.png" 420 0 1280 800)
+(( crowd_pixels > alone_pixels + 8000 )) && ok || bad "crowd: $crowd_pixels coloured pixels vs $alone_pixels alone"
+grep -q "crowd: judged 2 of at most 4 blends, 2 plausible" "$tmp/err" && ok || { bad "crowd progress"; cat "$tmp/err"; }
+
 # A slider dragged with the mouse (xdotool through XTEST; Xvfb has no window manager, so the
 # window is focused by hand: ImGui 1.86 reads the cursor of a focused window only): the tired
 # slider's grab moves to the right end of its row and the verdict of the new weights (tired near

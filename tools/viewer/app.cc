@@ -48,6 +48,9 @@ Expected<std::unique_ptr<App>> App::Create(const AppOptions& options) {
   app->phys_.reset(mj_makeData(app->display_.get()));
   app->sim_ = std::make_unique<WalkSimulation>(app->input_, options.controller);
   app->verdict_ = std::make_unique<VerdictWorker>(app->input_);
+  if (options.crowd > 0) {
+    if (Status st = app->MakeCrowd(); !st) return Error{st.error()};
+  }
   app->state_.weights_changed = true;  // first build
   if (Status st = app->ApplyChanges(); !st) return Error{st.error()};
   if (!options.export_bvh.empty()) {  // the export button's path, for scripts and the test
@@ -56,6 +59,29 @@ Expected<std::unique_ptr<App>> App::Create(const AppOptions& options) {
     std::printf("wrote %s\n", options.export_bvh.c_str());
   }
   return app;
+}
+
+Status App::MakeCrowd() {
+  if (!input_.set()) return Error{options_.input + ": --crowd needs a gait set (a clip has no blends)"};
+  Expected<render::PlausibleBlends> blends =
+      render::FindPlausibleBlends(input_, options_.crowd_blends, [this](int tried, int found) {
+        std::fprintf(stderr, "gaitspace: view: crowd: judged %d of at most %d blends, %d plausible\n", tried,
+                     options_.crowd_blends.tries, found);
+      });
+  if (!blends) return Error{blends.error()};
+  render::CrowdWalkOptions co;
+  co.characters = options_.crowd;
+  co.floor_z_m = input_.humanoid().floor_height_m;
+  co.beside_m = 1.0;
+  Expected<render::CrowdWalk> crowd = render::CrowdWalk::Create(*input_.set(), blends->weights, co);
+  if (!crowd) return Error{options_.input + ": " + crowd.error()};
+  Expected<std::unique_ptr<render::InstancedBones>> bones = render::InstancedBones::Create();
+  if (!bones) return Error{"view: " + bones.error()};
+  crowd_.emplace(std::move(crowd).value());
+  bones_ = std::move(bones).value();
+  crowd_info_ = std::to_string(crowd_->num_characters()) + " walkers on " + std::to_string(crowd_->num_blends()) +
+                " plausible blends (of " + std::to_string(blends->tried) + " judged)";
+  return Status::Ok();
 }
 
 App::~App() {
@@ -67,7 +93,13 @@ App::~App() {
 Status App::ApplyChanges() {
   if (state_.weights_changed || state_.mode_changed) {
     const bool new_weights = state_.weights_changed || shown_weights_ != state_.weights;
-    if (state_.mode_changed || !sim_started_) scene_->SetSideView(state_.mode == ViewMode::kBoth);
+    if (state_.mode_changed || !sim_started_) {
+      if (crowd_) {
+        scene_->SetCrowdView(crowd_->extent_m());
+      } else {
+        scene_->SetSideView(state_.mode == ViewMode::kBoth);
+      }
+    }
     state_.weights_changed = state_.mode_changed = false;
     sim_started_ = true;
     if (Status st = sim_->Restart(state_.weights, PhysicsMode(state_.mode)); !st) return st;
@@ -107,10 +139,21 @@ void App::Draw(bool last_screenshot_frame, std::vector<unsigned char>* pixels) {
   window_->FramebufferSize(&w, &h);
   const mjrRect viewport{0, 0, w, h};
   if (!figures.empty()) {
-    scene_->Update(display_.get(), input_.humanoid(), figures, state_.overlays,
-                   render::FollowPoint(input_.humanoid(), figures));
+    Eigen::Vector3d look_at = render::FollowPoint(input_.humanoid(), figures);
+    if (crowd_) look_at = 0.5 * (look_at + crowd_->Centre(crowd_time_s_));
+    scene_->Update(display_.get(), input_.humanoid(), figures, state_.overlays, look_at);
   }
   renderer_->Render(viewport, *scene_);
+  if (crowd_) {
+    if (Status st = crowd_->Bones(crowd_time_s_, &bone_list_); !st) {
+      state_.message = st.error();
+    } else {
+      const auto t0 = std::chrono::steady_clock::now();
+      mjvScene* s = scene_->scene();
+      bones_->Draw(mjv_averageCamera(s->camera, s->camera + 1), viewport, bone_list_);
+      draw_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
+  }
 
   window_->BeginFrame();
   PanelInfo info;
@@ -118,6 +161,12 @@ void App::Draw(bool last_screenshot_frame, std::vector<unsigned char>* pixels) {
   info.fps = fps_;
   info.physics_status = sim_->PhysicsStatus();
   info.note = sim_->note();
+  if (crowd_) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%s\npose %.2f ms, bones %.2f ms, draw %.2f ms (submit)", crowd_info_.c_str(),
+                  crowd_->evaluate_ms(), crowd_->bones_ms(), draw_ms_);
+    info.crowd = line;
+  }
   if (last_screenshot_frame) verdict_->WaitIdle(kVerdictWaitS);
   info.verdict = verdict_->Latest(&info.verdict_busy);
   info.verdict_current = info.verdict && info.verdict->weights == state_.weights;
@@ -139,8 +188,10 @@ int App::Run() {
     const double dt = screenshot ? kScreenshotDtS : std::min(wall_dt, 0.1);
     if (state_.playing) {
       sim_->Advance(dt, state_.speed);
+      crowd_time_s_ += dt * state_.speed;
     } else if (state_.step_once) {
       sim_->Step();
+      crowd_time_s_ += WalkSimulation::kStepS;
     }
     state_.step_once = false;
     const bool last_frame = screenshot && frame + 1 >= options_.frames;

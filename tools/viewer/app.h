@@ -4,6 +4,10 @@
 // changed (rebuild the reference and restart physics on new weights or mode, export), advances
 // the simulation by the frame's wall time, then draws scene, overlays and panel.
 //
+// With --crowd N (sets), N walkers on random plausible blends (render/plausible_blends.h, judged
+// once at start) walk beside the humanoid (render/crowd_walk.h), drawn instanced over MuJoCo's
+// scene (render/instanced_bones.h); the camera pulls back to show them.
+//
 // --screenshot runs are reproducible: each frame advances the clock by exactly 1/60 s instead
 // of the wall time, the last frame waits for the verdict of the weights, and its framebuffer
 // (scene and panel) is written as PNG before the App exits.
@@ -15,6 +19,9 @@
 
 #include "camera_input.h"
 #include "gaitspace/base/expected.h"
+#include "gaitspace/render/crowd_walk.h"
+#include "gaitspace/render/instanced_bones.h"
+#include "gaitspace/render/plausible_blends.h"
 #include "gaitspace/render/scene_renderer.h"
 #include "controllers/subject.h"
 #include "gaitspace/render/walk_scene.h"
@@ -35,6 +42,8 @@ struct AppOptions {
   bool paused = false;
   std::string export_bvh;  // write the initial blend here as the panel's "export BVH" does
   std::string controller = "whole_body";  // the physics mode's tracker (controllers/controller_registry.h)
+  int crowd = 0;  // walkers on random plausible blends beside the humanoid (sets), 0: none
+  render::PlausibleBlendOptions crowd_blends;
 };
 
 class App {
@@ -51,6 +60,7 @@ class App {
   Status ApplyChanges();  // acts on ViewerState's change flags
   void Draw(bool last_screenshot_frame, std::vector<unsigned char>* pixels);
   Status ExportBlend() const;
+  Status MakeCrowd();  // options_.crowd walkers (after the window: needs its GL context)
 
   AppOptions options_;
   controllers::Subject input_;
@@ -66,6 +76,12 @@ class App {
   std::vector<double> shown_weights_;  // the weights the simulation runs
   double fps_ = 0;
   bool sim_started_ = false;
+  std::optional<render::CrowdWalk> crowd_;
+  std::unique_ptr<render::InstancedBones> bones_;
+  std::vector<render::BoneInstance> bone_list_;
+  double crowd_time_s_ = 0;  // the crowd's own clock: new weights restart the humanoid, not it
+  double draw_ms_ = 0;       // the crowd's instanced draw, last frame
+  std::string crowd_info_;   // how its blends were found
 };
 
 }  // namespace gaitspace::viewer

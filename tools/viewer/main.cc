@@ -36,6 +36,14 @@ int main(int argc, char** argv) {
   cli.add_option("--controller", o.controller, "The physics mode's tracking controller (the verdict panel judges with whole_body, as `check`)")
       ->capture_default_str()
       ->check(CLI::IsMember(gaitspace::controllers::ControllerNames()));
+  cli.add_option("--crowd", o.crowd, "Sets: this many walkers on random plausible blends beside the humanoid, drawn instanced")
+      ->check(CLI::Range(0, gaitspace::render::CrowdWalkOptions::kMaxCharacters));
+  cli.add_option("--crowd-blends", o.crowd_blends.count, "The crowd's plausible blends (each judged by the check at start)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  cli.add_option("--crowd-tries", o.crowd_blends.tries, "Candidate blends judged at most (the average first, then random)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
   try {
     cli.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -121,6 +121,11 @@ void DrawPanel(ViewerState& s, const PanelInfo& info) {
   ImGui::SameLine();
   ImGui::Checkbox("ZMP", &s.overlays.zmp);
 
+  if (!info.crowd.empty()) {
+    Section("crowd");
+    ImGui::TextWrapped("%s", info.crowd.c_str());
+  }
+
   Section("verdict (gaitspace check)");
   Verdict(info);
 

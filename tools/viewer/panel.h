@@ -20,6 +20,7 @@ struct PanelInfo {
   std::optional<VerdictView> verdict;
   bool verdict_busy = false;
   bool verdict_current = false;   // the verdict is of the weights shown
+  std::string crowd;              // the crowd's size, blends and timings; empty: no crowd
 };
 
 void DrawPanel(ViewerState& state, const PanelInfo& info);
