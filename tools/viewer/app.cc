@@ -41,6 +41,9 @@ Expected<std::unique_ptr<App>> App::Create(const AppOptions& options) {
   app->window_->FramebufferSize(&w, &h);
   app->display_ = render::MakeDisplayModel(app->input_.model(), w, h);
   if (!app->display_) return Error{"view: cannot copy the MuJoCo model"};
+  if (options.crowd > 0) {  // before the renderer: the crowd's extent sizes the display model
+    if (Status st = app->MakeCrowd(); !st) return Error{st.error()};
+  }
   app->scene_ = std::make_unique<render::WalkScene>(app->display_.get());
   app->renderer_ = std::make_unique<render::SceneRenderer>(app->display_.get(), false);
   app->camera_input_ = std::make_unique<CameraInput>(app->window_->handle(), &app->state_, app->scene_->camera());
@@ -48,9 +51,6 @@ Expected<std::unique_ptr<App>> App::Create(const AppOptions& options) {
   app->phys_.reset(mj_makeData(app->display_.get()));
   app->sim_ = std::make_unique<WalkSimulation>(app->input_, options.controller);
   app->verdict_ = std::make_unique<VerdictWorker>(app->input_);
-  if (options.crowd > 0) {
-    if (Status st = app->MakeCrowd(); !st) return Error{st.error()};
-  }
   app->state_.weights_changed = true;  // first build
   if (Status st = app->ApplyChanges(); !st) return Error{st.error()};
   if (!options.export_bvh.empty()) {  // the export button's path, for scripts and the test
@@ -77,6 +77,7 @@ Status App::MakeCrowd() {
   if (!crowd) return Error{options_.input + ": " + crowd.error()};
   Expected<std::unique_ptr<render::InstancedBones>> bones = render::InstancedBones::Create();
   if (!bones) return Error{"view: " + bones.error()};
+  render::FitDisplayToCrowd(display_.get(), crowd->extent_m());
   crowd_.emplace(std::move(crowd).value());
   bones_ = std::move(bones).value();
   crowd_info_ = std::to_string(crowd_->num_characters()) + " walkers on " + std::to_string(crowd_->num_blends()) +

@@ -223,9 +223,9 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
   summary.gl_renderer = (*gl)->renderer();
   physics::MjModelPtr display = MakeDisplayModel(input->model(), o.width, o.height);
   if (!display) return Error{"render: cannot copy the MuJoCo model"};
-  FrameDrawer drawer(*input, display.get(), ref->reference, sim, o);
-  if (!drawer.ok()) return Error{"render: MuJoCo could not make a " + std::to_string(o.width) + "x" +
-                                 std::to_string(o.height) + " offscreen framebuffer"};
+  // The crowd before the drawer: its extent sizes the display model's floor and far plane,
+  // which MuJoCo's renderer takes when it is made.
+  std::optional<CrowdWalk> crowd;
   if (o.crowd > 0) {
     if (!input->set()) return Error{o.input + ": --crowd needs a gait set (a clip has no blends)"};
     Expected<PlausibleBlends> blends = FindPlausibleBlends(*input, o.crowd_blends, [&](int tried, int found) {
@@ -237,11 +237,18 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
     co.characters = o.crowd;
     co.floor_z_m = input->humanoid().floor_height_m;
     co.beside_m = 1.0;
-    Expected<CrowdWalk> crowd = CrowdWalk::Create(*input->set(), blends->weights, co);
-    if (!crowd) return Error{o.input + ": " + crowd.error()};
-    if (Status st = drawer.AddCrowd(std::move(crowd).value()); !st) return Error{"render: " + st.error()};
+    Expected<CrowdWalk> walk = CrowdWalk::Create(*input->set(), blends->weights, co);
+    if (!walk) return Error{o.input + ": " + walk.error()};
+    crowd.emplace(std::move(walk).value());
+    FitDisplayToCrowd(display.get(), crowd->extent_m());
     summary.crowd_blends = static_cast<int>(blends->weights.size());
     summary.crowd_tried = blends->tried;
+  }
+  FrameDrawer drawer(*input, display.get(), ref->reference, sim, o);
+  if (!drawer.ok()) return Error{"render: MuJoCo could not make a " + std::to_string(o.width) + "x" +
+                                 std::to_string(o.height) + " offscreen framebuffer"};
+  if (crowd) {
+    if (Status st = drawer.AddCrowd(std::move(*crowd)); !st) return Error{"render: " + st.error()};
   }
   summary.prepare_wall_s = Since(t0);
 

@@ -1,5 +1,6 @@
 #include "gaitspace/render/walk_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "gaitspace/physics/support_polygon.h"
@@ -29,6 +30,20 @@ physics::MjModelPtr MakeDisplayModel(const mjModel* m, int width, int height) {
   copy->vis.map.haze = 0.3f;
   copy->vis.quality.shadowsize = 2048;
   return copy;
+}
+
+void FitDisplayToCrowd(mjModel* display, double extent_m) {
+  const int floor = mj_name2id(display, mjOBJ_GEOM, "floor");
+  if (floor >= 0) {
+    display->geom_size[3 * floor + 0] = std::max<mjtNum>(display->geom_size[3 * floor + 0], 1000.0);
+    display->geom_size[3 * floor + 1] = std::max<mjtNum>(display->geom_size[3 * floor + 1], 1000.0);
+  }
+  // mjv_updateScene's far plane is zfar x the model's extent; the camera stands 3 + 0.9 extent
+  // back (SetCrowdView) and the block reaches another extent behind its middle.
+  const double far_m = 3.0 + 2.0 * extent_m + 50.0;
+  if (display->stat.extent > 0) {
+    display->vis.map.zfar = std::max(display->vis.map.zfar, static_cast<float>(far_m / display->stat.extent));
+  }
 }
 
 WalkScene::WalkScene(const mjModel* m, int max_geoms) {

@@ -41,6 +41,9 @@ struct Figure {
 // pixels (mjr_makeContext sizes its framebuffer from it), contact forces at 1 mm/N (MuJoCo's
 // 5 mm/N draws a body weight as a 3.5 m arrow), a light haze. Null if MuJoCo cannot copy.
 physics::MjModelPtr MakeDisplayModel(const mjModel* m, int width, int height);
+// A display model made ready for a crowd `extent_m` across (SetCrowdView's camera): the floor
+// plane 2 km across (the physics model's is 100 m) and the far clipping plane past the crowd.
+void FitDisplayToCrowd(mjModel* display, double extent_m);
 
 class WalkScene {
  public:
