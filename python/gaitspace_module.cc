@@ -280,7 +280,8 @@ PYBIND11_MODULE(gaitspace, m) {
                 InPlace<float>(root_positions, n * 3, "root_positions", "float32"),
                 InPlace<float>(angles, n * static_cast<size_t>(e.num_angles()), "angles", "float32")};
             const std::span<const double> p(phases.data(), n);
-            py::gil_scoped_release release;
+            // The GIL stays held: set_weights / add_shared from another thread may grow the
+            // arrays Evaluate reads.
             Check(e.Evaluate(p, out));
           },
           py::arg("phases"), py::arg("rotations"), py::arg("root_positions"), py::arg("angles"),

@@ -66,7 +66,7 @@ TEST(CrowdWalkTest, BonesAreTheJointsOfEveryCharacterKeptTogetherAndBeside) {
   Expected<CrowdWalk> w = CrowdWalk::Create(Walkers(), kBlends, o);
   ASSERT_TRUE(w.ok()) << w.error();
   EXPECT_EQ(w->num_blends(), 3);
-  EXPECT_LE(w->crowd().state_bytes(), 90 * 64 + 4 * 200000u) << "a series each, not shared";
+  for (int c = 0; c < 90; ++c) ASSERT_GE(w->crowd().shared_of(c), 1) << "character " << c << " is not on a blend's shared series";
   Expected<gait::CrowdJoints> joints = gait::CrowdJoints::Create(*Walkers().space, w->crowd());
   ASSERT_TRUE(joints.ok());
   const size_t per = static_cast<size_t>(joints->num_joints() - 1);

@@ -77,6 +77,8 @@ TEST_F(InstancedBonesTest, BonesAreDrawnWhereTheCameraLooksAndHiddenUnderTheFloo
   ASSERT_TRUE(bones.ok()) << bones.error();
   std::vector<unsigned char> before;
   renderer_->ReadPixels(viewport_, &before);
+  glEnable(GL_BLEND);  // state Draw must put back
+  glViewport(1, 2, 30, 40);
   // A red bone through the look-at point, across the view; a green one 0.3 m under the floor.
   std::vector<BoneInstance> list(2);
   const float x = static_cast<float>(look_at_.x()), z = static_cast<float>(look_at_.z());
@@ -108,6 +110,10 @@ TEST_F(InstancedBonesTest, BonesAreDrawnWhereTheCameraLooksAndHiddenUnderTheFloo
   EXPECT_EQ(program, 0);
   EXPECT_EQ(vertex_array, 0);
   EXPECT_EQ(buffer, 0);
+  GLint viewport[4];
+  glGetIntegerv(GL_VIEWPORT, viewport);
+  EXPECT_EQ(viewport[2], 30);
+  EXPECT_EQ(glIsEnabled(GL_BLEND), GL_TRUE);
 }
 
 }  // namespace

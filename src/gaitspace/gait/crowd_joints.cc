@@ -9,10 +9,20 @@ namespace gaitspace::gait {
 Expected<CrowdJoints> CrowdJoints::Create(const PostureSpace& space, const CrowdPoseEvaluator& crowd) {
   const motion::Skeleton& skeleton = space.skeleton();
   const int body_root = space.body_root();
-  if (crowd.dimension() != space.dimension() || crowd.rotation_joints().empty() ||
-      crowd.rotation_joints().front() != body_root) {
-    return Error{"crowd joints: the posture space is not the crowd's (dimension " + std::to_string(space.dimension()) +
-                 " vs " + std::to_string(crowd.dimension()) + ")"};
+  // The crowd's layout is the space's: the same rotations (joints) and angles (channels), in order.
+  std::vector<int> rotation_joints, angle_channels;
+  for (const PostureBlock& b : space.blocks()) {
+    if (b.kind == PostureBlock::Kind::kRootOrientation || b.kind == PostureBlock::Kind::kJointRotation) {
+      rotation_joints.push_back(b.joint);
+    } else if (b.kind == PostureBlock::Kind::kChannelAngle) {
+      angle_channels.push_back(b.channel);
+    }
+  }
+  if (crowd.dimension() != space.dimension() || rotation_joints != crowd.rotation_joints() ||
+      angle_channels != crowd.angle_channels() || rotation_joints.empty() || rotation_joints.front() != body_root) {
+    return Error{"crowd joints: the posture space is not the crowd's (" + std::to_string(space.dimension()) +
+                 " coordinates, " + std::to_string(rotation_joints.size()) + " rotations vs " +
+                 std::to_string(crowd.dimension()) + ", " + std::to_string(crowd.num_rotations()) + ")"};
   }
   CrowdJoints out;
   out.num_rotations_ = crowd.num_rotations();

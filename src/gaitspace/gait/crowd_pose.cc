@@ -473,7 +473,10 @@ Expected<CrowdPoseEvaluator> CrowdPoseEvaluator::Create(const GaitSet& set, int 
         return Error{"crowd pose: gait '" + g.name + "' has a component of the wrong size"};
       }
       for (int h : c.harmonics) {
-        if (h < 1) return Error{"crowd pose: gait '" + g.name + "' has harmonic " + std::to_string(h) + " < 1"};
+        if (h < 1 || h > kMaxHarmonics) {
+          return Error{"crowd pose: gait '" + g.name + "' has harmonic " + std::to_string(h) + ", outside [1, " +
+                       std::to_string(kMaxHarmonics) + "]"};
+        }
         harmonics = std::max(harmonics, h);
       }
     }
@@ -690,9 +693,10 @@ Expected<int> CrowdPoseEvaluator::AddSharedSeries(const PostureSeries& series) {
 
 int CrowdPoseEvaluator::AddShared(const double* rows, double frequency_hz, double speed_mps) {
   const int index = num_shared();
-  shared_.push_back({frequency_hz, speed_mps, speed_mps / frequency_hz});
   const size_t row_floats = static_cast<size_t>(row_floats_);
+  // The table first: if it cannot grow (bad_alloc), no series is counted without one.
   tables_.resize(tables_.size() + static_cast<size_t>(table_rows_) * row_floats / kL, Lanes{});
+  shared_.push_back({frequency_hz, speed_mps, speed_mps / frequency_hz});
   float* table = tables_.data()->v + static_cast<size_t>(index) * table_rows_ * row_floats;
   // Each sample in double: the series at its phase, exp(v) = (cos(|v|/2), sin(|v|/2)/|v| v)
   // (continuous over the phase, as the kernel's), times the reference.

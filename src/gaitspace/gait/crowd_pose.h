@@ -38,8 +38,9 @@
 // (or AddSharedSeries) collapses the blend once and tabulates its poses, in double, at
 // table_samples() = 128 H phases over the stride (plus 3 for the wrap); UseShared gives a
 // character that blend, and Evaluate interpolates its pose from the table, cubic Lagrange through
-// the 4 nearest samples (error ~0.02 (2 pi h / samples)^4 of harmonic h's amplitude: 2e-7 rad on
-// the shared clips, as a series of its own). Such a character's whole state is its series and
+// the 4 nearest samples (for a posture coordinate the error is ~0.02 (2 pi h / samples)^4 of
+// harmonic h's amplitude; the quaternions, nonlinear in them, come close: 2e-7 rad on the shared
+// clips, as a series of its own, 3.4e-6 rad on the tests' rig with rotations beyond pi). Such a character's whole state is its series and
 // slot indices, frequency and speed: 24 bytes. The table, (table_samples() + 3) x a padded row
 // of the outputs' floats (116 KB on the shared clips), serves any number. Interpolating is ~2x
 // as fast as a series of the character's own while the tables stay in L2 (bench/crowd_bench.cc
@@ -84,11 +85,12 @@ class CrowdPoseEvaluator {
  public:
   static constexpr int kBlockSize = 16;         // characters per SIMD block
   static constexpr int kMaxCharacters = 1 << 24;
+  static constexpr int kMaxHarmonics = 64;  // as gait-set files allow
   // |v| up to which exp(v) takes the polynomials directly (beyond: reduced by 2 pi k first).
   static constexpr double kPolynomialMaxAngle = 3.14159265358979323846;
 
   // Errors: num_characters outside [1, kMaxCharacters], an empty set, a set without a posture
-  // space or whose gaits' sizes do not match it. Every character starts with all weights 0 (the
+  // space or whose gaits' sizes do not match it, a harmonic outside [1, kMaxHarmonics]. Every character starts with all weights 0 (the
   // set's average gait) on shared series 0.
   static Expected<CrowdPoseEvaluator> Create(const GaitSet& set, int num_characters);
 
@@ -216,7 +218,7 @@ class CrowdPoseEvaluator {
   // angles, zero padding.
   int table_samples_ = 0;
   int table_rows_ = 0;                   // table_samples_ + 3
-  int row_floats_ = 0;                   // 4 num_rotations() + 3 + num_angles(), to kBlockSize
+  int row_floats_ = 0;                   // 4 num_rotations() and 3 + num_angles(), each to kBlockSize
   std::vector<Shared> shared_;           // (num_shared())
   std::vector<Lanes> tables_;            // (num_shared() x table_rows_ x row_floats_ / kBlockSize)
 };

@@ -123,6 +123,7 @@ Status CrowdWalk::Bones(double t_s, std::vector<BoneInstance>* bones) {
       const float* a = p + 3 * joints_.parents()[static_cast<size_t>(k)];
       const float* b = p + 3 * k;
       if (!std::isfinite(a[0] + a[1] + a[2] + b[0] + b[1] + b[2])) {
+        bones->clear();
         return Error{"crowd: character " + std::to_string(c) + "'s pose is not finite (a blend too far outside the set?)"};
       }
       BoneInstance bone;

@@ -188,6 +188,14 @@ InstancedBones::~InstancedBones() {
 void InstancedBones::Draw(const mjvGLCamera& camera, const mjrRect& viewport, std::span<const BoneInstance> bones) {
   if (bones.empty() || viewport.width <= 0 || viewport.height <= 0) return;
   static_assert(sizeof(BoneInstance) == 48);
+  // The state changed here, put back after (MuJoCo's overlays and ImGui draw next).
+  GLint old_viewport[4], old_depth_func = GL_LESS;
+  GLboolean old_depth_mask = GL_TRUE;
+  glGetIntegerv(GL_VIEWPORT, old_viewport);
+  glGetIntegerv(GL_DEPTH_FUNC, &old_depth_func);
+  glGetBooleanv(GL_DEPTH_WRITEMASK, &old_depth_mask);
+  const GLboolean old_depth_test = glIsEnabled(GL_DEPTH_TEST), old_cull = glIsEnabled(GL_CULL_FACE);
+  const GLboolean old_blend = glIsEnabled(GL_BLEND);
   glViewport(viewport.left, viewport.bottom, viewport.width, viewport.height);
   glUseProgram(program_);
   const Eigen::Matrix4f vp = ViewProjection(camera, static_cast<double>(viewport.width) / viewport.height);
@@ -210,6 +218,13 @@ void InstancedBones::Draw(const mjvGLCamera& camera, const mjrRect& viewport, st
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   glBindVertexArray(0);
   glUseProgram(0);
+  glViewport(old_viewport[0], old_viewport[1], old_viewport[2], old_viewport[3]);
+  glDepthFunc(static_cast<GLenum>(old_depth_func));
+  glDepthMask(old_depth_mask);
+  auto set = [](GLenum cap, GLboolean on) { on ? glEnable(cap) : glDisable(cap); };
+  set(GL_DEPTH_TEST, old_depth_test);
+  set(GL_CULL_FACE, old_cull);
+  set(GL_BLEND, old_blend);
 }
 
 }  // namespace gaitspace::render

@@ -32,7 +32,7 @@ class InstancedBones {
   static constexpr float kTipScale = 0.7f;
 
   // Errors: no current context, OpenGL older than 3.3, a shader that does not compile or link
-  // (the message holds the driver's log).
+  // (the message holds the driver's log). Leaves no vertex array or buffer bound.
   static Expected<std::unique_ptr<InstancedBones>> Create();
   ~InstancedBones();
   InstancedBones(const InstancedBones&) = delete;
@@ -40,7 +40,8 @@ class InstancedBones {
 
   // Draws `bones` into the bound framebuffer's `viewport` as `camera` sees them (the camera
   // mjr_render used: mjv_averageCamera of the scene's two), depth-tested. Leaves no program,
-  // vertex array or buffer bound, as MuJoCo's and ImGui's fixed-function drawing expect.
+  // vertex array or buffer bound, as MuJoCo's and ImGui's fixed-function drawing expect, and puts
+  // back the viewport, depth test, function and mask, face culling and blending it changes.
   void Draw(const mjvGLCamera& camera, const mjrRect& viewport, std::span<const BoneInstance> bones);
 
   // The projection x view matrix mjr_render sets for `camera` at this width / height: a frustum

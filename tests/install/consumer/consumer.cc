@@ -71,15 +71,18 @@ int main(int argc, char** argv) {
   std::printf("verdict: %s\n", std::string(physics::VerdictName(check->verdict.kind)).c_str());
   for (const std::string& reason : check->verdict.reasons) std::printf("  reason: %s\n", reason.c_str());
 
-  // Crowd: 1000 characters with random weights in [-0.5, 1.5], one second at 60 Hz.
+  // Crowd: 1000 characters, one second at 60 Hz: the odd ones with random weights in
+  // [-0.5, 1.5] each, the even ones sharing the checked blend's series.
   constexpr int kCharacters = 1000, kFrames = 60;
   Expected<gait::CrowdPoseEvaluator> crowd = gait::CrowdPoseEvaluator::Create(set, kCharacters);
   if (!crowd) return Fail(crowd.error());
+  Expected<int> shared = crowd->AddSharedWeights(*w);
+  if (!shared) return Fail(shared.error());
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> uw(-0.5, 1.5);
   for (int c = 0; c < kCharacters; ++c) {
     const std::vector<double> cw = {uw(rng), uw(rng)};
-    if (Status st = crowd->SetWeights(c, cw); !st) return Fail(st.error());
+    if (Status st = c % 2 == 0 ? crowd->UseShared(c, *shared) : crowd->SetWeights(c, cw); !st) return Fail(st.error());
   }
   std::vector<float> rotations(static_cast<size_t>(kCharacters * crowd->num_rotations() * 4));
   std::vector<float> roots(static_cast<size_t>(kCharacters * 3));
@@ -94,7 +97,8 @@ int main(int argc, char** argv) {
   for (float v : rotations) {
     if (!std::isfinite(v)) return Fail("the crowd's poses are not finite");
   }
-  std::printf("crowd: %d characters x %d frames, %.3g poses/s (%s kernel)\n", kCharacters, kFrames,
-              kCharacters * kFrames / seconds, gait::CrowdPoseEvaluator::KernelName(crowd->kernel()));
+  std::printf("crowd: %d characters x %d frames, %.3g poses/s (%s kernel), %zu bytes of state\n", kCharacters, kFrames,
+              kCharacters * kFrames / seconds, gait::CrowdPoseEvaluator::KernelName(crowd->kernel()),
+              crowd->state_bytes());
   return 0;
 }
