@@ -150,8 +150,17 @@ add_test(NAME cli.sweep_resume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_resume_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.sweep_resume PROPERTIES TIMEOUT 600)
 # Rendering and the viewer (issue 6). One gait set of the shipped walker's walks, fitted once.
-gaitspace_add_test(render_test render/crowd_walk_test.cc render/instanced_bones_test.cc render/render_job_test.cc)
-target_link_libraries(render_test PRIVATE gaitspace_render gaitspace_gait ${OPENGL_LIBRARY})
+# Not gaitspace_add_test: under the sanitizers its OpenGL tests need the leak check off (Mesa keeps
+# allocations to process exit, as render.headless below).
+add_executable(render_test render/crowd_walk_test.cc render/instanced_bones_test.cc render/render_job_test.cc)
+target_link_libraries(render_test PRIVATE gaitspace_render gaitspace_gait gaitspace_test_support GTest::gmock
+  GTest::gtest_main ${OPENGL_LIBRARY})
+gaitspace_target_defaults(render_test)
+if(GAITSPACE_SANITIZE)
+  gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+else()
+  gtest_discover_tests(render_test DISCOVERY_TIMEOUT 60)
+endif()
 add_executable(png_probe render/png_probe.cc)
 target_link_libraries(png_probe PRIVATE gaitspace_render)
 gaitspace_target_defaults(png_probe)
@@ -206,6 +215,10 @@ endif()
 add_test(NAME cli.sweep_outputs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_outputs_test.sh $<TARGET_FILE:gaitspace> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(cli.sweep_outputs PROPERTIES TIMEOUT 600)
+if(GAITSPACE_SANITIZE)
+  # The scripts check fewer of their exported files under the sanitizers (GAITSPACE_SANITIZED).
+  set_tests_properties(cli.contract cli.sweep_outputs PROPERTIES ENVIRONMENT "GAITSPACE_SANITIZED=1")
+endif()
 
 if(GAITSPACE_MPI)
   # Two ranks on localhost: one shard each, rank 0 merges; equals a one-process run, also after a

@@ -164,10 +164,13 @@ check "fit normal and active" 0 "$bin" fit "$clips"/dataset-2_walk_normal_00?.bv
   --name normal normal normal normal active active active active -o "$tmp/na.json"
 run "sweep normal:active" "0|1" "$bin" sweep "$tmp/na.json" --line normal:active --range -0.5:1.5 --step 0.5 --cycles 4 --quiet -o "$tmp/na.csv"
 check "export the line" 0 "$bin" export "$tmp/na.csv" --plausible -o "$tmp/naexp" --set "$tmp/na.json" --cycles 4
+# Under the sanitizers (GAITSPACE_SANITIZED) the first file only: each check costs ~20 s there and
+# runs the code the first one ran.
 exported=0
 for f in "$tmp"/naexp/blend_*.bvh; do
   [[ -e $f ]] || continue
   exported=$((exported + 1))
+  [[ -n ${GAITSPACE_SANITIZED:-} && $exported -gt 1 ]] && continue
   check "check exported $(basename "$f")" 0 "$bin" check "$f"
 done
 (( exported >= 3 )) && passed=$((passed + 1)) || { failed=$((failed + 1)); echo "FAIL only $exported blends exported"; }

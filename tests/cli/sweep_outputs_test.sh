@@ -67,10 +67,12 @@ for b, r in zip(sel["blends"], plausible):
     assert b["metrics"]["skate_m_per_m"] == float(r["skate_m_per_m"])
 assert (len(plausible) == 0) or os.path.exists(sys.argv[1] + "/set.json")
 ' "$tmp/exp" "$tmp/full.csv"
-# What was exported is what was judged: every exported file, checked as a clip, is plausible.
+# What was exported is what was judged: every exported file, checked as a clip, is plausible
+# (under the sanitizers, GAITSPACE_SANITIZED, the first only: the others run the same code).
 for f in "$tmp"/exp/blend_*.bvh; do
   [[ -e $f ]] || continue
   run "check exported $(basename "$f")" 0 "$bin" check "$f"
+  [[ -n ${GAITSPACE_SANITIZED:-} ]] && break
 done
 # A sweep judged with raw feet exports raw feet (the motion it judged): each file is `blend --feet raw`'s.
 run "raw-feet sweep" "0|1" "$bin" sweep "$tmp/set.json" --line normal:tired --range 0:1 --step 1 --cycles 1 --controller none --feet raw --quiet -o "$tmp/raw.csv"

@@ -12,8 +12,11 @@ bad() { failed=$((failed + 1)); echo "FAIL $*"; }
 run() {  # run NAME WANT COMMAND...: the exit code matches WANT ("0", or e.g. "0|1"); output in $tmp/out, $tmp/err
   local name=$1 want=$2
   shift 2
+  local t0=$EPOCHREALTIME
   "$@" >"$tmp/out" 2>"$tmp/err"
   local got=$?
+  # GAITSPACE_SCRIPT_TIMES=FILE: each command's wall time (s) and name appended, to find the slow ones.
+  [[ -n ${GAITSPACE_SCRIPT_TIMES:-} ]] && awk -v a="$t0" -v b="$EPOCHREALTIME" -v n="$name" 'BEGIN { printf "%.2f %s\n", b - a, n }' >>"$GAITSPACE_SCRIPT_TIMES"
   if [[ $got =~ ^($want)$ ]]; then ok; else bad "$name: exit $got, expected $want"; head -5 "$tmp/err"; fi
 }
 

@@ -695,9 +695,9 @@ int CrowdPoseEvaluator::AddShared(const double* rows, double frequency_hz, doubl
   const int index = num_shared();
   const size_t row_floats = static_cast<size_t>(row_floats_);
   // The table first: if it cannot grow (bad_alloc), no series is counted without one.
-  tables_.resize(tables_.size() + static_cast<size_t>(table_rows_) * row_floats / kL, Lanes{});
+  tables_.resize(tables_.size() + static_cast<size_t>(table_rows_) * row_floats, 0.0f);
   shared_.push_back({frequency_hz, speed_mps, speed_mps / frequency_hz});
-  float* table = tables_.data()->v + static_cast<size_t>(index) * table_rows_ * row_floats;
+  float* table = tables_.data() + static_cast<size_t>(index) * table_rows_ * row_floats;
   // Each sample in double: the series at its phase, exp(v) = (cos(|v|/2), sin(|v|/2)/|v| v)
   // (continuous over the phase, as the kernel's), times the reference.
   std::vector<double> basis(static_cast<size_t>(terms_));
@@ -804,7 +804,7 @@ Status CrowdPoseEvaluator::Evaluate(std::span<const double> phases, const CrowdP
   ta.shared_of = shared_of_.data();
   ta.phases = phases.data();
   ta.num_characters = num_characters_;
-  ta.tables = tables_.data()->v;
+  ta.tables = tables_.data();
   ta.stride_m = shared_stride.data();
   ta.table_samples = table_samples_;
   ta.table_rows = table_rows_;

@@ -55,6 +55,8 @@
 #pragma once
 
 #include <cassert>
+#include <cstddef>
+#include <new>
 #include <span>
 #include <string>
 #include <vector>
@@ -172,6 +174,17 @@ class CrowdPoseEvaluator {
   struct Shared {
     double frequency_hz = 0, speed_mps = 0, stride_m = 0;
   };
+  // Allocates on 64-byte boundaries: a table's rows start on cache lines (aligned vector loads).
+  template <class T>
+  struct CacheLineAllocator {
+    using value_type = T;
+    CacheLineAllocator() = default;
+    template <class U>
+    CacheLineAllocator(const CacheLineAllocator<U>&) {}  // NOLINT: rebinding, as std::allocator
+    T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64})); }
+    void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t{64}); }
+    bool operator==(const CacheLineAllocator&) const { return true; }
+  };
   // Blends weights into scratch_rows_ (BlendGaits' formula), checked as SetWeights documents.
   Status CollapseWeights(std::span<const double> weights, double* frequency_hz, double* speed_mps);
   // Copies series into scratch_rows_, checked as SetSeries documents.
@@ -214,13 +227,13 @@ class CrowdPoseEvaluator {
   std::vector<int> free_slots_;          // slots released by UseShared, reused last-in first
   int used_slots_ = 0;                   // slots ever taken: [0, used_slots_)
   // Shared series: table t, sample row k (phase (k - 1) / table_samples_) at
-  // tables_'s floats [(t * table_rows_ + k) * row_floats_]: rotations, root x (forward residual), y, z,
+  // tables_[(t * table_rows_ + k) * row_floats_]: rotations, root x (forward residual), y, z,
   // angles, zero padding.
   int table_samples_ = 0;
   int table_rows_ = 0;                   // table_samples_ + 3
   int row_floats_ = 0;                   // 4 num_rotations() and 3 + num_angles(), each to kBlockSize
   std::vector<Shared> shared_;           // (num_shared())
-  std::vector<Lanes> tables_;            // (num_shared() x table_rows_ x row_floats_ / kBlockSize)
+  std::vector<float, CacheLineAllocator<float>> tables_;  // (num_shared() x table_rows_ x row_floats_)
 };
 
 }  // namespace gaitspace::gait
