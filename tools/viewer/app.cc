@@ -62,26 +62,16 @@ Expected<std::unique_ptr<App>> App::Create(const AppOptions& options) {
 }
 
 Status App::MakeCrowd() {
-  if (!input_.set()) return Error{options_.input + ": --crowd needs a gait set (a clip has no blends)"};
-  Expected<render::PlausibleBlends> blends =
-      render::FindPlausibleBlends(input_, options_.crowd_blends, [this](int tried, int found) {
-        std::fprintf(stderr, "gaitspace: view: crowd: judged %d of at most %d blends, %d plausible\n", tried,
-                     options_.crowd_blends.tries, found);
-      });
-  if (!blends) return Error{blends.error()};
-  render::CrowdWalkOptions co;
-  co.characters = options_.crowd;
-  co.floor_z_m = input_.humanoid().floor_height_m;
-  co.beside_m = 1.0;
-  Expected<render::CrowdWalk> crowd = render::CrowdWalk::Create(*input_.set(), blends->weights, co);
-  if (!crowd) return Error{options_.input + ": " + crowd.error()};
+  int tried = 0;
+  Expected<render::CrowdWalk> crowd = render::PlausibleCrowd(input_, options_.crowd, options_.crowd_blends, "view", &tried);
+  if (!crowd) return Error{crowd.error()};
   Expected<std::unique_ptr<render::InstancedBones>> bones = render::InstancedBones::Create();
   if (!bones) return Error{"view: " + bones.error()};
   render::FitDisplayToCrowd(display_.get(), crowd->extent_m());
   crowd_.emplace(std::move(crowd).value());
   bones_ = std::move(bones).value();
   crowd_info_ = std::to_string(crowd_->num_characters()) + " walkers on " + std::to_string(crowd_->num_blends()) +
-                " plausible blends (of " + std::to_string(blends->tried) + " judged)";
+                " plausible blends (of " + std::to_string(tried) + " judged)";
   return Status::Ok();
 }
 

@@ -696,7 +696,8 @@ int CrowdPoseEvaluator::AddShared(const double* rows, double frequency_hz, doubl
   const size_t row_floats = static_cast<size_t>(row_floats_);
   // The table first: if it cannot grow (bad_alloc), no series is counted without one.
   tables_.resize(tables_.size() + static_cast<size_t>(table_rows_) * row_floats, 0.0f);
-  shared_.push_back({frequency_hz, speed_mps, speed_mps / frequency_hz});
+  shared_.push_back({frequency_hz, speed_mps});
+  shared_stride_m_.push_back(speed_mps / frequency_hz);
   float* table = tables_.data() + static_cast<size_t>(index) * table_rows_ * row_floats;
   // Each sample in double: the series at its phase, exp(v) = (cos(|v|/2), sin(|v|/2)/|v| v)
   // (continuous over the phase, as the kernel's), times the reference.
@@ -752,7 +753,8 @@ Status CrowdPoseEvaluator::UseShared(int character, int shared) {
 size_t CrowdPoseEvaluator::state_bytes() const {
   auto bytes = [](const auto& v) { return v.size() * sizeof(v[0]); };
   return bytes(shared_of_) + bytes(frequency_hz_) + bytes(speed_mps_) + bytes(slot_of_) + bytes(blocks_) +
-         bytes(slot_characters_) + bytes(stride_m_) + bytes(free_slots_) + bytes(shared_) + bytes(tables_);
+         bytes(slot_characters_) + bytes(stride_m_) + bytes(free_slots_) + bytes(shared_) + bytes(shared_stride_m_) +
+         bytes(tables_);
 }
 
 Status CrowdPoseEvaluator::Validate(std::span<const double> phases, const CrowdPoseOutput& output) const {
@@ -798,14 +800,12 @@ Status CrowdPoseEvaluator::Evaluate(std::span<const double> phases, const CrowdP
   a.rotations = output.rotations.data();
   a.root_positions = output.root_positions.data();
   a.angles = output.angles.data();
-  std::vector<double> shared_stride(shared_.size());
-  for (size_t t = 0; t < shared_.size(); ++t) shared_stride[t] = shared_[t].stride_m;
   TableArgs ta;
   ta.shared_of = shared_of_.data();
   ta.phases = phases.data();
   ta.num_characters = num_characters_;
   ta.tables = tables_.data();
-  ta.stride_m = shared_stride.data();
+  ta.stride_m = shared_stride_m_.data();
   ta.table_samples = table_samples_;
   ta.table_rows = table_rows_;
   ta.row_floats = row_floats_;

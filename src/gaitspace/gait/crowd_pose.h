@@ -172,7 +172,7 @@ class CrowdPoseEvaluator {
     float v[kBlockSize];
   };
   struct Shared {
-    double frequency_hz = 0, speed_mps = 0, stride_m = 0;
+    double frequency_hz = 0, speed_mps = 0;
   };
   // Allocates on 64-byte boundaries: a table's rows start on cache lines (aligned vector loads).
   template <class T>
@@ -233,6 +233,7 @@ class CrowdPoseEvaluator {
   int table_rows_ = 0;                   // table_samples_ + 3
   int row_floats_ = 0;                   // 4 num_rotations() and 3 + num_angles(), each to kBlockSize
   std::vector<Shared> shared_;           // (num_shared())
+  std::vector<double> shared_stride_m_;  // (num_shared()): speed / frequency, as the kernel reads it
   std::vector<float, CacheLineAllocator<float>> tables_;  // (num_shared() x table_rows_ x row_floats_)
 };
 

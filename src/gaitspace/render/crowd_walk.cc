@@ -73,6 +73,7 @@ Expected<CrowdWalk> CrowdWalk::Create(const gait::GaitSet& set, const std::vecto
                              y0 + (row - 0.5 * (rows - 1)) * options.spacing_m +
                                  0.2 * options.spacing_m * (unit(engine) - 0.5));
   }
+  for (int c = 0; c < n; ++c) w.mean_speed_mps_ += w.crowd_.speed_mps(c) / n;
   w.phases_.resize(static_cast<size_t>(n));
   w.rotations_.resize(static_cast<size_t>(n) * w.crowd_.num_rotations() * 4);
   w.roots_.resize(static_cast<size_t>(n) * 3);
@@ -85,15 +86,9 @@ Expected<CrowdWalk> CrowdWalk::Create(const gait::GaitSet& set, const std::vecto
   return w;
 }
 
-double CrowdWalk::MeanSpeed() const {
-  double sum = 0;
-  for (int c = 0; c < num_characters(); ++c) sum += crowd_.speed_mps(c);
-  return sum / num_characters();
-}
-
 Eigen::Vector3d CrowdWalk::Centre(double t_s) const {
   const double y = options_.beside_m > 0 ? -(options_.beside_m + 0.5 * width_m_) : 0.0;
-  return Eigen::Vector3d(MeanSpeed() * t_s, y, options_.floor_z_m + hip_height_m_);
+  return Eigen::Vector3d(mean_speed_mps_ * t_s, y, options_.floor_z_m + hip_height_m_);
 }
 
 Status CrowdWalk::Bones(double t_s, std::vector<BoneInstance>* bones) {
@@ -107,7 +102,7 @@ Status CrowdWalk::Bones(double t_s, std::vector<BoneInstance>* bones) {
   const Clock::time_point t1 = Clock::now();
   if (Status st = joints_.Positions(rotations_, roots_, angles_, n, positions_); !st) return st;
   const int joints = joints_.num_joints();
-  const double centre_x = MeanSpeed() * t_s;
+  const double centre_x = mean_speed_mps_ * t_s;
   bones->clear();
   bones->reserve(static_cast<size_t>(n) * static_cast<size_t>(joints - 1));
   for (int c = 0; c < n; ++c) {

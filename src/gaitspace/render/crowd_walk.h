@@ -59,7 +59,6 @@ class CrowdWalk {
  private:
   CrowdWalk(gait::CrowdPoseEvaluator crowd, gait::CrowdJoints joints)
       : crowd_(std::move(crowd)), joints_(std::move(joints)) {}
-  double MeanSpeed() const;
 
   gait::CrowdPoseEvaluator crowd_;
   gait::CrowdJoints joints_;
@@ -69,6 +68,7 @@ class CrowdWalk {
   std::vector<double> start_phase_;  // (num_characters)
   std::vector<Eigen::Vector2d> start_xy_;  // (num_characters): place in the block at t = 0
   double depth_m_ = 0, width_m_ = 0, hip_height_m_ = 0.9;
+  double mean_speed_mps_ = 0;  // of the characters: the block's middle moves at it
   std::vector<double> phases_;
   std::vector<float> rotations_, roots_, angles_, positions_;
   double evaluate_ms_ = 0, bones_ms_ = 0;

@@ -1,6 +1,7 @@
 #include "gaitspace/render/plausible_blends.h"
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "gaitspace/physics/check.h"
@@ -50,6 +51,24 @@ Expected<PlausibleBlends> FindPlausibleBlends(const controllers::Subject& subjec
                  ")"};
   }
   return out;
+}
+
+Expected<CrowdWalk> PlausibleCrowd(const controllers::Subject& subject, int characters,
+                                   const PlausibleBlendOptions& options, const std::string& who, int* tried) {
+  if (!subject.set()) return Error{subject.name() + ": --crowd needs a gait set (a clip has no blends)"};
+  Expected<PlausibleBlends> blends = FindPlausibleBlends(subject, options, [&](int judged, int found) {
+    std::fprintf(stderr, "gaitspace: %s: crowd: judged %d of at most %d blends, %d plausible\n", who.c_str(), judged,
+                 options.tries, found);
+  });
+  if (!blends) return std::move(blends).take_error();
+  *tried = blends->tried;
+  CrowdWalkOptions co;
+  co.characters = characters;
+  co.floor_z_m = subject.humanoid().floor_height_m;
+  co.beside_m = 1.0;
+  Expected<CrowdWalk> walk = CrowdWalk::Create(*subject.set(), blends->weights, co);
+  if (!walk) return Error{subject.name() + ": " + walk.error()};
+  return walk;
 }
 
 }  // namespace gaitspace::render

@@ -12,6 +12,7 @@
 
 #include "controllers/subject.h"
 #include "gaitspace/base/expected.h"
+#include "gaitspace/render/crowd_walk.h"
 
 namespace gaitspace::render {
 
@@ -34,5 +35,12 @@ struct PlausibleBlends {
 // last verdict), a check that fails.
 Expected<PlausibleBlends> FindPlausibleBlends(const controllers::Subject& subject, const PlausibleBlendOptions& options,
                                               const std::function<void(int tried, int found)>& progress = {});
+
+// The crowd of `render --crowd` and the viewer's: `characters` walkers on the plausible blends
+// found for `subject` (a set), beside its humanoid (1 m to its right) on its floor. Progress
+// lines on stderr begin "gaitspace: <who>: crowd: ". *tried: the candidates judged. Errors
+// begin with the subject's name: a clip, no plausible blend, a crowd that cannot be made.
+Expected<CrowdWalk> PlausibleCrowd(const controllers::Subject& subject, int characters,
+                                   const PlausibleBlendOptions& options, const std::string& who, int* tried);
 
 }  // namespace gaitspace::render

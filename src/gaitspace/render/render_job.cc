@@ -227,22 +227,11 @@ Expected<RenderSummary> RunRender(const RenderOptions& o) {
   // which MuJoCo's renderer takes when it is made.
   std::optional<CrowdWalk> crowd;
   if (o.crowd > 0) {
-    if (!input->set()) return Error{o.input + ": --crowd needs a gait set (a clip has no blends)"};
-    Expected<PlausibleBlends> blends = FindPlausibleBlends(*input, o.crowd_blends, [&](int tried, int found) {
-      std::fprintf(stderr, "gaitspace: render: crowd: judged %d of at most %d blends, %d plausible\n", tried,
-                   o.crowd_blends.tries, found);
-    });
-    if (!blends) return std::move(blends).take_error();
-    CrowdWalkOptions co;
-    co.characters = o.crowd;
-    co.floor_z_m = input->humanoid().floor_height_m;
-    co.beside_m = 1.0;
-    Expected<CrowdWalk> walk = CrowdWalk::Create(*input->set(), blends->weights, co);
-    if (!walk) return Error{o.input + ": " + walk.error()};
+    Expected<CrowdWalk> walk = PlausibleCrowd(*input, o.crowd, o.crowd_blends, "render", &summary.crowd_tried);
+    if (!walk) return std::move(walk).take_error();
     crowd.emplace(std::move(walk).value());
     FitDisplayToCrowd(display.get(), crowd->extent_m());
-    summary.crowd_blends = static_cast<int>(blends->weights.size());
-    summary.crowd_tried = blends->tried;
+    summary.crowd_blends = crowd->num_blends();
   }
   FrameDrawer drawer(*input, display.get(), ref->reference, sim, o);
   if (!drawer.ok()) return Error{"render: MuJoCo could not make a " + std::to_string(o.width) + "x" +
